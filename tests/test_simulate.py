@@ -51,6 +51,29 @@ def test_thesis_zv_lowers_the_residual(unshaped):
     assert r.settling_time_s > unshaped.settling_time_s  # at the cost of settling time (1.01 -> 1.34 s)
 
 
+# thesis table 4-1, "Residual Amplitude (Numerical)", cm, at operating heights 3, 4, 5 cm
+TABLE_4_1_UNSHAPED_CM = (0.79, 0.47, 0.34)
+THESIS_ZVD = Shaper([0.2, 0.19, 0.61], [0.0, 1.02, 1.22])  # thesis appendix C, "ZVD" (h = 5 cm)
+
+
+def test_thesis_table_4_1_in_kind():
+    # Table 4-1 (numerical column) on this simulator. Its experimental column differs from its
+    # numerical one by up to 2x (1.0 vs 0.47 cm unshaped at 4 cm), so the absolute check is 25 %.
+    fills = np.array([0.03, 0.04, 0.05])
+
+    def residuals(shaper):
+        a = np.tile(shaper.amplitudes, (3, 1))
+        t = np.tile(shaper.times, (3, 1))
+        return np.asarray(simulate_batch(RIG, a, t, fills_m=fills).residual_slosh_m)
+
+    unshaped = residuals(Shaper([1.0], [0.0]))
+    zv, zvd = residuals(THESIS_ZV), residuals(THESIS_ZVD)
+    assert unshaped * 100 == pytest.approx(TABLE_4_1_UNSHAPED_CM, rel=0.25)
+    assert unshaped[0] == max(unshaped)  # the shallowest fill sloshes most (0.79 cm at 3 cm)
+    assert np.all(zv < unshaped) and np.all(zvd < unshaped)  # both shapers help at every height
+    assert zvd[0] < zv[0]  # the ZVD's robustness at 60 % of its design height (0.21 vs 0.6 cm)
+
+
 # ------------------------------------------------------------------ exactness against the matrix exponential
 def _linear_closed_loop(rig):
     """A of the linear closed loop built here from the equations, states [x, v, η, η̇, X]."""
