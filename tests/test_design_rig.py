@@ -52,7 +52,10 @@ def test_zv_enumeration_at_4cm_reduces_residual_and_reports_settling(zv4):
 @pytest.mark.xfail(
     strict=True,
     reason="on this simulator the best ZV on the thesis grid leaves 34 % of the unshaped residual at 4 cm "
-    "(32 % with a continuous A1); thesis §4.3.3 reports 28 % numerically — model difference, see report",
+    "(33 % with A1 on 0..1 step 0.005, 31 % with the stick as ẋ = ẍ = 0 and no modal velocity jump, "
+    "32 % in the stick-threshold -> 0 limit, 37 % with every FE mode); thesis §4.3.3 reports 28 %, "
+    "but its own table 4-1 (numerical) gives its ZV 0.21/0.47 cm = 45 % at 4 cm and 0.13/0.34 = 38 % "
+    "at 5 cm — a difference between the two models, not the search",
 )
 def test_zv_enumeration_at_4cm_within_30_percent(zv4):
     assert zv4.residual_ratio <= 0.30  # thesis §4.3.3: 28 % of unshaped at the design height
