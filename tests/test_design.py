@@ -260,6 +260,22 @@ def test_stick_breaking_decode_covers_the_simplex_without_a_flat_face(n, data):
         np.testing.assert_allclose(x_back, X[0], atol=1e-9)
 
 
+def test_variable_names_say_what_the_entries_are():
+    plant = LinearPlant(time_resolution_s=0.01)
+    zvp = DesignProblem(plant, time_bounds_s=(0.05, 0.4))
+    assert zvp.variable_names == ("A1", "t2") and zvp.variable_kinds == ("amplitude", "time")
+    p = DesignProblem(plant, n_impulses=3, time_bounds_s=(0.0, 1.0))
+    assert p.variable_names == ("A1", "f2", "t2", "t3")
+    assert p.variable_kinds == ("amplitude", "amplitude", "time", "time")
+    # f2 is the share of what A1 left: A1 = 0.2, f2 = 0.5 -> A2 = 0.4, A3 = 0.4
+    a, _, _ = p.decode(np.array([[0.2, 0.5, 0.3, 0.6]]))
+    np.testing.assert_allclose(a[0], [0.2, 0.4, 0.4], atol=1e-12)
+    signed = DesignProblem(plant, n_impulses=3, allow_negative=True, time_bounds_s=(0.0, 1.0))
+    assert signed.variable_names == ("A1", "A2", "t2", "t3")  # signed entries are the amplitudes
+    a, _, _ = signed.decode(np.array([[0.2, 0.5, 0.3, 0.6]]))
+    np.testing.assert_allclose(a[0], [0.2, 0.5, 0.3], atol=1e-12)
+
+
 def test_encode_rejects_what_is_not_a_shaper_of_the_problem():
     p = DesignProblem(LinearPlant(time_resolution_s=0.01), n_impulses=3, time_bounds_s=(0.05, 1.0))
     with pytest.raises(SloshshaperError, match="sum to 1"):

@@ -151,15 +151,15 @@ def polish(
     steps start at 1/10 of the range and stop at the controller grid.
     """
     lo, hi = problem.lower, problem.upper
-    names = problem.variable_names
+    names, kinds = problem.variable_names, problem.variable_kinds
     dt = problem.time_resolution_s
-    is_t = np.array([n.startswith("t") for n in names])
+    is_t = np.array([k == "time" for k in kinds])
     step = 0.1 * (hi - lo)
     min_step = np.where(is_t, dt if dt else 1e-4 * (hi - lo), 1e-3 * (hi - lo))
     if dt:
         step = np.where(is_t, np.maximum(np.round(step / dt), 1.0) * dt, step)
     # amplitude exchanges ±(e_i − e_j) (diagonal moves of the amplitude entries, see the docstring)
-    amp_idx = [i for i, nm in enumerate(names) if nm.startswith("A")]
+    amp_idx = [i for i, k in enumerate(kinds) if k == "amplitude"]
     pairs = [(i, j) for k, i in enumerate(amp_idx) for j in amp_idx[k + 1 :]]
     pair_dirs = np.zeros((2 * len(pairs), len(names)))
     for k, (i, j) in enumerate(pairs):

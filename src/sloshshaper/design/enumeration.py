@@ -80,18 +80,17 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
     Default steps: 0.015 for amplitudes (thesis §4.3), the controller grid (or 0.01 s)
     for times, 1 V/m for Kp.
     """
-    names = problem.variable_names
+    names, kinds = problem.variable_names, problem.variable_kinds
     if steps is None:
         dt = problem.time_resolution_s or 0.01
-        steps = tuple(
-            THESIS_ZV_STEPS[0] if n.startswith("A") else dt if n.startswith("t") else 1.0 for n in names
-        )
+        default = {"amplitude": THESIS_ZV_STEPS[0], "time": dt, "gain": 1.0}
+        steps = tuple(default[k] for k in kinds)
     if len(steps) != len(names):
         raise SloshshaperError(f"grid steps must have {len(names)} values {names}, got {len(steps)}")
     axes = []
-    for name, step, lo, hi in zip(names, steps, problem.lower, problem.upper, strict=True):
+    for name, kind, step, lo, hi in zip(names, kinds, steps, problem.lower, problem.upper, strict=True):
         s = check_positive(f"grid step of {name}", step)
-        if name.startswith("t") and problem.time_resolution_s:
+        if kind == "time" and problem.time_resolution_s:
             dt = problem.time_resolution_s
             k0, k1 = math.ceil(lo / dt - 1e-9), math.floor(hi / dt + 1e-9)
             stride = max(1, round(s / dt))
@@ -123,11 +122,7 @@ def run_grid(
         R[s : s + _CHUNK] = ev.metrics["residual_slosh_m"][:, 0]
     i = int(np.argmin(J))
     surface = None
-    if (
-        len(axes) == 2
-        and problem.variable_names[0].startswith("A")
-        and problem.variable_names[1].startswith("t")
-    ):
+    if problem.variable_kinds == ("amplitude", "time"):
         shape = (axes[0].size, axes[1].size)  # (n_a, n_t) in ij order
         Jg = J.reshape(shape).T
         Rg = R.reshape(shape).T

@@ -2,9 +2,9 @@
 
 A candidate shaper of ``n`` impulses is the design vector (thesis §4.3/§4.4)
 
-    x = (A_1, …, A_{n−1}, t_2, …, t_n [, Kp])
+    x = (x_1, …, x_{n−1}, t_2, …, t_n [, Kp])
 
-with ``t_1 = 0`` and Σ A = 1 always: ZV is ``(A_1, t_2)``, ZVD/DL ``(A_1, A_2, t_2, t_3)``.
+with ``t_1 = 0`` and Σ A = 1 always: ZV is ``(A_1, t_2)``, ZVD/DL ``(A_1, f_2, t_2, t_3)``.
 The amplitude entries ``x_1 … x_{n−1}`` of the vector decode to the ``n`` amplitudes as
 
 - ZV (``n = 2``): ``A_1 = x_1``, ``A_2 = 1 − x_1`` (the thesis §4.3 enumeration variable);
@@ -12,7 +12,8 @@ The amplitude entries ``x_1 … x_{n−1}`` of the vector decode to the ``n`` am
 
       A_1 = x_1,   A_i = x_i (1 − Σ_{j<i} A_j)  (1 < i < n),   A_n = 1 − Σ_{j<n} A_j,
 
-  so ``x_i`` is the fraction of the still unassigned weight given to impulse ``i``. This
+  so ``x_i`` (named ``f_i`` for i > 1) is the fraction of the still unassigned weight given
+  to impulse ``i``. This
   maps the box onto the whole simplex {A ≥ 0, Σ A = 1} and ``A_n = Π_{i<n} (1 − x_i)`` is 0
   only on the faces ``x_i = 1`` (measure zero). (Scaling ``x`` back onto the simplex when
   ``Σ x > 1``, as before, gave ``A_n = 0`` on half of the box, a flat face of degenerate
@@ -155,7 +156,8 @@ class DesignProblem:
     fill_m : float, optional
         Design fill height, m; default the rig's fill. Must lie inside the tank.
     n_impulses : int, default 2
-        2 is ZV (A_1, t_2), 3 is ZVD/DL (A_1, A_2, t_2, t_3), more for custom shapers.
+        2 is ZV (A_1, t_2), 3 is ZVD/DL (A_1, f_2, t_2, t_3; f_2 is the share of the rest that
+        A_2 takes), more for custom shapers.
     objective : Objective, optional
         Default eq. 4-1 (:meth:`Objective.residual`) for 2 impulses, eq. 4-4 with the
         ZVD weights otherwise.
@@ -331,11 +333,21 @@ class DesignProblem:
 
     @property
     def variable_names(self) -> tuple[str, ...]:
+        """Names of the design variables: ``A1`` (and ``A2..`` with signed amplitudes) or, for
+        the stick-breaking entries of ``n ≥ 3`` non-negative impulses, ``f2..f{n−1}`` (the
+        fraction of the still unassigned weight, module docstring), then ``t2..tn`` [, ``Kp``]."""
         n = self.n_impulses
-        names = [f"A{i}" for i in range(1, n)] + [f"t{i}" for i in range(2, n + 1)]
+        amp = [f"f{i}" if (self._stick_breaking and i > 1) else f"A{i}" for i in range(1, n)]
+        names = amp + [f"t{i}" for i in range(2, n + 1)]
         if self.kp_bounds is not None:
             names.append("Kp")
         return tuple(names)
+
+    @property
+    def variable_kinds(self) -> tuple[str, ...]:
+        """``"amplitude"``, ``"time"`` or ``"gain"`` for each design variable."""
+        m = self.n_impulses - 1
+        return ("amplitude",) * m + ("time",) * m + (("gain",) if self.kp_bounds is not None else ())
 
     @property
     def lower(self) -> np.ndarray:
