@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -38,6 +39,26 @@ def test_default_keeps_six_excited_modes_up_to_10_hz(model):
     assert m.frequencies_hz[0] == pytest.approx(2.5783 if model == "fe" else 2.5762, abs=5e-5)  # table 2-1
     assert m.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(m.liquid_mass, rel=1e-9)
     np.testing.assert_allclose(m.damping_ratios, 0.0025 * m.omegas / 2)  # thesis ζ_K = 0.0025 s
+
+
+@pytest.mark.parametrize("model", ["fe", "analytic"])
+def test_one_stiffness_damping_rule_for_every_path(model):
+    # thesis eq. 2-19, C = ζ_K·K: ζ_n = ζ_K ω_n / 2, capped below critical (MAX_DAMPING_RATIO)
+    # whether the liquid model, the modes object or the rig applies it
+    from sloshshaper.liquid.modes import MAX_DAMPING_RATIO
+    from sloshshaper.rig import preset
+
+    zk = 0.03  # s: overdamps the modes above 2/ζ_K = 66.7 rad/s (10.6 Hz)
+    direct = liquid_modes(Tank.lab(), model=model, zeta_k_s=zk, max_frequency_hz=None, count=12)
+    expected = np.minimum(zk * direct.omegas / 2, MAX_DAMPING_RATIO)
+    assert expected.max() == MAX_DAMPING_RATIO and expected.min() < MAX_DAMPING_RATIO  # both branches
+    np.testing.assert_allclose(direct.damping_ratios, expected, rtol=1e-12)
+    undamped = liquid_modes(Tank.lab(), model=model, zeta_k_s=None, max_frequency_hz=None, count=12)
+    np.testing.assert_allclose(undamped.with_stiffness_damping(zk).damping_ratios, expected, rtol=1e-12)
+    liquid = dataclasses.replace(preset("thesis-lab").liquid, zeta_k_s=zk)
+    np.testing.assert_allclose(liquid.damped(undamped).damping_ratios, expected, rtol=1e-12)
+    with pytest.raises(SloshshaperError, match="zeta_k_s must be >= 0 s"):
+        undamped.with_stiffness_damping(-1.0)
 
 
 def test_truncated_set_keeps_the_static_force():

@@ -11,6 +11,7 @@ MODULES = [
     "sloshshaper.liquid.analytic",
     "sloshshaper.liquid.api",
     "sloshshaper.liquid.fe",
+    "sloshshaper.liquid.modes",
     "sloshshaper.liquid.tank",
 ]
 

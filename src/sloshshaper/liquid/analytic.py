@@ -40,7 +40,7 @@ from scipy import special
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
 from sloshshaper.liquid.field import VelocityField
-from sloshshaper.liquid.modes import SloshModes
+from sloshshaper.liquid.modes import SloshModes, stiffness_damping_ratios
 
 __all__ = [
     "CYLINDER_XI_11",
@@ -524,8 +524,5 @@ def _damping(freq_hz: np.ndarray, damping_ratio: float | None, zeta_k_s: float |
     if damping_ratio is not None:
         return np.full(freq_hz.size, float(damping_ratio))
     if zeta_k_s is not None:
-        zk = float(zeta_k_s)
-        if not np.isfinite(zk) or zk < 0:
-            raise SloshshaperError(f"zeta_k_s must be >= 0 s, got {zeta_k_s!r}")
-        return zk * 2.0 * np.pi * freq_hz / 2.0
+        return stiffness_damping_ratios(2.0 * np.pi * freq_hz, zeta_k_s)
     return np.zeros(freq_hz.size)

@@ -57,15 +57,13 @@ import scipy.sparse.linalg as spla
 from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
 from sloshshaper.liquid.analytic import GRAVITY
 from sloshshaper.liquid.field import VelocityField
-from sloshshaper.liquid.modes import SloshModes
+from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes, stiffness_damping_ratios
 
 __all__ = [
     "MAX_DAMPING_RATIO", "MAX_MESH_ELEMENTS", "MAX_MESH_NX", "FEModel", "build_fe_model", "cached_fe_model",
     "fe_modes", "parse_mesh",
 ]
 
-#: Largest modal damping ratio handed out; C = ζ_K·K overdamps very high (mesh-scale) modes.
-MAX_DAMPING_RATIO = 0.999
 #: Mesh size limits (a resource limit, checked before assembly): the banded LU of K_ii keeps
 #: ~nx·(nx·ny) factor entries, so memory grows like nx²·ny. 400x100 (the largest allowed
 #: shape at the nx limit) measured 0.9 GB and 20 s on the 2-core dev machine; 500x500 took 6 GB,
@@ -361,10 +359,7 @@ class FEModel:
                     f"damping_ratio must be one number or {f.size} (one per mode), got {damping_ratio!r}"
                 ) from None
         elif zeta_k_s is not None:
-            zk = check_finite("zeta_k_s", zeta_k_s)
-            if zk < 0:
-                raise SloshshaperError(f"zeta_k_s must be >= 0 s, got {zk:.6g}")
-            zeta = np.minimum(zk * np.sqrt(w2) / 2.0, MAX_DAMPING_RATIO)
+            zeta = stiffness_damping_ratios(np.sqrt(w2), zeta_k_s)
         else:
             zeta = np.zeros(f.size)
         return SloshModes(
@@ -511,10 +506,7 @@ def fe_modes(
         return undamped.with_damping(damping_ratio)
     if zeta_k_s is None:
         return undamped
-    zk = check_finite("zeta_k_s", zeta_k_s)
-    if zk < 0:
-        raise SloshshaperError(f"zeta_k_s must be >= 0 s, got {zk:.6g}")
-    return undamped.with_damping(np.minimum(zk * undamped.omegas / 2.0, MAX_DAMPING_RATIO))
+    return undamped.with_stiffness_damping(zeta_k_s)
 
 
 def cached_fe_model(

@@ -33,11 +33,27 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
+from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
 
-__all__ = ["SloshModes"]
+__all__ = ["MAX_DAMPING_RATIO", "SloshModes", "stiffness_damping_ratios"]
 
 _MASS_RTOL = 1e-9
+#: Largest modal damping ratio the stiffness-proportional rule hands out: C = ζ_K·K
+#: overdamps very high (mesh-scale) modes, which the modal form (ζ < 1) cannot hold.
+MAX_DAMPING_RATIO = 0.999
+
+
+def stiffness_damping_ratios(omegas: np.ndarray, zeta_k_s: float) -> np.ndarray:
+    """Modal damping ratios of C = ζ_K·K (thesis eq. 2-19): ζ_n = ζ_K ω_n / 2, capped at
+    :data:`MAX_DAMPING_RATIO`. ``omegas`` in rad/s, ``zeta_k_s`` in s (thesis 0.0025 s).
+
+    >>> stiffness_damping_ratios(np.array([16.0, 1e6]), 0.0025).round(6).tolist()
+    [0.02, 0.999]
+    """
+    zk = check_finite("zeta_k_s", zeta_k_s)
+    if zk < 0:
+        raise SloshshaperError(f"zeta_k_s must be >= 0 s, got {zk:.6g}")
+    return np.minimum(zk * np.asarray(omegas, dtype=float) / 2.0, MAX_DAMPING_RATIO)
 
 
 @dataclass(frozen=True)
@@ -211,14 +227,11 @@ class SloshModes:
         return dataclasses.replace(self, damping_ratios=z)
 
     def with_stiffness_damping(self, zeta_k_s: float) -> SloshModes:
-        """Return a copy damped as C = ζ_K·K (thesis eq. 2-19): ζ_n = ζ_K ω_n / 2.
+        """Return a copy damped as C = ζ_K·K (thesis eq. 2-19): :func:`stiffness_damping_ratios`.
 
         ``zeta_k_s`` is in seconds; the thesis value is 0.0025 s.
         """
-        zk = float(zeta_k_s)
-        if not np.isfinite(zk) or zk < 0:
-            raise SloshshaperError(f"zeta_k must be >= 0 s, got {zeta_k_s!r}")
-        return self.with_damping(zk * self.omegas / 2.0)
+        return self.with_damping(stiffness_damping_ratios(self.omegas, zeta_k_s))
 
     def to_dict(self) -> dict:
         """Plain-JSON description (lists, floats)."""

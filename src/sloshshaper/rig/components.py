@@ -278,13 +278,11 @@ class Liquid:
         """``modes`` with this liquid's damping: ``damping_ratio`` if set, else ζ_n = ζ_K·ω_n/2.
 
         Stiffness-proportional ratios are capped at
-        :data:`sloshshaper.liquid.fe.MAX_DAMPING_RATIO` as the FE model caps them.
+        :data:`sloshshaper.liquid.modes.MAX_DAMPING_RATIO`, the one rule every model uses.
         """
         if self.damping_ratio is not None:
             return modes.with_damping(self.damping_ratio)
-        from sloshshaper.liquid.fe import MAX_DAMPING_RATIO
-
-        return modes.with_damping(np.minimum(self.zeta_k_s * modes.omegas / 2.0, MAX_DAMPING_RATIO))
+        return modes.with_stiffness_damping(self.zeta_k_s)
 
     def apply_to(self, modes: SloshModes) -> SloshModes:
         """The model's ``modes`` tuned as this liquid says: frequencies × s, then damped.
