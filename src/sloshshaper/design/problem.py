@@ -13,9 +13,9 @@ The amplitude entries ``x_1 … x_{n−1}`` of the vector decode to the ``n`` am
       A_1 = x_1,   A_i = x_i (1 − Σ_{j<i} A_j)  (1 < i < n),   A_n = 1 − Σ_{j<n} A_j,
 
   so ``x_i`` (named ``f_i`` for i > 1) is the fraction of the still unassigned weight given
-  to impulse ``i``. This
-  maps the box onto the whole simplex {A ≥ 0, Σ A = 1} and ``A_n = Π_{i<n} (1 − x_i)`` is 0
-  only on the faces ``x_i = 1`` (measure zero). (Scaling ``x`` back onto the simplex when
+  to impulse ``i``. This maps the box onto the whole simplex {A ≥ 0, Σ A = 1} and
+  ``A_n = Π_{i<n} (1 − x_i)`` is 0 only on the faces ``x_i = 1`` (measure zero). (Scaling
+  ``x`` back onto the simplex when
   ``Σ x > 1``, as before, gave ``A_n = 0`` on half of the box, a flat face of degenerate
   2-impulse shapers the GA settled on.) :meth:`DesignProblem.encode` is the inverse;
 - with ``allow_negative``: ``A_i = x_i`` for ``i < n`` (``x_i ∈ [−1, 1]``) and
