@@ -405,12 +405,12 @@ def test_de_and_nsga2_are_deterministic_for_a_seed():
 
 
 def test_out_dir_is_written_whole_or_not_at_all(tmp_path, monkeypatch):
-    from sloshshaper.design import _cli
+    from sloshshaper.design.output import write_outputs
     from sloshshaper.design.result import DesignResult
 
     r = design(LinearPlant(time_resolution_s=0.01), "zv", time_bounds_s=(0.05, 0.4))
     target = tmp_path / "out"
-    _cli.write_outputs(r, target)
+    write_outputs(r, target)
     assert {"shaper.json", "result.json", "history.csv", "surface.png", "slice.png"} <= {
         p.name for p in target.iterdir()
     }
@@ -421,6 +421,6 @@ def test_out_dir_is_written_whole_or_not_at_all(tmp_path, monkeypatch):
     monkeypatch.setattr(DesignResult, "plot", boom)
     fresh = tmp_path / "fresh"
     with pytest.raises(RuntimeError):
-        _cli.write_outputs(r, fresh)
+        write_outputs(r, fresh)
     assert not fresh.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no temporary directory left

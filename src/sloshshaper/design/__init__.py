@@ -11,7 +11,8 @@ Public surface:
 - :func:`design`, :func:`build_problem`, :data:`KINDS`, :data:`METHODS`;
 - :class:`DesignProblem`, :class:`Evaluation`, :class:`Objective` (eq. 4-1, eq. 4-4, fill band,
   peak limit);
-- :class:`DesignResult`, :class:`Robustness`, :class:`EnumerationSurface`, :class:`ParetoFront`;
+- :class:`DesignResult` (its robustness sweep a :class:`~sloshshaper.analysis.RobustnessCurve`),
+  :class:`EnumerationSurface`, :class:`ParetoFront`;
 - :class:`LinearPlant` (closed-form second-order model, eq. 1-5) and :class:`RigPlant`;
 - drivers :func:`run_grid`, :func:`run_ga`, :func:`run_de`, :func:`run_nsga2`, :func:`polish`.
 """
@@ -21,7 +22,7 @@ from sloshshaper.design.enumeration import THESIS_ZV_STEPS, EnumerationSurface, 
 from sloshshaper.design.objectives import BAND_WEIGHTS, DL_WEIGHTS, HEIGHT_FACTORS, ZVD_WEIGHTS, Objective
 from sloshshaper.design.plants import LinearPlant, RigPlant
 from sloshshaper.design.problem import DesignProblem, Evaluation
-from sloshshaper.design.result import DesignResult, Robustness
+from sloshshaper.design.result import DesignResult
 from sloshshaper.design.run import KINDS, METHODS, build_problem, design
 
 __all__ = [
@@ -40,7 +41,6 @@ __all__ = [
     "Objective",
     "ParetoFront",
     "RigPlant",
-    "Robustness",
     "build_problem",
     "design",
     "grid_axes",

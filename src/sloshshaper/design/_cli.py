@@ -14,10 +14,6 @@ written; 2 bad input.
 from __future__ import annotations
 
 import argparse
-import os
-import shutil
-import tempfile
-from pathlib import Path
 from typing import Any
 
 from sloshshaper._cliargs import (
@@ -28,7 +24,8 @@ from sloshshaper._cliargs import (
     parse_range,
     rig_from_args,
 )
-from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
+from sloshshaper._errors import check_in_range, check_positive
+from sloshshaper.design.output import check_out_dir, write_outputs
 
 __all__ = ["add_parser", "check_out_dir", "run", "write_outputs"]
 
@@ -122,95 +119,6 @@ def _problem_kwargs(args: argparse.Namespace) -> dict[str, Any]:
         "--duration", parse_float("--duration", args.duration), 0.0, MAX_DURATION_S, lo_open=True, unit="s"
     )
     return kw
-
-
-def write_outputs(result: Any, out_dir: str | os.PathLike[str]) -> Path:
-    """Write shaper.json, result.json, history.csv (and pareto/robustness CSVs) and figures to ``out_dir``.
-
-    Everything is rendered into a new directory staged beside ``out_dir`` (mode
-    ``0o777 & ~umask``, like ``mkdir``), which then replaces ``out_dir`` as a whole: an
-    existing ``out_dir`` is renamed aside, the staged one renamed in, the old one removed.
-    So ``out_dir`` holds exactly the files of this run (none left over from an earlier
-    run into the same directory) and a failure leaves the previous contents untouched.
-    """
-    import json
-
-    target = Path(out_dir)
-    parent = target.parent if str(target.parent) else Path(".")
-    check_out_dir(target)
-    try:
-        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
-    except OSError as exc:
-        raise SloshshaperError(f"cannot write {target}: {exc.strerror}") from None
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes 0700; outputs get the usual mode
-        (tmp / "shaper.json").write_text(json.dumps(result.shaper_dict(), indent=2) + "\n", encoding="utf-8")
-        (tmp / "result.json").write_text(
-            json.dumps(result.to_dict(), indent=2, allow_nan=False) + "\n", encoding="utf-8"
-        )
-        (tmp / "history.csv").write_text(result.history_csv(), encoding="utf-8")
-        if result.robustness is not None:
-            r = result.robustness
-            lines = ["fill_m,residual_m,unshaped_residual_m,peak_m,unshaped_peak_m"]
-            lines += [
-                f"{a:.6g},{b:.6g},{c:.6g},{d:.6g},{e:.6g}"
-                for a, b, c, d, e in zip(
-                    r.fills_m, r.residual_m, r.unshaped_residual_m, r.peak_m, r.unshaped_peak_m, strict=True
-                )
-            ]
-            (tmp / "robustness.csv").write_text("\n".join(lines) + "\n", encoding="utf-8")
-        if result.pareto is not None:
-            rows = result.pareto.to_rows(result.variable_names)
-            cols = list(rows[0]) if rows else []
-            text = (
-                ",".join(cols)
-                + "\n"
-                + "".join(",".join(f"{row[c]:.6g}" for c in cols) + "\n" for row in rows)
-            )
-            (tmp / "pareto.csv").write_text(text, encoding="utf-8")
-        import matplotlib.pyplot as plt
-
-        for name, fig in result.plot("all").items():
-            fig.savefig(tmp / f"{name}.png", dpi=110)
-            plt.close(fig)
-        old = None
-        if target.is_dir():
-            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=parent))
-            os.rename(target, old / target.name)  # aside (same filesystem: atomic)
-        try:
-            os.rename(tmp, target)
-        except BaseException:
-            if old is not None:
-                os.rename(old / target.name, target)
-            raise
-    except OSError as exc:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise SloshshaperError(f"cannot write {target}: {exc.strerror or exc}") from None
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
-    return target
-
-
-def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
-    """Fail early (before any design runs) if ``out_dir`` cannot become the output directory.
-
-    Raises
-    ------
-    SloshshaperError
-        The parent directory is missing, or ``out_dir`` exists and is not a directory.
-    """
-    target = Path(out_dir)
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        raise SloshshaperError(f"cannot write {target}: directory {parent} does not exist")
-    if target.exists() and not target.is_dir():
-        raise SloshshaperError(f"cannot write {target}: it exists and is not a directory")
-    return target
 
 
 def run(args: argparse.Namespace) -> int:

@@ -26,12 +26,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_in_range, check_nonnegative, check_positive
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz
+from sloshshaper.rig import Rig
+
+if TYPE_CHECKING:
+    from sloshshaper.liquid.modes import SloshModes
+    from sloshshaper.simulate.result import BatchMetrics
 
 __all__ = ["METRIC_KEYS", "LinearPlant", "Plant", "RigPlant", "as_plant"]
 
@@ -45,8 +50,13 @@ METRIC_KEYS: tuple[str, ...] = (
 )
 
 
+@runtime_checkable
 class Plant(Protocol):
-    """What :class:`~sloshshaper.design.DesignProblem` needs from a model."""
+    """What :class:`~sloshshaper.design.DesignProblem` needs from a model.
+
+    ``frequencies_hz(fills_m)`` returns (model, analytic) first-mode frequencies at each
+    fill, Hz: the frequency columns of the design's robustness curve.
+    """
 
     label: str
 
@@ -61,6 +71,8 @@ class Plant(Protocol):
 
     @property
     def nominal_kp(self) -> float | None: ...
+
+    def frequencies_hz(self, fills_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
 
     def run_batch(
         self,
@@ -158,6 +170,11 @@ class LinearPlant:
         f = np.array([rectangular_frequencies_hz(self.tank_length_m, x, 1)[0] for x in h.ravel().tolist()])
         return float(f[0]) if h.ndim == 0 else f.reshape(h.shape)
 
+    def frequencies_hz(self, fills_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(model, analytic) first-mode frequencies at each fill, Hz: both eq. 2-7 here."""
+        f = np.asarray(self.frequency_hz(np.atleast_1d(np.asarray(fills_m, dtype=np.float64))))
+        return f, f.copy()
+
     def run_batch(
         self,
         amplitudes: np.ndarray,
@@ -219,52 +236,44 @@ class RigPlant:
 
     The coupled, saturated, frictional model of thesis §2.2/§2.4 (DESIGN.md "Rig").
     Every call is one ``simulate_batch`` call over the whole batch (metrics only).
+    The impulse-time grid is the rig's ``command.time_resolution_s``, the fills lie
+    below ``tank.wall_height``, the nominal fill and gain are the rig's.
     """
 
-    rig: Any
+    rig: Rig
     label: str = "coupled rig model"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.rig, Rig):
+            raise SloshshaperError(f"RigPlant needs a Rig, got {type(self.rig).__name__}")
 
     @property
     def time_resolution_s(self) -> float:
-        for path in (
-            ("command", "time_resolution_s"),
-            ("controller", "time_resolution_s"),
-            ("command", "resolution_s"),
-        ):
-            obj: Any = self.rig
-            try:
-                for name in path:
-                    obj = getattr(obj, name)
-                return float(obj)
-            except AttributeError:
-                continue
-        return 0.01  # thesis §4.3: the lab controller's digital resolution
+        """The controller's impulse-time grid, s (``rig.command.time_resolution_s``)."""
+        return float(self.rig.command.time_resolution_s)
 
     @property
     def fill_limits_m(self) -> tuple[float, float]:
-        tank = getattr(self.rig, "tank", None)
-        wall = None
-        for name in ("wall_height_m", "wall_height", "height_m", "height"):
-            if tank is not None and hasattr(tank, name):
-                wall = float(getattr(tank, name))
-                break
-        return (0.0, wall if wall is not None else math.inf)
+        """Open interval of valid fills, m: (0, wall height)."""
+        return (0.0, float(self.rig.tank.wall_height))
 
     @property
     def nominal_fill_m(self) -> float:
-        tank = getattr(self.rig, "tank", None)
-        for name in ("fill_m", "fill"):
-            if tank is not None and hasattr(tank, name):
-                return float(getattr(tank, name))
-        raise SloshshaperError("the rig does not say its fill height; give the design fill explicitly")
+        """The rig's fill, m."""
+        return float(self.rig.tank.fill)
 
     @property
     def nominal_kp(self) -> float | None:
-        ctrl = getattr(self.rig, "controller", None)
-        for name in ("kp", "Kp", "kp_v_per_m"):
-            if ctrl is not None and hasattr(ctrl, name):
-                return float(getattr(ctrl, name))
-        return None
+        """The rig's proportional gain, V/m."""
+        return float(self.rig.controller.kp_v_per_m)
+
+    def frequencies_hz(self, fills_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(first excited mode of the rig's liquid model, analytic eq. 2-7) at each fill, Hz."""
+        h = np.asarray(fills_m, dtype=np.float64)
+        model = np.array([_first_excited_hz(self.rig.with_fill(float(x)).modes()) for x in h.tolist()])
+        length = float(self.rig.tank.length)
+        analytic = np.array([rectangular_frequencies_hz(length, float(x), 1)[0] for x in h.tolist()])
+        return model.reshape(h.shape), analytic.reshape(h.shape)
 
     def run_batch(
         self,
@@ -287,34 +296,27 @@ class RigPlant:
         return _batch_to_dict(res)
 
 
-def _batch_to_dict(res: Any) -> dict[str, np.ndarray]:
-    """BatchMetrics (attributes or mapping) -> dict of (B,) arrays with ``settled``."""
+def _first_excited_hz(modes: SloshModes) -> float:
+    f = np.asarray(modes.frequencies_hz, dtype=float)[np.asarray(modes.excited, dtype=bool)]
+    if f.size == 0:
+        raise SloshshaperError("the liquid model returned no mode that lateral motion excites")
+    return float(f[0])
 
-    def get(name: str) -> Any:
-        if isinstance(res, dict):
-            return res.get(name)
-        return getattr(res, name, None)
 
-    out = {k: np.asarray(get(k)) for k in METRIC_KEYS}
-    settled = get("settled")
-    if settled is None:
-        not_settled = get("not_settled")
-        if not_settled is None:
-            not_settled = get("unsettled")
-        settled = (
-            np.isfinite(out["settling_time_s"]) if not_settled is None else ~np.asarray(not_settled, bool)
-        )
-    out["settled"] = np.asarray(settled, dtype=bool)
+def _batch_to_dict(res: BatchMetrics) -> dict[str, np.ndarray]:
+    """BatchMetrics -> dict of (B,) arrays under :data:`METRIC_KEYS` plus ``settled``."""
+    out = {k: np.asarray(getattr(res, k)) for k in METRIC_KEYS}
+    out["settled"] = np.asarray(res.settled, dtype=bool)
     out["spill"] = out["spill"].astype(bool)
     return out
 
 
-def as_plant(model: Any) -> Any:
+def as_plant(model: Rig | Plant) -> Plant:
     """A plant from a Rig (wrapped in :class:`RigPlant`) or an object that already is one."""
-    if hasattr(model, "run_batch"):
-        return model
-    if hasattr(model, "tank") or hasattr(model, "controller") or hasattr(model, "modes"):
+    if isinstance(model, Rig):
         return RigPlant(model)
+    if isinstance(model, Plant):
+        return model
     raise SloshshaperError(
         f"a design needs a Rig (sloshshaper.rig.preset('thesis-lab')) or a LinearPlant, "
         f"got {type(model).__name__}"

@@ -37,13 +37,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
 from sloshshaper.design.objectives import Objective
-from sloshshaper.design.plants import METRIC_KEYS, as_plant
+from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
+
+if TYPE_CHECKING:
+    from sloshshaper.rig import Rig
 
 __all__ = ["MAX_DURATION_S", "DesignProblem", "Evaluation"]
 
@@ -199,7 +202,7 @@ class DesignProblem:
     True
     """
 
-    rig: Any
+    rig: Rig | Plant
     fill_m: float | None = None
     n_impulses: int = 2
     objective: Objective | None = None
@@ -209,7 +212,7 @@ class DesignProblem:
     kp_bounds: tuple[float, float] | None = None
     duration_s: float = 6.0
     time_resolution_s: float | None = None
-    plant: Any = field(init=False, repr=False)
+    plant: Plant = field(init=False, repr=False)
     heights_m: np.ndarray = field(init=False, repr=False)
     unshaped: dict = field(init=False, repr=False)
 

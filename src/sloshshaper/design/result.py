@@ -5,53 +5,15 @@ from __future__ import annotations
 import csv
 import io
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
+if TYPE_CHECKING:
+    from sloshshaper.analysis.robustness import RobustnessCurve
+    from sloshshaper.design.drivers import ParetoFront
+    from sloshshaper.design.enumeration import EnumerationSurface
+    from sloshshaper.shapers import Shaper
 
-from sloshshaper.design.plants import METRIC_KEYS
-
-__all__ = ["DesignResult", "Robustness"]
-
-
-def metrics_row(m: dict[str, np.ndarray], j: int) -> dict[str, Any]:
-    """One move's metrics (the ``simulate --json`` keys) from (H,) arrays at index j."""
-    out: dict[str, Any] = {}
-    for k in METRIC_KEYS:
-        v = m[k][j]
-        out[k] = bool(v) if k == "spill" else float(v)
-    return out
-
-
-@dataclass(frozen=True, eq=False)
-class Robustness:
-    """Residual and peak slosh of the design and of the unshaped move across fills (thesis Fig. 4-12).
-
-    Attributes
-    ----------
-    fills_m : (H,) ndarray
-    residual_m, unshaped_residual_m : (H,) ndarray
-    peak_m, unshaped_peak_m : (H,) ndarray
-    design_fill_m : float
-    """
-
-    fills_m: np.ndarray
-    residual_m: np.ndarray
-    unshaped_residual_m: np.ndarray
-    peak_m: np.ndarray
-    unshaped_peak_m: np.ndarray
-    design_fill_m: float
-
-    def worst_residual_m(self, lo_factor: float, hi_factor: float) -> float:
-        """Largest residual for fills in ``[lo_factor, hi_factor] × design fill``, m."""
-        r = self.fills_m / self.design_fill_m
-        sel = (r >= lo_factor - 1e-9) & (r <= hi_factor + 1e-9)
-        return float(np.max(self.residual_m[sel]))
-
-    def plot(self, **kw):
-        from sloshshaper.plotting.design import plot_robustness
-
-        return plot_robustness(self, **kw)
+__all__ = ["DesignResult"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,11 +55,12 @@ class DesignResult:
         Residual surface (grid method, 2 variables).
     pareto : ParetoFront or None
         Front of the multi-objective run.
-    robustness : Robustness or None
-        Dense sweep over fills after the design.
+    robustness : RobustnessCurve or None
+        Dense sweep over fills after the design: one row, the design (named
+        ``"<kind>-designed"``), beside the unshaped move at each fill (thesis Fig. 4-12).
     """
 
-    shaper: Any
+    shaper: Shaper
     kind: str
     method: str
     fill_m: float
@@ -118,9 +81,9 @@ class DesignResult:
     peak_limit_m: float | None = None
     seed: int | None = None
     elapsed_s: float = 0.0
-    surface: Any = None
-    pareto: Any = None
-    robustness: Robustness | None = None
+    surface: EnumerationSurface | None = None
+    pareto: ParetoFront | None = None
+    robustness: RobustnessCurve | None = None
     plant: str = ""
     extras: dict[str, Any] = field(default_factory=dict)
 
@@ -179,16 +142,23 @@ class DesignResult:
             d["pareto"] = self.pareto.to_rows(self.variable_names)
             d["pareto_feasible"] = self.pareto.feasible
         if self.robustness is not None:
-            r = self.robustness
-            d["robustness"] = {
-                "fills_m": r.fills_m.tolist(),
-                "residual_m": r.residual_m.tolist(),
-                "unshaped_residual_m": r.unshaped_residual_m.tolist(),
-                "peak_m": r.peak_m.tolist(),
-                "unshaped_peak_m": r.unshaped_peak_m.tolist(),
-            }
+            d["robustness"] = self.robustness_columns()
         d.update(self.extras)
         return d
+
+    def robustness_columns(self) -> dict[str, list[float]]:
+        """The robustness sweep as columns: fills_m, residual_m, unshaped_residual_m, peak_m,
+        unshaped_peak_m (``result.json`` ``"robustness"`` and ``robustness.csv``); {} without one."""
+        r = self.robustness
+        if r is None:
+            return {}
+        return {
+            "fills_m": r.fills_m.tolist(),
+            "residual_m": r.residual_slosh_m[0].tolist(),
+            "unshaped_residual_m": r.unshaped_residual_slosh_m.tolist(),
+            "peak_m": r.peak_slosh_m[0].tolist(),
+            "unshaped_peak_m": r.unshaped_peak_slosh_m.tolist(),
+        }
 
     def history_csv(self) -> str:
         """Convergence history as CSV text (one row per evaluated population)."""

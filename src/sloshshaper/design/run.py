@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -32,8 +32,16 @@ from sloshshaper.design.drivers import polish as polish_fn
 from sloshshaper.design.drivers import run_de, run_ga, run_nsga2
 from sloshshaper.design.enumeration import run_grid
 from sloshshaper.design.objectives import BAND_WEIGHTS, DL_WEIGHTS, HEIGHT_FACTORS, ZVD_WEIGHTS, Objective
-from sloshshaper.design.problem import DesignProblem
-from sloshshaper.design.result import DesignResult, Robustness, metrics_row
+from sloshshaper.design.plants import METRIC_KEYS, Plant
+from sloshshaper.design.problem import DesignProblem, Evaluation
+from sloshshaper.design.result import DesignResult
+
+if TYPE_CHECKING:
+    from sloshshaper.analysis.robustness import RobustnessCurve
+    from sloshshaper.design.drivers import ParetoFront
+    from sloshshaper.design.enumeration import EnumerationSurface
+    from sloshshaper.rig import Rig
+    from sloshshaper.shapers import Shaper
 
 __all__ = ["KINDS", "METHODS", "build_problem", "design"]
 
@@ -50,7 +58,7 @@ ROBUSTNESS_POINTS = 21
 
 
 def build_problem(
-    model: Any,
+    model: Rig | Plant,
     kind: str = "zv",
     *,
     fill_m: float | None = None,
@@ -156,7 +164,7 @@ def _robustness_heights(problem: DesignProblem, points: int) -> np.ndarray:
 
 
 def design(
-    model: Any,
+    model: Rig | Plant,
     kind: str = "zv",
     *,
     method: str | None = None,
@@ -224,60 +232,117 @@ def design(
         raise SloshshaperError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     gens = generations if generations is not None else (30 if method == "nsga2" else 20)
     rec = Recorder(problem)
-    surface = pareto = None
-    if method == "grid":
-        x, surface = run_grid(problem, rec, grid_steps)
-    elif method == "ga":
-        x = run_ga(problem, rec, pop_size=pop_size, generations=gens, seed=seed, progress=progress)
-    elif method == "de":
-        x = run_de(problem, rec, pop_size=pop_size, generations=gens, seed=seed, progress=progress)
-    else:
-        pareto = run_nsga2(problem, rec, pop_size=pop_size, generations=gens, seed=seed, progress=progress)
-        ev = rec.evaluate(pareto.X, record=False)
-        x = pareto.X[int(np.argmin(ev.objective))].copy()
+    x, surface, pareto = _search(problem, rec, method, seed, pop_size, gens, grid_steps, progress)
     if polish:
         x = polish_fn(problem, rec, x, progress=progress)
     final = rec.evaluate(x[None, :], record=False)
+    shaper = problem.shaper(x).named(f"{kind}-designed")
+    moves = rec.moves + problem.n_heights  # + the unshaped reference
+    robust = None
+    if robustness_points:
+        robust = _robustness(problem, x, shaper, robustness_points)
+        moves += 2 * robust.fills_m.size
+    return _result(
+        problem, rec, final, x, shaper, kind=kind, method=method, seed=seed, moves=moves, t0=t0,
+        surface=surface, pareto=pareto, robustness=robust,
+    )
+
+
+def _search(
+    problem: DesignProblem,
+    rec: Recorder,
+    method: str,
+    seed: int,
+    pop_size: int,
+    generations: int,
+    grid_steps: tuple[float, ...] | None,
+    progress: bool | None,
+) -> tuple[np.ndarray, EnumerationSurface | None, ParetoFront | None]:
+    """Run the optimizer ``method``: (best design vector, surface of the grid, NSGA-II front)."""
+    if method == "grid":
+        x, surface = run_grid(problem, rec, grid_steps)
+        return x, surface, None
+    kw = dict(pop_size=pop_size, generations=generations, seed=seed, progress=progress)
+    if method == "ga":
+        return run_ga(problem, rec, **kw), None, None
+    if method == "de":
+        return run_de(problem, rec, **kw), None, None
+    pareto = run_nsga2(problem, rec, **kw)
+    ev = rec.evaluate(pareto.X, record=False)
+    return pareto.X[int(np.argmin(ev.objective))].copy(), None, pareto
+
+
+def _robustness(problem: DesignProblem, x: np.ndarray, shaper: Shaper, points: int) -> RobustnessCurve:
+    """The design and the unshaped move over ``points`` fills (one plant call), as a curve."""
+    from sloshshaper.analysis.robustness import RobustnessCurve
+
+    hs = _robustness_heights(problem, points)
+    shaped, un = problem.sweep(x, hs)
+    natural_hz, analytic_hz = problem.plant.frequencies_hz(hs)
+    return RobustnessCurve(
+        names=(str(shaper.name),),
+        shapers=(shaper,),
+        design_fill_m=float(problem.fill_m),  # type: ignore[arg-type]
+        fills_m=hs,
+        natural_frequency_hz=natural_hz,
+        analytic_frequency_hz=analytic_hz,
+        residual_slosh_m=shaped["residual_slosh_m"][None, :],
+        settling_time_s=shaped["settling_time_s"][None, :],
+        peak_slosh_m=shaped["peak_slosh_m"][None, :],
+        unshaped_residual_slosh_m=un["residual_slosh_m"],
+        unshaped_settling_time_s=un["settling_time_s"],
+        unshaped_peak_slosh_m=un["peak_slosh_m"],
+        duration_s=float(problem.duration_s),
+        settled=shaped["settled"][None, :],
+    )
+
+
+def _metrics_at(m: dict[str, np.ndarray], j: int) -> dict[str, float | bool]:
+    """One move's metrics (the ``simulate --json`` keys) from (H,) arrays at index j."""
+    return {k: bool(m[k][j]) if k == "spill" else float(m[k][j]) for k in METRIC_KEYS}
+
+
+def _result(
+    problem: DesignProblem,
+    rec: Recorder,
+    final: Evaluation,
+    x: np.ndarray,
+    shaper: Shaper,
+    *,
+    kind: str,
+    method: str,
+    seed: int,
+    moves: int,
+    t0: float,
+    surface: EnumerationSurface | None,
+    pareto: ParetoFront | None,
+    robustness: RobustnessCurve | None,
+) -> DesignResult:
+    """Assemble the :class:`DesignResult` of design ``x`` from its ``final`` evaluation."""
     m = {k: v[0] for k, v in final.metrics.items()}
-    H = problem.n_heights
     terms = {
         name: {"weight": float(w), "value": float(v[0]), "contribution": float(w * v[0])}
         for name, (w, v) in final.terms.items()
     }
-    moves = rec.moves + H  # + the unshaped reference
-    robust = None
-    if robustness_points:
-        hs = _robustness_heights(problem, robustness_points)
-        shaped, un = problem.sweep(x, hs)
-        moves += 2 * hs.size
-        robust = Robustness(
-            fills_m=hs,
-            residual_m=shaped["residual_slosh_m"],
-            unshaped_residual_m=un["residual_slosh_m"],
-            peak_m=shaped["peak_slosh_m"],
-            unshaped_peak_m=un["peak_slosh_m"],
-            design_fill_m=float(problem.fill_m),
-        )
     feasible = bool(final.feasible[0])
-    message = _message(problem, m, feasible, rec.min_peak_m)
-    kp = None if final.kp is None else float(final.kp[0])
+    H = problem.n_heights
     return DesignResult(
-        shaper=problem.shaper(x).named(f"{kind}-designed"),
+        shaper=shaper,
         kind=kind,
         method=method,
         fill_m=float(problem.fill_m),  # type: ignore[arg-type]
         x=tuple(float(v) for v in x),
         variable_names=problem.variable_names,
-        kp_v_per_m=kp,
+        kp_v_per_m=None if final.kp is None else float(final.kp[0]),
         objective=float(final.objective[0]),
         terms=terms,
         feasible=feasible,
-        message=message,
-        metrics=metrics_row(m, 0),
-        unshaped=metrics_row(problem.unshaped, 0),
+        message=_message(problem, m, feasible, rec.min_peak_m),
+        metrics=_metrics_at(m, 0),
+        unshaped=_metrics_at(problem.unshaped, 0),
         heights_m=tuple(float(h) for h in problem.heights_m),
-        metrics_by_height=tuple(metrics_row(m, j) for j in range(H)),
-        unshaped_by_height=tuple(metrics_row(problem.unshaped, j) for j in range(H)),
+        metrics_by_height=tuple(_metrics_at(m, j) for j in range(H)),
+        unshaped_by_height=tuple(_metrics_at(problem.unshaped, j) for j in range(H)),
         evaluations=int(moves),
         history=tuple(rec.history),
         peak_limit_m=problem.objective.peak_limit_m,  # type: ignore[union-attr]
@@ -285,8 +350,8 @@ def design(
         elapsed_s=time.perf_counter() - t0,
         surface=surface,
         pareto=pareto,
-        robustness=robust,
-        plant=str(getattr(problem.plant, "label", "")),
+        robustness=robustness,
+        plant=str(problem.plant.label),
     )
 
 

@@ -160,15 +160,19 @@ def plot_robustness(
     color: str = "tab:orange",
     unshaped: bool = True,
 ):
-    """Residual slosh vs fill / design fill, shaped and unshaped (thesis Fig. 4-10, 4-12)."""
+    """Residual slosh vs fill / design fill, shaped and unshaped (thesis Fig. 4-10, 4-12).
+
+    ``robustness`` is a :class:`~sloshshaper.analysis.RobustnessCurve`; its first shaper is drawn.
+    """
     plt = _plt()
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 4))
     x = robustness.fills_m / robustness.design_fill_m
-    ax.plot(x, robustness.residual_m * 1e3, "-o", ms=3, color=color, label=label)
+    ax.plot(x, robustness.residual_slosh_m[0] * 1e3, "-o", ms=3, color=color, label=label)
     if unshaped:
         ax.plot(
-            x, robustness.unshaped_residual_m * 1e3, "--", color=KIND_COLORS["unshaped"], label="unshaped"
+            x, robustness.unshaped_residual_slosh_m * 1e3, "--", color=KIND_COLORS["unshaped"],
+            label="unshaped",
         )
     ax.axvline(1.0, color="k", lw=0.5)
     ax.set_xlabel("fill / design fill [-]")

@@ -21,64 +21,28 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
-import tempfile
 from pathlib import Path
 
-from sloshshaper._errors import SloshshaperError
-from sloshshaper._files import missing_directory
+from sloshshaper._files import check_directory, write_directory
 from sloshshaper.report.data import ReportData
 
 __all__ = ["check_writable", "write_report"]
 
 
-def _staging_parent(target: Path) -> Path:
-    if target.exists():
-        if not target.is_dir():
-            raise SloshshaperError(f"cannot write the report to {target}: it exists and is not a directory")
-        return target
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
-        why = missing_directory(parent)
-        hint = "" if why.endswith("is not a directory") else " (create it first)"
-        raise SloshshaperError(f"cannot write the report to {target}: {why}{hint}")
-    return parent
-
-
-def _mkstage(target: Path) -> Path:
-    parent = _staging_parent(target)
-    try:
-        stage = Path(tempfile.mkdtemp(prefix=f".{target.name or 'report'}.tmp-", dir=parent))
-    except OSError as exc:
-        raise SloshshaperError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(stage, 0o777 & ~umask)  # mkdtemp makes it private; the report directory should not be
-    return stage
-
-
 def check_writable(out_dir: str | os.PathLike[str]) -> Path:
     """Raise :class:`SloshshaperError` (one line) unless a report can be written to ``out_dir``."""
-    target = Path(out_dir)
-    stage = _mkstage(target)
-    try:
-        probe = stage / "probe"
-        probe.write_bytes(b"ok")
-    except OSError as exc:
-        raise SloshshaperError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
-    return target
+    return check_directory(out_dir, what=f"the report to {Path(out_dir)}", entries=())
 
 
 def write_report(data: ReportData, html_text: str, out_dir: str | os.PathLike[str]) -> Path:
     """Write ``report.html``, ``report.json``, figures, CSVs and the GIF into ``out_dir``.
 
-    Returns the path of ``report.html``. Atomic as described in the module docstring.
+    Returns the path of ``report.html``. Atomic as described in the module docstring
+    (:func:`sloshshaper._files.write_directory`).
     """
     target = Path(out_dir)
-    stage = _mkstage(target)
-    try:
+
+    def render(stage: Path) -> None:
         (stage / "figures").mkdir()
         (stage / "csv").mkdir()
         gif = None
@@ -99,25 +63,7 @@ def write_report(data: ReportData, html_text: str, out_dir: str | os.PathLike[st
             json.dumps(data.to_dict(), indent=1, allow_nan=False) + "\n", encoding="utf-8"
         )
         (stage / "report.html").write_text(html_text, encoding="utf-8")
-        if stage.parent != target:
-            os.rename(stage, target)
-            return target / "report.html"
-        old = stage / ".old"
-        old.mkdir()
-        for sub in ("figures", "csv"):
-            if (target / sub).exists():
-                os.rename(target / sub, old / sub)
-            os.rename(stage / sub, target / sub)
-        if gif is None and (target / "animation.gif").exists():
-            os.replace(target / "animation.gif", old / "animation.gif")
-        for name in (*data.attachments, "animation.gif", "report.json", "report.html"):
-            if (stage / name).exists():
-                os.replace(stage / name, target / name)
-    except OSError as exc:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise SloshshaperError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
-    shutil.rmtree(stage, ignore_errors=True)
+
+    entries = ("figures", "csv", *data.attachments, "animation.gif", "report.json", "report.html")
+    write_directory(target, render, what=f"the report to {target}", entries=entries)
     return target / "report.html"

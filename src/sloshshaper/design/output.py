@@ -1,0 +1,80 @@
+"""The files of ``sloshshaper design --out DIR``, written whole or not at all.
+
+Layout of ``DIR``::
+
+    shaper.json      the design (``Shaper.from_dict``, ``simulate --shaper-file``)
+    result.json      :meth:`DesignResult.to_dict` (the ``design --json`` object)
+    history.csv      :meth:`DesignResult.history_csv`
+    robustness.csv   fill_m, residual_m, unshaped_residual_m, peak_m, unshaped_peak_m (with a sweep)
+    pareto.csv       the NSGA-II front (nsga2 only)
+    *.png            :meth:`DesignResult.plot` figures
+
+Everything is rendered into a new directory staged beside ``DIR``, which then replaces
+``DIR`` as a whole (:func:`sloshshaper._files.write_directory` with no owned entries):
+``DIR`` holds exactly the files of this run and a failure leaves the previous contents
+untouched.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from sloshshaper._files import check_directory, write_directory
+from sloshshaper.design.result import DesignResult
+
+__all__ = ["check_out_dir", "write_outputs"]
+
+_ROBUSTNESS_COLUMNS = ("fills_m", "residual_m", "unshaped_residual_m", "peak_m", "unshaped_peak_m")
+
+
+def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
+    """Fail early (before any design runs) if ``out_dir`` cannot become the output directory.
+
+    Raises
+    ------
+    SloshshaperError
+        The parent directory is missing, ``out_dir`` exists and is not a directory, or
+        it cannot be written.
+    """
+    return check_directory(out_dir)
+
+
+def _robustness_csv(result: DesignResult) -> str:
+    cols = result.robustness_columns()
+    lines = ["fill_m,residual_m,unshaped_residual_m,peak_m,unshaped_peak_m"]
+    rows = zip(*(cols[c] for c in _ROBUSTNESS_COLUMNS), strict=True)
+    lines += [",".join(f"{v:.6g}" for v in row) for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _pareto_csv(result: DesignResult) -> str:
+    rows = result.pareto.to_rows(result.variable_names) if result.pareto is not None else []
+    cols = list(rows[0]) if rows else []
+    return ",".join(cols) + "\n" + "".join(",".join(f"{row[c]:.6g}" for c in cols) + "\n" for row in rows)
+
+
+def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str]) -> Path:
+    """Write shaper.json, result.json, history.csv (and pareto/robustness CSVs) and figures to ``out_dir``.
+
+    ``out_dir`` is replaced as a whole (module docstring); returns it.
+    """
+
+    def render(tmp: Path) -> None:
+        (tmp / "shaper.json").write_text(json.dumps(result.shaper_dict(), indent=2) + "\n", encoding="utf-8")
+        (tmp / "result.json").write_text(
+            json.dumps(result.to_dict(), indent=2, allow_nan=False) + "\n", encoding="utf-8"
+        )
+        (tmp / "history.csv").write_text(result.history_csv(), encoding="utf-8")
+        if result.robustness is not None:
+            (tmp / "robustness.csv").write_text(_robustness_csv(result), encoding="utf-8")
+        if result.pareto is not None:
+            (tmp / "pareto.csv").write_text(_pareto_csv(result), encoding="utf-8")
+        import matplotlib.pyplot as plt
+
+        for name, fig in result.plot("all").items():
+            fig.savefig(tmp / f"{name}.png", dpi=110)
+            plt.close(fig)
+
+    return write_directory(out_dir, render)
