@@ -13,6 +13,7 @@ from sloshshaper.analysis.robustness import RobustnessCurve, fill_frequency_curv
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz, rectangular_modes
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
+from sloshshaper.simulate.result import BatchMetrics
 
 L = 0.1  # lab tank length, m (thesis table 2-1)
 
@@ -39,6 +40,17 @@ def _fake_residual(amps: np.ndarray, times: np.ndarray, fill: float) -> float:
     return float(abs(np.sum(amps * np.exp(1j * w * times)))) * (1.0 + 10.0 * fill)
 
 
+def _batch(res: np.ndarray, ts: np.ndarray, pk: np.ndarray, fills: np.ndarray) -> BatchMetrics:
+    """The stand-in plant's metrics as the batched simulator returns them (every move settled)."""
+    zero = np.zeros(res.size)
+    return BatchMetrics(
+        settling_time_s=ts, residual_slosh_m=res, peak_slosh_m=pk, final_position_m=zero,
+        final_error_m=zero, freeboard_margin_m=zero, spill=zero.astype(bool),
+        settled=np.ones(res.size, dtype=bool), saturation_time_s=zero, exit_time_s=zero,
+        fill_m=np.asarray(fills, dtype=float), kp_v_per_m=zero, dt_s=0.001, duration_s=6.0,
+    )
+
+
 @pytest.fixture
 def fake_batch(monkeypatch):
     calls: list[dict] = []
@@ -48,11 +60,7 @@ def fake_batch(monkeypatch):
         assert a.shape == t.shape and a.ndim == 2 and f.shape == (a.shape[0],)
         calls.append({"k": a.shape[1], "fills": f.copy(), "duration": duration_s})
         res = np.array([_fake_residual(a[b], t[b], f[b]) for b in range(a.shape[0])])
-        return {
-            "residual_slosh_m": res,
-            "settling_time_s": 1.0 + t[:, -1],
-            "peak_slosh_m": 2.0 * res,
-        }
+        return _batch(res, 1.0 + t[:, -1], 2.0 * res, f)
 
     monkeypatch.setattr(simulate_pkg, "simulate_batch", simulate_batch)
     return calls
@@ -101,7 +109,7 @@ def test_any_mix_of_shapers_lands_in_its_own_row(data, fills):
         calls.append(1)
         a, t, f = np.asarray(amplitudes), np.asarray(times), np.asarray(fills_m)
         res = np.array([_fake_residual(a[b], t[b], f[b]) for b in range(a.shape[0])])
-        return {"residual_slosh_m": res, "settling_time_s": 1.0 + t[:, -1], "peak_slosh_m": res}
+        return _batch(res, 1.0 + t[:, -1], res, f)
 
     mp = pytest.MonkeyPatch()
     mp.setattr(simulate_pkg, "simulate_batch", simulate_batch)
@@ -143,7 +151,7 @@ def test_bad_input_names_the_value(fake_batch, kwargs, match):
 def test_curve_exports_and_plots(fake_batch, tmp_path):
     zv = Shaper([0.5, 0.5], [0.0, 0.2])
     curve = robustness(FakeRig(), {"ZV (enumeration)": zv, "DL (GA)": zv}, normalized_fills=[0.5, 1.0, 1.5])
-    header, rows = curve.rows()
+    header, rows = curve.to_rows()
     assert len(rows) == 3 and all(len(r) == len(header) for r in rows)
     assert curve.to_csv().splitlines()[0].split(",") == header
     d = curve.to_dict()

@@ -85,13 +85,13 @@ def load_runs(args: argparse.Namespace) -> list[Run]:
     dist = _opt_float("--distance", args.distance)
     fill = _opt_float("--fill", args.fill)
     shaper = parse_impulses(args.impulses) if args.impulses else None
-    t0 = _opt_float("--move-start", getattr(args, "move_start", None))
+    t0 = _opt_float("--move-start", args.move_start)
     runs = []
     for path in args.runs:
         r = _read_with_defaults(path, args.units, cal, dist, fill, shaper)
         if t0 is not None:
             r = r.shifted(t0)
-        if getattr(args, "zero_start", False):
+        if args.zero_start:
             r = r.zeroed()
         runs.append(r)
     return runs

@@ -19,13 +19,15 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 from sloshshaper.shapers import Shaper
-from sloshshaper.simulate.result import metric_value
+
+if TYPE_CHECKING:
+    from sloshshaper.rig import Rig
 
 __all__ = ["SloshAnimation", "free_surface_animation"]
 
@@ -108,7 +110,7 @@ class SloshAnimation:
 
 
 def free_surface_animation(
-    rig: Any,
+    rig: Rig,
     shapers: Mapping[str, Shaper | None],
     *,
     duration_s: float = 5.0,
@@ -141,27 +143,18 @@ def free_surface_animation(
     for name, shaper in shapers.items():
         res = simulate(rig, shaper, duration_s=dur, keep_nodes=True)
         t = np.asarray(res.t, dtype=float)
-        nodes = getattr(res, "node_elevation", None)
-        if nodes is None:
+        if res.node_elevation is None:
             raise SloshshaperError(f"the simulation of {name!r} kept no surface nodes (node_elevation)")
-        nodes = np.asarray(nodes, dtype=float)
-        if nodes.shape[0] != t.size and nodes.shape[-1] == t.size:
-            nodes = nodes.T
+        nodes = np.asarray(res.node_elevation, dtype=float)  # (N, nodes)
         cart.append(np.interp(frames, t, np.asarray(res.x, dtype=float)))
         cmd.append(np.interp(frames, t, np.asarray(res.x_cmd, dtype=float)))
         elev.append(np.stack([np.interp(frames, t, nodes[:, j]) for j in range(nodes.shape[1])], axis=1))
-        ts.append(metric_value(res, "settling_time_s"))
-        pk.append(metric_value(res, "peak_slosh_m"))
-        rs.append(metric_value(res, "residual_slosh_m"))
+        ts.append(float(res.settling_time_s))
+        pk.append(float(res.peak_slosh_m))
+        rs.append(float(res.residual_slosh_m))
         if surface_x is None:
-            sx = getattr(res, "surface_x", None)
-            surface_x = np.asarray(sx if sx is not None else rig.modes().surface_x, dtype=float)
+            surface_x = np.asarray(res.surface_x, dtype=float)
     tank = rig.tank
-
-    def size(name: str) -> float:
-        v = getattr(tank, f"{name}_m", None)
-        return float(getattr(tank, name) if v is None else v)
-
     return SloshAnimation(
         names=tuple(str(k) for k in shapers),
         t=frames,
@@ -169,9 +162,9 @@ def free_surface_animation(
         command_x=np.array(cmd),
         surface_x=surface_x,
         elevation=np.array(elev),
-        length_m=size("length"),
-        fill_m=size("fill"),
-        wall_height_m=size("wall_height"),
+        length_m=float(tank.length),
+        fill_m=float(tank.fill),
+        wall_height_m=float(tank.wall_height),
         distance_m=float(rig.command.distance_m),
         settling_time_s=np.array(ts),
         peak_slosh_m=np.array(pk),

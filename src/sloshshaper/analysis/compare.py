@@ -38,14 +38,22 @@ the motor model directly.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.io.runs import Run
+
+if TYPE_CHECKING:
+    from sloshshaper.analysis.spectra import Spectrum
+    from sloshshaper.liquid.modes import SloshModes
+    from sloshshaper.rig import Rig
+    from sloshshaper.shapers import Shaper
+    from sloshshaper.simulate.result import SimResult
 
 __all__ = [
     "Comparison",
@@ -77,8 +85,8 @@ class RunSetup:
     position command, or with ``open_loop`` the motor voltage, V.
     """
 
-    rig: Any
-    shaper: Any | None
+    rig: Rig
+    shaper: Shaper | None
     command_m: np.ndarray | None
     distance_m: float
     has_liquid: bool
@@ -90,31 +98,21 @@ class RunSetup:
 NO_LIQUID_DENSITY = 1e-6
 
 
-def tank_fill_m(rig: Any) -> float:
-    """The rig's fill height, m."""
-    t = rig.tank
-    return float(t.fill if hasattr(t, "fill") else t.fill_m)
-
-
-def without_liquid(rig: Any) -> Any:
+def without_liquid(rig: Rig) -> Rig:
     """The rig with a negligible liquid mass (density 1e-6 kg/m³): a motor-and-cart-only run.
 
     The rig objects cannot express "no liquid" (the fill must be > 0), so this is the
     narrowest stand-in: the liquid then weighs ~4e-10 kg, adds nothing to the cart mass,
     the friction normal force or the sloshing force; its modes are never compared.
     """
-    import dataclasses
-
-    if hasattr(rig.tank, "density"):
-        return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density=NO_LIQUID_DENSITY))
-    return dataclasses.replace(rig, liquid=dataclasses.replace(rig.liquid, density_kg_m3=NO_LIQUID_DENSITY))
+    return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density=NO_LIQUID_DENSITY))
 
 
 #: A recorded command with at most this many distinct levels is read as a staircase.
 MAX_STAIRS = 32
 
 
-def staircase_shaper(t_s: np.ndarray, x_cmd_m: np.ndarray) -> Any | None:
+def staircase_shaper(t_s: np.ndarray, x_cmd_m: np.ndarray) -> Shaper | None:
     """The shaper whose steps make ``x_cmd_m``, when the command is a staircase from t = 0.
 
     A shaped step command is piecewise constant: it holds each level until the next
@@ -146,10 +144,8 @@ def staircase_shaper(t_s: np.ndarray, x_cmd_m: np.ndarray) -> Any | None:
         return None
 
 
-def run_setup(rig: Any, run: Run) -> RunSetup:
+def run_setup(rig: Rig, run: Run) -> RunSetup:
     """The rig variant and command that reproduce ``run`` (see the module docstring)."""
-    import dataclasses
-
     notes: list[str] = []
     name = run.source or "run"
     if run.t_s[0] > run.dt_s * (1 + 1e-9) or run.t_s[-1] <= 0.0:
@@ -177,12 +173,10 @@ def run_setup(rig: Any, run: Run) -> RunSetup:
             f"{name}: the cart is at {x0:.6g} m when the move starts, the model at 0 m; "
             "zero the encoder trace at the start (--zero-start) or check the units"
         )
-    r = rig.with_command(distance_m=dist) if hasattr(rig, "with_command") else dataclasses.replace(
-        rig, command=dataclasses.replace(rig.command, distance_m=dist)
-    )
+    r = rig.with_command(distance_m=dist)
     has_liquid = True
     if run.fill_m is None:
-        notes.append(f"fill {tank_fill_m(r):.6g} m from the rig (the run declares none)")
+        notes.append(f"fill {r.tank.fill:.6g} m from the rig (the run declares none)")
     elif run.fill_m == 0.0:
         has_liquid = False
         r = without_liquid(r)
@@ -215,7 +209,7 @@ def run_setup(rig: Any, run: Run) -> RunSetup:
 MIN_MODEL_STEP_S = 5e-4
 
 
-def model_step(rig: Any, modes: Any, run: Run) -> float:
+def model_step(rig: Rig, modes: SloshModes, run: Run) -> float:
     """The model's fixed step for ``run``: its sample period when the simulator accepts it.
 
     Simulating on the run's own grid avoids interpolating the model between its samples
@@ -238,10 +232,10 @@ def model_on_run(
     setup: RunSetup,
     run: Run,
     *,
-    modes: Any | None = None,
+    modes: SloshModes | None = None,
     mode: str = "closed-loop",
     dt_s: float | None = None,
-) -> tuple[np.ndarray, np.ndarray, Any]:
+) -> tuple[np.ndarray, np.ndarray, SimResult]:
     """(x_m, level_m, SimResult) of the model on the run's grid (at rest before t = 0).
 
     ``mode="closed-loop"`` follows the set-up's command; ``"prescribed"`` drives the
@@ -297,7 +291,7 @@ class RunMetrics:
     final_position_m: float
 
     def to_dict(self) -> dict[str, float]:
-        return {k: float(getattr(self, k)) for k in self.__dataclass_fields__}
+        return {k: float(v) for k, v in dataclasses.asdict(self).items()}
 
 
 def run_metrics(t_s: np.ndarray, x_m: np.ndarray, level_m: np.ndarray, distance_m: float) -> RunMetrics:
@@ -326,8 +320,7 @@ class TraceErrors:
     level_peak_m: float
 
     def to_dict(self) -> dict[str, float | None]:
-        return {k: (None if not math.isfinite(v := float(getattr(self, k))) else v)
-                for k in self.__dataclass_fields__}
+        return {k: (float(v) if math.isfinite(v) else None) for k, v in dataclasses.asdict(self).items()}
 
 
 def _errors(run: Run, x: np.ndarray | None, lvl: np.ndarray | None) -> TraceErrors:
@@ -356,8 +349,8 @@ class ModelTrace:
 
 # ---------------------------------------------------------------------------- spectra
 
-def level_spectrum(t_s: np.ndarray, level_m: np.ndarray, label: str, modes: Any | None = None,
-                   *, t_start_s: float = 0.0) -> Any:
+def level_spectrum(t_s: np.ndarray, level_m: np.ndarray, label: str, modes: SloshModes | None = None,
+                   *, t_start_s: float = 0.0) -> Spectrum:
     """Amplitude spectrum of the water level from ``t_start_s`` (Hann, 8× zero padding)."""
     from sloshshaper.analysis.spectra import amplitude_spectrum
 
@@ -367,7 +360,7 @@ def level_spectrum(t_s: np.ndarray, level_m: np.ndarray, label: str, modes: Any 
     )
 
 
-def first_peak_hz(spec: Any, near_hz: float, rel_band: float = 0.3) -> float:
+def first_peak_hz(spec: Spectrum, near_hz: float, rel_band: float = 0.3) -> float:
     """Frequency of the largest spectral peak within ±``rel_band`` of ``near_hz``, Hz."""
     return float(spec.peak(near_hz * (1 - rel_band), near_hz * (1 + rel_band))[0])
 
@@ -415,7 +408,7 @@ class Comparison:
         return comparison_plot(self, path, **kwargs)
 
 
-def compare(rig: Any, run: Run, *, prescribed: bool = True, modes: Any | None = None) -> Comparison:
+def compare(rig: Rig, run: Run, *, prescribed: bool = True, modes: SloshModes | None = None) -> Comparison:
     """Compare ``rig``'s model with one recorded run, closed loop and prescribed motion.
 
     Parameters
@@ -463,7 +456,7 @@ def compare(rig: Any, run: Run, *, prescribed: bool = True, modes: Any | None = 
         _errors(run, x_cl, l_cl if setup.has_liquid else None),
     )
     pres = None
-    spectra: dict[str, Any] = {}
+    spectra: dict[str, Spectrum] = {}
     peaks: dict[str, float] = {}
     freqs = np.asarray(m.frequencies_hz) if setup.has_liquid else np.zeros(0)
     if setup.has_liquid:

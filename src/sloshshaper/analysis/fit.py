@@ -76,13 +76,20 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
-from sloshshaper.io.runs import Calibration, Run
+from sloshshaper.analysis.decay import FreeDecay, cart_stop_time, covariance, free_decay
+from sloshshaper.analysis.fit_result import Estimate, FitResult
+from sloshshaper.analysis.synthetic import synthetic_run
+from sloshshaper.io.runs import Run
+
+if TYPE_CHECKING:
+    from sloshshaper.analysis.compare import RunSetup
+    from sloshshaper.rig import Rig
 
 __all__ = [
     "DEFAULT_PARAMS",
@@ -171,7 +178,7 @@ def parse_params(text: str | Sequence[str]) -> tuple[str, ...]:
 
 # ---------------------------------------------------------------------------- parameter <-> rig
 
-def _damping_field(rig: Any) -> str:
+def _damping_field(rig: Rig) -> str:
     return "damping_ratio" if rig.liquid.damping_ratio is not None else "zeta_k_s"
 
 
@@ -179,7 +186,7 @@ def _damping_field(rig: Any) -> str:
 DAMPING_RATIO_BOUNDS = (1e-6, 0.5)
 
 
-def _bounds(rig: Any, name: str) -> tuple[float, float]:
+def _bounds(rig: Rig, name: str) -> tuple[float, float]:
     """Absolute bounds of ``name`` for this rig (``static``: of the ratio μ_s/μ)."""
     if name == "damping" and _damping_field(rig) == "damping_ratio":
         return DAMPING_RATIO_BOUNDS
@@ -187,7 +194,7 @@ def _bounds(rig: Any, name: str) -> tuple[float, float]:
     return spec.lo, spec.hi
 
 
-def _get(rig: Any, name: str) -> float:
+def _get(rig: Rig, name: str) -> float:
     spec = PARAMETERS[name]
     if name == "static":
         return float(rig.friction.static_coefficient)
@@ -196,7 +203,7 @@ def _get(rig: Any, name: str) -> float:
     return float(getattr(getattr(rig, spec.section), spec.field))
 
 
-def _apply(rig: Any, values: dict[str, float]) -> tuple[Any, float]:
+def _apply(rig: Rig, values: dict[str, float]) -> tuple[Rig, float]:
     """(rig with ``values`` set, its ``liquid.frequency_scale``). ``values['static']`` is μ_s.
 
     Every parameter, ``freq_scale`` included, is a rig field; the second element is kept
@@ -213,133 +220,17 @@ def _apply(rig: Any, values: dict[str, float]) -> tuple[Any, float]:
     return out, float(out.liquid.frequency_scale)
 
 
-# ---------------------------------------------------------------------------- results
-
-@dataclass(frozen=True)
-class Estimate:
-    """One fitted parameter: value, standard error, start value and bounds (physical units)."""
-
-    name: str
-    value: float
-    stderr: float
-    start: float
-    lo: float
-    hi: float
-    at_bound: bool
-
-    @property
-    def relative_stderr(self) -> float:
-        return self.stderr / abs(self.value) if self.value else math.inf
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "value": self.value,
-            "stderr": self.stderr if math.isfinite(self.stderr) else None,
-            "start": self.start,
-            "bounds": [self.lo, self.hi],
-            "at_bound": self.at_bound,
-        }
-
-
-@dataclass(frozen=True, eq=False)
-class FitResult:
-    """Outcome of :func:`fit`: the tuned rig, estimates, costs and conditioning.
-
-    ``rig`` holds every fitted parameter (``freq_scale`` as ``rig.liquid.frequency_scale``):
-    simulating it — or the file :meth:`to_toml` writes — reproduces the fitted model.
-    """
-
-    rig: Any
-    start_rig: Any
-    estimates: dict[str, Estimate]
-    cost_before: float
-    cost_after: float
-    correlation: np.ndarray
-    condition_number: float
-    n_residuals: int
-    nfev: int
-    success: bool
-    message: str
-    runs: tuple[str, ...]
-    rms_before: dict = field(default_factory=dict)
-    rms_after: dict = field(default_factory=dict)
-    notes: tuple[str, ...] = ()
-    njev: int = 0
-
-    @property
-    def model_evaluations(self) -> int:
-        """Residual evaluations including those of the finite-difference Jacobians."""
-        return self.nfev + self.njev * len(self.estimates)
-
-    @property
-    def params(self) -> tuple[str, ...]:
-        return tuple(self.estimates)
-
-    @property
-    def freq_scale(self) -> float:
-        """The tuned rig's ``liquid.frequency_scale`` (1 unless fitted or set in the start rig)."""
-        return float(self.rig.liquid.frequency_scale)
-
-    def modes_for(self, rig: Any | None = None) -> Any:
-        """The fitted model's modes for ``rig`` (default the tuned rig): ``rig.modes()``."""
-        return (self.rig if rig is None else rig).modes()
-
-    def first_frequency_hz(self) -> float:
-        """First excited slosh frequency of the fitted model at the tuned rig's fill, Hz."""
-        m = self.modes_for()
-        return float(np.asarray(m.frequencies_hz)[np.asarray(m.excited)][0])
-
-    def to_dict(self) -> dict[str, Any]:
-        """The ``sloshshaper fit --json`` object."""
-        return {
-            "estimates": {k: e.to_dict() for k, e in self.estimates.items()},
-            "cost_before": self.cost_before,
-            "cost_after": self.cost_after,
-            "rms_before": self.rms_before,
-            "rms_after": self.rms_after,
-            "first_frequency_hz": self.first_frequency_hz(),
-            "condition_number": self.condition_number if math.isfinite(self.condition_number) else None,
-            "correlation": {
-                "params": list(self.estimates),
-                "matrix": [[float(v) if math.isfinite(v) else None for v in row] for row in self.correlation],
-            },
-            "n_residuals": self.n_residuals,
-            "nfev": self.nfev,
-            "njev": self.njev,
-            "model_evaluations": self.model_evaluations,
-            "success": self.success,
-            "message": self.message,
-            "runs": list(self.runs),
-            "notes": list(self.notes),
-        }
-
-    def to_toml(self) -> str:
-        """The tuned rig as TOML (:func:`sloshshaper.io.config.rig_to_toml`), estimates in the header.
-
-        Every fitted parameter is a key of the file (``freq_scale`` is ``[liquid]
-        frequency_scale``), written at full precision, so ``simulate --config`` and
-        ``design --config`` on it use the fitted model.
-        """
-        from sloshshaper.io.config import rig_to_toml
-
-        text = rig_to_toml(self.rig)
-        head = ["# tuned by `sloshshaper fit` on: " + ", ".join(self.runs)]
-        for k, e in self.estimates.items():
-            head.append(f"#   {k} = {e.value:.6g} ± {e.stderr:.2g}")
-        return "\n".join(head) + "\n" + text
-
-
 # ---------------------------------------------------------------------------- the fit
 
 @dataclass
 class _RunData:
     run: Run
-    setup: Any
+    setup: RunSetup
     x_scale: float
     level_scale: float
 
 
-def _prepare(rig: Any, runs: Sequence[Run]) -> list[_RunData]:
+def _prepare(rig: Rig, runs: Sequence[Run]) -> list[_RunData]:
     from sloshshaper.analysis.compare import run_setup
 
     out = []
@@ -350,7 +241,7 @@ def _prepare(rig: Any, runs: Sequence[Run]) -> list[_RunData]:
     return out
 
 
-def _rig_for_run(base_run_rig: Any, values_rig: Any) -> Any:
+def _rig_for_run(base_run_rig: Rig, values_rig: Rig) -> Rig:
     """The run's rig (fill, distance, liquid density) with the fitted sections of ``values_rig``."""
     return dataclasses.replace(
         base_run_rig,
@@ -362,7 +253,7 @@ def _rig_for_run(base_run_rig: Any, values_rig: Any) -> Any:
     )
 
 
-def _residuals(rig: Any, data: Sequence[_RunData], weights: tuple[float, float],
+def _residuals(rig: Rig, data: Sequence[_RunData], weights: tuple[float, float],
                channels: str) -> tuple[np.ndarray, dict[str, dict[str, float]]]:
     from sloshshaper.analysis.compare import model_on_run
 
@@ -388,7 +279,7 @@ def _residuals(rig: Any, data: Sequence[_RunData], weights: tuple[float, float],
 
 
 def fit(
-    rig: Any,
+    rig: Rig,
     runs: Sequence[Run],
     params: Sequence[str] | str = DEFAULT_PARAMS,
     *,
@@ -457,74 +348,119 @@ def fit(
             raise SloshshaperError(
                 f"parameter {nm!r} needs at least one run with liquid and the level channel"
             )
+    start_vals = _start_values(rig, names, start)
+    co = _Coordinates.at(rig, names, start_vals)
+
+    def fun(th: np.ndarray) -> np.ndarray:
+        return _residuals(co.rig(th), data, (wx, wl), channels)[0]
+
+    r0, rms0 = _residuals(co.rig(co.th0), data, (wx, wl), channels)
+    cost0 = 0.5 * float(r0 @ r0)
+    sol = least_squares(fun, co.th0, bounds=(co.lo, co.hi), method="trf", diff_step=DIFF_STEP,
+                        x_scale=1.0, max_nfev=max_nfev)
+    th = sol.x
+    rig_fit = co.rig(th)
+    base = rig.name[:-7] if rig.name.endswith("-fitted") else rig.name
+    rig_fit = dataclasses.replace(rig_fit, name=f"{base}-fitted")
+    _, rms1 = _residuals(rig_fit, data, (wx, wl), channels)
+    se = _standard_errors(co, sol.jac, sol.fun, th)
+    corr, cond = _conditioning(sol.jac)
+    phys = co.phys(th)
+    estimates = {}
+    for i, nm in enumerate(names):
+        lo_p, hi_p = co.bounds[nm]
+        if nm == "static":
+            mu = phys.get("mu", float(rig.friction.mu))
+            lo_p, hi_p = lo_p * mu, hi_p * mu
+        at_b = bool(sol.active_mask[i] != 0)
+        estimates[nm] = Estimate(nm, float(phys[nm]), float(se[i]), float(start_vals[nm]), lo_p, hi_p, at_b)
+    return FitResult(
+        rig=rig_fit, start_rig=rig, estimates=estimates,
+        cost_before=cost0, cost_after=float(sol.cost), correlation=corr, condition_number=cond,
+        n_residuals=int(sol.fun.size), nfev=int(sol.nfev), success=bool(sol.status > 0),
+        message=str(sol.message), njev=int(sol.njev or 0),
+        runs=tuple(r.label for r in runs), rms_before=rms0, rms_after=rms1,
+        notes=_notes(data, estimates),
+    )
+
+
+def _start_values(rig: Rig, names: tuple[str, ...], start: dict[str, float] | None) -> dict[str, float]:
+    """The rig's values of ``names``, overridden by ``start`` (physical units; ``static`` is μ_s)."""
     start_vals = {nm: _get(rig, nm) for nm in names}
     for k, v in (start or {}).items():
         nm = _ALIAS.get(k)
         if nm not in start_vals:
             raise SloshshaperError(f"start value for {k!r}, which is not fitted ({', '.join(names)})")
         start_vals[nm] = check_finite(f"start[{k}]", v)
+    return start_vals
 
-    # internal coordinates θ = value / scale (static: ratio μ_s/μ)
-    def phys_to_theta(vals: dict[str, float]) -> np.ndarray:
+
+@dataclass(frozen=True, eq=False)
+class _Coordinates:
+    """The optimiser's coordinates θ = value / scale (``static``: the ratio μ_s/μ), and back."""
+
+    rig0: Rig
+    names: tuple[str, ...]
+    scale: np.ndarray
+    bounds: dict[str, tuple[float, float]]
+    lo: np.ndarray
+    hi: np.ndarray
+    th0: np.ndarray
+
+    @classmethod
+    def at(cls, rig: Rig, names: tuple[str, ...], start_vals: dict[str, float]) -> _Coordinates:
+        """Scaled coordinates around ``start_vals``, with bounds; the start nudged strictly inside."""
         th = []
         for nm in names:
-            v = vals[nm]
+            v = start_vals[nm]
             if nm == "static":
-                mu = vals.get("mu", float(rig.friction.mu))
+                mu = start_vals.get("mu", float(rig.friction.mu))
                 v = v / mu if mu > 0 else 1.0
             th.append(v)
-        return np.array(th)
+        theta0_phys = np.array(th)
+        scale = np.where(np.abs(theta0_phys) > 0, np.abs(theta0_phys), 1.0)
+        bounds = {nm: _bounds(rig, nm) for nm in names}
+        if "mu" in names and "static" not in names and rig.friction.mu_static is not None:
+            # μ alone must stay below the rig's fixed μ_s (the rig requires μ_s ≥ μ)
+            bounds["mu"] = (bounds["mu"][0], min(bounds["mu"][1], float(rig.friction.mu_static)))
+        lo = np.array([bounds[nm][0] for nm in names]) / scale
+        hi = np.array([bounds[nm][1] for nm in names]) / scale
+        th0 = theta0_phys / scale
+        for i, nm in enumerate(names):
+            if not (lo[i] <= th0[i] <= hi[i]):
+                raise SloshshaperError(
+                    f"start value of {nm} = {start_vals[nm]:.6g} is outside its bounds "
+                    f"[{bounds[nm][0]:g}, {bounds[nm][1]:g}]"
+                )
+        # least_squares needs a strictly feasible start; nudge values sitting on a bound inwards
+        th0 = np.clip(th0, lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo))
+        return cls(rig, names, scale, bounds, lo, hi, th0)
 
-    theta0_phys = phys_to_theta(start_vals)
-    scale = np.where(np.abs(theta0_phys) > 0, np.abs(theta0_phys), 1.0)
-    bounds = {nm: _bounds(rig, nm) for nm in names}
-    if "mu" in names and "static" not in names and rig.friction.mu_static is not None:
-        # μ alone must stay below the rig's fixed μ_s (the rig requires μ_s ≥ μ)
-        bounds["mu"] = (bounds["mu"][0], min(bounds["mu"][1], float(rig.friction.mu_static)))
-    lo = np.array([bounds[nm][0] for nm in names]) / scale
-    hi = np.array([bounds[nm][1] for nm in names]) / scale
-    th0 = theta0_phys / scale
-    for i, nm in enumerate(names):
-        if not (lo[i] <= th0[i] <= hi[i]):
-            raise SloshshaperError(
-                f"start value of {nm} = {start_vals[nm]:.6g} is outside its bounds "
-                f"[{bounds[nm][0]:g}, {bounds[nm][1]:g}]"
-            )
-    # least_squares needs a strictly feasible start; nudge values sitting on a bound inwards
-    th0 = np.clip(th0, lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo))
-
-    def theta_to_phys(th: np.ndarray) -> dict[str, float]:
-        raw = dict(zip(names, th * scale, strict=True))
+    def phys(self, th: np.ndarray) -> dict[str, float]:
+        """Physical values at θ (``static`` as μ_s)."""
+        raw = dict(zip(self.names, th * self.scale, strict=True))
         if "static" in raw:
-            mu = raw.get("mu", float(rig.friction.mu))
+            mu = raw.get("mu", float(self.rig0.friction.mu))
             raw["static"] = raw["static"] * mu
         return raw
 
-    def model_rig(th: np.ndarray) -> Any:
-        return _apply(rig, theta_to_phys(th))[0]
+    def rig(self, th: np.ndarray) -> Rig:
+        """The start rig with the values at θ."""
+        return _apply(self.rig0, self.phys(th))[0]
 
-    def fun(th: np.ndarray) -> np.ndarray:
-        return _residuals(model_rig(th), data, (wx, wl), channels)[0]
 
-    r0, rms0 = _residuals(model_rig(th0), data, (wx, wl), channels)
-    cost0 = 0.5 * float(r0 @ r0)
-    sol = least_squares(fun, th0, bounds=(lo, hi), method="trf", diff_step=DIFF_STEP,
-                        x_scale=1.0, max_nfev=max_nfev)
-    th = sol.x
-    rig_fit = model_rig(th)
-    if hasattr(rig_fit, "name"):
-        base = rig.name[:-7] if rig.name.endswith("-fitted") else rig.name
-        rig_fit = dataclasses.replace(rig_fit, name=f"{base}-fitted")
-    _, rms1 = _residuals(rig_fit, data, (wx, wl), channels)
-    m_res, p = sol.fun.size, th.size
-    s2 = float(sol.fun @ sol.fun) / max(1, m_res - p)
-    cov_th = _covariance(sol.jac, s2)
+def _standard_errors(co: _Coordinates, jac: np.ndarray, res: np.ndarray, th: np.ndarray) -> np.ndarray:
+    """Physical standard errors at θ from the linearised covariance (inf where not identifiable)."""
+    names, scale = co.names, co.scale
+    p = th.size
+    s2 = float(res @ res) / max(1, res.size - p)
+    cov_th = covariance(jac, s2)
     # physical covariance: p_i = θ_i·scale_i, then μ_s = ratio·μ
     g = np.diag(scale)
     if "static" in names:
         i_s = names.index("static")
         ratio = th[i_s] * scale[i_s]
-        mu = theta_to_phys(th).get("mu", float(rig.friction.mu))
+        mu = co.phys(th).get("mu", float(co.rig0.friction.mu))
         row = np.zeros(p)
         row[i_s] = mu * scale[i_s]
         if "mu" in names:
@@ -533,27 +469,29 @@ def fit(
     blind_th = ~np.isfinite(np.diag(cov_th))
     cov = g @ np.where(np.isfinite(cov_th), cov_th, 0.0) @ g.T
     blind_ph = (np.abs(g) @ blind_th.astype(float)) > 0  # μ_s inherits μ's blindness
-    se = np.where(blind_ph, np.inf, np.sqrt(np.clip(np.diag(cov), 0.0, None)))
-    # correlation and conditioning from the column-normalised Jacobian (pseudo-inverse, so
-    # an exactly collinear pair still shows its ±1)
-    jn = sol.jac / np.maximum(np.linalg.norm(sol.jac, axis=0), 1e-300)
+    return np.where(blind_ph, np.inf, np.sqrt(np.clip(np.diag(cov), 0.0, None)))
+
+
+def _conditioning(jac: np.ndarray) -> tuple[np.ndarray, float]:
+    """(correlation matrix, condition number) of the column-normalised Jacobian.
+
+    The correlation comes from the pseudo-inverse, so an exactly collinear pair still
+    shows its ±1; a column without information gives NaN rows and an infinite condition.
+    """
+    jn = jac / np.maximum(np.linalg.norm(jac, axis=0), 1e-300)
     pinv = np.linalg.pinv(jn.T @ jn, rcond=1e-15, hermitian=True)
     d = np.sqrt(np.clip(np.diag(pinv), 1e-300, None))
     corr = np.clip(pinv / np.outer(d, d), -1.0, 1.0)
-    zero_cols = np.linalg.norm(sol.jac, axis=0) == 0.0
+    zero_cols = np.linalg.norm(jac, axis=0) == 0.0
     corr[zero_cols, :] = np.nan
     corr[:, zero_cols] = np.nan
     sv = np.linalg.svd(jn, compute_uv=False)
     cond = float(sv[0] / sv[-1]) if sv[-1] > 0 and not np.any(zero_cols) else math.inf
-    phys = theta_to_phys(th)
-    estimates = {}
-    for i, nm in enumerate(names):
-        lo_p, hi_p = bounds[nm]
-        if nm == "static":
-            mu = phys.get("mu", float(rig.friction.mu))
-            lo_p, hi_p = lo_p * mu, hi_p * mu
-        at_b = bool(sol.active_mask[i] != 0)
-        estimates[nm] = Estimate(nm, float(phys[nm]), float(se[i]), float(start_vals[nm]), lo_p, hi_p, at_b)
+    return corr, cond
+
+
+def _notes(data: Sequence[_RunData], estimates: dict[str, Estimate]) -> tuple[str, ...]:
+    """The runs' set-up notes, then the estimates on a bound and those not identifiable."""
     notes = []
     for d_ in data:
         notes.extend(f"{d_.run.label}: {n}" for n in d_.setup.notes)
@@ -564,16 +502,10 @@ def fit(
     if blind:
         notes.append("not identifiable from these runs (no information in the residuals): "
                      + ", ".join(blind))
-    return FitResult(
-        rig=rig_fit, start_rig=rig, estimates=estimates,
-        cost_before=cost0, cost_after=float(sol.cost), correlation=corr, condition_number=cond,
-        n_residuals=int(m_res), nfev=int(sol.nfev), success=bool(sol.status > 0), message=str(sol.message),
-        njev=int(sol.njev or 0),
-        runs=tuple(r.label for r in runs), rms_before=rms0, rms_after=rms1, notes=tuple(notes),
-    )
+    return tuple(notes)
 
 
-def fit_motor(rig: Any, runs: Sequence[Run], params: Sequence[str] | str = ("t1", "t2", "mu", "static"),
+def fit_motor(rig: Rig, runs: Sequence[Run], params: Sequence[str] | str = ("t1", "t2", "mu", "static"),
               **kwargs: Any) -> FitResult:
     """Motor and friction from runs without liquid (thesis §3.2.1): the cart position only.
 
@@ -588,354 +520,3 @@ def fit_motor(rig: Any, runs: Sequence[Run], params: Sequence[str] | str = ("t1"
             + ", ".join(wet)
         )
     return fit(rig, runs, params, channels="x", **kwargs)
-
-
-# ---------------------------------------------------------------------------- synthetic runs
-
-def synthetic_run(
-    rig: Any,
-    *,
-    shaper: Any | None = None,
-    distance_m: float | None = None,
-    fill_m: float | None = None,
-    freq_scale: float = 1.0,
-    duration_s: float = 6.0,
-    sample_period_s: float = 0.002,
-    noise_counts: float = 0.5,
-    calibration: Calibration | None = None,
-    seed: int = 0,
-    source: str = "",
-    voltage_v: np.ndarray | None = None,
-) -> Run:
-    """A run as the rig's encoders would record it: simulated, noisy, quantized to counts.
-
-    The closed-loop model of ``rig`` (with ``freq_scale`` on its slosh frequencies, on
-    top of ``rig.liquid.frequency_scale``) is simulated on the grid ``sample_period_s``,
-    Gaussian noise of ``noise_counts`` counts (standard deviation) is added, and both
-    channels are rounded to whole encoder counts with ``calibration`` (default thesis
-    appendix A: cart 0.00454 cm/count, water level 0.0087 cm/count). ``fill_m = 0``
-    gives a motor-only run (the level reads 0).
-    ``voltage_v`` (samples on the ``sample_period_s`` grid) makes it an open-loop run: the
-    voltage is applied with no controller, as in a breakaway test, and recorded.
-
-    Examples
-    --------
-    >>> from sloshshaper.rig import preset
-    >>> r = synthetic_run(preset("thesis-lab"), duration_s=3.0, seed=1)
-    >>> bool(abs(r.x_m[-1] - 0.6) < 0.01)
-    True
-    """
-    from sloshshaper.analysis.compare import tank_fill_m, without_liquid
-    from sloshshaper.simulate import simulate
-
-    cal = Calibration() if calibration is None else calibration
-    if shaper is None and voltage_v is None:
-        from sloshshaper.shapers import Shaper
-
-        shaper = Shaper([1.0], [0.0], name="unshaped")
-    r = rig if distance_m is None else rig.with_command(distance_m=distance_m)
-    dry = fill_m is not None and fill_m == 0.0
-    if dry:
-        r = without_liquid(r)
-    elif fill_m is not None:
-        r = r.with_fill(fill_m)
-    if freq_scale != 1.0:
-        fs = check_positive("freq_scale", freq_scale)
-        r = r.with_liquid(frequency_scale=r.liquid.frequency_scale * fs)
-    if voltage_v is not None:
-        res = simulate(r, command=np.asarray(voltage_v, dtype=float), mode="open-loop",
-                       duration_s=duration_s, dt_s=sample_period_s)
-    else:
-        res = simulate(r, shaper, duration_s=duration_s, dt_s=sample_period_s)
-    rng = np.random.default_rng(seed)
-    xc = np.rint(np.asarray(res.x) / cal.cart_m_per_count + rng.normal(0, noise_counts, res.t.size))
-    lv = np.zeros(res.t.size) if dry else np.asarray(res.wall_elevation)
-    lc = np.rint(lv / cal.level_m_per_count + rng.normal(0, noise_counts, res.t.size))
-    return Run(
-        t_s=np.asarray(res.t), x_m=xc * cal.cart_m_per_count, level_m=lc * cal.level_m_per_count,
-        x_cmd_m=None if res.x_cmd is None else np.asarray(res.x_cmd), shaper=shaper,
-        voltage_v=None if voltage_v is None else np.asarray(res.voltage),
-        distance_m=None if voltage_v is not None else r.command.distance_m,
-        fill_m=0.0 if dry else tank_fill_m(r), source=source,
-        notes=(f"synthetic: simulated, noise {noise_counts:g} counts rms, quantized to counts",),
-    )
-
-
-# ---------------------------------------------------------------------------- free decay
-
-
-@dataclass(frozen=True, eq=False)
-class FreeDecay:
-    """Liquid damping and frequency read from the free decay after the cart stops.
-
-    Parameters
-    ----------
-    t_start_s, t_end_s : float
-        The analysed segment, s (from the cart's stop to the end of the record).
-    frequency_hz : float
-        Undamped natural frequency of the first mode ``f_n = √(ω_d² + σ²)/2π``, Hz.
-    damping_ratio : float
-        Modal damping ratio ζ_1 = σ/ω_n of the envelope fit.
-    zeta_k_s : float
-        The stiffness-proportional coefficient that gives this ζ_1: ζ_K = 2ζ_1/ω_1, s
-        (thesis eq. 2-19; the thesis found 0.0025 s by hand).
-    frequency_stderr_hz, damping_ratio_stderr : float
-        Standard errors from the Jacobian of the envelope fit.
-    log_decrement_damping_ratio : float
-        ζ from the logarithmic decrement of the positive peaks (a cross-check; NaN with
-        fewer than three peaks above ten sensor quanta): δ = −(slope of ln y_peak vs t)·T,
-        ζ = δ/√(4π² + δ²).
-        Higher modes riding on the early peaks bias it upwards.
-    amplitude_m : float
-        Envelope amplitude of the first mode at ``t_start_s``, m.
-    n_modes : int
-        Damped sinusoids fitted together (the second absorbs the faster-decaying mode 2).
-    rms_residual_m : float
-        RMS of the fit residual, m.
-    """
-
-    t_start_s: float
-    t_end_s: float
-    frequency_hz: float
-    damping_ratio: float
-    zeta_k_s: float
-    frequency_stderr_hz: float
-    damping_ratio_stderr: float
-    log_decrement_damping_ratio: float
-    amplitude_m: float
-    n_modes: int
-    rms_residual_m: float
-
-    def to_dict(self) -> dict[str, float | int]:
-        """Plain-JSON description."""
-        return {k: _jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
-
-
-def _jsonable(v: Any) -> Any:
-    if isinstance(v, float | np.floating):
-        return float(v) if math.isfinite(v) else None
-    return v
-
-
-def cart_stop_time(run: Run, *, tolerance_m: float | None = None) -> float:
-    """First time after which the cart stays within ``tolerance_m`` of its final position, s.
-
-    Default tolerance: the larger of 0.2 mm and 0.2 % of the travelled range, so encoder
-    quantization (thesis appendix A: 0.0454 mm/count) and noise do not hide the stop.
-    """
-    x = run.x_m
-    rng = float(np.max(x) - np.min(x))
-    tol = max(2e-4, 0.002 * rng) if tolerance_m is None else check_positive("tolerance_m", tolerance_m, "m")
-    final = float(np.median(x[-max(5, x.size // 50):]))
-    outside = np.flatnonzero(np.abs(x - final) > tol)
-    if outside.size == 0:
-        return float(run.t_s[0])
-    k = int(outside[-1]) + 1
-    if k >= x.size:
-        raise SloshshaperError("the cart never comes to rest in this run; no free decay to analyse")
-    return float(run.t_s[k])
-
-
-def _damped_sum(p: np.ndarray, tau: np.ndarray, n: int) -> np.ndarray:
-    y = np.full_like(tau, p[0])
-    for k in range(n):
-        sig, om, a, b = p[1 + 4 * k: 5 + 4 * k]
-        env = np.exp(-sig * tau)
-        y += env * (a * np.cos(om * tau) + b * np.sin(om * tau))
-    return y
-
-
-def free_decay(
-    run: Run,
-    *,
-    t_start_s: float | None = None,
-    margin_s: float = 0.5,
-    n_modes: int = 2,
-    frequency_guess_hz: float | None = None,
-) -> FreeDecay:
-    """Fit the free decay of the water level after the cart stops (thesis §3.2.2, Fig. 3-6).
-
-    Model on ``τ = t − t_start``:
-
-    .. math:: η(τ) = c + \\sum_{k=1}^{K} e^{-σ_k τ}\\,(a_k \\cos ω_{d,k} τ + b_k \\sin ω_{d,k} τ)
-
-    fitted by nonlinear least squares (scipy.optimize.least_squares), started from the
-    FFT peak of the segment (Hann window, 8× zero padding) and the logarithmic
-    decrement of its peaks. K = 2 by default: the second *excited* mode (n = 3, about
-    1.9 × f_1 for the thesis tank; 4.86 Hz at 4 cm) decays faster but biases a
-    single-sinusoid fit in the first seconds. Results for the first mode (the lower
-    frequency): ``f_n = √(ω_d² + σ²)/2π``, ``ζ = σ/ω_n``, ``ζ_K = 2ζ/ω_n``.
-
-    Parameters
-    ----------
-    run : Run
-        A run whose cart comes to rest before the end of the record.
-    t_start_s : float, optional
-        Start of the free decay, s; default :func:`cart_stop_time` + ``margin_s``.
-    margin_s : float
-        Wait this long after the detected stop (default 0.5 s). Right after the stop the
-        sloshing force still pushes the stuck cart past its static limit now and then;
-        these small slips (and the P loop's answer) take energy out of the liquid, so a
-        segment starting at the stop reads a damping several per cent too high (seen on
-        synthetic runs of the thesis rig: +8 % at the stop, within 3 % after 0.5 s).
-    n_modes : int
-        Damped sinusoids to fit (1 or 2).
-    frequency_guess_hz : float, optional
-        Start value of the first-mode frequency; default the FFT peak.
-
-    Raises
-    ------
-    SloshshaperError
-        No rest, a segment shorter than three periods, or a fit that does not converge.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from sloshshaper.io.runs import Run
-    >>> t = np.arange(0, 8, 0.002)
-    >>> x = np.minimum(t, 1.0) * 0.6
-    >>> w = 2 * np.pi * 2.578
-    >>> lvl = np.where(t > 1, 0.01 * np.exp(-0.02 * w * (t - 1)) * np.cos(w * np.sqrt(1 - 4e-4) * (t - 1)), 0)
-    >>> d = free_decay(Run(t_s=t, x_m=x, level_m=lvl), n_modes=1)
-    >>> round(d.frequency_hz, 3), round(d.damping_ratio, 4)
-    (2.578, 0.02)
-    """
-    from scipy.optimize import least_squares
-
-    if n_modes not in (1, 2):
-        raise SloshshaperError(f"n_modes must be 1 or 2, got {n_modes!r}")
-    t0 = (
-        cart_stop_time(run) + check_finite("margin_s", margin_s)
-        if t_start_s is None
-        else check_finite("t_start_s", t_start_s)
-    )
-    sel = run.t_s >= t0
-    tau = run.t_s[sel] - t0
-    y = run.level_m[sel]
-    if tau.size < 16:
-        raise SloshshaperError(f"free decay from {t0:.3f} s holds only {tau.size} samples; need >= 16")
-    freq, ampl = _hann_spectrum(tau, y)
-    band = freq > 0.3
-    f_guess = (
-        float(freq[band][np.argmax(ampl[band])])
-        if frequency_guess_hz is None
-        else check_positive("frequency_guess_hz", frequency_guess_hz, "Hz")
-    )
-    if tau[-1] * f_guess < 3.0:
-        raise SloshshaperError(
-            f"free decay segment {t0:.3f}..{run.t_s[-1]:.3f} s spans {tau[-1] * f_guess:.1f} periods "
-            f"of the {f_guess:.3g} Hz mode; record at least 3 periods after the cart stops"
-        )
-    zeta_ld = _log_decrement(tau, y - np.mean(y), f_guess)
-    z0 = zeta_ld if math.isfinite(zeta_ld) and 0 < zeta_ld < 0.5 else 0.02
-    om0 = 2 * np.pi * f_guess
-    amp = float(np.max(np.abs(y - np.mean(y))))
-    p0 = [float(np.mean(y)), z0 * om0, om0, amp, 0.0]
-    lo = [-np.inf, 0.0, 0.5 * om0, -np.inf, -np.inf]
-    hi = [np.inf, 0.5 * om0, 1.5 * om0, np.inf, np.inf]
-    if n_modes == 2:
-        # second excited mode (n = 3): √(3 tanh(3πh/L)/tanh(πh/L)) ≈ 1.9 × ω_1 for h/L = 0.4
-        om1 = 1.9 * om0
-        p0 += [z0 * om1, om1, 0.1 * amp, 0.0]
-        lo += [0.0, 1.3 * om0, -np.inf, -np.inf]
-        hi += [0.8 * om1, 3.0 * om0, np.inf, np.inf]
-    scale = max(amp, 1e-12)
-
-    def resid(p: np.ndarray) -> np.ndarray:
-        return (_damped_sum(p, tau, n_modes) - y) / scale
-
-    sol = least_squares(resid, np.array(p0), bounds=(lo, hi), x_scale="jac", max_nfev=2000)
-    if sol.status <= 0:
-        raise SloshshaperError(f"free-decay fit did not converge: {sol.message}")
-    p = sol.x
-    k = 0 if n_modes == 1 or p[2] <= p[6] else 1  # the lower-frequency sinusoid is mode 1
-    i_sig, i_om, i_a, i_b = 1 + 4 * k, 2 + 4 * k, 3 + 4 * k, 4 + 4 * k
-    sig, om_d = float(p[i_sig]), float(p[i_om])
-    om_n = math.hypot(om_d, sig)
-    zeta = sig / om_n
-    dof = max(1, tau.size - p.size)
-    s2 = float(np.sum((sol.fun * scale) ** 2)) / dof
-    cov = _covariance(sol.jac * scale, s2)
-    # f_n = hypot(om_d, sig)/2π, ζ = sig/ω_n: first-order error propagation
-    sub = cov[np.ix_([i_sig, i_om], [i_sig, i_om])]
-    g_f = np.array([sig, om_d]) / om_n / (2 * np.pi)
-    g_z = np.array([1.0 / om_n - sig**2 / om_n**3, -sig * om_d / om_n**3])
-    if np.all(np.isfinite(sub)):
-        f_se = math.sqrt(max(float(g_f @ sub @ g_f), 0.0))
-        z_se = math.sqrt(max(float(g_z @ sub @ g_z), 0.0))
-    else:  # pragma: no cover - mode 1 always carries information in a decay that passed the checks
-        f_se = z_se = math.inf
-    return FreeDecay(
-        t_start_s=float(t0),
-        t_end_s=float(run.t_s[-1]),
-        frequency_hz=om_n / (2 * np.pi),
-        damping_ratio=zeta,
-        zeta_k_s=2.0 * zeta / om_n,
-        frequency_stderr_hz=f_se,
-        damping_ratio_stderr=z_se,
-        log_decrement_damping_ratio=zeta_ld,
-        amplitude_m=float(math.hypot(p[i_a], p[i_b])),
-        n_modes=n_modes,
-        rms_residual_m=float(np.sqrt(np.mean((sol.fun * scale) ** 2))),
-    )
-
-
-def _hann_spectrum(tau: np.ndarray, y: np.ndarray, pad_factor: int = 8) -> tuple[np.ndarray, np.ndarray]:
-    """Hann-windowed, mean-removed, zero-padded amplitude spectrum (start value only)."""
-    w = np.hanning(y.size)
-    n_fft = 1 << math.ceil(math.log2(pad_factor * y.size))
-    amp = np.abs(np.fft.rfft((y - y.mean()) * w, n=n_fft)) * 2.0 / w.sum()
-    return np.fft.rfftfreq(n_fft, d=float(tau[1] - tau[0])), amp
-
-
-def _log_decrement(tau: np.ndarray, y: np.ndarray, f_hz: float) -> float:
-    """ζ from the log decrement: a line through ln(peak) vs time, one positive peak per period."""
-    period = 1.0 / f_hz
-    times, peaks = [], []
-    k = 0
-    while (k + 1) * period <= tau[-1]:
-        sel = np.flatnonzero((tau >= k * period) & (tau < (k + 1) * period))
-        if sel.size:
-            j = sel[int(np.argmax(y[sel]))]
-            if y[j] > 0:
-                times.append(float(tau[j]))
-                peaks.append(float(y[j]))
-        k += 1
-    # peaks within ten sensor quanta of zero carry no decay information (quantized encoders)
-    levels = np.unique(np.round(y, 12))
-    steps = np.diff(levels)
-    quantum = float(np.min(steps)) if steps.size else 0.0
-    keep = [i for i, pk in enumerate(peaks) if pk > 10 * quantum]
-    times = [times[i] for i in keep]
-    peaks = [peaks[i] for i in keep]
-    if len(peaks) < 3:
-        return math.nan
-    slope = float(np.polyfit(np.array(times), np.log(np.array(peaks)), 1)[0])  # −σ
-    delta = -slope * period
-    return delta / math.sqrt(4 * np.pi**2 + delta**2)
-
-
-#: Singular values of the Jacobian below this fraction of the largest are "no information".
-NULL_RTOL = 1e-8
-
-
-def _covariance(jac: np.ndarray, s2: float) -> np.ndarray:
-    """(JᵀJ)⁻¹·s² via the SVD.
-
-    Directions whose singular value is below :data:`NULL_RTOL` × the largest carry no
-    information: every parameter with a component along one gets an infinite variance
-    (and NaN covariances) instead of the pseudo-inverse's misleading small number.
-    """
-    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
-    if sv.size == 0 or sv[0] == 0.0:
-        return np.full((jac.shape[1], jac.shape[1]), np.inf)
-    good = sv > NULL_RTOL * sv[0]
-    inv = np.zeros_like(sv)
-    inv[good] = 1.0 / sv[good] ** 2
-    cov = (vt.T * inv) @ vt * s2
-    if not np.all(good):
-        hit = np.any(np.abs(vt[~good]) > 1e-3, axis=0)
-        cov[hit, :] = np.nan
-        cov[:, hit] = np.nan
-        cov[hit, hit] = np.inf
-    return cov

@@ -31,7 +31,7 @@ import csv
 import io
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -39,12 +39,16 @@ from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 from sloshshaper.shapers import Shaper
 
+if TYPE_CHECKING:
+    from sloshshaper.liquid.modes import SloshModes
+    from sloshshaper.rig import Rig
+
 __all__ = ["FillFrequencyCurve", "RobustnessCurve", "fill_frequency_curve", "robustness"]
 
 UNSHAPED = "unshaped"
 
 
-def _first_excited_hz(modes: Any) -> float:
+def _first_excited_hz(modes: SloshModes) -> float:
     f = np.asarray(modes.frequencies_hz, dtype=float)
     exc = np.asarray(modes.excited, dtype=bool)
     if not np.any(exc):
@@ -52,7 +56,7 @@ def _first_excited_hz(modes: Any) -> float:
     return float(f[exc][0])
 
 
-def _design_fill(rig: Any) -> tuple[float, float]:
+def _design_fill(rig: Rig) -> tuple[float, float]:
     """(fill height, tank length) of the rig, m, read from its modes."""
     modes = rig.modes()
     return float(modes.fill_height), float(modes.length)
@@ -92,7 +96,7 @@ class FillFrequencyCurve:
 
         return fill_frequency_plot(self, ax=ax, **kwargs)
 
-    def rows(self) -> tuple[list[str], list[list[float]]]:
+    def to_rows(self) -> tuple[list[str], list[list[float]]]:
         """CSV header and rows (SI units)."""
         header = ["normalized_fill", "fill_m", "analytic_hz", "model_hz"]
         rows = [
@@ -105,7 +109,7 @@ class FillFrequencyCurve:
 
 
 def fill_frequency_curve(
-    rig: Any, normalized_fills: Sequence[float] | np.ndarray, *, max_fill_m: float | None = None
+    rig: Rig, normalized_fills: Sequence[float] | np.ndarray, *, max_fill_m: float | None = None
 ) -> FillFrequencyCurve:
     """First slosh frequency at each ``h = c · h_d`` from eq. 2-7 and from the rig's liquid model.
 
@@ -236,7 +240,7 @@ class RobustnessCurve:
         return float(np.max(self.residual(name)[sel]))
 
     # --------------------------------------------------------------- exchange
-    def rows(self) -> tuple[list[str], list[list[float]]]:
+    def to_rows(self) -> tuple[list[str], list[list[float]]]:
         """CSV header and rows: one row per fill, columns per shaper (SI units)."""
         header = [
             "normalized_fill",
@@ -274,8 +278,8 @@ class RobustnessCurve:
         return header, rows
 
     def to_csv(self) -> str:
-        """The :meth:`rows` as CSV text."""
-        header, rows = self.rows()
+        """The :meth:`to_rows` as CSV text."""
+        header, rows = self.to_rows()
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(header)
@@ -317,17 +321,8 @@ class RobustnessCurve:
         return robustness_plot(self, kind=kind, ax=ax, **kwargs)
 
 
-def _metric(batch: Any, name: str) -> np.ndarray:
-    val = getattr(batch, name, None)
-    if val is None and isinstance(batch, Mapping):
-        val = batch.get(name)
-    if val is None:
-        raise SloshshaperError(f"the batched simulator returned no {name!r} metric")
-    return np.asarray(val, dtype=float)
-
-
 def robustness(
-    rig: Any,
+    rig: Rig,
     shapers: Mapping[str, Shaper | None],
     fills_m: Sequence[float] | np.ndarray | None = None,
     *,
@@ -416,12 +411,10 @@ def robustness(
         fill_col = np.repeat(fills, len(idx))
         batch = simulate_batch(rig, amps, times, fills_m=fill_col, duration_s=duration)
         shape = (n_fill, len(idx))
-        res[idx] = _metric(batch, "residual_slosh_m").reshape(shape).T
-        ts[idx] = _metric(batch, "settling_time_s").reshape(shape).T
-        pk[idx] = _metric(batch, "peak_slosh_m").reshape(shape).T
-        settled = getattr(batch, "settled", None)
-        if settled is not None:
-            ok[idx] = np.asarray(settled, dtype=bool).reshape(shape).T
+        res[idx] = np.asarray(batch.residual_slosh_m, dtype=float).reshape(shape).T
+        ts[idx] = np.asarray(batch.settling_time_s, dtype=float).reshape(shape).T
+        pk[idx] = np.asarray(batch.peak_slosh_m, dtype=float).reshape(shape).T
+        ok[idx] = np.asarray(batch.settled, dtype=bool).reshape(shape).T
     if not np.all(np.isfinite(ts)):
         bad = np.argwhere(~np.isfinite(ts))[0]
         raise SloshshaperError(

@@ -49,11 +49,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
+
+if TYPE_CHECKING:
+    from sloshshaper.simulate.result import SimResult
 
 __all__ = ["Spectrum", "amplitude_spectrum", "residual_spectrum", "response_spectrum"]
 
@@ -266,22 +269,8 @@ def amplitude_spectrum(
     )
 
 
-def _settling_time(result: Any) -> float:
-    metrics = getattr(result, "metrics", None)
-    ts = None
-    if isinstance(metrics, dict):
-        ts = metrics.get("settling_time_s")
-    elif metrics is not None:
-        ts = getattr(metrics, "settling_time_s", None)
-    if ts is None:
-        ts = getattr(result, "settling_time_s", None)
-    if ts is None:
-        raise SloshshaperError("the simulation result carries no settling_time_s metric")
-    return float(ts)
-
-
 def residual_spectrum(
-    result: Any,
+    result: SimResult,
     *,
     label: str = "",
     mode_frequencies_hz: np.ndarray | None = None,
@@ -292,9 +281,9 @@ def residual_spectrum(
     """Spectrum of the wall elevation after the cart settles (thesis Fig. 4-8).
 
     ``result`` is a :class:`sloshshaper.simulate.SimResult` (``t``, ``wall_elevation``
-    and the ``settling_time_s`` metric); the segment is ``T_s ≤ t ≤ T_f``.
+    and ``settling_time_s``); the segment is ``T_s ≤ t ≤ T_f``.
     """
-    ts = check_positive("settling_time_s", _settling_time(result), "s")
+    ts = check_positive("settling_time_s", float(result.settling_time_s), "s")
     t = np.asarray(result.t, dtype=float)
     return amplitude_spectrum(
         t,
@@ -309,7 +298,7 @@ def residual_spectrum(
 
 
 def response_spectrum(
-    result: Any,
+    result: SimResult,
     *,
     label: str = "",
     mode_frequencies_hz: np.ndarray | None = None,

@@ -728,7 +728,7 @@ def _s3_zv(ctx: _Ctx, s: _Parts) -> None:
         "evaluated where the fill fits in the tank; the analytic law beyond.",
         deep_hz=float(np.sqrt(9.81 * np.pi / _tank_m(ctx.rig).length_m) / (2 * np.pi)),
     )
-    s.curve("frequency_vs_fill", *fc.rows())
+    s.curve("frequency_vs_fill", *fc.to_rows())
     curve = robustness(
         ctx.rig,
         {NAME_UNSHAPED: None, NAME_ZV: zv},
@@ -756,7 +756,7 @@ def _s3_zv(ctx: _Ctx, s: _Parts) -> None:
         pct_design=float(curve.percent_of_unshaped(NAME_ZV)[np.argmin(np.abs(curve.normalized_fill - 1))]),
         pct_lo=float(curve.percent_of_unshaped(NAME_ZV)[0]),
     )
-    s.curve("robustness_zv", *curve.rows())
+    s.curve("robustness_zv", *curve.to_rows())
     ctx.add_summary(NAME_ZV, zr, zv, worst_m=curve.worst_residual_m(NAME_ZV, 0.5, 1.0))
 
 
@@ -859,7 +859,7 @@ def _s4_zvd(ctx: _Ctx, s: _Parts) -> None:
         robustness_plot(curve, "percent", title="ZV and ZVD relative to unshaped"),
         "The same relative to the unshaped move at each fill.",
     )
-    s.curve("robustness_zv_zvd", *curve.rows())
+    s.curve("robustness_zv_zvd", *curve.to_rows())
     # table 4-1 at 0.75, 1.0, 1.25 x the rig's fill (3, 4, 5 cm on the lab rig)
     fills = [round(c * ctx.fill_m, 6) for c in (0.75, 1.0, 1.25)]
     fills = [f for f in fills if f < ctx.max_fill_m]
@@ -1206,7 +1206,7 @@ def _s7_closed_form(ctx: _Ctx, s: _Parts) -> None:
         "prediction and the rig part ways — the reason the thesis designs by simulation.",
         wide=True,
     )
-    s.curve("closed_form_robustness", *curve.rows())
+    s.curve("closed_form_robustness", *curve.to_rows())
     j = int(np.argmin(np.abs(curve.normalized_fill - 1.0)))
     band = (curve.normalized_fill >= 0.5 - 1e-9) & (curve.normalized_fill <= 1.0 + 1e-9)
     rows = []
