@@ -21,6 +21,7 @@ Each pymoo driver wraps the problem in a pymoo ``Problem`` subclass whose vector
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -207,7 +208,15 @@ class ParetoFront:
         least-violating designs).
     """
 
-    def __init__(self, names, X, F, peak_slosh_m, feasible, peak_limit_m):
+    def __init__(
+        self,
+        names: Sequence[str],
+        X: np.ndarray,
+        F: np.ndarray,
+        peak_slosh_m: np.ndarray,
+        feasible: bool,
+        peak_limit_m: float | None,
+    ) -> None:
         self.names = tuple(names)
         self.X = np.asarray(X)
         self.F = np.asarray(F)
@@ -240,7 +249,8 @@ class ParetoFront:
         k = np.array(keep, dtype=int)
         return xs[k], ys[k]
 
-    def to_rows(self, variable_names) -> list[dict]:
+    def to_rows(self, variable_names: Sequence[str]) -> list[dict[str, float]]:
+        """One row per member: its design vector (named), objectives and peak slosh."""
         rows = []
         for x, f, p in zip(self.X, self.F, self.peak_slosh_m, strict=True):
             row = {n: float(v) for n, v in zip(variable_names, x, strict=True)}

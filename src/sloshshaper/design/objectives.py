@@ -45,6 +45,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -200,7 +201,8 @@ class Objective:
 
     @classmethod
     def band(
-        cls, lo_m: float, hi_m: float, *, weights=BAND_WEIGHTS, band_points: int = 11, **kw
+        cls, lo_m: float, hi_m: float, *, weights: Sequence[float] = BAND_WEIGHTS, band_points: int = 11,
+        **kw: Any,
     ) -> Objective:
         """Fill-range robustness: design height, worst and mean over ``[lo_m, hi_m]``, settling.
 

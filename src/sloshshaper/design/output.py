@@ -41,8 +41,7 @@ def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
     return check_directory(out_dir)
 
 
-def _robustness_csv(result: DesignResult) -> str:
-    cols = result.robustness_columns()
+def _robustness_csv(cols: dict[str, list[float]]) -> str:
     lines = ["fill_m,residual_m,unshaped_residual_m,peak_m,unshaped_peak_m"]
     rows = zip(*(cols[c] for c in _ROBUSTNESS_COLUMNS), strict=True)
     lines += [",".join(f"{v:.6g}" for v in row) for row in rows]
@@ -63,12 +62,11 @@ def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str]) -> Path
 
     def render(tmp: Path) -> None:
         (tmp / "shaper.json").write_text(json.dumps(result.shaper_dict(), indent=2) + "\n", encoding="utf-8")
-        (tmp / "result.json").write_text(
-            json.dumps(result.to_dict(), indent=2, allow_nan=False) + "\n", encoding="utf-8"
-        )
+        d = result.to_dict()
+        (tmp / "result.json").write_text(json.dumps(d, indent=2, allow_nan=False) + "\n", encoding="utf-8")
         (tmp / "history.csv").write_text(result.history_csv(), encoding="utf-8")
         if result.robustness is not None:
-            (tmp / "robustness.csv").write_text(_robustness_csv(result), encoding="utf-8")
+            (tmp / "robustness.csv").write_text(_robustness_csv(d["robustness"]), encoding="utf-8")
         if result.pareto is not None:
             (tmp / "pareto.csv").write_text(_pareto_csv(result), encoding="utf-8")
         import matplotlib.pyplot as plt

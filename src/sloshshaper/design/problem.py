@@ -36,6 +36,7 @@ when the problem is built.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -408,7 +409,10 @@ class DesignProblem:
         kp = X[:, -1].copy() if self.kp_bounds is not None else None
         return amps, times, kp
 
-    def encode(self, amplitudes, times_s, kp_v_per_m: float | None = None) -> np.ndarray:
+    def encode(
+        self, amplitudes: Sequence[float] | np.ndarray, times_s: Sequence[float] | np.ndarray,
+        kp_v_per_m: float | None = None,
+    ) -> np.ndarray:
         """Design vector ``x`` of one shaper: the inverse of :meth:`decode` (up to sorting/grid).
 
         Parameters

@@ -16,6 +16,17 @@ if TYPE_CHECKING:
 __all__ = ["DesignResult"]
 
 
+def _robustness_columns(r: RobustnessCurve) -> dict[str, list[float]]:
+    """The design's sweep as ``result.json`` columns (``robustness.csv`` has the same, fills_m as fill_m)."""
+    return {
+        "fills_m": r.fills_m.tolist(),
+        "residual_m": r.residual_slosh_m[0].tolist(),
+        "unshaped_residual_m": r.unshaped_residual_slosh_m.tolist(),
+        "peak_m": r.peak_slosh_m[0].tolist(),
+        "unshaped_peak_m": r.unshaped_peak_slosh_m.tolist(),
+    }
+
+
 @dataclass(frozen=True, eq=False)
 class DesignResult:
     """A designed shaper, its objective broken into terms, and the reference it beat.
@@ -142,23 +153,9 @@ class DesignResult:
             d["pareto"] = self.pareto.to_rows(self.variable_names)
             d["pareto_feasible"] = self.pareto.feasible
         if self.robustness is not None:
-            d["robustness"] = self.robustness_columns()
+            d["robustness"] = _robustness_columns(self.robustness)
         d.update(self.extras)
         return d
-
-    def robustness_columns(self) -> dict[str, list[float]]:
-        """The robustness sweep as columns: fills_m, residual_m, unshaped_residual_m, peak_m,
-        unshaped_peak_m (``result.json`` ``"robustness"`` and ``robustness.csv``); {} without one."""
-        r = self.robustness
-        if r is None:
-            return {}
-        return {
-            "fills_m": r.fills_m.tolist(),
-            "residual_m": r.residual_slosh_m[0].tolist(),
-            "unshaped_residual_m": r.unshaped_residual_slosh_m.tolist(),
-            "peak_m": r.peak_slosh_m[0].tolist(),
-            "unshaped_peak_m": r.unshaped_peak_slosh_m.tolist(),
-        }
 
     def history_csv(self) -> str:
         """Convergence history as CSV text (one row per evaluated population)."""
