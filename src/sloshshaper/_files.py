@@ -158,6 +158,20 @@ def check_directory(
 
     Makes and removes the staging directory the writer would make, with a probe file in it.
 
+    Parameters
+    ----------
+    out_dir : path
+        The directory :func:`write_directory` will be given.
+    what : str, optional
+        What is written, for the message (``"the report to DIR"``); default ``out_dir``.
+    entries : sequence of str, optional
+        As for :func:`write_directory` (given: an existing ``out_dir`` is written into).
+
+    Returns
+    -------
+    Path
+        ``out_dir``.
+
     Raises
     ------
     SloshshaperError
@@ -233,6 +247,17 @@ def write_directory(
       it; other files in ``out_dir`` are kept.
 
     A failing ``render`` removes the stage and leaves ``out_dir`` as it was.
+
+    Parameters
+    ----------
+    out_dir : path
+        The output directory.
+    render : callable
+        ``render(stage)`` writes every output into the empty directory ``stage``.
+    what : str, optional
+        What is written, for error messages (``"the report to DIR"``); default ``out_dir``.
+    entries : sequence of str, optional
+        The names in ``out_dir`` the writer owns (see above); None: the whole directory.
 
     Returns
     -------

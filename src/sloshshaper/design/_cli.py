@@ -27,7 +27,7 @@ from sloshshaper._cliargs import (
 from sloshshaper._errors import check_in_range, check_positive
 from sloshshaper.design.output import check_out_dir, write_outputs
 
-__all__ = ["add_parser", "check_out_dir", "run", "write_outputs"]
+__all__ = ["add_parser", "run"]
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:

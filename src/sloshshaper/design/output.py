@@ -32,6 +32,16 @@ _ROBUSTNESS_COLUMNS = ("fills_m", "residual_m", "unshaped_residual_m", "peak_m",
 def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
     """Fail early (before any design runs) if ``out_dir`` cannot become the output directory.
 
+    Parameters
+    ----------
+    out_dir : path
+        The ``--out`` directory.
+
+    Returns
+    -------
+    Path
+        ``out_dir``.
+
     Raises
     ------
     SloshshaperError
@@ -57,7 +67,24 @@ def _pareto_csv(result: DesignResult) -> str:
 def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str]) -> Path:
     """Write shaper.json, result.json, history.csv (and pareto/robustness CSVs) and figures to ``out_dir``.
 
-    ``out_dir`` is replaced as a whole (module docstring); returns it.
+    ``out_dir`` is replaced as a whole (module docstring).
+
+    Parameters
+    ----------
+    result : DesignResult
+        What :func:`sloshshaper.design.design` returned.
+    out_dir : path
+        The directory to (re)create.
+
+    Returns
+    -------
+    Path
+        ``out_dir``.
+
+    Raises
+    ------
+    SloshshaperError
+        ``out_dir`` cannot be written (nothing is changed then).
     """
 
     def render(tmp: Path) -> None:
