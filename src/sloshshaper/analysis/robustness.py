@@ -43,12 +43,28 @@ if TYPE_CHECKING:
     from sloshshaper.liquid.modes import SloshModes
     from sloshshaper.rig import Rig
 
-__all__ = ["FillFrequencyCurve", "RobustnessCurve", "fill_frequency_curve", "robustness"]
+__all__ = ["FillFrequencyCurve", "RobustnessCurve", "fill_frequency_curve", "first_excited_hz", "robustness"]
 
 UNSHAPED = "unshaped"
 
 
-def _first_excited_hz(modes: SloshModes) -> float:
+def first_excited_hz(modes: SloshModes) -> float:
+    """Frequency of the first mode that lateral motion excites, Hz (Fig. 4-9's model curve).
+
+    Parameters
+    ----------
+    modes : SloshModes
+        The liquid's modes at one fill.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    SloshshaperError
+        No mode is excited.
+    """
     f = np.asarray(modes.frequencies_hz, dtype=float)
     exc = np.asarray(modes.excited, dtype=bool)
     if not np.any(exc):
@@ -133,7 +149,7 @@ def fill_frequency_curve(
             if max_fill_m is not None:
                 raise
             continue
-        model[i] = _first_excited_hz(modes)
+        model[i] = first_excited_hz(modes)
         name = str(modes.model)
     return FillFrequencyCurve(h_d, c, fills, analytic, model, name)
 
@@ -393,7 +409,7 @@ def robustness(
 
     freq = np.empty(fills.size)
     for j, h in enumerate(fills):
-        freq[j] = _first_excited_hz(rig.with_fill(float(h)).modes())
+        freq[j] = first_excited_hz(rig.with_fill(float(h)).modes())
     analytic = np.array([rectangular_frequencies_hz(length, h, 1)[0] for h in fills])
 
     n_runs, n_fill = len(runs), fills.size

@@ -35,7 +35,6 @@ from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 from sloshshaper.rig import Rig
 
 if TYPE_CHECKING:
-    from sloshshaper.liquid.modes import SloshModes
     from sloshshaper.simulate.result import BatchMetrics
 
 __all__ = ["METRIC_KEYS", "LinearPlant", "Plant", "RigPlant", "as_plant"]
@@ -269,8 +268,10 @@ class RigPlant:
 
     def frequencies_hz(self, fills_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(first excited mode of the rig's liquid model, analytic eq. 2-7) at each fill, Hz."""
+        from sloshshaper.analysis.robustness import first_excited_hz
+
         h = np.asarray(fills_m, dtype=np.float64)
-        model = np.array([_first_excited_hz(self.rig.with_fill(float(x)).modes()) for x in h.tolist()])
+        model = np.array([first_excited_hz(self.rig.with_fill(float(x)).modes()) for x in h.tolist()])
         length = float(self.rig.tank.length)
         analytic = np.array([rectangular_frequencies_hz(length, float(x), 1)[0] for x in h.tolist()])
         return model.reshape(h.shape), analytic.reshape(h.shape)
@@ -294,13 +295,6 @@ class RigPlant:
             duration_s=float(duration_s),
         )
         return _batch_to_dict(res)
-
-
-def _first_excited_hz(modes: SloshModes) -> float:
-    f = np.asarray(modes.frequencies_hz, dtype=float)[np.asarray(modes.excited, dtype=bool)]
-    if f.size == 0:
-        raise SloshshaperError("the liquid model returned no mode that lateral motion excites")
-    return float(f[0])
 
 
 def _batch_to_dict(res: BatchMetrics) -> dict[str, np.ndarray]:
