@@ -69,7 +69,7 @@ def test_empty_option_values_are_errors_not_defaults(
 def test_simulate_step_count_is_capped_before_allocating(
     capsys: pytest.CaptureFixture[str], opt: list[str]
 ) -> None:
-    from sloshshaper.simulate.simulator import MAX_STEPS
+    from sloshshaper.simulate.grid import MAX_STEPS
 
     _fails(capsys, ["simulate", *opt], "duration_s", "dt_s", str(MAX_STEPS))
 
@@ -82,12 +82,12 @@ def test_step_cap_in_the_library_every_path(monkeypatch: pytest.MonkeyPatch) -> 
     from sloshshaper.simulate import simulate, simulate_batch
     from sloshshaper.simulate.prescribed import simulate_prescribed
     from sloshshaper.simulate.reference import simulate_reference
-    from sloshshaper.simulate.simulator import MAX_STEPS, _nsteps
+    from sloshshaper.simulate.grid import MAX_STEPS, n_steps
 
     rig = preset("thesis-lab")
-    assert _nsteps(MAX_STEPS * 0.01, 0.01) == MAX_STEPS  # the limit itself is accepted
+    assert n_steps(MAX_STEPS * 0.01, 0.01) == MAX_STEPS  # the limit itself is accepted
     with pytest.raises(SloshshaperError, match=str(MAX_STEPS)):
-        _nsteps(MAX_STEPS * 0.01 + 0.02, 0.01)
+        n_steps(MAX_STEPS * 0.01 + 0.02, 0.01)
     with pytest.raises(SloshshaperError, match="steps"):
         simulate(rig, duration_s=1e9)
     with pytest.raises(SloshshaperError, match="steps"):
@@ -96,9 +96,9 @@ def test_step_cap_in_the_library_every_path(monkeypatch: pytest.MonkeyPatch) -> 
         simulate_reference(rig, duration_s=1e9)
     with pytest.raises(SloshshaperError, match="steps"):
         simulate_prescribed(rig, np.zeros(10), duration_s=1e9, dt_s=0.01)
-    from sloshshaper.simulate import simulator
+    from sloshshaper.simulate import grid
 
-    monkeypatch.setattr(simulator, "MAX_NODE_VALUES", 1000)  # 601 samples x nodes > 1000
+    monkeypatch.setattr(grid, "MAX_NODE_VALUES", 1000)  # 601 samples x nodes > 1000
     with pytest.raises(SloshshaperError, match="keep_nodes"):
         simulate(rig, keep_nodes=True)
 

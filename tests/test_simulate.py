@@ -15,7 +15,9 @@ from sloshshaper.simulate import (
     choose_step,
     simulate,
     simulate_batch,
+    simulate_prescribed,
     simulate_reference,
+    simulate_voltage,
     time_grid,
 )
 
@@ -150,7 +152,7 @@ def test_open_loop_voltage_linear_exact():
     t = time_grid(lin, 1.5)
     volt = np.where(t < 0.5, 2.0, 0.0)
     volt[t.size // 3:] = 0.0
-    r = simulate(lin, command=volt, mode="open-loop", duration_s=1.5)
+    r = simulate_voltage(lin, volt, duration_s=1.5)
     assert r.x_cmd is None and r.mode == "open-loop"
     a, n = _linear_closed_loop(lin)
     m = lin.modes()
@@ -300,11 +302,8 @@ def test_impulse_times_follow_the_command_resolution():
     [
         (dict(dt_s=0.02), "too coarse"),
         (dict(dt_s=0.003), "must divide"),
-        (dict(mode="sideways"), "mode must be one of"),
         (dict(command=np.zeros(5000)), "more than"),
         (dict(duration_s=-1.0), "duration_s"),
-        (dict(mode="open-loop"), "open-loop"),
-        (dict(mode="prescribed"), "prescribed"),
     ],
 )
 def test_bad_arguments(kwargs, needle):
@@ -312,8 +311,26 @@ def test_bad_arguments(kwargs, needle):
         simulate(RIG, **kwargs)
 
 
+@pytest.mark.parametrize("mode", ["sideways", "open-loop", "prescribed"])
+def test_input_kind_is_the_entry_point_not_a_mode(mode):
+    # one entry point per input kind: simulate (closed loop), simulate_voltage, simulate_prescribed
+    with pytest.raises(TypeError, match="mode"):
+        simulate(RIG, mode=mode)
+
+
+def test_voltage_and_prescribed_entry_points_check_their_input():
+    with pytest.raises(SloshshaperError, match="volts has 5000 samples, more than"):
+        simulate_voltage(RIG, np.zeros(5000))
+    with pytest.raises(SloshshaperError, match="x needs at least 2 samples"):
+        simulate_prescribed(RIG, [0.0])
+    with pytest.raises(TypeError):
+        simulate_voltage(RIG, np.zeros(10), Shaper([1.0], [0.0]))  # no shaper: keyword-only after the input
+    assert simulate_voltage(RIG, np.zeros(10)).mode == "open-loop"
+    assert simulate_prescribed(RIG, np.zeros(10)).mode == "prescribed"
+
+
 def test_result_object(unshaped, tmp_path):
-    d = unshaped.metrics_dict()
+    d = unshaped.to_dict()
     assert {"settling_time_s", "residual_slosh_m", "peak_slosh_m", "final_position_m", "spill"} <= set(d)
     assert d["spill"] is False and math.isfinite(d["residual_slosh_m"])
     with pytest.raises(ValueError):

@@ -95,7 +95,7 @@ def test_smooth_trajectory_converges_at_second_order():
 def test_closed_loop_trace_drives_the_same_liquid():
     # feed the coupled engine's cart motion back as a prescribed motion: the wall elevation must agree
     r = simulate(RIG, dt_s=0.001, duration_s=3.0)
-    p = simulate(RIG, command=r.x, mode="prescribed", dt_s=0.001, duration_s=3.0)
+    p = simulate_prescribed(RIG, r.x, dt_s=0.001, duration_s=3.0)
     assert p.mode == "prescribed" and p.voltage is None
     err = np.max(np.abs(p.wall_elevation - r.wall_elevation))
     assert err < 2e-3 * np.max(np.abs(r.wall_elevation))

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from sloshshaper.cli import main
 from sloshshaper.rig import preset
 from sloshshaper.shapers import SCurveProfile, Shaper, TrapezoidProfile, make_shaper, shape_profile
-from sloshshaper.simulate import simulate
+from sloshshaper.simulate import simulate, simulate_prescribed, simulate_voltage
 
 TRAP = "trapezoid:distance=0.6,v=0.5,a=2"
 METRICS = ("settling_time_s", "residual_slosh_m", "peak_slosh_m", "final_position_m", "final_error_m",
@@ -77,7 +77,7 @@ def test_zv_shaped_trapezoid_cancels_the_mode_when_the_tank_follows_the_command(
     late = []
     for sh in (None, make_shaper("zv", f, z)):
         r = simulate(rig, sh, command=move)
-        free = simulate(rig, command=np.array(r.x_cmd), mode="prescribed")
+        free = simulate_prescribed(rig, np.array(r.x_cmd), duration_s=6.0)
         end = r.extra["profile"].shaped_move_time_s
         late.append(float(np.abs(free.wall_elevation[r.t >= end + 0.5]).max()))
     assert late[1] < 0.2 * late[0]
@@ -201,9 +201,9 @@ def test_zero_distance_csv_and_agreeing_distance(capsys, tmp_path):
 def test_library_refuses_profile_outside_closed_loop_and_keeps_array_rules():
     rig = preset("thesis-lab")
     move = TrapezoidProfile(0.6, 0.5, 2.0)
-    for mode in ("open-loop", "prescribed"):
+    for entry in (simulate_voltage, simulate_prescribed):
         with pytest.raises(ValueError, match=r"command|profile"):
-            simulate(rig, command=move, mode=mode)
+            entry(rig, move)
     with pytest.raises(ValueError, match="not both"):
         simulate(rig, Shaper([0.5, 0.5], [0.0, 0.2]), command=np.zeros(10))
     with pytest.raises(ValueError, match="shorter than the shaped move"):

@@ -247,7 +247,7 @@ def model_on_run(
     ``mode="closed-loop"`` follows the set-up's command; ``"prescribed"`` drives the
     liquid with the measured cart trace.
     """
-    from sloshshaper.simulate import choose_step, simulate
+    from sloshshaper.simulate import choose_step, simulate, simulate_prescribed, simulate_voltage
 
     rig = setup.rig
     m = rig.modes() if modes is None else modes
@@ -261,13 +261,15 @@ def model_on_run(
     if mode == "prescribed":
         x_grid = np.interp(grid, run.t_s, run.x_m)
         x_grid = x_grid - float(np.interp(0.0, run.t_s, run.x_m))
-        res = simulate(rig, command=x_grid, mode="prescribed", duration_s=duration, dt_s=h, modes=m)
+        res = simulate_prescribed(rig, x_grid, duration_s=duration, dt_s=h, modes=m)
     elif setup.shaper is not None:
         res = simulate(rig, setup.shaper, duration_s=duration, dt_s=h, modes=m)
     elif setup.command_m is not None:
         cmd = np.interp(grid, run.t_s, setup.command_m)
-        res = simulate(rig, command=cmd, duration_s=duration, dt_s=h, modes=m,
-                       mode="open-loop" if setup.open_loop else "closed-loop")
+        if setup.open_loop:
+            res = simulate_voltage(rig, cmd, duration_s=duration, dt_s=h, modes=m)
+        else:
+            res = simulate(rig, command=cmd, duration_s=duration, dt_s=h, modes=m)
     else:
         res = simulate(rig, duration_s=duration, dt_s=h, modes=m)
     t = np.asarray(res.t)

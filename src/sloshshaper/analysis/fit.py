@@ -626,7 +626,7 @@ def synthetic_run(
     True
     """
     from sloshshaper.analysis.compare import tank_fill_m, without_liquid
-    from sloshshaper.simulate import simulate
+    from sloshshaper.simulate import simulate, simulate_voltage
 
     cal = Calibration() if calibration is None else calibration
     if shaper is None and voltage_v is None:
@@ -643,8 +643,8 @@ def synthetic_run(
         fs = check_positive("freq_scale", freq_scale)
         r = r.with_liquid(frequency_scale=r.liquid.frequency_scale * fs)
     if voltage_v is not None:
-        res = simulate(r, command=np.asarray(voltage_v, dtype=float), mode="open-loop",
-                       duration_s=duration_s, dt_s=sample_period_s)
+        res = simulate_voltage(r, np.asarray(voltage_v, dtype=float), duration_s=duration_s,
+                               dt_s=sample_period_s)
     else:
         res = simulate(r, shaper, duration_s=duration_s, dt_s=sample_period_s)
     rng = np.random.default_rng(seed)

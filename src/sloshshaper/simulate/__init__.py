@@ -1,13 +1,23 @@
 """The coupled cart/liquid simulator: compiled batched engine, scipy reference, metrics.
 
-- :func:`simulate` — one move with time series (:class:`SimResult`);
+Entry points by input kind (as python-control separates ``step_response`` /
+``forced_response`` / ``initial_response``):
+
+- :func:`simulate` — closed loop: a shaper's impulse train, a sampled position command
+  or a motion profile; one move with time series (:class:`SimResult`);
+- :func:`simulate_voltage` — open loop: the motor voltage is the input;
+- :func:`simulate_prescribed` — the tank follows a prescribed motion, only the liquid is
+  simulated (:func:`modal_response` for the modal coordinates alone);
 - :func:`simulate_batch` — B candidate shapers, metrics only (:class:`BatchMetrics`);
-- :func:`simulate_reference` — the same equations with scipy's adaptive ``solve_ivp``;
-- :func:`simulate_prescribed` / :func:`modal_response` — the liquid under a given motion.
+- :func:`simulate_reference` — the closed-loop equations with scipy's adaptive ``solve_ivp``.
+
+The time grid and its limits are :mod:`sloshshaper.simulate.grid`.
 """
 
+from sloshshaper.simulate.grid import MAX_STEPS, choose_step, time_grid
 from sloshshaper.simulate.metrics import (
     SETTLING_BAND,
+    MoveMetrics,
     freeboard_margin,
     peak_slosh,
     residual_slosh,
@@ -16,11 +26,13 @@ from sloshshaper.simulate.metrics import (
 from sloshshaper.simulate.prescribed import modal_response, simulate_prescribed
 from sloshshaper.simulate.reference import simulate_reference
 from sloshshaper.simulate.result import BatchMetrics, SimResult
-from sloshshaper.simulate.simulator import choose_step, simulate, simulate_batch, time_grid
+from sloshshaper.simulate.simulator import simulate, simulate_batch, simulate_voltage
 
 __all__ = [
+    "MAX_STEPS",
     "SETTLING_BAND",
     "BatchMetrics",
+    "MoveMetrics",
     "SimResult",
     "choose_step",
     "freeboard_margin",
@@ -32,5 +44,6 @@ __all__ = [
     "simulate_batch",
     "simulate_prescribed",
     "simulate_reference",
+    "simulate_voltage",
     "time_grid",
 ]

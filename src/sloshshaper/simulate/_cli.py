@@ -186,7 +186,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         from sloshshaper.cli import print_json
 
-        d = res.metrics_dict()
+        d = res.to_dict()
         if profile is not None:
             d["profile"] = _profile_dict(args.profile, profile, res)
         print_json(d)

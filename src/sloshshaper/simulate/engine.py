@@ -37,6 +37,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from sloshshaper.simulate.system import CONST, LIN, OPEN, STUCK
+
 __all__ = [
     "KIND_CLOSED",
     "KIND_DISCRETE",
@@ -47,7 +49,6 @@ __all__ = [
     "run_single",
 ]
 
-LIN, CONST, OPEN, STUCK = 0, 1, 2, 3
 KIND_CLOSED, KIND_DISCRETE, KIND_OPEN = 0, 1, 2
 MAX_EVENTS_PER_STEP = 64
 EXIT_CHECK_EVERY = 4  # grid steps between "stuck for good?" tests (a later exit is still exact)

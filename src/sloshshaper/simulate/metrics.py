@@ -22,13 +22,17 @@ Examples
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 __all__ = [
     "MIN_REST_SPEED",
     "SETTLING_BAND",
+    "MoveMetrics",
     "freeboard_margin",
     "is_settled",
+    "move_metrics",
     "peak_slosh",
     "residual_slosh",
     "rest_speed",
@@ -137,3 +141,62 @@ def peak_slosh(nodes: np.ndarray, wall: np.ndarray | None = None, residual_m: fl
 def freeboard_margin(freeboard_m: float, peak_m: float) -> float:
     """Freeboard − peak slosh, m; negative means the liquid spills."""
     return float(freeboard_m - peak_m)
+
+
+@dataclass(frozen=True)
+class MoveMetrics:
+    """The metrics a simulator measures on one move (the rest follow from them and the rig).
+
+    Parameters
+    ----------
+    settling_time_s : float
+        T_s, s.
+    residual_slosh_m : float
+        max |η_wall| for t ≥ T_s, m.
+    peak_slosh_m : float
+        max |η| over all surface nodes and the whole run, m.
+    final_position_m : float
+        Cart position at the end of the run, m.
+    settled : bool
+        Whether the run ends settled (:func:`is_settled`).
+    """
+
+    settling_time_s: float
+    residual_slosh_m: float
+    peak_slosh_m: float
+    final_position_m: float
+    settled: bool
+
+
+def move_metrics(
+    t: np.ndarray, x: np.ndarray, v: np.ndarray, wall: np.ndarray, nodes: np.ndarray, distance_m: float,
+    rest_speed_m_per_s: float, *, stuck: bool = False,
+) -> MoveMetrics:
+    """The metrics of a sampled move (DESIGN.md "Metrics"), as defined in this module.
+
+    Parameters
+    ----------
+    t : (N,) array
+        The uniform grid, s; its last sample is the end of the run.
+    x, v : (N,) arrays
+        Cart position, m, and velocity, m/s.
+    wall : (N,) array
+        Wall elevation, m.
+    nodes : (N, nodes) array
+        Elevation of every surface node, m.
+    distance_m : float
+        The move distance (the settling band is 2 % of it), m.
+    rest_speed_m_per_s : float
+        Speed below which the cart is at rest (:func:`rest_speed`).
+    stuck : bool
+        The cart ended stuck by static friction.
+
+    Returns
+    -------
+    MoveMetrics
+    """
+    ts = settling_time(t, x, distance_m)
+    resid = residual_slosh(wall, x, distance_m)
+    peak = peak_slosh(nodes, wall, resid)
+    settled = is_settled(ts, float(t[-1]), float(v[-1]), rest_speed_m_per_s, stuck=stuck)
+    return MoveMetrics(ts, resid, peak, float(x[-1]), settled)

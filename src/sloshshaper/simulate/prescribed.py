@@ -39,6 +39,7 @@ from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 from sloshshaper.liquid.modes import SloshModes
 from sloshshaper.rig.rig import Rig
 from sloshshaper.simulate import metrics
+from sloshshaper.simulate.grid import MAX_STEPS, check_nodes, choose_step, n_steps, refuse_profile
 from sloshshaper.simulate.result import SimResult
 
 __all__ = ["modal_response", "simulate_prescribed"]
@@ -111,13 +112,39 @@ def simulate_prescribed(
 ) -> SimResult:
     """The liquid's response when the tank follows ``x`` (m, sampled every ``dt_s`` from t = 0, at rest).
 
-    ``duration_s`` defaults to the length of ``x``; if longer, the last position is held.
-    ``dt_s`` defaults to the simulator's step (:func:`~sloshshaper.simulate.choose_step`).
     Metrics are those of DESIGN.md "Metrics" with x(t) as the cart position and
     ``rig.command.distance_m`` as the move distance for the settling band.
-    """
-    from sloshshaper.simulate.simulator import MAX_STEPS, _check_nodes, _nsteps, choose_step
 
+    Parameters
+    ----------
+    rig : Rig
+        The set-up (tank, liquid; ``rig.command.distance_m`` for the settling band).
+    x : array
+        Tank position, m, at t_k = k·dt_s (at least 2 samples).
+    duration_s : float, optional
+        Length of the run, s; defaults to the length of ``x``; if longer, the last position
+        is held.
+    dt_s : float, optional
+        Sample period of ``x``, s; defaults to the simulator's step
+        (:func:`~sloshshaper.simulate.grid.choose_step`).
+    keep_nodes : bool
+        Keep the elevation of every surface node (``node_elevation``).
+    modes : SloshModes, optional
+        Use these modes instead of ``rig.modes()``.
+    interpolation : {"linear", "cubic"}
+        How x moves between samples (see the module docstring).
+
+    Returns
+    -------
+    SimResult
+        ``mode == "prescribed"``, ``x_cmd`` the prescribed x, ``voltage`` None.
+
+    Raises
+    ------
+    SloshshaperError
+        On a bad interpolation, too few or too many samples, or a motion profile.
+    """
+    refuse_profile("x", x, "simulate_prescribed")
     m = rig.modes() if modes is None else modes
     if interpolation not in _INTERP:
         raise SloshshaperError(f"interpolation must be one of {list(_INTERP)}, got {interpolation!r}")
@@ -128,13 +155,13 @@ def simulate_prescribed(
     if xs.size - 1 > MAX_STEPS:
         raise SloshshaperError(f"x has {xs.size} samples; at most {MAX_STEPS + 1} (MAX_STEPS + 1)")
     if duration_s is not None:
-        n = _nsteps(duration_s, h) + 1
+        n = n_steps(duration_s, h) + 1
         if xs.size > n:
             raise SloshshaperError(
                 f"x has {xs.size} samples, more than the {n} of duration_s = {duration_s} s"
             )
         xs = np.concatenate([xs, np.full(n - xs.size, xs[-1])])
-    _check_nodes(xs.size - 1, int(m.surface_x.size))  # every node's series is computed here
+    check_nodes(xs.size - 1, int(m.surface_x.size))  # every node's series is computed here
     t = np.arange(xs.size) * h
     if interpolation == "linear":
         eta = modal_response(m, h, xs, drive="position")
@@ -148,18 +175,13 @@ def simulate_prescribed(
     nodes = eta @ m.shapes
     wall = eta.sum(axis=1)
     X = rig.command.distance_m
-    ts = metrics.settling_time(t, xs, X)
-    res = metrics.residual_slosh(wall, xs, X)
-    peak = metrics.peak_slosh(nodes, wall, res)
-    fb = rig.tank.freeboard
+    measured = metrics.move_metrics(
+        t, xs, v, wall, nodes, X, metrics.rest_speed(rig.friction.stick_velocity_m_per_s)
+    )
     k, _ = metrics.settling_index(xs, X)
-    return SimResult(
+    return SimResult.from_run(
         t=t, x=xs, v=v, x_cmd=xs, voltage=None, wall_elevation=wall,
-        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x,
-        settling_time_s=ts, residual_slosh_m=res, peak_slosh_m=peak, final_position_m=float(xs[-1]),
-        final_error_m=float(xs[-1] - X), freeboard_margin_m=fb - peak, spill=bool(peak >= fb),
-        settled=metrics.is_settled(
-            ts, float(t[-1]), float(v[-1]), metrics.rest_speed(rig.friction.stick_velocity_m_per_s)
-        ), saturation_time_s=0.0, mode="prescribed", dt_s=h, distance_m=X,
+        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x, metrics=measured,
+        distance_m=X, freeboard_m=rig.tank.freeboard, saturation_time_s=0.0, mode="prescribed", dt_s=h,
         extra={"interpolation": interpolation, "settling_index": k},
     )

@@ -12,6 +12,8 @@ Used to validate the engine and as the per-move baseline of ``bench/simulate.py`
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -19,15 +21,191 @@ from sloshshaper._errors import SloshshaperError
 from sloshshaper.liquid.modes import SloshModes
 from sloshshaper.rig.rig import Rig
 from sloshshaper.simulate import metrics
+from sloshshaper.simulate.grid import check_fits, choose_step, n_steps, shaper_arrays
 from sloshshaper.simulate.result import SimResult
 from sloshshaper.simulate.system import CoupledSystem
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from sloshshaper.shapers.shaper import Shaper
 
 __all__ = ["simulate_reference"]
 
 
+class _HybridModel:
+    """The closed-loop equations of one move with its regime flags (stuck, friction sign, saturation).
+
+    ``steps_t`` / ``steps_v``: the command x_d is ``steps_v[k]`` from ``steps_t[k]`` on.
+    """
+
+    def __init__(self, sys_: CoupledSystem, steps_t: np.ndarray, steps_v: np.ndarray) -> None:
+        self.n = sys_.n
+        self.c1, self.c2, self.mass, self.kp, self.vs = sys_.c1, sys_.c2, sys_.mass_kg, sys_.kp, sys_.v_sat
+        self.fc, self.fs, self.vst = sys_.f_coulomb, sys_.f_static, sys_.v_stick
+        self.om, self.ze, self.ga, self.co = sys_.omega, sys_.zeta, sys_.gamma, sys_.coef
+        self.fric = sys_.friction_enabled
+        self.steps_t, self.steps_v = steps_t, steps_v
+        self.stuck, self.sigma, self.sat = False, 0, 0
+
+    def xd(self, t: float) -> float:
+        k = np.searchsorted(self.steps_t, t + 1e-12, side="right") - 1
+        return float(self.steps_v[k]) if k >= 0 else 0.0
+
+    def volt(self, t: float, y: np.ndarray) -> float:
+        return float(np.clip(self.kp * (self.xd(t) - y[0]), -self.vs, self.vs))
+
+    def hold(self, t: float, y: np.ndarray) -> float:
+        """Force the static friction must hold at ẋ = 0: C1·V − Σ c_n η_n, N."""
+        return self.c1 * self.volt(t, y) - float(self.co @ y[2:2 + self.n])
+
+    def sat_state(self, t: float, y: np.ndarray) -> int:
+        e = self.kp * (self.xd(t) - y[0])
+        return 1 if e > self.vs else (-1 if e < -self.vs else 0)
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        n, om, ze = self.n, self.om, self.ze
+        dy = np.empty_like(y)
+        eta = y[2:2 + n]
+        etad = y[2 + n:]
+        if self.stuck:
+            a = 0.0
+            dy[0] = 0.0
+        else:
+            force = self.c1 * self.volt(t, y) - self.c2 * y[1] - self.sigma * self.fc - float(self.co @ eta)
+            a = force / self.mass
+            dy[0] = y[1]
+        dy[1] = a
+        dy[2:2 + n] = etad
+        dy[2 + n:] = -om**2 * eta - 2.0 * ze * om * etad + self.ga * a
+        return dy
+
+    def events(self) -> list[Callable[[float, np.ndarray], float]]:
+        """The terminal events that end the current regime (solve_ivp's, named for :meth:`switch`)."""
+        hold, fs, kp, vs, xd = self.hold, self.fs, self.kp, self.vs, self.xd
+        if self.stuck:
+            def brk(t, y):
+                return abs(hold(t, y)) - fs
+            brk.terminal, brk.direction = True, 1
+            return [brk]
+        evs = []
+        if self.fric:
+            vst = self.vst
+
+            def vzero(t, y):
+                return y[1]
+            vzero.terminal, vzero.direction = True, -self.sigma if self.sigma else 0
+
+            def stick(t, y):
+                return max(abs(y[1]) - vst, (abs(hold(t, y)) - fs) * 1e-3)
+            stick.terminal, stick.direction = True, -1
+            evs += [vzero, stick]
+        if np.isfinite(vs):
+            def sat_hi(t, y):
+                return kp * (xd(t) - y[0]) - vs
+
+            def sat_lo(t, y):
+                return kp * (xd(t) - y[0]) + vs
+            sat_hi.terminal = sat_lo.terminal = True
+            if self.sat == 0:
+                sat_hi.direction, sat_lo.direction = 1, -1
+                evs += [sat_hi, sat_lo]
+            elif self.sat == 1:
+                sat_hi.direction = -1
+                evs.append(sat_hi)
+            else:
+                sat_lo.direction = 1
+                evs.append(sat_lo)
+        return evs
+
+    def switch(self, t: float, y: np.ndarray, hits: frozenset = frozenset()) -> np.ndarray:
+        """Apply the regime transitions at (t, y) after the events ``hits``; the (reset) state."""
+        n, fs = self.n, self.fs
+        vzero_hit, brk_hit, stick_hit = "vzero" in hits, "brk" in hits, "stick" in hits
+        y = y.copy()
+        if vzero_hit:
+            y[1] = 0.0  # the located root of ẋ
+        f = self.hold(t, y)
+        if self.stuck:
+            if abs(f) > fs or brk_hit:
+                self.stuck, self.sigma = False, (1 if f > 0 else -1)
+        elif self.fric:
+            v = y[1]
+            crossed = self.sigma != 0 and (vzero_hit or v * self.sigma < 0.0)
+            if stick_hit or (abs(f) <= fs and (abs(v) <= self.vst or crossed)):
+                y[2 + n:] -= self.ga * v
+                y[1] = 0.0
+                self.stuck = True
+            elif crossed:
+                self.sigma = -self.sigma
+            elif self.sigma == 0:
+                self.sigma = 1 if f > 0 else -1
+        if "sat_hi" in hits:
+            self.sat = 1 if self.sat == 0 else 0
+        elif "sat_lo" in hits:
+            self.sat = -1 if self.sat == 0 else 0
+        else:
+            self.sat = self.sat_state(t, y)
+        return y
+
+
+def _integrate(
+    model: _HybridModel, t_f: float, h: float, rtol: float, atol: float, method: str
+) -> tuple[list[tuple[float, float, object, bool]], int]:
+    """Integrate from rest to ``t_f`` piece by piece; (pieces (t0, t1, dense, stuck), events)."""
+    y = np.zeros(2 + 2 * model.n)
+    pieces: list[tuple[float, float, object, bool]] = []
+    t = 0.0
+    breaks = sorted({float(b) for b in model.steps_t if 0.0 < b < t_f} | {t_f})
+    y = model.switch(0.0, y)
+    if model.fric and not model.stuck and model.sigma == 0:
+        f0 = model.hold(0.0, y)
+        model.sigma = 1 if f0 > 0 else -1
+    events_count = 0
+    while t < t_f - 1e-12:
+        t_end = next(b for b in breaks if b > t + 1e-12)
+        evs = model.events()
+        sol = solve_ivp(model.rhs, (t, t_end), y, method=method, rtol=rtol, atol=atol, events=evs,
+                        dense_output=True, max_step=max(h, 0.05))
+        if sol.status < 0:
+            raise SloshshaperError(f"reference integration failed at t = {t:.6g} s: {sol.message}")
+        t_stop = float(sol.t[-1])
+        pieces.append((t, t_stop, sol.sol, model.stuck))
+        y = sol.y[:, -1].copy()
+        if model.stuck:
+            y[1] = 0.0
+        if sol.status == 1:
+            events_count += 1
+            if events_count > 100000:
+                raise SloshshaperError("reference integration: too many switching events")
+        if t_stop <= t + 1e-15 and sol.status == 1:
+            # an event at the very start: advance a hair to leave it
+            t_stop = t + 1e-12
+        t = t_stop
+        hits = frozenset(
+            e.__name__ for e, te in zip(evs, sol.t_events or [], strict=True) if sol.status == 1 and len(te)
+        )
+        y = model.switch(t, y, hits)
+    return pieces, events_count
+
+
+def _sample(pieces: list[tuple[float, float, object, bool]], t_grid: np.ndarray, dim: int) -> np.ndarray:
+    """The dense output of the pieces on the grid, (N, dim); ẋ = 0 where the cart was stuck."""
+    ys = np.zeros((t_grid.size, dim))
+    j = 0
+    for k, tk in enumerate(t_grid):
+        while j + 1 < len(pieces) and tk >= pieces[j + 1][0]:
+            j += 1
+        a, b, fn, stuck = pieces[j]
+        ys[k] = fn(min(max(tk, a), b))
+        if stuck:
+            ys[k, 1] = 0.0
+    return ys
+
+
 def simulate_reference(
     rig: Rig,
-    shaper: object | None = None,
+    shaper: Shaper | None = None,
     *,
     duration_s: float = 6.0,
     dt_s: float | None = None,
@@ -41,193 +219,75 @@ def simulate_reference(
 
     The shaper's impulse times are rounded to ``rig.command.time_resolution_s`` like the
     engine does; the results are sampled on the engine's grid (``dt_s``).
-    """
-    from sloshshaper.simulate.simulator import _check_fits, _nsteps, _shaper_arrays, choose_step
 
+    Parameters
+    ----------
+    rig : Rig
+        The set-up; its controller must be continuous (no ``sample_period_s``).
+    shaper : Shaper, optional
+        Impulse train of the shaped step; None: the unshaped step.
+    duration_s : float
+        Length of the run, s.
+    dt_s : float, optional
+        The grid the results are sampled on, s (:func:`~sloshshaper.simulate.grid.choose_step`).
+    rtol, atol : float
+        Tolerances of ``solve_ivp``.
+    method : str
+        The ``solve_ivp`` method.
+    modes : SloshModes, optional
+        Use these modes instead of ``rig.modes()``.
+    kp : float, optional
+        Controller gain, V/m, instead of the rig's.
+
+    Returns
+    -------
+    SimResult
+        ``mode == "closed-loop"``; ``extra`` holds rtol, atol and method.
+
+    Raises
+    ------
+    SloshshaperError
+        For a discrete controller, a bad run length, a shaper that does not fit in the run,
+        or a failed integration.
+    """
     if rig.controller.sample_period_s is not None:
         raise SloshshaperError("simulate_reference covers the continuous controller only")
     m = rig.modes() if modes is None else modes
     h = choose_step(rig, m, dt_s)
-    nsteps = _nsteps(duration_s, h)
+    nsteps = n_steps(duration_s, h)
     t_f = nsteps * h
     sys_ = CoupledSystem.from_rig(rig, m, kp=kp)
     X = rig.command.distance_m
     if shaper is None:
         amp, tim = np.array([1.0]), np.array([0.0])
     else:
-        amp, tim = _shaper_arrays(shaper)
+        amp, tim = shaper_arrays(shaper)
     res = rig.command.time_resolution_s
     tim = np.rint(tim / res) * res
-    _check_fits(float(tim.max()), nsteps, h, duration_s)
+    check_fits(float(tim.max()), nsteps, h, duration_s)
     order = np.argsort(tim, kind="stable")
     amp, tim = amp[order], tim[order]
-    steps_t = tim
-    steps_v = np.cumsum(amp) * X
-
-    n = sys_.n
-    c1, c2, mass, kp_, vs = sys_.c1, sys_.c2, sys_.mass_kg, sys_.kp, sys_.v_sat
-    fc, fs, vst = sys_.f_coulomb, sys_.f_static, sys_.v_stick
-    om, ze, ga, co = sys_.omega, sys_.zeta, sys_.gamma, sys_.coef
-    fric = sys_.friction_enabled
-
-    def xd(t: float) -> float:
-        k = np.searchsorted(steps_t, t + 1e-12, side="right") - 1
-        return float(steps_v[k]) if k >= 0 else 0.0
-
-    def volt(t: float, y: np.ndarray) -> float:
-        return float(np.clip(kp_ * (xd(t) - y[0]), -vs, vs))
-
-    def hold(t: float, y: np.ndarray) -> float:
-        return c1 * volt(t, y) - float(co @ y[2:2 + n])
-
-    def sat_state(t: float, y: np.ndarray) -> int:
-        e = kp_ * (xd(t) - y[0])
-        return 1 if e > vs else (-1 if e < -vs else 0)
-
-    state = {"stuck": False, "sigma": 0, "sat": 0}
-
-    def rhs(t: float, y: np.ndarray) -> np.ndarray:
-        dy = np.empty_like(y)
-        eta = y[2:2 + n]
-        etad = y[2 + n:]
-        if state["stuck"]:
-            a = 0.0
-            dy[0] = 0.0
-        else:
-            a = (c1 * volt(t, y) - c2 * y[1] - state["sigma"] * fc - float(co @ eta)) / mass
-            dy[0] = y[1]
-        dy[1] = a
-        dy[2:2 + n] = etad
-        dy[2 + n:] = -om**2 * eta - 2.0 * ze * om * etad + ga * a
-        return dy
-
-    def make_events() -> list:
-        evs = []
-        if state["stuck"]:
-            def brk(t, y):
-                return abs(hold(t, y)) - fs
-            brk.terminal, brk.direction = True, 1
-            evs.append(brk)
-            return evs
-        if fric:
-            def vzero(t, y):
-                return y[1]
-            vzero.terminal, vzero.direction = True, -state["sigma"] if state["sigma"] else 0
-            def stick(t, y):
-                return max(abs(y[1]) - vst, (abs(hold(t, y)) - fs) * 1e-3)
-            stick.terminal, stick.direction = True, -1
-            evs += [vzero, stick]
-        if np.isfinite(vs):
-            def sat_hi(t, y):
-                return kp_ * (xd(t) - y[0]) - vs
-            def sat_lo(t, y):
-                return kp_ * (xd(t) - y[0]) + vs
-            s = state["sat"]
-            sat_hi.terminal = sat_lo.terminal = True
-            if s == 0:
-                sat_hi.direction, sat_lo.direction = 1, -1
-                evs += [sat_hi, sat_lo]
-            elif s == 1:
-                sat_hi.direction = -1
-                evs.append(sat_hi)
-            else:
-                sat_lo.direction = 1
-                evs.append(sat_lo)
-        return evs
-
-    def switch(t: float, y: np.ndarray, hits: frozenset = frozenset()) -> np.ndarray:
-        vzero_hit, brk_hit, stick_hit = "vzero" in hits, "brk" in hits, "stick" in hits
-        y = y.copy()
-        if vzero_hit:
-            y[1] = 0.0  # the located root of ẋ
-        f = hold(t, y)
-        if state["stuck"]:
-            if abs(f) > fs or brk_hit:
-                state["stuck"], state["sigma"] = False, (1 if f > 0 else -1)
-        elif fric:
-            v = y[1]
-            crossed = state["sigma"] != 0 and (vzero_hit or v * state["sigma"] < 0.0)
-            if stick_hit or (abs(f) <= fs and (abs(v) <= vst or crossed)):
-                y[2 + n:] -= ga * v
-                y[1] = 0.0
-                state["stuck"] = True
-            elif crossed:
-                state["sigma"] = -state["sigma"]
-            elif state["sigma"] == 0:
-                state["sigma"] = 1 if f > 0 else -1
-        if "sat_hi" in hits:
-            state["sat"] = 1 if state["sat"] == 0 else 0
-        elif "sat_lo" in hits:
-            state["sat"] = -1 if state["sat"] == 0 else 0
-        else:
-            state["sat"] = sat_state(t, y)
-        return y
-
+    model = _HybridModel(sys_, tim, np.cumsum(amp) * X)
+    pieces, events_count = _integrate(model, t_f, h, rtol, atol, method)
     t_grid = np.arange(nsteps + 1) * h
-    y = np.zeros(2 + 2 * n)
-    pieces: list[tuple[float, float, object]] = []
-    t = 0.0
-    breaks = sorted({float(b) for b in steps_t if 0.0 < b < t_f} | {t_f})
-    y = switch(0.0, y)
-    if fric and not state["stuck"] and state["sigma"] == 0:
-        f0 = hold(0.0, y)
-        state["sigma"] = 1 if f0 > 0 else -1
-    events_count = 0
-    while t < t_f - 1e-12:
-        t_end = next(b for b in breaks if b > t + 1e-12)
-        evs = make_events()
-        sol = solve_ivp(rhs, (t, t_end), y, method=method, rtol=rtol, atol=atol, events=evs,
-                        dense_output=True, max_step=max(h, 0.05))
-        if sol.status < 0:
-            raise SloshshaperError(f"reference integration failed at t = {t:.6g} s: {sol.message}")
-        t_stop = float(sol.t[-1])
-        was_stuck = state["stuck"]
-        pieces.append((t, t_stop, sol.sol, was_stuck))
-        y = sol.y[:, -1].copy()
-        if state["stuck"]:
-            y[1] = 0.0
-        if sol.status == 1:
-            events_count += 1
-            if events_count > 100000:
-                raise SloshshaperError("reference integration: too many switching events")
-        if t_stop <= t + 1e-15 and sol.status == 1:
-            # an event at the very start: advance a hair to leave it
-            t_stop = t + 1e-12
-        t = t_stop
-        hits = frozenset(
-            e.__name__ for e, te in zip(evs, sol.t_events or [], strict=True) if sol.status == 1 and len(te)
-        )
-        y = switch(t, y, hits)
-
-    ys = np.zeros((t_grid.size, 2 + 2 * n))
-    j = 0
-    for k, tk in enumerate(t_grid):
-        while j + 1 < len(pieces) and tk >= pieces[j + 1][0]:
-            j += 1
-        a, b, fn, stuck = pieces[j]
-        ys[k] = fn(min(max(tk, a), b))
-        if stuck:
-            ys[k, 1] = 0.0
+    n = sys_.n
+    ys = _sample(pieces, t_grid, 2 + 2 * n)
     x = ys[:, 0]
     v = ys[:, 1]
     eta = ys[:, 2:2 + n]
     wall = eta.sum(axis=1)
     nodes = eta @ sys_.shapes
-    xcmd = np.array([xd(tk) for tk in t_grid])
+    xcmd = np.array([model.xd(tk) for tk in t_grid])
+    kp_, vs = sys_.kp, sys_.v_sat
     volt_s = np.clip(kp_ * (xcmd - x), -vs, vs)
-    ts = metrics.settling_time(t_grid, x, X)
-    resid = metrics.residual_slosh(wall, x, X)
-    peak = metrics.peak_slosh(nodes, wall, resid)
-    fb = rig.tank.freeboard
+    measured = metrics.move_metrics(
+        t_grid, x, v, wall, nodes, X, metrics.rest_speed(rig.friction.stick_velocity_m_per_s),
+        stuck=bool(model.stuck),
+    )
     sat_time = float(np.count_nonzero(np.abs(kp_ * (xcmd - x))[:-1] > vs) * h)
-    return SimResult(
+    return SimResult.from_run(
         t=t_grid, x=x, v=v, x_cmd=xcmd, voltage=volt_s, wall_elevation=wall, node_elevation=nodes,
-        surface_x=m.surface_x, settling_time_s=ts, residual_slosh_m=resid, peak_slosh_m=peak,
-        final_position_m=float(x[-1]), final_error_m=float(x[-1] - X), freeboard_margin_m=fb - peak,
-        spill=bool(peak >= fb), settled=metrics.is_settled(
-            ts, t_f, float(v[-1]), metrics.rest_speed(rig.friction.stick_velocity_m_per_s),
-            stuck=bool(state["stuck"]),
-        ), saturation_time_s=sat_time,
-        mode="closed-loop", dt_s=h, distance_m=X, impulse_times_s=tim, impulse_amplitudes=amp,
+        surface_x=m.surface_x, metrics=measured, distance_m=X, freeboard_m=rig.tank.freeboard,
+        saturation_time_s=sat_time, mode="closed-loop", dt_s=h, impulse_times_s=tim, impulse_amplitudes=amp,
         switching_events=events_count, extra={"rtol": rtol, "atol": atol, "method": method},
     )

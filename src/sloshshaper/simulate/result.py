@@ -8,11 +8,13 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-__all__ = ["BatchMetrics", "SimResult", "metric_value"]
+from sloshshaper._errors import SloshshaperError
+from sloshshaper.simulate.metrics import MoveMetrics
+
+__all__ = ["METRIC_NAMES", "BatchMetrics", "SimResult", "metric_value"]
 
 
 def _ro(a: np.ndarray | None) -> np.ndarray | None:
@@ -78,13 +80,75 @@ class SimResult:
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _ro(v))
 
+    @classmethod
+    def from_run(
+        cls,
+        *,
+        t: np.ndarray,
+        x: np.ndarray,
+        v: np.ndarray,
+        x_cmd: np.ndarray | None,
+        voltage: np.ndarray | None,
+        wall_elevation: np.ndarray,
+        node_elevation: np.ndarray | None,
+        surface_x: np.ndarray,
+        metrics: MoveMetrics,
+        distance_m: float,
+        freeboard_m: float,
+        saturation_time_s: float,
+        mode: str,
+        dt_s: float,
+        impulse_times_s: np.ndarray | None = None,
+        impulse_amplitudes: np.ndarray | None = None,
+        switching_events: int = 0,
+        extra: dict | None = None,
+    ) -> SimResult:
+        """The result of one run: its series, its measured metrics and the metrics that follow.
+
+        Every simulator builds its result here: the final error (``final_position_m −
+        distance_m``), the freeboard margin (``freeboard_m − peak_slosh_m``) and the spill
+        flag are derived in this one place from ``metrics`` (measured by the compiled engine,
+        or by :func:`sloshshaper.simulate.metrics.move_metrics` on the series).
+
+        Parameters
+        ----------
+        t, x, v, x_cmd, voltage, wall_elevation, node_elevation, surface_x :
+            The series (see the class docstring).
+        metrics : MoveMetrics
+            Settling time, residual and peak slosh, final position, settled.
+        distance_m : float
+            The move distance, m.
+        freeboard_m : float
+            Wall height − fill, m.
+        saturation_time_s, mode, dt_s, impulse_times_s, impulse_amplitudes, switching_events :
+            As the fields.
+        extra : dict, optional
+            Path-specific details (the shaped profile, solver tolerances...).
+
+        Returns
+        -------
+        SimResult
+        """
+        peak = metrics.peak_slosh_m
+        return cls(
+            t=t, x=x, v=v, x_cmd=x_cmd, voltage=voltage, wall_elevation=wall_elevation,
+            node_elevation=node_elevation, surface_x=surface_x,
+            settling_time_s=metrics.settling_time_s, residual_slosh_m=metrics.residual_slosh_m,
+            peak_slosh_m=peak, final_position_m=metrics.final_position_m,
+            final_error_m=metrics.final_position_m - distance_m, freeboard_margin_m=freeboard_m - peak,
+            spill=bool(peak >= freeboard_m), settled=metrics.settled, saturation_time_s=saturation_time_s,
+            mode=mode, dt_s=dt_s, distance_m=distance_m, impulse_times_s=impulse_times_s,
+            impulse_amplitudes=impulse_amplitudes, switching_events=switching_events,
+            extra={} if extra is None else extra,
+        )
+
     @property
     def saturation_fraction(self) -> float:
         """Fraction of the run spent demanding more than the saturation voltage."""
         return float(self.saturation_time_s / self.t[-1]) if self.t[-1] > 0 else 0.0
 
-    def metrics_dict(self) -> dict:
-        """The ``simulate --json`` keys (and a few more), plain JSON types."""
+    def to_dict(self) -> dict:
+        """The metrics as plain JSON types: the ``simulate --json`` keys (no time series)."""
         return {
             "settling_time_s": float(self.settling_time_s),
             "residual_slosh_m": float(self.residual_slosh_m),
@@ -174,29 +238,59 @@ class BatchMetrics:
         """True for candidates that did not settle within the run (``~settled``)."""
         return ~self.settled
 
-    def row(self, b: int) -> dict:
-        """Metrics of candidate b as a plain dict (the ``simulate --json`` keys and more)."""
-        return {
-            "settling_time_s": float(self.settling_time_s[b]),
-            "residual_slosh_m": float(self.residual_slosh_m[b]),
-            "peak_slosh_m": float(self.peak_slosh_m[b]),
-            "final_position_m": float(self.final_position_m[b]),
-            "spill": bool(self.spill[b]),
-            "final_error_m": float(self.final_error_m[b]),
-            "freeboard_margin_m": float(self.freeboard_margin_m[b]),
-            "settled": bool(self.settled[b]),
-            "saturation_time_s": float(self.saturation_time_s[b]),
-        }
+    def to_rows(self) -> list[dict]:
+        """One plain dict per candidate: the metrics of :meth:`SimResult.to_dict`, JSON types.
+
+        Returns
+        -------
+        list of dict
+            Row b holds candidate b's settling time, residual and peak slosh, final
+            position and error, freeboard margin, spill, settled and saturation time.
+        """
+        return [
+            {
+                "settling_time_s": float(self.settling_time_s[b]),
+                "residual_slosh_m": float(self.residual_slosh_m[b]),
+                "peak_slosh_m": float(self.peak_slosh_m[b]),
+                "final_position_m": float(self.final_position_m[b]),
+                "spill": bool(self.spill[b]),
+                "final_error_m": float(self.final_error_m[b]),
+                "freeboard_margin_m": float(self.freeboard_margin_m[b]),
+                "settled": bool(self.settled[b]),
+                "saturation_time_s": float(self.saturation_time_s[b]),
+            }
+            for b in range(len(self))
+        ]
 
 
-def metric_value(res: Any, name: str) -> float:
-    """Metric ``name`` (e.g. ``"residual_slosh_m"``) of a :class:`SimResult`, a metrics mapping,
-    or any result that carries the metric as an attribute or in a ``.metrics`` mapping/object."""
+#: the metric fields of SimResult that metric_value reads
+METRIC_NAMES = (
+    "settling_time_s", "residual_slosh_m", "peak_slosh_m", "final_position_m", "final_error_m",
+    "freeboard_margin_m", "saturation_time_s",
+)
+
+
+def metric_value(res: SimResult | Mapping[str, float], name: str) -> float:
+    """Metric ``name`` (one of :data:`METRIC_NAMES`) of a :class:`SimResult` or a metrics mapping.
+
+    Parameters
+    ----------
+    res : SimResult or Mapping
+        A simulated move, or its metrics by name (e.g. a design's ``metrics``).
+    name : str
+        The metric, e.g. ``"residual_slosh_m"``.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    SloshshaperError
+        When ``name`` is not a metric of a SimResult.
+    """
     if isinstance(res, Mapping):
         return float(res[name])
-    m = getattr(res, "metrics", None)
-    if isinstance(m, Mapping) and name in m:
-        return float(m[name])
-    if m is not None and hasattr(m, name):
-        return float(getattr(m, name))
+    if name not in METRIC_NAMES:
+        raise SloshshaperError(f"metric must be one of {list(METRIC_NAMES)}, got {name!r}")
     return float(getattr(res, name))

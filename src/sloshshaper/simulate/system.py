@@ -1,5 +1,9 @@
 """The coupled cart/liquid equations as piecewise-linear systems (shared by both engines).
 
+The matrix ``A`` and force column ``b`` of each regime are built by the compiled engine
+(:func:`sloshshaper.simulate.engine.build_tables`); tests/test_simulate_engine.py checks
+them against a plain numpy transcription of the equations below.
+
 State vector (``D = 4 + 2n`` entries, n retained modes)::
 
     y = [x, ẋ, η_1..η_n, η̇_1..η̇_n, c, ċ]
@@ -88,44 +92,3 @@ class CoupledSystem:
     @property
     def friction_enabled(self) -> bool:
         return self.f_coulomb > 0.0 or self.f_static > 0.0
-
-    def matrices(self, regime: int, kp: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """(A, b) of ``ẏ = A y + b f`` in ``regime`` (see the module docstring)."""
-        return regime_matrices(
-            regime, self.c1, self.c2, self.mass_kg, self.kp if kp is None else kp,
-            self.omega, self.zeta, self.gamma, self.coef,
-        )
-
-
-def regime_matrices(
-    regime: int, c1: float, c2: float, mass: float, kp: float,
-    omega: np.ndarray, zeta: np.ndarray, gamma: np.ndarray, coef: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """(A, b) of one regime; see :mod:`sloshshaper.simulate.system`."""
-    n = omega.size
-    d = 4 + 2 * n
-    ie, id_, ic, icd = 2, 2 + n, 2 + 2 * n, 3 + 2 * n
-    a = np.zeros((d, d))
-    b = np.zeros(d)
-    a[ic, icd] = 1.0
-    for i in range(n):
-        a[ie + i, id_ + i] = 1.0
-        a[id_ + i, ie + i] = -omega[i] ** 2
-        a[id_ + i, id_ + i] = -2.0 * zeta[i] * omega[i]
-    if regime == STUCK:
-        return a, b
-    kc = {LIN: c1 * kp, CONST: 0.0, OPEN: c1}[regime]
-    kx = c1 * kp if regime == LIN else 0.0
-    # acceleration row: a_cart = (kc c - kx x - c2 v - sum coef eta + f) / M
-    acc = np.zeros(d)
-    acc[0] = -kx / mass
-    acc[1] = -c2 / mass
-    acc[ie:ie + n] = -coef / mass
-    acc[ic] = kc / mass
-    a[0, 1] = 1.0
-    a[1, :] += acc
-    b[1] = 1.0 / mass
-    for i in range(n):
-        a[id_ + i, :] += gamma[i] * acc
-        b[id_ + i] = gamma[i] / mass
-    return a, b
