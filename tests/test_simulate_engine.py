@@ -1,0 +1,87 @@
+"""The compiled engine's regime matrices and propagators against a plain numpy transcription.
+
+``regime_matrices`` below is the oracle: the equations of :mod:`sloshshaper.simulate.system`
+written out with numpy, independent of the numba code in :mod:`sloshshaper.simulate.engine`.
+"""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from sloshshaper.rig import preset
+from sloshshaper.simulate import engine
+from sloshshaper.simulate.simulator import SUBSTEP_LEVELS, _params
+from sloshshaper.simulate.system import CONST, LIN, OPEN, STUCK, CoupledSystem
+
+RIG = preset("thesis-lab")
+
+
+def regime_matrices(
+    regime: int, c1: float, c2: float, mass: float, kp: float,
+    omega: np.ndarray, zeta: np.ndarray, gamma: np.ndarray, coef: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(A, b) of ``ẏ = A y + b f`` in one regime; see :mod:`sloshshaper.simulate.system`."""
+    n = omega.size
+    d = 4 + 2 * n
+    ie, id_, ic, icd = 2, 2 + n, 2 + 2 * n, 3 + 2 * n
+    a = np.zeros((d, d))
+    b = np.zeros(d)
+    a[ic, icd] = 1.0
+    for i in range(n):
+        a[ie + i, id_ + i] = 1.0
+        a[id_ + i, ie + i] = -omega[i] ** 2
+        a[id_ + i, id_ + i] = -2.0 * zeta[i] * omega[i]
+    if regime == STUCK:
+        return a, b
+    kc = {LIN: c1 * kp, CONST: 0.0, OPEN: c1}[regime]
+    kx = c1 * kp if regime == LIN else 0.0
+    # acceleration row: a_cart = (kc c - kx x - c2 v - sum coef eta + f) / M
+    acc = np.zeros(d)
+    acc[0] = -kx / mass
+    acc[1] = -c2 / mass
+    acc[ie:ie + n] = -coef / mass
+    acc[ic] = kc / mass
+    a[0, 1] = 1.0
+    a[1, :] += acc
+    b[1] = 1.0 / mass
+    for i in range(n):
+        a[id_ + i, :] += gamma[i] * acc
+        b[id_ + i] = gamma[i] / mass
+    return a, b
+
+
+def _oracle(sys_: CoupledSystem, regime: int, kp: float) -> tuple[np.ndarray, np.ndarray]:
+    return regime_matrices(
+        regime, sys_.c1, sys_.c2, sys_.mass_kg, kp, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef
+    )
+
+
+@pytest.mark.parametrize("rig", [RIG, RIG.with_fill(0.03).with_controller(kp_v_per_m=40.0)])
+@pytest.mark.parametrize("regime", [LIN, CONST, OPEN, STUCK])
+def test_engine_regime_matrix_is_the_numpy_oracle(rig, regime):
+    sys_ = CoupledSystem.from_rig(rig)
+    a, b = _oracle(sys_, regime, sys_.kp)
+    d = sys_.dim
+    aug = np.zeros((d + 1, d + 1))
+    engine._regime_matrix(regime, _params(sys_, 0.01), sys_.omega, sys_.zeta, sys_.gamma, sys_.coef,
+                          sys_.kp, aug)
+    assert np.array_equal(aug[:d, :d], a)  # the same operations in the same order
+    np.testing.assert_allclose(aug[:d, d], b, rtol=1e-15, atol=0.0)  # γ·(1/M) against γ/M
+    assert not aug[d].any()
+
+
+@pytest.mark.parametrize("regime", [LIN, CONST, OPEN, STUCK])
+def test_engine_propagators_are_the_exponential_of_the_oracle(regime):
+    sys_ = CoupledSystem.from_rig(RIG)
+    h = 0.01
+    prm = _params(sys_, h)
+    phi, g = engine.build_tables(prm, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, SUBSTEP_LEVELS)
+    a, b = _oracle(sys_, regime, sys_.kp)
+    d = sys_.dim
+    aug = np.zeros((d + 1, d + 1))
+    aug[:d, :d] = a
+    aug[:d, d] = b
+    for lev in (0, 3, SUBSTEP_LEVELS):
+        e = expm(aug * h / 2**lev)
+        np.testing.assert_allclose(phi[regime, lev], e[:d, :d], rtol=1e-10, atol=1e-13)
+        np.testing.assert_allclose(g[regime, lev], e[:d, d], rtol=1e-10, atol=1e-13)
