@@ -171,7 +171,22 @@ def _build_tables(prm, omega, zeta, gamma, coef, kp, levels, phi, g):
 
 
 def build_tables(prm, omega, zeta, gamma, coef, levels):
-    """Propagator tables (4, levels+1, D, D) and (4, levels+1, D) for the rig gain prm[P_KP]."""
+    """Propagator tables (4, levels+1, D, D) and (4, levels+1, D) for the rig gain prm[P_KP].
+
+    Parameters
+    ----------
+    prm : (N_PARAMS,) array
+        The parameter vector (P_C1 ... P_H; P_H is the step h).
+    omega, zeta, gamma, coef : (n,) arrays
+        Modal frequencies, rad/s, damping ratios, wall participations and force coefficients, N/m.
+    levels : int
+        Sub-steps h/2**j, j = 0..levels.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``.
+    """
     d = 4 + 2 * omega.size
     phi = np.zeros((4, levels + 1, d, d))
     g = np.zeros((4, levels + 1, d))
@@ -710,7 +725,37 @@ def _batch_kernel(
 
 def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
               cmd_idx, cmd_val, kps, distance):
-    """Metrics of B moves (rows of cmd_idx/cmd_val); returns the (B, N_OUT) output array."""
+    """Metrics of B moves (rows of cmd_idx/cmd_val); returns the (B, N_OUT) output array.
+
+    Parameters
+    ----------
+    kind : int
+        KIND_CLOSED, KIND_DISCRETE or KIND_OPEN.
+    prm : (N_PARAMS,) array
+        The parameter vector (P_C1 ... P_H).
+    phi, g : arrays
+        The tables of :func:`build_tables`.
+    omega, zeta, gamma, coef : (n,) arrays
+        Modal frequencies, rad/s, damping ratios, wall participations and force coefficients, N/m.
+    shapes : (n, nodes) array
+        Mode shapes at the surface nodes.
+    levels : int
+        Dyadic sub-step levels of the tables.
+    nsteps, ctrl_every : int
+        Steps of the run; steps between discrete controller updates.
+    cmd_idx, cmd_val : (B, K) arrays
+        Grid indices and sizes, m, of each candidate's command steps.
+    kps : (B,) array
+        Controller gain per candidate, V/m.
+    distance : float
+        The move distance, m (the settling band).
+
+    Returns
+    -------
+    numpy.ndarray
+        (B, N_OUT): settling time, residual, peak, final position, settled, saturation time,
+        status, exit time, events, stuck.
+    """
     smax = np.abs(shapes).max(axis=1) if shapes.size else np.zeros(omega.size)
     out = np.zeros((cmd_idx.shape[0], N_OUT))
     _batch_kernel(
@@ -723,7 +768,40 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
 
 def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
                cmd_idx, cmd_val, cmd_samples, distance, keep_nodes, early_exit=False):
-    """One move with time series; returns (out, x, v, c, volt, wall, nodes)."""
+    """One move with time series; returns (out, x, v, c, volt, wall, nodes).
+
+    Parameters
+    ----------
+    kind : int
+        KIND_CLOSED, KIND_DISCRETE or KIND_OPEN.
+    prm : (N_PARAMS,) array
+        The parameter vector (P_C1 ... P_H).
+    phi, g : arrays
+        The tables of :func:`build_tables`.
+    omega, zeta, gamma, coef : (n,) arrays
+        Modal frequencies, rad/s, damping ratios, wall participations and force coefficients, N/m.
+    shapes : (n, nodes) array
+        Mode shapes at the surface nodes.
+    levels : int
+        Dyadic sub-step levels of the tables.
+    nsteps, ctrl_every : int
+        Steps of the run; steps between discrete controller updates.
+    cmd_idx, cmd_val : arrays
+        Grid indices and sizes of the command steps (empty with samples).
+    cmd_samples : array
+        The input channel on the grid (empty for steps).
+    distance : float
+        The move distance, m (the settling band).
+    keep_nodes : bool
+        Record every surface node.
+    early_exit : bool
+        Stop integrating once the cart is stuck for good.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``out`` (N_OUT,) as :func:`run_batch`, then the series x, v, c, voltage, wall, nodes.
+    """
     smax = np.abs(shapes).max(axis=1) if shapes.size else np.zeros(omega.size)
     m = shapes.shape[1]
     x = np.zeros(nsteps + 1)

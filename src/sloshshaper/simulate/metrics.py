@@ -49,7 +49,18 @@ MIN_REST_SPEED = 1e-6
 
 
 def rest_speed(stick_velocity_m_per_s: float) -> float:
-    """Speed below which the cart counts as at rest, m/s: the friction stick threshold (≥ 1e-6)."""
+    """Speed below which the cart counts as at rest, m/s: the friction stick threshold (≥ 1e-6).
+
+    Parameters
+    ----------
+    stick_velocity_m_per_s : float
+        The friction model's stick threshold, m/s.
+
+    Returns
+    -------
+    float
+        The rest speed, m/s, at least :data:`MIN_REST_SPEED`.
+    """
     return max(float(stick_velocity_m_per_s), MIN_REST_SPEED)
 
 
@@ -63,6 +74,23 @@ def is_settled(
     still moving at the end has no rest position: a move too long for the run (the cart still
     at its voltage limit) would otherwise look "settled at 0 s" whenever 2 % of the distance
     exceeds the way it travelled.
+
+    Parameters
+    ----------
+    settling_time_s : float
+        T_s, s.
+    duration_s : float
+        Length of the run, s.
+    final_speed_m_per_s : float
+        Cart speed at the end of the run, m/s.
+    rest_speed_m_per_s : float
+        Speed below which the cart is at rest (:func:`rest_speed`), m/s.
+    stuck : bool
+        The cart ended stuck by static friction (then it is settled).
+
+    Returns
+    -------
+    bool
     """
     if stuck:
         return True
@@ -72,7 +100,17 @@ def is_settled(
 def settling_index(x: np.ndarray, distance_m: float) -> tuple[int, float]:
     """(k, frac): the cart last leaves the band between samples k and k+1 at fraction frac.
 
-    ``k = -1`` when it never leaves the band.
+    Parameters
+    ----------
+    x : (N,) array
+        Cart position, m; its last sample is the final rest position.
+    distance_m : float
+        The move distance, m (the band is :data:`SETTLING_BAND` of it).
+
+    Returns
+    -------
+    tuple of (int, float)
+        ``k = -1`` when it never leaves the band.
     """
     x = np.asarray(x, dtype=float)
     tol = SETTLING_BAND * abs(distance_m)
@@ -87,7 +125,22 @@ def settling_index(x: np.ndarray, distance_m: float) -> tuple[int, float]:
 
 
 def settling_time(t: np.ndarray, x: np.ndarray, distance_m: float) -> float:
-    """T_s, s, on a uniform grid ``t`` (see the module docstring)."""
+    """T_s, s, on a uniform grid ``t`` (see the module docstring).
+
+    Parameters
+    ----------
+    t : (N,) array
+        The grid, s.
+    x : (N,) array
+        Cart position, m.
+    distance_m : float
+        The move distance, m.
+
+    Returns
+    -------
+    float
+        The settling time, s (``t[0]`` when the cart never leaves the band).
+    """
     k, frac = settling_index(x, distance_m)
     if k < 0:
         return float(t[0])
@@ -102,6 +155,16 @@ def sampled_max(w: np.ndarray) -> float:
     (the vertex lies O(h²) from the true maximum, where the slope is zero), against O(h²)
     for the plain sampled maximum (tests/test_simulate_metrics.py fits both rates), so the
     metric hardly depends on the step.
+
+    Parameters
+    ----------
+    w : (N,) array
+        The samples.
+
+    Returns
+    -------
+    float
+        The refined maximum of |w| (0 for no samples).
     """
     w = np.asarray(w, dtype=float)
     best = float(np.max(np.abs(w))) if w.size else 0.0
@@ -117,7 +180,22 @@ def sampled_max(w: np.ndarray) -> float:
 
 
 def residual_slosh(wall: np.ndarray, x: np.ndarray, distance_m: float) -> float:
-    """max |η_wall| for t ≥ T_s, m (the wall elevation at T_s interpolated, maxima refined)."""
+    """max |η_wall| for t ≥ T_s, m (the wall elevation at T_s interpolated, maxima refined).
+
+    Parameters
+    ----------
+    wall : (N,) array
+        Wall elevation, m.
+    x : (N,) array
+        Cart position, m (for T_s).
+    distance_m : float
+        The move distance, m.
+
+    Returns
+    -------
+    float
+        The residual slosh, m.
+    """
     wall = np.asarray(wall, dtype=float)
     k, frac = settling_index(x, distance_m)
     if k < 0:
@@ -131,6 +209,20 @@ def peak_slosh(nodes: np.ndarray, wall: np.ndarray | None = None, residual_m: fl
 
     With ``wall`` (the wall node's series, node 0) its maxima are refined as in
     :func:`sampled_max`, and the peak is never below ``residual_m``.
+
+    Parameters
+    ----------
+    nodes : (N, nodes) array
+        Elevation of every surface node, m.
+    wall : (N,) array, optional
+        The wall node's series, m.
+    residual_m : float
+        The residual slosh, m (a lower bound of the peak).
+
+    Returns
+    -------
+    float
+        The peak slosh, m.
     """
     p = float(np.max(np.abs(nodes)))
     if wall is not None:
@@ -139,7 +231,20 @@ def peak_slosh(nodes: np.ndarray, wall: np.ndarray | None = None, residual_m: fl
 
 
 def freeboard_margin(freeboard_m: float, peak_m: float) -> float:
-    """Freeboard − peak slosh, m; negative means the liquid spills."""
+    """Freeboard − peak slosh, m; negative means the liquid spills.
+
+    Parameters
+    ----------
+    freeboard_m : float
+        Wall height − fill, m.
+    peak_m : float
+        Peak slosh, m.
+
+    Returns
+    -------
+    float
+        The margin, m.
+    """
     return float(freeboard_m - peak_m)
 
 

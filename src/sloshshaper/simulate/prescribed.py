@@ -71,6 +71,27 @@ def modal_response(
     ``drive="acceleration"``: ``signal`` is the tank acceleration a(t_k), m/s² (piecewise
     linear). ``drive="position"``: ``signal`` is x(t_k), m (piecewise linear; velocity
     jumps at the samples are impulses). Exact for the interpolated signal.
+
+    Parameters
+    ----------
+    modes : SloshModes
+        The liquid's modes.
+    dt_s : float
+        Sample period of ``signal``, s.
+    signal : (N,) array
+        Tank acceleration, m/s², or position, m, from t = 0.
+    drive : {"acceleration", "position"}
+        What ``signal`` is.
+
+    Returns
+    -------
+    numpy.ndarray
+        (N, n) modal coordinates, m.
+
+    Raises
+    ------
+    SloshshaperError
+        On a bad ``drive``, step or signal.
     """
     h = check_positive("dt_s", dt_s, "s")
     s = as_float_array("signal", signal)

@@ -148,7 +148,14 @@ class SimResult:
         return float(self.saturation_time_s / self.t[-1]) if self.t[-1] > 0 else 0.0
 
     def to_dict(self) -> dict:
-        """The metrics as plain JSON types: the ``simulate --json`` keys (no time series)."""
+        """The metrics as plain JSON types: the ``simulate --json`` keys (no time series).
+
+        Returns
+        -------
+        dict
+            Settling time, residual and peak slosh, final position and error, freeboard
+            margin, spill, settled, saturation time, mode and step.
+        """
         return {
             "settling_time_s": float(self.settling_time_s),
             "residual_slosh_m": float(self.residual_slosh_m),
@@ -168,6 +175,11 @@ class SimResult:
 
         Columns that do not exist for the mode (x_cmd_m in open loop, voltage_V in
         prescribed motion) are left out rather than filled with placeholders.
+
+        Returns
+        -------
+        str
+            The header line and one line per grid point.
         """
         cols = [("t_s", self.t), ("x_m", self.x), ("v_m_per_s", self.v)]
         if self.x_cmd is not None:
@@ -182,7 +194,18 @@ class SimResult:
         return buf.getvalue()
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """Write :meth:`csv_text` to ``path`` atomically."""
+        """Write :meth:`csv_text` to ``path`` atomically.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The CSV file.
+
+        Returns
+        -------
+        pathlib.Path
+            The file written.
+        """
         from sloshshaper._files import write_text
 
         return write_text(path, self.csv_text())

@@ -44,7 +44,29 @@ N_REGIMES = 4
 
 @dataclass(frozen=True)
 class CoupledSystem:
-    """Numbers of the coupled model for one rig at one fill (SI units)."""
+    """Numbers of the coupled model for one rig at one fill (SI units), as the engines read them.
+
+    Parameters
+    ----------
+    c1, c2 : float
+        Motor force constants, N/V and N·s/m.
+    mass_kg : float
+        Cart plus impulsive liquid mass.
+    kp : float
+        Controller gain, V/m.
+    v_sat : float
+        Saturation voltage, V (inf: none).
+    f_coulomb, f_static : float
+        Coulomb and static friction forces, N.
+    v_stick : float
+        Stick threshold, m/s.
+    omega, zeta, gamma, coef : (n,) arrays
+        Modal frequencies, rad/s, damping ratios, wall participations, force coefficients, N/m.
+    shapes : (n, m) array
+        Mode shapes at the surface nodes.
+    modes : SloshModes
+        The modes these came from.
+    """
 
     c1: float          # N/V
     c2: float          # N·s/m
@@ -63,6 +85,21 @@ class CoupledSystem:
 
     @classmethod
     def from_rig(cls, rig: Rig, modes: SloshModes | None = None, kp: float | None = None) -> CoupledSystem:
+        """The numbers of ``rig`` (with ``modes`` instead of ``rig.modes()``, ``kp`` instead of its gain).
+
+        Parameters
+        ----------
+        rig : Rig
+            The set-up.
+        modes : SloshModes, optional
+            The liquid's modes; default ``rig.modes()``.
+        kp : float, optional
+            Controller gain, V/m; default the rig's.
+
+        Returns
+        -------
+        CoupledSystem
+        """
         m = rig.modes() if modes is None else modes
         return cls(
             c1=rig.motor.c1_n_per_v,
