@@ -80,9 +80,9 @@ def test_step_cap_in_the_library_every_path(monkeypatch: pytest.MonkeyPatch) -> 
     from sloshshaper._errors import SloshshaperError
     from sloshshaper.rig import preset
     from sloshshaper.simulate import simulate, simulate_batch
+    from sloshshaper.simulate.grid import MAX_STEPS, n_steps
     from sloshshaper.simulate.prescribed import simulate_prescribed
     from sloshshaper.simulate.reference import simulate_reference
-    from sloshshaper.simulate.grid import MAX_STEPS, n_steps
 
     rig = preset("thesis-lab")
     assert n_steps(MAX_STEPS * 0.01, 0.01) == MAX_STEPS  # the limit itself is accepted
