@@ -109,9 +109,9 @@ class Curve:
 class Section:
     """One numbered section of the report.
 
-    ``status`` is ``"ok"``, ``"unavailable"`` (a capability it needs is not in this
-    build; ``notes`` say which — never numbers made up in its place) or ``"error"``
-    (it raised; ``notes`` hold the message).
+    ``status`` is ``"ok"``, ``"unavailable"`` (not computed in this run: the section
+    was left out; ``notes`` say so — never numbers made up in its place) or ``"error"``
+    (it, or a shared design it needs, raised; ``notes`` hold the message).
     """
 
     number: int

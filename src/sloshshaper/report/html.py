@@ -124,7 +124,7 @@ def _section(s: Section, i: int) -> str:
     base = f"/sections/{i}"
     vbase = f"{base}/values"
     vals = dict(s.values)
-    badge = {"ok": "computed", "unavailable": "not available yet", "error": "failed"}[s.status]
+    badge = {"ok": "computed", "unavailable": "skipped", "error": "failed"}[s.status]
     parts = [
         f'<section class="report-section" id="s{s.number}">',
         f'<h2><span class="ref">{s.number}</span>&nbsp; {_refs(html.escape(s.title))}'
@@ -135,9 +135,7 @@ def _section(s: Section, i: int) -> str:
         lead = (
             "This section failed while it was computed; nothing below is a result:"
             if s.status == "error"
-            else "Not computed in this run — a capability it needs is not available yet in this build, or "
-            "the "
-            "section was left out; it shows no numbers in their place:"
+            else "Not computed in this run — the section was left out; it shows no numbers in their place:"
         )
         notes = "".join(f"<li>{_span(f'{base}/notes/{k}', n)}</li>" for k, n in enumerate(s.notes))
         parts.append(f'<div class="notice {kind}"><strong>{lead}</strong><ul>{notes}</ul></div>')
@@ -179,7 +177,7 @@ def render_html(data: ReportData) -> str:
     meta = data.meta
     toc = "".join(
         f'<li><a href="#s{s.number}">{_refs(html.escape(s.title))}</a>'
-        f"{'' if s.status == 'ok' else ' — not available yet' if s.status == 'unavailable' else ' — failed'}"
+        f"{'' if s.status == 'ok' else ' — skipped' if s.status == 'unavailable' else ' — failed'}"
         "</li>"
         for s in data.sections
     )

@@ -1,0 +1,258 @@
+"""What every section uses: the move names, the prose writer, summary rows and small wording helpers.
+
+A section is two steps: ``compute`` returns a frozen values object, ``prose`` words it into a
+frozen :class:`Prose` (paragraphs, values, figures, tables, curves) with a :class:`ProseWriter`,
+a scratch pad local to that one step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from sloshshaper.report.data import Curve, Figure, Table
+
+if TYPE_CHECKING:
+    from sloshshaper.design.result import DesignResult
+    from sloshshaper.report.sections.inputs import SectionInput
+    from sloshshaper.rig import Rig
+    from sloshshaper.shapers.shaper import Shaper
+    from sloshshaper.simulate.result import SimResult
+
+__all__ = [
+    "NAME_DL",
+    "NAME_LINEAR",
+    "NAME_UNSHAPED",
+    "NAME_ZV",
+    "NAME_ZVD",
+    "Prose",
+    "ProseWriter",
+    "SectionSpec",
+    "SummaryRow",
+    "analytic_marks",
+    "impulses_text",
+    "merged_note",
+    "series_rows",
+    "summary_row",
+    "terms_table",
+    "weight",
+]
+
+NAME_UNSHAPED = "unshaped"
+NAME_LINEAR = "linear ZV (closed-form)"
+NAME_ZV = "ZV (enumeration)"
+NAME_ZVD = "ZVD (GA)"
+NAME_DL = "DL (GA)"
+
+
+@dataclass(frozen=True)
+class SummaryRow:
+    """One move in the report's summary table (millimetres and seconds, as shown)."""
+
+    name: str
+    impulses: int
+    residual_mm: float
+    percent: float
+    peak_mm: float
+    settling_time_s: float
+    added_s: float
+    worst_mm: float | None
+    note: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The row as the summary figure reads it."""
+        return {
+            "name": self.name,
+            "impulses": self.impulses,
+            "residual_mm": self.residual_mm,
+            "percent": self.percent,
+            "peak_mm": self.peak_mm,
+            "settling_time_s": self.settling_time_s,
+            "added_s": self.added_s,
+            "worst_mm": self.worst_mm,
+            "note": self.note,
+        }
+
+
+def summary_row(
+    name: str,
+    *,
+    residual_m: float,
+    peak_m: float,
+    settling_time_s: float,
+    unshaped: SimResult,
+    shaper: Shaper | None,
+    worst_m: float | None = None,
+    note: str = "",
+) -> SummaryRow:
+    """A summary row of a move at the rig's fill, relative to the unshaped move ``unshaped``."""
+    residual_m, settling_time_s = float(residual_m), float(settling_time_s)
+    un_residual_m, un_settling_s = float(unshaped.residual_slosh_m), float(unshaped.settling_time_s)
+    return SummaryRow(
+        name=name,
+        impulses=1 if shaper is None else len(shaper),
+        residual_mm=1e3 * residual_m,
+        percent=100.0 * residual_m / un_residual_m,
+        peak_mm=1e3 * float(peak_m),
+        settling_time_s=settling_time_s,
+        added_s=round(settling_time_s - un_settling_s, 9) + 0.0,
+        worst_mm=None if worst_m is None else 1e3 * worst_m,
+        note=note,
+    )
+
+
+def run_summary_row(
+    name: str, run: SimResult, unshaped: SimResult, shaper: Shaper | None, worst_m: float | None = None
+) -> SummaryRow:
+    """:func:`summary_row` of a simulated move."""
+    return summary_row(
+        name,
+        residual_m=run.residual_slosh_m,
+        peak_m=run.peak_slosh_m,
+        settling_time_s=run.settling_time_s,
+        unshaped=unshaped,
+        shaper=shaper,
+        worst_m=worst_m,
+    )
+
+
+@dataclass(frozen=True)
+class Prose:
+    """The worded section: what :class:`~sloshshaper.report.data.Section` shows."""
+
+    paragraphs: tuple[str, ...] = ()
+    values: Mapping[str, Any] = field(default_factory=dict)
+    figures: tuple[Figure, ...] = ()
+    tables: tuple[Table, ...] = ()
+    curves: tuple[Curve, ...] = ()
+    gif: bytes | None = field(default=None, repr=False)
+    gif_caption: str = ""
+
+
+class ProseWriter:
+    """Scratch pad of one prose step; :meth:`done` freezes it into a :class:`Prose`."""
+
+    def __init__(self, figure_dpi: int) -> None:
+        self._dpi = figure_dpi
+        self._paragraphs: list[str] = []
+        self._values: dict[str, Any] = {}
+        self._figures: list[Figure] = []
+        self._tables: list[Table] = []
+        self._curves: list[Curve] = []
+        self._gif: bytes | None = None
+        self._gif_caption = ""
+
+    def p(self, text: str, **values: Any) -> None:
+        """A paragraph; ``{key:spec}`` in ``text`` refers to ``values``."""
+        self._values.update(values)
+        self._paragraphs.append(text)
+
+    def v(self, **values: Any) -> None:
+        """Values the texts refer to."""
+        self._values.update(values)
+
+    def fig(self, key: str, figure: Any, caption: str, *, wide: bool = False, **values: Any) -> None:
+        """Embed the matplotlib Figure ``figure`` as a PNG (the figure is closed)."""
+        import sloshshaper.plotting.report as plotting_report
+
+        self._values.update(values)
+        png = plotting_report.figure_png(figure, dpi=self._dpi)
+        self._figures.append(Figure(key, caption, png, wide=wide))
+
+    def table(
+        self,
+        key: str,
+        caption: str,
+        columns: tuple[str, ...],
+        rows: Sequence[tuple[Any, ...]],
+        formats: tuple[str, ...],
+    ) -> None:
+        """A table; ``formats`` has one format spec per column."""
+        self._tables.append(Table(key, caption, columns, tuple(rows), formats))
+
+    def curve(self, key: str, header: Sequence[str], rows: Any) -> None:
+        """Data of a plotted curve set, written to ``csv/<key>.csv``."""
+        self._curves.append(Curve(key, tuple(header), tuple(tuple(float(v) for v in r) for r in rows)))
+
+    def animation(self, gif: bytes, caption: str) -> None:
+        """The section's animated GIF."""
+        self._gif, self._gif_caption = gif, caption
+
+    def done(self) -> Prose:
+        """The frozen prose."""
+        return Prose(
+            paragraphs=tuple(self._paragraphs),
+            values=dict(self._values),
+            figures=tuple(self._figures),
+            tables=tuple(self._tables),
+            curves=tuple(self._curves),
+            gif=self._gif,
+            gif_caption=self._gif_caption,
+        )
+
+
+@dataclass(frozen=True)
+class SectionSpec:
+    """A numbered section: its needs among the shared designs, its compute and its prose step."""
+
+    number: int
+    key: str
+    title: str
+    needs: frozenset[str]
+    compute: Callable[[SectionInput], Any]
+    prose: Callable[[Any, SectionInput], Prose]
+
+
+# ---------------------------------------------------------------------------- wording helpers
+def series_rows(results: Mapping[str, SimResult]) -> tuple[list[str], list[list[float]]]:
+    """CSV header and rows of the time series of several moves on the first one's time grid."""
+    names = list(results)
+    t = np.asarray(results[names[0]].t, dtype=float)
+    header = ["t_s"]
+    cols = [t]
+    for n in names:
+        r = results[n]
+        key = "".join(ch if ch.isalnum() else "_" for ch in n.lower()).strip("_")
+        series = (("x", "m", r.x), ("x_cmd", "m", r.x_cmd), ("voltage", "v", r.voltage))
+        for attr, unit, y in (*series, ("wall_elevation", "m", r.wall_elevation)):
+            header.append(f"{key}_{attr}_{unit}")
+            cols.append(np.interp(t, np.asarray(r.t, dtype=float), np.asarray(y, dtype=float)))
+    step = max(1, t.size // 1500)
+    return header, np.column_stack(cols)[::step].tolist()
+
+
+def analytic_marks(rig: Rig, fill_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Analytic frequencies of the first four modes (Hz) and which of them lateral motion excites."""
+    from sloshshaper.liquid.analytic import rectangular_frequencies_hz
+
+    h = float(rig.tank.fill) if fill_m is None else fill_m
+    f = rectangular_frequencies_hz(float(rig.tank.length), h, 4)
+    return f, np.arange(1, f.size + 1) % 2 == 1
+
+
+def impulses_text(shaper: Shaper) -> str:
+    """``"0.241 @ 0.00 s, 0.759 @ 0.14 s"``: the impulses of a shaper as shown in the report."""
+    return ", ".join(f"{a:.3f} @ {t:.2f} s" for a, t in zip(shaper.amplitudes, shaper.times, strict=True))
+
+
+def merged_note(shaper: Shaper, designed: int) -> str:
+    """A note when impulses of a ``designed``-impulse shaper met on the controller grid."""
+    if len(shaper) < designed:
+        return " (impulses that met on the controller grid are merged into one)"
+    return ""
+
+
+def terms_table(s: ProseWriter, key: str, caption: str, r: DesignResult) -> None:
+    """The objective of a design broken into its terms."""
+    rows = [(name, t["weight"], t["value"], t["contribution"]) for name, t in r.terms.items()]
+    rows.append(("total (the objective)", None, None, float(r.objective)))
+    s.table(key, caption, ("term", "weight", "value", "contribution"), rows, ("v", ".3g", ".4g", ".4g"))
+
+
+def weight(r: DesignResult, i: int) -> float | None:
+    """Weight of the ``i``-th objective term of a design (None when it has fewer terms)."""
+    w = [t["weight"] for t in r.terms.values()]
+    return float(w[i]) if i < len(w) else None

@@ -1,0 +1,195 @@
+"""Section 1: the rig and the tank; FE frequencies vs analytic (thesis table 2-1); mode velocity fields."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from sloshshaper.report.sections.common import Prose, ProseWriter, SectionSpec, SummaryRow
+from sloshshaper.report.sections.thesis import THESIS
+
+if TYPE_CHECKING:
+    from sloshshaper.liquid import SloshModes, VelocityField
+    from sloshshaper.report.sections.inputs import SectionInput
+
+__all__ = ["SECTION", "RigValues", "compute", "prose"]
+
+PER_ROW = 3  # three parameter/value pairs per table row keep the rig table short
+
+
+@dataclass(frozen=True)
+class RigValues:
+    """The rig's parameters, the FE and analytic frequencies and the modes the simulator keeps."""
+
+    rig_rows: tuple[tuple[Any, ...], ...]
+    mesh: tuple[int, ...]
+    fe: SloshModes
+    fe_hz: np.ndarray
+    fe_excited: np.ndarray
+    analytic_hz: np.ndarray
+    kept: SloshModes
+    fields: tuple[VelocityField, ...]
+    summary: tuple[SummaryRow, ...] = ()
+
+
+def _rig_rows(rig_dict: Mapping[str, Any]) -> tuple[tuple[Any, ...], ...]:
+    rows = []
+    for comp, fields in rig_dict.items():
+        if not isinstance(fields, Mapping):
+            continue
+        for k, val in fields.items():
+            if isinstance(val, list | tuple):
+                val = " × ".join(str(x) for x in val)
+            rows.append((f"{comp}.{k}", val))
+    rows += [("", "")] * (-len(rows) % PER_ROW)
+    return tuple(
+        tuple(x for pair in rows[i : i + PER_ROW] for x in pair) for i in range(0, len(rows), PER_ROW)
+    )
+
+
+def compute(inp: SectionInput) -> RigValues:
+    """FE (full spectrum, first five) and analytic frequencies, kept modes, velocity fields."""
+    from sloshshaper.liquid import cached_fe_model, liquid_modes
+    from sloshshaper.liquid.analytic import rectangular_frequencies_hz
+
+    rig = inp.rig
+    mesh = tuple(rig.liquid.mesh)
+    L, B, h = float(rig.tank.length), float(rig.tank.width), float(rig.tank.fill)
+    fe = liquid_modes((L, B, h), model="fe", mesh=mesh, full=True)
+    model = cached_fe_model(L, B, h, mesh)
+    return RigValues(
+        rig_rows=_rig_rows(rig.to_dict()),
+        mesh=mesh,
+        fe=fe,
+        fe_hz=np.asarray(fe.frequencies_hz, dtype=float)[:5],
+        fe_excited=np.asarray(fe.excited, dtype=bool)[:5],
+        analytic_hz=rectangular_frequencies_hz(L, h, 5),
+        kept=rig.modes(),
+        fields=tuple(model.velocity_field(k) for k in (1, 2, 3)),
+    )
+
+
+def _frequency_table(v: RigValues, inp: SectionInput, s: ProseWriter) -> None:
+    f_fe, exc, f_an = v.fe_hz, v.fe_excited, v.analytic_hz
+    rows = []
+    for i in range(5):
+        thesis_p = THESIS["table_2_1_present_hz"][i] if inp.is_thesis_lab else None
+        thesis_a = THESIS["table_2_1_analytical_hz"][i] if inp.is_thesis_lab else None
+        rows.append(
+            (
+                i + 1,
+                "yes" if exc[i] else "no",
+                float(f_fe[i]),
+                float(f_an[i]),
+                100.0 * (f_fe[i] - f_an[i]) / f_an[i],
+                thesis_p,
+                thesis_a,
+            )
+        )
+    s.v(mesh_nx=v.mesh[0], mesh_ny=v.mesh[1])
+    s.table(
+        "table-2-1",
+        "Slosh frequencies in the fixed tank, form of thesis [[table 2-1]] (FE mesh {mesh_nx} × {mesh_ny})",
+        (
+            "mode",
+            "excited by lateral motion",
+            "FE [Hz]",
+            "analytic, [[eq. 2-7]] [Hz]",
+            "FE − analytic [%]",
+            "thesis FE [Hz]",
+            "thesis analytic [Hz]",
+        ),
+        rows,
+        ("d", "", ".4f", ".4f", "+.2f", ".4f", ".4f"),
+    )
+    s.curve(
+        "table_2_1_frequencies",
+        ["mode", "excited", "fe_hz", "analytic_hz"],
+        [(i + 1, float(exc[i]), f_fe[i], f_an[i]) for i in range(5)],
+    )
+
+
+def prose(v: RigValues, inp: SectionInput) -> Prose:
+    """The rig paragraph, table 2-1, the kept modes, the rig parameters and Fig. 2-5."""
+    from sloshshaper.plotting.liquid import modes_figure
+
+    rig = inp.rig
+    s = ProseWriter(inp.settings.figure_dpi)
+    s.p(
+        "The cart carries an open rectangular tank of {length_mm:.0f} mm along the motion, "
+        "{width_mm:.0f} mm across and {wall_mm:.0f} mm high, filled to {fill_mm:.0f} mm of water "
+        "({liquid_kg:.3g} kg); the cart itself is {cart_kg:.3g} kg. A DC motor under proportional position "
+        "control (Kp = {kp:.3g} V/m, saturated at ±{vsat:.3g} V) moves it {distance_m:.3g} m. Coulomb and "
+        "static friction act on the cart and the liquid pushes back on it ([[§2.2]], [[§2.4]], "
+        "[[Appendix A]] of the thesis).",
+        length_mm=float(rig.tank.length) * 1e3,
+        width_mm=float(rig.tank.width) * 1e3,
+        wall_mm=float(rig.tank.wall_height) * 1e3,
+        fill_mm=float(rig.tank.fill) * 1e3,
+        liquid_kg=rig.liquid_mass_kg,
+        cart_kg=rig.cart.mass_kg,
+        kp=rig.controller.kp_v_per_m,
+        vsat=rig.controller.saturation_v,
+        distance_m=rig.command.distance_m,
+    )
+    _frequency_table(v, inp, s)
+    kept = v.kept
+    kf = np.asarray(kept.frequencies_hz, dtype=float)
+    s.p(
+        "The simulator keeps the {n_kept} modes that lateral motion excites up to {fmax_hz:.3g} Hz "
+        "(the first at {f1_hz:.4f} Hz with damping ratio {zeta1:.4f} from ζ_K = {zeta_k:.4g} s, "
+        "[[eq. 2-19]]); "
+        "the masses of the dropped modes ride rigidly with the tank. Sloshing masses add up with the "
+        "impulsive mass to the liquid mass: {imp_kg:.4g} kg impulsive + {slosh_kg:.4g} kg sloshing.",
+        n_kept=int(kf.size),
+        fmax_hz=float(rig.liquid.max_frequency_hz),
+        f1_hz=float(kf[0]),
+        zeta1=float(kept.damping_ratios[0]),
+        zeta_k=float(rig.liquid.zeta_k_s or 0.0),
+        imp_kg=float(kept.impulsive_mass),
+        slosh_kg=float(np.sum(kept.sloshing_masses)),
+    )
+    s.table(
+        "kept-modes",
+        "Modes in the simulation",
+        ("mode", "frequency [Hz]", "damping ratio [-]", "sloshing mass [kg]", "wall participation [-]"),
+        [
+            (
+                i + 1,
+                float(kf[i]),
+                float(kept.damping_ratios[i]),
+                float(kept.sloshing_masses[i]),
+                float(kept.wall_participation[i]),
+            )
+            for i in range(kf.size)
+        ],
+        ("d", ".4f", ".4f", ".4g", ".4f"),
+    )
+    s.table(
+        "rig",
+        "Rig parameters (the TOML layout; SI units in the names)",
+        ("parameter", "value") * PER_ROW,
+        list(v.rig_rows),
+        ("v", "v") * PER_ROW,
+    )
+    s.fig(
+        "fig-2-5-velocity-fields",
+        modes_figure(v.fe, list(v.fields)),
+        "Free-surface mode shapes and the liquid velocity field of the first three modes "
+        "(thesis [[Fig. 2-5]]); the arrows are tangent to the walls and the bottom, as the boundary "
+        "conditions require. Only the odd modes are excited by lateral motion.",
+    )
+    return s.done()
+
+
+SECTION = SectionSpec(
+    number=1,
+    key="rig",
+    title="The rig and the tank; FE vs analytic frequencies; mode velocity fields",
+    needs=frozenset(),
+    compute=compute,
+    prose=prose,
+)

@@ -1,0 +1,266 @@
+"""Section 4: the ZVD shaper by genetic algorithm — robustness to the fill (thesis §4.4, Fig. 4-12).
+
+With a table in the form of thesis table 4-1 and the moves at the design fill (Fig. 4-18).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from sloshshaper.report.sections.common import (
+    NAME_UNSHAPED,
+    NAME_ZV,
+    NAME_ZVD,
+    Prose,
+    ProseWriter,
+    SectionSpec,
+    SummaryRow,
+    impulses_text,
+    merged_note,
+    series_rows,
+    summary_row,
+    terms_table,
+    weight,
+)
+from sloshshaper.report.sections.thesis import THESIS
+
+if TYPE_CHECKING:
+    from sloshshaper.analysis.robustness import RobustnessCurve
+    from sloshshaper.design.result import DesignResult
+    from sloshshaper.report.sections.inputs import SectionInput
+    from sloshshaper.shapers.shaper import Shaper
+    from sloshshaper.simulate.result import SimResult
+
+__all__ = ["SECTION", "ZVDValues", "compute", "prose"]
+
+
+@dataclass(frozen=True)
+class ZVDValues:
+    """The GA ZVD and the ZV at its design fill, their fill sweep, table 4-1 and the moves there."""
+
+    design_fill_m: float
+    design: DesignResult
+    shaper: Shaper
+    zv_shaper: Shaper
+    robustness: RobustnessCurve
+    table: RobustnessCurve
+    moves: Mapping[str, SimResult]
+    summary: tuple[SummaryRow, ...]
+
+
+def compute(inp: SectionInput) -> ZVDValues:
+    """Design the ZVD (GA) and the ZV (enumeration) above the rig's fill; sweep and table them."""
+    from sloshshaper.analysis.robustness import robustness
+
+    st = inp.settings
+    h5 = round(st.zvd_design_factor * inp.fill_m, 6)
+    if h5 >= inp.max_fill_m:
+        h5 = inp.fill_m
+    r = inp.design(
+        "zvd", "zvd", method="ga", fill_m=h5, pop_size=st.ga_population, generations=st.ga_generations
+    )
+    zvd = r.shaper.named(NAME_ZVD)
+    zv5 = inp.zv_design(h5).shaper.named(NAME_ZV)
+    curve = robustness(
+        inp.rig,
+        {NAME_UNSHAPED: None, NAME_ZV: zv5, NAME_ZVD: zvd},
+        normalized_fills=inp.normalized_fills(h5),
+        design_fill_m=h5,
+        duration_s=st.duration_s,
+    )
+    # table 4-1 at 0.75, 1.0, 1.25 x the rig's fill (3, 4, 5 cm on the lab rig)
+    fills = [round(c * inp.fill_m, 6) for c in (0.75, 1.0, 1.25)]
+    fills = [f for f in fills if f < inp.max_fill_m]
+    tab = robustness(
+        inp.rig,
+        {NAME_ZVD: zvd, NAME_ZV: zv5, NAME_UNSHAPED: None},
+        fills_m=fills,
+        design_fill_m=h5,
+        duration_s=st.duration_s,
+    )
+    rig5 = inp.rig.with_fill(h5)
+    moves = {
+        NAME_UNSHAPED: inp.simulate(None, rig=rig5),
+        NAME_ZV: inp.simulate(zv5, rig=rig5),
+        NAME_ZVD: inp.simulate(zvd, rig=rig5),
+    }
+    j4 = int(np.argmin(np.abs(tab.fills_m - inp.fill_m)))
+    row = summary_row(
+        NAME_ZVD,
+        residual_m=tab.residual(NAME_ZVD)[j4],
+        peak_m=tab.peak_slosh_m[tab.index(NAME_ZVD), j4],
+        settling_time_s=tab.settling_time_s[tab.index(NAME_ZVD), j4],
+        unshaped=inp.shared.unshaped_run,
+        shaper=zvd,
+        note="designed at a higher fill",
+    )
+    return ZVDValues(
+        design_fill_m=h5,
+        design=r,
+        shaper=zvd,
+        zv_shaper=zv5,
+        robustness=curve,
+        table=tab,
+        moves=MappingProxyType(moves),
+        summary=(row,),
+    )
+
+
+def _design_paragraphs(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
+    from sloshshaper.plotting.design import plot_convergence
+
+    st, r, zvd, zv5 = inp.settings, v.design, v.shaper, v.zv_shaper
+    s.p(
+        "A genetic algorithm (pymoo, real-coded; population {pop}, {gens} generations, seed {seed}; the "
+        "thesis "
+        "used {th_pop} × {th_gen}, [[Appendix B]]) designs a three-impulse shaper at {h_cm:.3g} cm against "
+        "the weighted "
+        "objective of [[eq. 4-4]]: residual at the design fill and at three quarters and half of it, "
+        "relative "
+        "to the unshaped move, plus the relative settling-time increase (weights {w1:.3g}, {w2:.3g}, "
+        "{w3:.3g}, "
+        "{w4:.3g}). {moves} simulated moves, {elapsed_s:.2f} s.",
+        pop=st.ga_population,
+        gens=st.ga_generations,
+        th_pop=60,
+        th_gen=20,
+        seed=st.seed,
+        h_cm=v.design_fill_m * 100,
+        w1=weight(r, 0),
+        w2=weight(r, 1),
+        w3=weight(r, 2),
+        w4=weight(r, 3),
+        moves=int(r.evaluations),
+        elapsed_s=float(r.elapsed_s),
+    )
+    s.p(
+        "Result (amplitude at time): {impulses}" + merged_note(zvd, 3) + "; objective {obj:.3f}. For "
+        "comparison the ZV shaper is enumerated at the same fill: {zv_a1:.3f} at once and "
+        "{zv_a2:.3f} at {zv_t2:.2f} s.",
+        impulses=impulses_text(zvd),
+        amplitudes=zvd.amplitudes.tolist(),
+        times_s=zvd.times.tolist(),
+        obj=float(r.objective),
+        zv_a1=float(zv5.amplitudes[0]),
+        zv_a2=float(zv5.amplitudes[1]),
+        zv_t2=float(zv5.times[1]),
+    )
+    terms_table(s, "zvd-terms", "Objective of the ZVD design broken into its terms ([[eq. 4-4]])", r)
+    conv_ax = plot_convergence(r.history, title="ZVD by GA: convergence")
+    conv_ax.set_xlabel("generation [-]")  # a count: dimensionless, said so like every other axis here
+    s.fig(
+        "appendix-b-ga-convergence",
+        conv_ax.figure,
+        "Convergence of the GA (thesis [[Appendix B]] figure): best objective so far, population best "
+        "and mean per generation.",
+    )
+    s.curve(
+        "zvd_ga_history",
+        ["generation", "moves", "best_objective", "population_mean"],
+        [(h["generation"], h["moves"], h["best_objective"], h["population_mean"]) for h in r.history],
+    )
+
+
+def _robustness(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
+    from sloshshaper.plotting.analysis import robustness_plot
+
+    curve = v.robustness
+    w_zv, w_zvd = curve.worst_residual_m(NAME_ZV, 0.5, 1.0), curve.worst_residual_m(NAME_ZVD, 0.5, 1.0)
+    better = "below" if w_zvd < w_zv else "not below"
+    thesis = ""
+    if inp.is_thesis_lab:
+        thesis = " (thesis [[Fig. 4-12]]: {th_zvd_mm:.3g} mm vs {th_zv_mm:.3g} mm)"
+        s.v(th_zvd_mm=THESIS["worst_zvd_mm"], th_zv_mm=THESIS["worst_zv_mm"])
+    s.p(
+        "Robustness: over half to full design fill the worst residual of the ZVD is {worst_zvd_mm:.2f} mm, "
+        + better
+        + " the {worst_zv_mm:.2f} mm of the ZV designed at the same fill"
+        + thesis
+        + ".",
+        worst_zvd_mm=w_zvd * 1e3,
+        worst_zv_mm=w_zv * 1e3,
+    )
+    s.fig(
+        "fig-4-12-zvd-robustness",
+        robustness_plot(curve, "absolute", title="ZV, ZVD and unshaped vs fill"),
+        "Residual slosh of the ZVD (GA), the ZV (enumeration) and the unshaped move over the fill, all "
+        "designed at {h_cm:.3g} cm (thesis [[Fig. 4-12]]); the shaded band is half to full design fill.",
+    )
+    s.fig(
+        "zvd-percent",
+        robustness_plot(curve, "percent", title="ZV and ZVD relative to unshaped"),
+        "The same relative to the unshaped move at each fill.",
+    )
+    s.curve("robustness_zv_zvd", *curve.rows())
+
+
+def _table_4_1(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
+    tab = v.table
+    rows = []
+    for name, key in ((NAME_ZVD, "ZVD"), (NAME_ZV, "ZV"), (NAME_UNSHAPED, "unshaped")):
+        for j, f in enumerate(tab.fills_m):
+            th = THESIS["table_4_1"][key][j] if inp.is_thesis_lab and len(tab.fills_m) == 3 else (None, None)
+            rows.append(
+                (
+                    name,
+                    float(f * 100),
+                    float(tab.residual(name)[j] * 100),
+                    float(tab.percent_of_unshaped(name)[j]),
+                    th[0],
+                    th[1],
+                )
+            )
+    s.table(
+        "table-4-1",
+        "Residual amplitude at three fills, form of thesis [[table 4-1]] (shapers designed at {h_cm:.3g} cm)",
+        (
+            "shaper",
+            "fill [cm]",
+            "residual, this model [cm]",
+            "of unshaped [%]",
+            "thesis numerical [cm]",
+            "thesis experimental [cm]",
+        ),
+        rows,
+        ("", ".3g", ".3f", ".0f", ".2f", ".2f"),
+    )
+    s.curve(
+        "table_4_1",
+        ["fill_m", *[f"{n}_residual_m" for n in ("zvd", "zv", "unshaped")]],
+        np.column_stack(
+            [tab.fills_m, tab.residual(NAME_ZVD), tab.residual(NAME_ZV), tab.residual(NAME_UNSHAPED)]
+        ),
+    )
+
+
+def prose(v: ZVDValues, inp: SectionInput) -> Prose:
+    """The GA design, its convergence, Fig. 4-12, table 4-1 and Fig. 4-18."""
+    from sloshshaper.plotting.report import moves_figure
+
+    s = ProseWriter(inp.settings.figure_dpi)
+    _design_paragraphs(v, inp, s)
+    _robustness(v, inp, s)
+    _table_4_1(v, inp, s)
+    h5 = v.design_fill_m
+    s.fig(
+        "fig-4-18-moves-design-fill",
+        moves_figure(v.moves, title=f"Moves at the design fill ({h5 * 100:.3g} cm)", show_voltage=False),
+        "Unshaped, ZV and ZVD moves at the design fill (thesis [[Fig. 4-18]]).",
+    )
+    s.curve("moves_zvd_design_fill", *series_rows(v.moves))
+    return s.done()
+
+
+SECTION = SectionSpec(
+    number=4,
+    key="zvd",
+    title="ZVD shaper by genetic algorithm: robustness to the fill",
+    needs=frozenset({"unshaped"}),
+    compute=compute,
+    prose=prose,
+)

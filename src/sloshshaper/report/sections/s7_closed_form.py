@@ -1,0 +1,201 @@
+"""Section 7: closed-form shapers for comparison — sensitivity curves beside simulated robustness.
+
+Thesis Fig. 1-6; the enumerated ZV and the DL design (shared with sections 3 and 5) are shown
+beside the closed-form ZV, ZVD, ZVDD and EI shapers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from sloshshaper.report.sections.common import NAME_DL, NAME_ZV, Prose, ProseWriter, SectionSpec, SummaryRow
+
+if TYPE_CHECKING:
+    from sloshshaper.analysis.robustness import RobustnessCurve
+    from sloshshaper.report.sections.inputs import SectionInput
+    from sloshshaper.shapers.residual import SensitivityCurve
+    from sloshshaper.shapers.shaper import Shaper
+
+__all__ = ["SECTION", "ClosedFormValues", "compute", "prose"]
+
+#: The closed-form families shown, by the name the report gives them.
+FAMILIES = {
+    "ZV (closed-form)": "zv",
+    "ZVD (closed-form)": "zvd",
+    "ZVDD (closed-form)": "zvdd",
+    "EI (closed-form)": "ei",
+}
+
+
+@dataclass(frozen=True)
+class ClosedFormValues:
+    """Closed-form shapers, their sensitivity curves, the fill sweep and the linear prediction."""
+
+    f1_hz: float
+    zeta1: float
+    dt_s: float
+    closed: Mapping[str, Shaper]
+    shapers: Mapping[str, Shaper]
+    sensitivity: tuple[SensitivityCurve, ...]
+    robustness: RobustnessCurve
+    predicted: Mapping[str, np.ndarray]
+    summary: tuple[SummaryRow, ...]
+
+    @property
+    def design_index(self) -> int:
+        """Index of the design fill in the sweep."""
+        return int(np.argmin(np.abs(self.robustness.normalized_fill - 1.0)))
+
+
+def _closed_form_rows(closed: Mapping[str, Shaper], curve: RobustnessCurve, j: int) -> tuple[SummaryRow, ...]:
+    rows = []
+    for n, sh in closed.items():
+        if n.startswith("ZVD") or n.startswith("EI"):
+            rows.append(
+                SummaryRow(
+                    name=n,
+                    impulses=len(sh),
+                    residual_mm=1e3 * curve.residual(n)[j],
+                    percent=float(curve.percent_of_unshaped(n)[j]),
+                    peak_mm=1e3 * curve.peak_slosh_m[curve.index(n), j],
+                    settling_time_s=float(curve.settling_time_s[curve.index(n), j]),
+                    added_s=float(
+                        curve.settling_time_s[curve.index(n), j] - curve.unshaped_settling_time_s[j]
+                    ),
+                    worst_mm=1e3 * curve.worst_residual_m(n, 0.5, 1.0),
+                    note="closed-form",
+                )
+            )
+    return tuple(rows)
+
+
+def compute(inp: SectionInput) -> ClosedFormValues:
+    """Closed-form shapers on the controller grid, their sensitivity, the sweep and V(f_1(h))."""
+    from sloshshaper.analysis.robustness import robustness
+    from sloshshaper.shapers import get_family, residual_vibration, sensitivity_curve
+
+    f1, z1 = inp.shared.first_mode_hz, inp.shared.first_mode_damping
+    dt = float(inp.rig.command.time_resolution_s)
+    closed = {name: get_family(k)(f1, z1).digitized(dt).named(name) for name, k in FAMILIES.items()}
+    sens = tuple(
+        sensitivity_curve(sh, f1, z1, ratio_range=(0.5, 1.5), points=401, label=name.split(" ")[0].lower())
+        for name, sh in closed.items()
+    )
+    shapers = {**closed, NAME_ZV: inp.shared.zv_shaper, NAME_DL: inp.shared.dl_design.shaper}
+    curve = robustness(
+        inp.rig,
+        shapers,
+        normalized_fills=inp.normalized_fills(inp.fill_m),
+        duration_s=inp.settings.duration_s,
+    )
+    # linear prediction: V(f_1(h)) of each shaper at the model's first frequency at each fill
+    modes_z = [
+        float(np.asarray(inp.rig.with_fill(float(h)).modes().damping_ratios)[0]) for h in curve.fills_m
+    ]
+    pred = {
+        n: np.array(
+            [
+                float(residual_vibration(sh, f, z))
+                for f, z in zip(curve.natural_frequency_hz, modes_z, strict=True)
+            ]
+        )
+        for n, sh in shapers.items()
+    }
+    j = int(np.argmin(np.abs(curve.normalized_fill - 1.0)))
+    return ClosedFormValues(
+        f1_hz=f1,
+        zeta1=z1,
+        dt_s=dt,
+        closed=MappingProxyType(closed),
+        shapers=MappingProxyType(shapers),
+        sensitivity=sens,
+        robustness=curve,
+        predicted=MappingProxyType(pred),
+        summary=_closed_form_rows(closed, curve, j),
+    )
+
+
+def _comparison_table(v: ClosedFormValues, s: ProseWriter) -> None:
+    curve, pred, j = v.robustness, v.predicted, v.design_index
+    band = (curve.normalized_fill >= 0.5 - 1e-9) & (curve.normalized_fill <= 1.0 + 1e-9)
+    rows = []
+    for n, sh in v.shapers.items():
+        rows.append(
+            (
+                n,
+                len(sh),
+                float(sh.duration),
+                float(100 * pred[n][j]),
+                float(curve.percent_of_unshaped(n)[j]),
+                float(np.max(curve.percent_of_unshaped(n)[band])),
+                float(curve.settling_time_s[curve.index(n), j]),
+            )
+        )
+    s.table(
+        "closed-form",
+        "Closed-form and optimized shapers at the design fill",
+        (
+            "shaper",
+            "impulses",
+            "duration [s]",
+            "linear theory V [%]",
+            "simulated residual [% of unshaped]",
+            "worst, half to full fill [% of unshaped]",
+            "settling time [s]",
+        ),
+        rows,
+        ("", "d", ".2f", ".1f", ".0f", ".0f", ".2f"),
+    )
+
+
+def prose(v: ClosedFormValues, inp: SectionInput) -> Prose:
+    """The closed-form shapers, the theory beside the rig (figure) and the comparison table."""
+    from sloshshaper.plotting.report import sensitivity_beside_robustness_figure
+
+    s = ProseWriter(inp.settings.figure_dpi)
+    sens = v.sensitivity
+    s.p(
+        "The closed-form shapers of the literature (ZV, ZVD, ZVDD, EI; Singer & Seering, Singhose) are "
+        "designed at the first mode, {f1_hz:.4f} Hz with ζ = {zeta1:.4f}, and rounded to the {dt_s:.2f} s "
+        "controller grid. The linear theory promises each a near-zero residual at the design point and a "
+        "flat region around it (thesis [[Fig. 1-6]]); the simulated rig — motor saturation, friction, the "
+        "liquid pushing back — decides what is left of that promise.",
+        f1_hz=v.f1_hz,
+        zeta1=v.zeta1,
+        dt_s=v.dt_s,
+    )
+    s.curve(
+        "sensitivity_closed_form",
+        ["frequency_ratio", *[c.label + "_vibration" for c in sens]],
+        np.column_stack([sens[0].frequency_ratio, *[c.vibration for c in sens]]),
+    )
+    shown = ("ZV (closed-form)", "ZVD (closed-form)")
+    s.fig(
+        "closed-form-vs-simulated",
+        sensitivity_beside_robustness_figure(
+            list(sens), v.robustness, predicted={k: p for k, p in v.predicted.items() if k in shown}
+        ),
+        "Left: the linear theory, residual vibration against the ratio of the true to the modelled frequency "
+        "(thesis [[Fig. 1-6]]). Right: the same shapers on the simulated rig across fills (points), with "
+        "the linear prediction at each fill's first frequency (dashed). Where the motor saturates the "
+        "prediction and the rig part ways — the reason the thesis designs by simulation.",
+        wide=True,
+    )
+    s.curve("closed_form_robustness", *v.robustness.rows())
+    _comparison_table(v, s)
+    return s.done()
+
+
+SECTION = SectionSpec(
+    number=7,
+    key="closed-form",
+    title="Closed-form shapers for comparison",
+    needs=frozenset({"first_mode", "zv", "dl"}),
+    compute=compute,
+    prose=prose,
+)

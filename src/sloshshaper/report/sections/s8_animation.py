@@ -1,0 +1,76 @@
+"""Section 8: the free-surface animation of the unshaped, ZV and DL moves (shared designs)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from sloshshaper.report.sections.common import (
+    NAME_DL,
+    NAME_UNSHAPED,
+    NAME_ZV,
+    Prose,
+    ProseWriter,
+    SectionSpec,
+    SummaryRow,
+)
+
+if TYPE_CHECKING:
+    from sloshshaper.analysis.animation import SloshAnimation
+    from sloshshaper.report.sections.inputs import SectionInput
+
+__all__ = ["SECTION", "AnimationValues", "compute", "prose"]
+
+
+@dataclass(frozen=True)
+class AnimationValues:
+    """The animation and its GIF."""
+
+    names: tuple[str, ...]
+    animation: SloshAnimation
+    gif: bytes
+    summary: tuple[SummaryRow, ...] = ()
+
+
+def compute(inp: SectionInput) -> AnimationValues:
+    """Animate the unshaped move and the moves with the shared ZV and DL shapers."""
+    from sloshshaper.analysis.animation import free_surface_animation
+
+    st = inp.settings
+    shapers = {NAME_UNSHAPED: None, NAME_ZV: inp.shared.zv_shaper, NAME_DL: inp.shared.dl_design.shaper}
+    anim = free_surface_animation(inp.rig, shapers, duration_s=st.animation_duration_s, fps=st.animation_fps)
+    return AnimationValues(names=tuple(shapers), animation=anim, gif=anim.to_gif())
+
+
+def prose(v: AnimationValues, inp: SectionInput) -> Prose:
+    """The GIF, its caption and one paragraph naming the moves."""
+    st = inp.settings
+    s = ProseWriter(st.figure_dpi)
+    s.animation(
+        v.gif,
+        "The free surface to true scale through the finite element surface nodes, and the cart on "
+        "its track with its command (triangle), for {n_moves} moves at the design fill; "
+        "{fps:.0f} frames per second over {dur_s:.1f} s.",
+    )
+    s.v(
+        n_moves=len(v.names),
+        fps=st.animation_fps,
+        dur_s=st.animation_duration_s,
+        frames=int(v.animation.t.size),
+        gif_kb=len(v.gif) / 1024,
+    )
+    s.p(
+        "Side by side: " + ", ".join(v.names) + ". {frames} frames, {gif_kb:.0f} kB; the same file is "
+        "animation.gif next to this report."
+    )
+    return s.done()
+
+
+SECTION = SectionSpec(
+    number=8,
+    key="animation",
+    title="Free-surface animation",
+    needs=frozenset({"zv", "dl"}),
+    compute=compute,
+    prose=prose,
+)
