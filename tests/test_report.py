@@ -543,31 +543,36 @@ def test_json_flag_prints_one_object(tmp_path, capsys):
     assert {d["section"] for d in obj["not_available"]} == set(range(2, 9)) and obj["failed"] == []
 
 
-def test_a_missing_capability_is_said_plainly_and_shows_no_numbers(monkeypatch, tmp_path):
-    import importlib
-
-    import sloshshaper.report.builder as builder
+def test_a_failing_shared_design_fails_its_sections_plainly_and_shows_no_numbers(monkeypatch, tmp_path):
+    """A shared design that raises marks the sections that need it failed (message, no numbers);
+    a section that does not need it is computed, and a design nobody requested is not run."""
+    import sloshshaper.design as design_mod
     from sloshshaper.report import ReportSettings, build_report
     from sloshshaper.rig import preset
 
-    real = importlib.import_module
+    calls = []
 
-    def no_design(name, *a, **k):
-        if name.startswith("sloshshaper.design"):
-            raise ImportError(f"No module named {name!r}")
-        return real(name, *a, **k)
+    def broken_design(*_a, **_k):
+        calls.append(_a)
+        raise SloshshaperError("the designer is broken in this test")
 
-    monkeypatch.setattr(builder.importlib, "import_module", no_design)
+    monkeypatch.setattr(design_mod, "design", broken_design)
     data = build_report(preset("thesis-lab"), settings=ReportSettings.quick(), sections=(1, 3))
     s1, s3 = data.section(1), data.section(3)
     assert s1.status == "ok"
-    assert s3.status == "unavailable" and "sloshshaper.design is not available yet" in s3.notes[0]
+    assert s3.status == "error" and s3.notes == ("SloshshaperError: the designer is broken in this test",)
     assert not s3.values and not s3.figures and not s3.tables and not s3.paragraphs
+    assert all(data.section(n).status == "unavailable" for n in (2, 4, 5, 6, 7, 8))
+    assert len(calls) == 1  # the ZV enumeration, tried once for every section that needs it
     page = render_html(data)
-    assert "not available yet" in page
+    assert "failed" in page and "the designer is broken in this test" in page
     out = write_report(data, page, tmp_path / "out")
     parser = _Text()
     parser.feed(out.read_text(encoding="utf-8"))
     doc = data.to_dict()
     for pointer, text in parser.values:
         assert _matches(html.unescape(text), _resolve(doc, pointer))
+    # only section 1 requested: no design is needed, so the designer is never called
+    calls.clear()
+    only_1 = build_report(preset("thesis-lab"), settings=ReportSettings.quick(), sections=(1,))
+    assert only_1.section(1).status == "ok" and calls == []
