@@ -172,8 +172,9 @@ def build_report(
     needs = {n for spec in SECTIONS if requested is None or spec.number in requested for n in spec.needs}
     t0 = time.perf_counter()
     shared = compute_shared(rig, st, needs, progress=say, debug=debug)
-    names = ", ".join(n for n in SHARED_NAMES if n in needs)
-    say(f"shared designs ({names}): {time.perf_counter() - t0:.1f} s")
+    if needs:
+        names = ", ".join(n for n in SHARED_NAMES if n in needs)
+        say(f"shared designs ({names}): {time.perf_counter() - t0:.1f} s")
     inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared, progress=say)
     out: list[Section] = []
     computed: dict[int, Any] = {}

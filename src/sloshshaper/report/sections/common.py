@@ -50,7 +50,25 @@ NAME_DL = "DL (GA)"
 
 @dataclass(frozen=True)
 class SummaryRow:
-    """One move in the report's summary table (millimetres and seconds, as shown)."""
+    """One move in the report's summary table (millimetres and seconds, as shown).
+
+    Attributes
+    ----------
+    name : str
+        The move's name.
+    impulses : int
+        Impulses of its shaper (1: unshaped).
+    residual_mm, peak_mm : float
+        Residual slosh after the cart settles and peak slosh during the move, mm.
+    percent : float
+        Residual as a percentage of the unshaped move's.
+    settling_time_s, added_s : float
+        Settling time and what the shaper adds to it, s.
+    worst_mm : float or None
+        Worst residual over half to full fill, mm (None when not swept).
+    note : str
+        Shown in the last column.
+    """
 
     name: str
     impulses: int
@@ -88,7 +106,30 @@ def summary_row(
     worst_m: float | None = None,
     note: str = "",
 ) -> SummaryRow:
-    """A summary row of a move at the rig's fill, relative to the unshaped move ``unshaped``."""
+    """A summary row of a move at the rig's fill, relative to the unshaped move.
+
+    Parameters
+    ----------
+    name : str
+        The move's name in the report.
+    residual_m, peak_m : float
+        Residual slosh after the cart settles and peak slosh during the move, m.
+    settling_time_s : float
+        Settling time of the move, s.
+    unshaped : SimResult
+        The unshaped move at the same fill (the percentage and the added time refer to it).
+    shaper : Shaper or None
+        The shaper of the move (None: unshaped, one impulse).
+    worst_m : float, optional
+        Worst residual over half to full fill, m.
+    note : str
+        Shown in the table's last column.
+
+    Returns
+    -------
+    SummaryRow
+        In millimetres and seconds, as shown.
+    """
     residual_m, settling_time_s = float(residual_m), float(settling_time_s)
     un_residual_m, un_settling_s = float(unshaped.residual_slosh_m), float(unshaped.settling_time_s)
     return SummaryRow(
@@ -107,7 +148,26 @@ def summary_row(
 def run_summary_row(
     name: str, run: SimResult, unshaped: SimResult, shaper: Shaper | None, worst_m: float | None = None
 ) -> SummaryRow:
-    """:func:`summary_row` of a simulated move."""
+    """:func:`summary_row` of a simulated move.
+
+    Parameters
+    ----------
+    name : str
+        The move's name in the report.
+    run : SimResult
+        The move.
+    unshaped : SimResult
+        The unshaped move at the same fill.
+    shaper : Shaper or None
+        The shaper of the move (None: unshaped).
+    worst_m : float, optional
+        Worst residual over half to full fill, m.
+
+    Returns
+    -------
+    SummaryRow
+        The row of ``run``.
+    """
     return summary_row(
         name,
         residual_m=run.residual_slosh_m,
@@ -121,7 +181,21 @@ def run_summary_row(
 
 @dataclass(frozen=True)
 class Prose:
-    """The worded section: what :class:`~sloshshaper.report.data.Section` shows."""
+    """The worded section: what :class:`~sloshshaper.report.data.Section` shows.
+
+    Attributes
+    ----------
+    paragraphs : tuple of str
+        Texts with ``{key:spec}`` placeholders into ``values`` and ``[[ref]]`` marks.
+    values : mapping
+        Every number the texts show.
+    figures, tables, curves : tuple
+        :class:`~sloshshaper.report.data.Figure`, ``Table`` and ``Curve`` objects.
+    gif : bytes or None
+        The animation.
+    gif_caption : str
+        Its caption.
+    """
 
     paragraphs: tuple[str, ...] = ()
     values: Mapping[str, Any] = field(default_factory=dict)
@@ -133,7 +207,13 @@ class Prose:
 
 
 class ProseWriter:
-    """Scratch pad of one prose step; :meth:`done` freezes it into a :class:`Prose`."""
+    """Scratch pad of one prose step; :meth:`done` freezes it into a :class:`Prose`.
+
+    Parameters
+    ----------
+    figure_dpi : int
+        Resolution of the embedded PNGs.
+    """
 
     def __init__(self, figure_dpi: int) -> None:
         self._dpi = figure_dpi
@@ -196,7 +276,21 @@ class ProseWriter:
 
 @dataclass(frozen=True)
 class SectionSpec:
-    """A numbered section: its needs among the shared designs, its compute and its prose step."""
+    """A numbered section: its needs among the shared designs, its compute and its prose step.
+
+    Attributes
+    ----------
+    number : int
+        1 to 8, the order of the thesis.
+    key, title : str
+        Short key and the title shown.
+    needs : frozenset of str
+        The shared designs it reads (names in :data:`~.inputs.SHARED_NAMES`).
+    compute : callable
+        ``compute(inp) -> values`` (a frozen dataclass with a ``summary`` tuple of rows).
+    prose : callable
+        ``prose(values, inp) -> Prose``.
+    """
 
     number: int
     key: str
@@ -208,7 +302,20 @@ class SectionSpec:
 
 # ---------------------------------------------------------------------------- wording helpers
 def series_rows(results: Mapping[str, SimResult]) -> tuple[list[str], list[list[float]]]:
-    """CSV header and rows of the time series of several moves on the first one's time grid."""
+    """CSV header and rows of the time series of several moves on the first one's time grid.
+
+    Parameters
+    ----------
+    results : mapping of str to SimResult
+        The moves by name (closed loop: each has a command and a voltage).
+
+    Returns
+    -------
+    header : list of str
+        ``t_s`` and, per move, position, command, voltage and wall elevation (SI units).
+    rows : list of list of float
+        At most about 1500 rows.
+    """
     names = list(results)
     t = np.asarray(results[names[0]].t, dtype=float)
     header = ["t_s"]
@@ -225,7 +332,22 @@ def series_rows(results: Mapping[str, SimResult]) -> tuple[list[str], list[list[
 
 
 def analytic_marks(rig: Rig, fill_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Analytic frequencies of the first four modes (Hz) and which of them lateral motion excites."""
+    """Analytic frequencies of the first four modes and which of them lateral motion excites.
+
+    Parameters
+    ----------
+    rig : Rig
+        Its tank length is used.
+    fill_m : float, optional
+        Fill, m; default the rig's.
+
+    Returns
+    -------
+    frequencies_hz : numpy.ndarray
+        Thesis eq. 2-7, Hz.
+    excited : numpy.ndarray of bool
+        True for the odd modes.
+    """
     from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 
     h = float(rig.tank.fill) if fill_m is None else fill_m
@@ -234,25 +356,72 @@ def analytic_marks(rig: Rig, fill_m: float | None = None) -> tuple[np.ndarray, n
 
 
 def impulses_text(shaper: Shaper) -> str:
-    """``"0.241 @ 0.00 s, 0.759 @ 0.14 s"``: the impulses of a shaper as shown in the report."""
+    """``"0.241 @ 0.00 s, 0.759 @ 0.14 s"``: the impulses of a shaper as shown in the report.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+
+    Returns
+    -------
+    str
+        Amplitude at time of every impulse.
+    """
     return ", ".join(f"{a:.3f} @ {t:.2f} s" for a, t in zip(shaper.amplitudes, shaper.times, strict=True))
 
 
 def merged_note(shaper: Shaper, designed: int) -> str:
-    """A note when impulses of a ``designed``-impulse shaper met on the controller grid."""
+    """A note when impulses of a ``designed``-impulse shaper met on the controller grid.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper as executed.
+    designed : int
+        How many impulses were designed.
+
+    Returns
+    -------
+    str
+        The note, or ``""`` when no impulses were merged.
+    """
     if len(shaper) < designed:
         return " (impulses that met on the controller grid are merged into one)"
     return ""
 
 
 def terms_table(s: ProseWriter, key: str, caption: str, r: DesignResult) -> None:
-    """The objective of a design broken into its terms."""
+    """Add the table of the objective of a design broken into its terms.
+
+    Parameters
+    ----------
+    s : ProseWriter
+        Where the table goes.
+    key, caption : str
+        The table's key and caption.
+    r : DesignResult
+        The design.
+    """
     rows = [(name, t["weight"], t["value"], t["contribution"]) for name, t in r.terms.items()]
     rows.append(("total (the objective)", None, None, float(r.objective)))
     s.table(key, caption, ("term", "weight", "value", "contribution"), rows, ("v", ".3g", ".4g", ".4g"))
 
 
 def weight(r: DesignResult, i: int) -> float | None:
-    """Weight of the ``i``-th objective term of a design (None when it has fewer terms)."""
+    """Weight of the ``i``-th objective term of a design.
+
+    Parameters
+    ----------
+    r : DesignResult
+        The design.
+    i : int
+        Index of the term.
+
+    Returns
+    -------
+    float or None
+        None when the design has fewer terms.
+    """
     w = [t["weight"] for t in r.terms.values()]
     return float(w[i]) if i < len(w) else None

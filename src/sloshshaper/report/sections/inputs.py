@@ -43,7 +43,24 @@ SHARED_NAMES = ("first_mode", "unshaped", "zv", "dl")
 def simulate_move(
     rig: Rig, settings: ReportSettings, shaper: Shaper | None, *, keep_nodes: bool = False
 ) -> SimResult:
-    """One closed-loop move of ``rig`` over the report's duration."""
+    """One closed-loop move of ``rig`` over the report's duration.
+
+    Parameters
+    ----------
+    rig : Rig
+        The rig.
+    settings : ReportSettings
+        Gives the duration.
+    shaper : Shaper or None
+        The shaper (None: the unshaped step).
+    keep_nodes : bool
+        Keep the elevation of every surface node.
+
+    Returns
+    -------
+    SimResult
+        The move.
+    """
     from sloshshaper.simulate import simulate
 
     return simulate(rig, shaper, duration_s=settings.duration_s, keep_nodes=keep_nodes)
@@ -52,7 +69,28 @@ def simulate_move(
 def run_design(
     rig: Rig, settings: ReportSettings, progress: Callable[[str], None], key: str, kind: str, **kw: Any
 ) -> DesignResult:
-    """:func:`sloshshaper.design.design` with the report's seed and duration; says how long it took."""
+    """:func:`sloshshaper.design.design` with the report's seed and duration; says how long it took.
+
+    Parameters
+    ----------
+    rig : Rig
+        What every candidate is simulated on.
+    settings : ReportSettings
+        Gives the seed and the duration.
+    progress : callable
+        Told the time the design took.
+    key : str
+        The design's name in the progress line.
+    kind : str
+        Shaper family (``"zv"``, ``"zvd"``, ``"dl"``).
+    **kw
+        Passed to :func:`~sloshshaper.design.design` (method, population, fill, …).
+
+    Returns
+    -------
+    DesignResult
+        The design.
+    """
     from sloshshaper.design import design
 
     t0 = time.perf_counter()
@@ -72,7 +110,24 @@ def run_design(
 def zv_grid_design(
     rig: Rig, settings: ReportSettings, progress: Callable[[str], None], fill_m: float | None = None
 ) -> DesignResult:
-    """The ZV shaper by enumeration (thesis §4.3) at the rig's fill or at ``fill_m``."""
+    """The ZV shaper by enumeration (thesis §4.3) at the rig's fill or at ``fill_m``.
+
+    Parameters
+    ----------
+    rig : Rig
+        The rig.
+    settings : ReportSettings
+        Gives the grid steps.
+    progress : callable
+        Told the time the design took.
+    fill_m : float, optional
+        Design fill, m; default the rig's.
+
+    Returns
+    -------
+    DesignResult
+        With the residual surface.
+    """
     key = "zv" if fill_m is None else f"zv@{fill_m:.6g}"
     extra = {} if fill_m is None else {"fill_m": fill_m}
     steps = (settings.zv_amplitude_step, settings.zv_time_step_s)
@@ -83,8 +138,14 @@ def zv_grid_design(
 class DeflectionLimitedDesign:
     """The DL design shown (thesis §4.5) and, when three impulses missed the limit, both tries.
 
-    ``retry`` is ``(three-impulse, five-impulse)`` when the five-impulse design was run;
-    ``designed_impulses`` is the impulse count of the design shown.
+    Attributes
+    ----------
+    result : DesignResult
+        The design shown.
+    retry : tuple of DesignResult or None
+        ``(three-impulse, five-impulse)`` when the five-impulse design was run.
+    designed_impulses : int
+        The impulse count of the design shown.
     """
 
     result: DesignResult
@@ -129,7 +190,21 @@ class SharedDesigns:
     """The designs several sections read, computed once before any section.
 
     A field is None when no requested section needs it or when computing it failed
-    (``failures`` then holds the message under its name in :data:`SHARED_NAMES`).
+    (``failures`` then holds the message under its name in :data:`SHARED_NAMES`); the
+    properties return the value or raise :class:`~sloshshaper.SloshshaperError` saying why not.
+
+    Attributes
+    ----------
+    first_mode : tuple of float or None
+        Frequency (Hz) and damping ratio of the first excited mode at the rig's fill.
+    unshaped : SimResult or None
+        The unshaped move at the rig's fill.
+    zv : DesignResult or None
+        The ZV shaper by enumeration at the rig's fill (sections 3, 7, 8).
+    dl : DeflectionLimitedDesign or None
+        The deflection-limited design (sections 5, 7, 8).
+    failures : mapping of str to str
+        Message of every shared design that raised.
     """
 
     first_mode: tuple[float, float] | None = None
@@ -186,10 +261,31 @@ def compute_shared(
     progress: Callable[[str], None],
     debug: bool = False,
 ) -> SharedDesigns:
-    """Compute the shared designs named in ``needs`` (a subset of :data:`SHARED_NAMES`).
+    """Compute the shared designs named in ``needs``, once, before any section.
 
-    A design that raises is recorded in ``failures`` (the sections that need it are then
-    marked failed); with ``debug`` it raises instead.
+    Parameters
+    ----------
+    rig : Rig
+        The rig of the report.
+    settings : ReportSettings
+        The report's settings.
+    needs : collection of str
+        A subset of :data:`SHARED_NAMES`.
+    progress : callable
+        Told the time each design took.
+    debug : bool
+        Let a design that raises raise; by default it is recorded in ``failures``
+        (the sections that need it are then marked failed).
+
+    Returns
+    -------
+    SharedDesigns
+        Frozen.
+
+    Raises
+    ------
+    SloshshaperError
+        A name in ``needs`` that is not a shared design.
     """
     unknown = sorted(set(needs) - set(SHARED_NAMES))
     if unknown:
@@ -216,7 +312,21 @@ def compute_shared(
 
 @dataclass(frozen=True)
 class SectionInput:
-    """Everything a section reads: the rig, the settings and the shared designs."""
+    """Everything a section reads: the rig, the settings and the shared designs.
+
+    Attributes
+    ----------
+    rig : Rig
+        The rig of the report.
+    settings : ReportSettings
+        The report's settings.
+    is_thesis_lab : bool
+        Show the thesis's numbers beside the report's.
+    shared : SharedDesigns
+        The designs several sections read.
+    progress : callable
+        Told what a section's own designs took.
+    """
 
     rig: Rig
     settings: ReportSettings

@@ -22,7 +22,27 @@ PER_ROW = 3  # three parameter/value pairs per table row keep the rig table shor
 
 @dataclass(frozen=True)
 class RigValues:
-    """The rig's parameters, the FE and analytic frequencies and the modes the simulator keeps."""
+    """The rig's parameters, the FE and analytic frequencies and the modes the simulator keeps.
+
+    Attributes
+    ----------
+    rig_rows : tuple of tuple
+        The rig table: three parameter/value pairs per row.
+    mesh : tuple of int
+        The FE mesh.
+    fe : SloshModes
+        Every FE mode of the fixed tank (the velocity-field figure).
+    fe_hz, analytic_hz : numpy.ndarray
+        First five FE and analytic (eq. 2-7) frequencies, Hz.
+    fe_excited : numpy.ndarray of bool
+        Which of them lateral motion excites.
+    kept : SloshModes
+        The modes the simulator keeps.
+    fields : tuple of VelocityField
+        Velocity fields of the first three modes.
+    summary : tuple of SummaryRow
+        None: the rig moves nothing.
+    """
 
     rig_rows: tuple[tuple[Any, ...], ...]
     mesh: tuple[int, ...]
@@ -51,7 +71,18 @@ def _rig_rows(rig_dict: Mapping[str, Any]) -> tuple[tuple[Any, ...], ...]:
 
 
 def compute(inp: SectionInput) -> RigValues:
-    """FE (full spectrum, first five) and analytic frequencies, kept modes, velocity fields."""
+    """FE (full spectrum, first five) and analytic frequencies, kept modes, velocity fields.
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (no shared design).
+
+    Returns
+    -------
+    RigValues
+        Frozen; worded by :func:`prose`.
+    """
     from sloshshaper.liquid import cached_fe_model, liquid_modes
     from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 
@@ -113,7 +144,20 @@ def _frequency_table(v: RigValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def prose(v: RigValues, inp: SectionInput) -> Prose:
-    """The rig paragraph, table 2-1, the kept modes, the rig parameters and Fig. 2-5."""
+    """The rig paragraph, table 2-1, the kept modes, the rig parameters and Fig. 2-5.
+
+    Parameters
+    ----------
+    v : RigValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     from sloshshaper.plotting.liquid import modes_figure
 
     rig = inp.rig

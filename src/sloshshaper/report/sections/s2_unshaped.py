@@ -34,7 +34,31 @@ __all__ = ["SECTION", "UnshapedValues", "compute", "prose"]
 
 @dataclass(frozen=True)
 class UnshapedValues:
-    """The unshaped move, the linear ZV shaper and its move, and the whole-response spectrum."""
+    """The unshaped move, the linear ZV shaper and its move, and the whole-response spectrum.
+
+    Attributes
+    ----------
+    f1_hz, zeta1 : float
+        First mode, Hz, and its damping ratio.
+    dt_s : float
+        The controller's time grid, s.
+    linear : Shaper
+        The closed-form ZV on that grid.
+    unshaped, linear_run : SimResult
+        The two moves.
+    saturation_end_s : float
+        Last time the linear move's motor is saturated, s (0: never).
+    x_at_t2_m : float
+        Cart position at the second impulse, m.
+    spectrum : Spectrum
+        Of the whole unshaped response (Fig. 3-8).
+    peak_hz, peak_m : float
+        Its first-mode peak.
+    hump_hz : float
+        Its low hump (the start-and-stop of the cart).
+    summary : tuple of SummaryRow
+        The unshaped and the linear ZV moves.
+    """
 
     f1_hz: float
     zeta1: float
@@ -57,7 +81,18 @@ class UnshapedValues:
 
 
 def compute(inp: SectionInput) -> UnshapedValues:
-    """The linear ZV shaper on the controller grid, both moves, the saturation and the spectrum."""
+    """The linear ZV shaper on the controller grid, both moves, the saturation and the spectrum.
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (reads the shared ``first_mode``, ``unshaped``).
+
+    Returns
+    -------
+    UnshapedValues
+        Frozen; worded by :func:`prose`.
+    """
     from sloshshaper.analysis.spectra import response_spectrum
     from sloshshaper.shapers import get_family
 
@@ -132,7 +167,20 @@ def _why_it_fails(v: UnshapedValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
-    """The unshaped move, the linear shaper, why it fails, Figs. 4-1/4-3 and 3-8."""
+    """The unshaped move, the linear shaper, why it fails, Figs. 4-1/4-3 and 3-8.
+
+    Parameters
+    ----------
+    v : UnshapedValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     from sloshshaper.plotting.analysis import spectra_plot
     from sloshshaper.plotting.report import moves_figure
 

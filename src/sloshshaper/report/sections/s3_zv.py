@@ -36,7 +36,29 @@ __all__ = ["SECTION", "ZVValues", "compute", "prose"]
 
 @dataclass(frozen=True)
 class ZVValues:
-    """The enumerated ZV design, its move, residual spectra, frequency vs fill and robustness."""
+    """The enumerated ZV design, its move, residual spectra, frequency vs fill and robustness.
+
+    Attributes
+    ----------
+    design : DesignResult
+        The shared ZV enumeration (with its residual surface).
+    shaper : Shaper
+        The enumerated ZV.
+    unshaped, run : SimResult
+        The unshaped and the ZV moves.
+    spectrum_unshaped, spectrum_zv : Spectrum
+        Residual spectra (Fig. 4-8).
+    first_mode_hz, third_mode_hz : float
+        Where the spectra are read, Hz.
+    frequency_curve : FillFrequencyCurve
+        First frequency against the fill (Fig. 4-9).
+    robustness : RobustnessCurve
+        Unshaped and ZV over the fill (Figs. 4-10, 4-11).
+    unshaped_worst_mm : float
+        Worst unshaped residual over half to full fill, mm.
+    summary : tuple of SummaryRow
+        The ZV move.
+    """
 
     design: DesignResult
     shaper: Shaper
@@ -53,7 +75,18 @@ class ZVValues:
 
 
 def compute(inp: SectionInput) -> ZVValues:
-    """The ZV move, residual spectra, the first frequency against the fill and the fill sweep."""
+    """The ZV move, residual spectra, the first frequency against the fill and the fill sweep.
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (reads the shared ``first_mode``, ``unshaped``, ``zv``).
+
+    Returns
+    -------
+    ZVValues
+        Frozen; worded by :func:`prose`.
+    """
     from sloshshaper.analysis.robustness import fill_frequency_curve, robustness
     from sloshshaper.analysis.spectra import residual_spectrum
 
@@ -246,7 +279,20 @@ def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def prose(v: ZVValues, inp: SectionInput) -> Prose:
-    """The enumeration, the optimum, Figs. 4-4 … 4-11 and their data."""
+    """The enumeration, the optimum, Figs. 4-4 … 4-11 and their data.
+
+    Parameters
+    ----------
+    v : ZVValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     s = ProseWriter(inp.settings.figure_dpi)
     _design_paragraphs(v, inp, s)
     _surface_and_move(v, s)

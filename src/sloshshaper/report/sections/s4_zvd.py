@@ -41,7 +41,25 @@ __all__ = ["SECTION", "ZVDValues", "compute", "prose"]
 
 @dataclass(frozen=True)
 class ZVDValues:
-    """The GA ZVD and the ZV at its design fill, their fill sweep, table 4-1 and the moves there."""
+    """The GA ZVD and the ZV at its design fill, their fill sweep, table 4-1 and the moves there.
+
+    Attributes
+    ----------
+    design_fill_m : float
+        The design fill, m (above the rig's).
+    design : DesignResult
+        The GA design.
+    shaper, zv_shaper : Shaper
+        The ZVD and the ZV enumerated at the same fill.
+    robustness : RobustnessCurve
+        Both and unshaped over the fill (Fig. 4-12).
+    table : RobustnessCurve
+        At 0.75, 1 and 1.25 of the rig's fill (table 4-1).
+    moves : mapping of str to SimResult
+        The moves at the design fill (Fig. 4-18).
+    summary : tuple of SummaryRow
+        The ZVD at the rig's fill.
+    """
 
     design_fill_m: float
     design: DesignResult
@@ -54,7 +72,18 @@ class ZVDValues:
 
 
 def compute(inp: SectionInput) -> ZVDValues:
-    """Design the ZVD (GA) and the ZV (enumeration) above the rig's fill; sweep and table them."""
+    """Design the ZVD (GA) and the ZV (enumeration) above the rig's fill; sweep and table them.
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (reads the shared ``unshaped``).
+
+    Returns
+    -------
+    ZVDValues
+        Frozen; worded by :func:`prose`.
+    """
     from sloshshaper.analysis.robustness import robustness
 
     st = inp.settings
@@ -239,7 +268,20 @@ def _table_4_1(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def prose(v: ZVDValues, inp: SectionInput) -> Prose:
-    """The GA design, its convergence, Fig. 4-12, table 4-1 and Fig. 4-18."""
+    """The GA design, its convergence, Fig. 4-12, table 4-1 and Fig. 4-18.
+
+    Parameters
+    ----------
+    v : ZVDValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     from sloshshaper.plotting.report import moves_figure
 
     s = ProseWriter(inp.settings.figure_dpi)

@@ -31,7 +31,21 @@ __all__ = ["SECTION", "DLValues", "compute", "prose"]
 
 @dataclass(frozen=True)
 class DLValues:
-    """The DL design (shared), its move against the unshaped one and whether it met the limit."""
+    """The DL design (shared), its move against the unshaped one and whether it met the limit.
+
+    Attributes
+    ----------
+    design : DeflectionLimitedDesign
+        The shared DL design.
+    shaper : Shaper
+        Its shaper.
+    unshaped, run : SimResult
+        The unshaped and the DL moves.
+    limit_met : bool
+        Whether the DL move's peak slosh is within the limit.
+    summary : tuple of SummaryRow
+        The DL move, with its worst residual over half to full fill.
+    """
 
     design: DeflectionLimitedDesign
     shaper: Shaper
@@ -42,7 +56,18 @@ class DLValues:
 
 
 def compute(inp: SectionInput) -> DLValues:
-    """The DL move and its worst residual over half to full fill (the fills of the ZV sweep)."""
+    """The DL move and its worst residual over half to full fill (the fills of the ZV sweep).
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (reads the shared ``unshaped``, ``dl``).
+
+    Returns
+    -------
+    DLValues
+        Frozen; worded by :func:`prose`.
+    """
     from sloshshaper.analysis.robustness import robustness
 
     d = inp.shared.dl_design
@@ -113,7 +138,20 @@ def _paragraphs(v: DLValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def prose(v: DLValues, inp: SectionInput) -> Prose:
-    """The DL design, its result and terms, the thesis's measurement and Fig. 4-19."""
+    """The DL design, its result and terms, the thesis's measurement and Fig. 4-19.
+
+    Parameters
+    ----------
+    v : DLValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     from sloshshaper.plotting.report import moves_figure
 
     s = ProseWriter(inp.settings.figure_dpi)

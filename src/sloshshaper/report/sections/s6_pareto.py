@@ -19,7 +19,17 @@ __all__ = ["SECTION", "ParetoValues", "compute", "prose"]
 
 @dataclass(frozen=True)
 class ParetoValues:
-    """The NSGA-II design and its front."""
+    """The NSGA-II design and its front.
+
+    Attributes
+    ----------
+    design : DesignResult
+        The NSGA-II design (the member with the lowest weighted objective).
+    front : ParetoFront
+        Its front.
+    summary : tuple of SummaryRow
+        None.
+    """
 
     design: DesignResult
     front: ParetoFront
@@ -35,7 +45,18 @@ class ParetoValues:
 
 
 def compute(inp: SectionInput) -> ParetoValues:
-    """NSGA-II over three-impulse DL shapers, half to full fill, the peak limit as a constraint."""
+    """NSGA-II over three-impulse DL shapers, half to full fill, the peak limit as a constraint.
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (no shared design).
+
+    Returns
+    -------
+    ParetoValues
+        Frozen; worded by :func:`prose`.
+    """
     st = inp.settings
     h = inp.fill_m
     r = inp.design(
@@ -83,7 +104,20 @@ def _members_table(front: ParetoFront, s: ProseWriter) -> None:
 
 
 def prose(v: ParetoValues, inp: SectionInput) -> Prose:
-    """The search, the front figure, its data and a few members."""
+    """The search, the front figure, its data and a few members.
+
+    Parameters
+    ----------
+    v : ParetoValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     st, r, front = inp.settings, v.design, v.front
     s = ProseWriter(st.figure_dpi)
     s.p(

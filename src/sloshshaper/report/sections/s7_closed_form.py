@@ -34,7 +34,27 @@ FAMILIES = {
 
 @dataclass(frozen=True)
 class ClosedFormValues:
-    """Closed-form shapers, their sensitivity curves, the fill sweep and the linear prediction."""
+    """Closed-form shapers, their sensitivity curves, the fill sweep and the linear prediction.
+
+    Attributes
+    ----------
+    f1_hz, zeta1 : float
+        The design point: first mode, Hz, and its damping ratio.
+    dt_s : float
+        The controller's time grid, s.
+    closed : mapping of str to Shaper
+        The closed-form shapers.
+    shapers : mapping of str to Shaper
+        Those and the shared ZV and DL shapers.
+    sensitivity : tuple of SensitivityCurve
+        Linear theory of the closed-form shapers.
+    robustness : RobustnessCurve
+        Every shaper over the fill.
+    predicted : mapping of str to numpy.ndarray
+        Linear prediction V(f_1(h)) at each fill.
+    summary : tuple of SummaryRow
+        The closed-form ZVD, ZVDD and EI.
+    """
 
     f1_hz: float
     zeta1: float
@@ -75,7 +95,18 @@ def _closed_form_rows(closed: Mapping[str, Shaper], curve: RobustnessCurve, j: i
 
 
 def compute(inp: SectionInput) -> ClosedFormValues:
-    """Closed-form shapers on the controller grid, their sensitivity, the sweep and V(f_1(h))."""
+    """Closed-form shapers on the controller grid, their sensitivity, the sweep and V(f_1(h)).
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (reads the shared ``first_mode``, ``zv``, ``dl``).
+
+    Returns
+    -------
+    ClosedFormValues
+        Frozen; worded by :func:`prose`.
+    """
     from sloshshaper.analysis.robustness import robustness
     from sloshshaper.shapers import get_family, residual_vibration, sensitivity_curve
 
@@ -154,7 +185,20 @@ def _comparison_table(v: ClosedFormValues, s: ProseWriter) -> None:
 
 
 def prose(v: ClosedFormValues, inp: SectionInput) -> Prose:
-    """The closed-form shapers, the theory beside the rig (figure) and the comparison table."""
+    """The closed-form shapers, the theory beside the rig (figure) and the comparison table.
+
+    Parameters
+    ----------
+    v : ClosedFormValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     from sloshshaper.plotting.report import sensitivity_beside_robustness_figure
 
     s = ProseWriter(inp.settings.figure_dpi)

@@ -24,7 +24,19 @@ __all__ = ["SECTION", "AnimationValues", "compute", "prose"]
 
 @dataclass(frozen=True)
 class AnimationValues:
-    """The animation and its GIF."""
+    """The animation and its GIF.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The moves side by side.
+    animation : SloshAnimation
+        Their frames.
+    gif : bytes
+        The GIF.
+    summary : tuple of SummaryRow
+        None.
+    """
 
     names: tuple[str, ...]
     animation: SloshAnimation
@@ -33,7 +45,18 @@ class AnimationValues:
 
 
 def compute(inp: SectionInput) -> AnimationValues:
-    """Animate the unshaped move and the moves with the shared ZV and DL shapers."""
+    """Animate the unshaped move and the moves with the shared ZV and DL shapers.
+
+    Parameters
+    ----------
+    inp : SectionInput
+        The rig, the settings and the shared designs (reads the shared ``zv``, ``dl``).
+
+    Returns
+    -------
+    AnimationValues
+        Frozen; worded by :func:`prose`.
+    """
     from sloshshaper.analysis.animation import free_surface_animation
 
     st = inp.settings
@@ -43,7 +66,20 @@ def compute(inp: SectionInput) -> AnimationValues:
 
 
 def prose(v: AnimationValues, inp: SectionInput) -> Prose:
-    """The GIF, its caption and one paragraph naming the moves."""
+    """The GIF, its caption and one paragraph naming the moves.
+
+    Parameters
+    ----------
+    v : AnimationValues
+        What :func:`compute` returned.
+    inp : SectionInput
+        The input :func:`compute` read (the settings, the rig, whether to show the thesis's numbers).
+
+    Returns
+    -------
+    Prose
+        The section's paragraphs, values, figures, tables and curves.
+    """
     st = inp.settings
     s = ProseWriter(st.figure_dpi)
     s.animation(

@@ -18,7 +18,21 @@ __all__ = ["HeadFacts", "highlights", "summary_table_and_figures"]
 
 @dataclass(frozen=True)
 class HeadFacts:
-    """What the highlights need beyond the summary rows (None when its section did not run)."""
+    """What the highlights need beyond the summary rows (None when its section did not run).
+
+    Attributes
+    ----------
+    fill_m, max_fill_m : float
+        The rig's fill and the largest fill the sweeps use, m.
+    dl_peak_limit_m : float
+        The deflection limit, m.
+    unshaped_worst_mm : float or None
+        Worst unshaped residual over half to full fill, mm (section 3).
+    pareto_size : int or None
+        Members of a feasible Pareto front (section 6).
+    pareto_fastest_s : float or None
+        Smallest settling-time increase on it, s.
+    """
 
     fill_m: float
     max_fill_m: float
@@ -29,7 +43,22 @@ class HeadFacts:
 
 
 def highlights(rows: Sequence[SummaryRow], facts: HeadFacts) -> tuple[tuple[str, ...], dict[str, Any]]:
-    """A few plain sentences for the reader in a hurry, from the summary rows (every number traced)."""
+    """A few plain sentences for the reader in a hurry, from the summary rows (every number traced).
+
+    Parameters
+    ----------
+    rows : sequence of SummaryRow
+        Every move of the computed sections.
+    facts : HeadFacts
+        What else the sentences cite.
+
+    Returns
+    -------
+    sentences : tuple of str
+        With ``{key:spec}`` placeholders.
+    values : dict
+        The values they refer to.
+    """
     by_name = {r.name: r for r in rows}
     un = by_name.get(NAME_UNSHAPED)
     if un is None:
@@ -106,7 +135,24 @@ def _spill_guard(d: SummaryRow, facts: HeadFacts, v: dict[str, Any]) -> list[str
 def summary_table_and_figures(
     rows: Sequence[SummaryRow], *, fill_m: float, figure_dpi: int
 ) -> tuple[Table | None, tuple[Figure, ...]]:
-    """The summary table of every move at the rig's fill and its bar figure (None, () when empty)."""
+    """The summary table of every move at the rig's fill and its bar figure.
+
+    Parameters
+    ----------
+    rows : sequence of SummaryRow
+        Every move of the computed sections.
+    fill_m : float
+        The rig's fill, m (in the figure's title).
+    figure_dpi : int
+        Resolution of the PNG.
+
+    Returns
+    -------
+    table : Table or None
+        None when there are no rows.
+    figures : tuple of Figure
+        The bar figure (empty when there are no rows).
+    """
     if not rows:
         return None, ()
     table_rows = [
