@@ -109,8 +109,10 @@ def _child(
     try:
         signal.signal(signal.SIGINT, signal.SIG_DFL)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        used = int(Path("/proc/self/statm").read_text().split()[0]) * resource.getpagesize()
-        resource.setrlimit(resource.RLIMIT_AS, (used + MEMORY_HEADROOM, used + MEMORY_HEADROOM))
+        statm = Path("/proc/self/statm")
+        if statm.exists():  # Linux: cap the address space, so an unbounded allocation fails here
+            used = int(statm.read_text().split()[0]) * resource.getpagesize()
+            resource.setrlimit(resource.RLIMIT_AS, (used + MEMORY_HEADROOM, used + MEMORY_HEADROOM))
         fd_out = os.open(out_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
         fd_err = os.open(err_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
         os.dup2(fd_out, 1)
@@ -210,6 +212,7 @@ def _warm_up() -> None:
             main(["simulate", "--duration", "0.3", "--csv", "run.csv"])
             main(["design", "zvd", "--pop", "4", "--generations", "1", "--duration", "3"])
             main(["compare", "run.csv", "--json"])
+            main(["shaper", "zv", "--freq", "1", "--zeta", "0", "--plot", "w.png"])  # loads matplotlib
     finally:
         os.chdir(old)
         shutil.rmtree(root, ignore_errors=True)

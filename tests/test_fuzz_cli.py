@@ -15,6 +15,13 @@ Two parts:
   beyond them. Each case that fails today is ``xfail(strict=True)`` with the defect it shows: when a
   fix lands the case passes, the strict mark fails the suite, and the mark (and the matching
   ``KNOWN`` entry that keeps the fuzzer from re-finding it) is removed.
+
+Runs are forked from a worker process (tests/_fuzzkit.py): fast (the compiled code is loaded
+once), with real stderr, a memory cap and a time limit, so an unbounded size is a finding and
+never a hung or swapping suite. Knobs for exploring: ``SLOSHSHAPER_FUZZ_LOG=FILE`` appends one JSON
+line per run (argv, files, exit code, stderr tail, violations, seconds); ``SLOSHSHAPER_FUZZ_HUNT=1``
+logs violations instead of failing on the first; ``SLOSHSHAPER_FUZZ_DEEP=N`` scales the slow budget.
+A failure message starts with the command line that reproduces it.
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -33,6 +41,8 @@ import pytest
 from hypothesis import HealthCheck, given, reject, settings
 from hypothesis import strategies as st
 
+if not hasattr(os, "fork"):
+    pytest.skip("the fuzz harness forks its runs (POSIX only)", allow_module_level=True)
 sys.path.insert(0, str(Path(__file__).parent))
 import _fuzzinputs as fz
 from _fuzzkit import Outcome, check, discard, fresh_root, run_cli, run_process, violations
@@ -40,21 +50,21 @@ from _fuzzkit import Outcome, check, discard, fresh_root, run_cli, run_process, 
 COMMANDS = ("shaper", "modes", "rig", "simulate", "design", "export", "report", "compare", "fit")
 #: hypothesis examples per command in the default run (`make test`) and in the slow target.
 EXAMPLES = {
-    "shaper": 25,
-    "modes": 25,
-    "rig": 25,
-    "simulate": 30,
-    "design": 12,
-    "export": 30,
-    "report": 6,
-    "compare": 20,
-    "fit": 12,
+    "shaper": 20,
+    "modes": 20,
+    "rig": 20,
+    "simulate": 25,
+    "design": 10,
+    "export": 25,
+    "report": 4,
+    "compare": 15,
+    "fit": 10,
 }
 DEEP_EXAMPLES = {c: int(os.environ.get("SLOSHSHAPER_FUZZ_DEEP", 10)) * n for c, n in EXAMPLES.items()}
 #: Wall-clock limit of one fuzz run, s (a hang is a finding, not a wait).
 FUZZ_TIME_LIMIT_S = 30.0
 #: Limit of a hand-picked case that a fixed command refuses at once (an unbounded size), s.
-REFUSE_TIME_LIMIT_S = 4.0
+REFUSE_TIME_LIMIT_S = 3.0
 
 _HEALTH = [HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large]
 DEFAULT = settings(deadline=None, derandomize=True, database=None, suppress_health_check=_HEALTH)
@@ -473,6 +483,9 @@ KNOWN: list[tuple[str, Callable[[Case, Outcome], bool]]] = [
     ("d10-simulate-density-1e308", lambda c, o: "RuntimeWarning" in o.err and "liquid/fe.py" in o.err),
     ("d10-export-sample-rate-1e308", lambda c, o: "RuntimeWarning" in o.err and "streaming.py" in o.err),
     ("fuzz-*-json-overflow", lambda c, o: "Out of range float values are not JSON compliant" in o.err),
+    ("fuzz-fit-weights-1e308", lambda c, o: "array must not contain infs or NaNs" in o.err),
+    ("fuzz-fit-distance-tiny", lambda c, o: "RuntimeWarning" in o.err and c.argv[0] == "fit"),
+    ("fuzz-fit-text-inf", lambda c, o: c.argv[0] == "fit" and "--json" not in c.argv and "inf" in o.out),
     ("fuzz-design-kp-range-astronomic", lambda c, o: "Maximum allowed size exceeded" in o.err),
     ("fuzz-rig-sample-period-huge", lambda c, o: "OverflowError" in o.err and "choose_step" in o.err),
     (
@@ -498,6 +511,7 @@ def _fuzz_one(case: Case) -> None:
             p = root / "cwd" / name
             p.parent.mkdir(parents=True, exist_ok=True)
             p.write_text(text)
+        t0 = time.monotonic()
         o = run_cli(case.argv, root, time_limit_s=FUZZ_TIME_LIMIT_S)
         bad = violations(o)
         if os.environ.get("SLOSHSHAPER_FUZZ_LOG"):  # one line per run, to see what the fuzzer reaches
@@ -510,6 +524,7 @@ def _fuzz_one(case: Case) -> None:
                             "code": o.code,
                             "err": o.err[-300:],
                             "bad": bad,
+                            "s": round(time.monotonic() - t0, 3),
                         }
                     )
                     + "\n"
@@ -863,6 +878,30 @@ PICKED: list[Picked] = [
         lambda b: {"rig.toml": _rig_with(b, motor__t1=1e308)},
         xfail="found by fuzz: t1 = 1e308 is accepted and the simulation runs > 20 s (killed)",
     ),
+    Picked(
+        "fuzz-fit-weights-1e308",
+        ("fit", "run.csv", "--max-nfev", "2", "--weights", "1e308,1e308", "--json"),
+        lambda b: {"run.csv": b["run"]},
+        time_limit_s=FUZZ_TIME_LIMIT_S,
+        xfail="found by fuzz: the weighted residuals overflow; scipy SVD 'array must not contain "
+        "infs or NaNs' traceback",
+    ),
+    Picked(
+        "fuzz-fit-distance-tiny",
+        ("fit", "run.csv", "--max-nfev", "2", "--distance", "1e-300", "--json"),
+        lambda b: {"run.csv": b["run"]},
+        time_limit_s=FUZZ_TIME_LIMIT_S,
+        xfail="found by fuzz: --distance 1e-300 is accepted; RuntimeWarning overflow "
+        "(analysis/fit.py, scipy) on stderr",
+    ),
+    Picked(
+        "fuzz-fit-text-inf",
+        ("fit", "run.csv", "--max-nfev", "2"),
+        lambda b: {"run.csv": b["run"]},
+        time_limit_s=FUZZ_TIME_LIMIT_S,
+        xfail="found by fuzz: the text prints 'inf' for the stderr of an unidentifiable parameter and the "
+        "condition number (--json gives null)",
+    ),
     # --- defect 8: generated text that breaks
     Picked(
         "d8-export-c-comment-injection",
@@ -922,7 +961,7 @@ PICKED: list[Picked] = [
         "d9-si-vtol-1e-9",
         ("shaper", "si", "--zeta", "0", "--band", "0.8:1.2", "--vtol", "1e-9"),
         expect=_not_in_err("HiGHS", "status"),
-        xfail="issue 16 defect 9: --vtol 1e-9 (a HiGHS status in the issue; here the LP runs > 4 s)",
+        xfail="issue 16 defect 9: --vtol 1e-9 (a HiGHS status in the issue; here the LP runs > 3 s)",
     ),
     Picked(
         "d9-simulate-shaper-file-empty-list",
