@@ -125,6 +125,8 @@ def _options(draw, case: Case, table: dict[str, object], max_opts: int = 6) -> N
     A value is a strategy, None for a flag, or a callable ``(draw, case) -> str`` for a file option.
     """
     names = draw(st.lists(st.sampled_from(sorted(table)), unique=True, max_size=max_opts))
+    if {"--preset", "--config"} <= set(names) and draw(st.integers(0, 3)):
+        names.remove(draw(st.sampled_from(("--preset", "--config"))))  # mostly not the argparse conflict
     for name in names:
         spec = table[name]
         if spec is None:
@@ -483,6 +485,7 @@ KNOWN: list[tuple[str, Callable[[Case, Outcome], bool]]] = [
     ("d10-simulate-density-1e308", lambda c, o: "RuntimeWarning" in o.err and "liquid/fe.py" in o.err),
     ("d10-export-sample-rate-1e308", lambda c, o: "RuntimeWarning" in o.err and "streaming.py" in o.err),
     ("fuzz-*-json-overflow", lambda c, o: "Out of range float values are not JSON compliant" in o.err),
+    ("fuzz-export-c-out-dot", lambda c, o: "has an empty name" in o.err),
     ("fuzz-fit-weights-1e308", lambda c, o: "array must not contain infs or NaNs" in o.err),
     ("fuzz-fit-distance-tiny", lambda c, o: "RuntimeWarning" in o.err and c.argv[0] == "fit"),
     ("fuzz-fit-text-inf", lambda c, o: c.argv[0] == "fit" and "--json" not in c.argv and "inf" in o.out),
@@ -901,6 +904,13 @@ PICKED: list[Picked] = [
         time_limit_s=FUZZ_TIME_LIMIT_S,
         xfail="found by fuzz: the text prints 'inf' for the stderr of an unidentifiable parameter and the "
         "condition number (--json gives null)",
+    ),
+    Picked(
+        "fuzz-export-c-out-dot",
+        ("export", "s.json", "--format", "c", "--sample-rate", "20", "--out", "."),
+        lambda b: {"s.json": b["shaper_text"]},
+        xfail="found by fuzz: ValueError traceback (\"PosixPath('.') has an empty name\") "
+        "in io/_export_cli.py",
     ),
     # --- defect 8: generated text that breaks
     Picked(
