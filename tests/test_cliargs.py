@@ -88,9 +88,9 @@ def test_rig_arguments_default_preset_and_fill():
     rig = rig_from_args(_parse([]))
     assert rig.name == rig_from_args(_parse(["--preset", "thesis-lab"])).name
     args = _parse(["--fill", "0.04"], fill_help="depth")
-    assert rig_from_args(args, apply_fill=True).tank.fill == pytest.approx(0.04)
+    assert rig_from_args(args, apply_fill=True).tank.fill_m == pytest.approx(0.04)
     # a command whose --fill means something else leaves the rig's depth alone
-    assert rig_from_args(args).tank.fill == pytest.approx(rig.tank.fill)
+    assert rig_from_args(args).tank.fill_m == pytest.approx(rig.tank.fill_m)
     with pytest.raises(SloshshaperError, match="--fill must be a number"):
         rig_from_args(_parse(["--fill", "x"], fill_help="depth"), apply_fill=True)
     with pytest.raises(SystemExit):
@@ -103,7 +103,7 @@ def test_config_round_trip(tmp_path):
     rig = rig_from_args(_parse([]))
     f = tmp_path / "rig.toml"
     f.write_text(rig_to_toml(rig.with_fill(0.045)), encoding="utf-8")
-    assert rig_from_args(_parse(["--config", str(f)])).tank.fill == pytest.approx(0.045)
+    assert rig_from_args(_parse(["--config", str(f)])).tank.fill_m == pytest.approx(0.045)
 
 
 @pytest.mark.parametrize(

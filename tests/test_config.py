@@ -62,7 +62,8 @@ def _edit(old: str, new: str) -> str:
         (_edit("mesh             = [20, 20]", "mesh = [20]"), r"\[liquid\] mesh must be two whole numbers"),
         (_edit('model            = "fe"', "model = 3"), r"\[liquid\] model must be a string"),
         (_edit('model            = "fe"', 'model = "cfd"'), r"\[liquid\] liquid.model must be one of"),
-        (_edit("fill        = 0.04", "fill = 0.09"), r"\[tank\] fill must be below the wall height"),
+        (_edit("fill_m            = 0.04", "fill_m = 0.09"),
+         r"\[tank\] fill_m must be below the wall height"),
         (_edit("mu                     = 0.01", "mu = -0.01"), r"\[friction\] friction.mu must be >= 0"),
         (_edit("[cart]\nmass_kg = 0.815      # cart mass without liquid, kg\n", ""), r"missing table"),
         ("name = = 1", "invalid TOML"),
@@ -80,6 +81,30 @@ def test_bad_files_name_the_key(tmp_path, text, needle):
         load_rig(p)
     assert str(p) in str(exc.value)
     assert "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "unit"),
+    [("length", "length_m", "m"), ("width", "width_m", "m"), ("wall_height", "wall_height_m", "m"),
+     ("fill", "fill_m", "m"), ("density", "density_kg_per_m3", "kg/m³")],
+)
+def test_former_tank_keys_name_the_new_one(tmp_path, old, new, unit):
+    """A rig file from before the tank keys carried their unit: one line naming the new key."""
+    line = next(ln for ln in TOML.splitlines() if ln.startswith(new + " "))
+    p = tmp_path / "old.toml"
+    p.write_text(TOML.replace(line, line.replace(new, old, 1)), encoding="utf-8")
+    with pytest.raises(SloshshaperError) as exc:
+        load_rig(p)
+    assert str(exc.value) == f"{p}: [tank] key {old!r} was renamed {new!r} ({unit})"
+
+
+def test_rig_to_dict_keys():
+    """The TOML layout carries the new keys; the JSON form (json_safe) the former ones."""
+    r = preset("thesis-lab")
+    new_keys = {"length_m", "width_m", "wall_height_m", "fill_m", "density_kg_per_m3"}
+    assert set(rig_to_dict(r)["tank"]) == new_keys
+    assert rig_to_dict(r, json_safe=True)["tank"] == r.to_dict()["tank"] == {
+        "length": 0.1, "width": 0.1, "wall_height": 0.08, "fill": 0.04, "density": 1000.0}
 
 
 def test_missing_file(tmp_path):
@@ -102,12 +127,14 @@ def test_cli_rig_show_and_config(tmp_path, capsys):
     text = capsys.readouterr().out
     assert rig_from_toml(text) == preset("thesis-lab")
     p = tmp_path / "r.toml"
-    p.write_text(text.replace("fill        = 0.04", "fill        = 0.03"), encoding="utf-8")
+    p.write_text(text.replace("fill_m            = 0.04", "fill_m            = 0.03"), encoding="utf-8")
     assert main(["rig", "show", "--config", str(p), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
+    # the JSON keeps the keys it always had (FORMER_NAMES), the TOML file the unit-suffixed ones
     assert d["tank"]["fill"] == 0.03 and d["derived"]["liquid_mass_kg"] == pytest.approx(0.3)
+    assert set(d["tank"]) == {"length", "width", "wall_height", "fill", "density"}
     assert main(["rig", "show", "--fill", "0.02"]) == 0
-    assert rig_from_toml(capsys.readouterr().out).tank.fill == 0.02
+    assert rig_from_toml(capsys.readouterr().out).tank.fill_m == 0.02
     assert main(["rig", "list", "--json"]) == 0
     assert "thesis-lab" in json.loads(capsys.readouterr().out)["presets"]
     p.write_text(text.replace("t2 ", "t3 "), encoding="utf-8")

@@ -19,13 +19,13 @@ G = 9.81
 # ------------------------------------------------------------------ Tank
 def test_tank_validates_and_copies():
     tank = Tank.lab()
-    assert (tank.length, tank.width, tank.wall_height, tank.fill) == (0.1, 0.1, 0.08, 0.04)
-    assert tank.liquid_mass == pytest.approx(0.4)
+    assert (tank.length_m, tank.width_m, tank.wall_height_m, tank.fill_m) == (0.1, 0.1, 0.08, 0.04)
+    assert tank.liquid_mass_kg == pytest.approx(0.4)
     other = tank.with_fill(0.03)
-    assert other.fill == 0.03 and tank.fill == 0.04
+    assert other.fill_m == 0.03 and tank.fill_m == 0.04
     with pytest.raises(SloshshaperError, match="below the wall height"):
         tank.with_fill(0.08)
-    with pytest.raises(SloshshaperError, match="width must be > 0"):
+    with pytest.raises(SloshshaperError, match="width_m must be > 0"):
         Tank(0.1, -0.1, 0.08, 0.04)
 
 

@@ -36,7 +36,7 @@ def test_thesis_lab_preset_has_appendix_a_values():
     assert r.controller.kp_v_per_m == 25.0  # thesis §3.2.1
     assert r.controller.sample_period_s is None  # continuous, like the thesis's numerical model
     # thesis §3.1 (10 x 10 x 8 cm tank), §3.2.2 (4 cm of water, ζ_K = 0.0025)
-    assert (r.tank.length, r.tank.width, r.tank.wall_height, r.tank.fill) == (0.1, 0.1, 0.08, 0.04)
+    assert (r.tank.length_m, r.tank.width_m, r.tank.wall_height_m, r.tank.fill_m) == (0.1, 0.1, 0.08, 0.04)
     assert r.liquid.zeta_k_s == 0.0025 and r.liquid.mesh == (20, 20) and r.liquid.model == "fe"
     assert r.command.distance_m == 0.6 and r.command.time_resolution_s == 0.01  # §3.2.1, §4.3
     assert "thesis-lab" in PRESETS

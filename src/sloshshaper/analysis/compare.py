@@ -92,8 +92,7 @@ NO_LIQUID_DENSITY = 1e-6
 
 def tank_fill_m(rig: Any) -> float:
     """The rig's fill height, m."""
-    t = rig.tank
-    return float(t.fill if hasattr(t, "fill") else t.fill_m)
+    return float(rig.tank.fill_m)
 
 
 def without_liquid(rig: Any) -> Any:
@@ -105,9 +104,7 @@ def without_liquid(rig: Any) -> Any:
     """
     import dataclasses
 
-    if hasattr(rig.tank, "density"):
-        return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density=NO_LIQUID_DENSITY))
-    return dataclasses.replace(rig, liquid=dataclasses.replace(rig.liquid, density_kg_m3=NO_LIQUID_DENSITY))
+    return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density_kg_per_m3=NO_LIQUID_DENSITY))
 
 
 #: A recorded command with at most this many distinct levels is read as a staircase.

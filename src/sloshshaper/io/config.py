@@ -8,7 +8,10 @@ and ``liquid.frequency_scale`` (the multiplier on the model's slosh frequencies 
 so files from before that key existed still load.
 Unknown tables or keys, wrong types and missing values raise
 :class:`~sloshshaper.SloshshaperError` naming the key, e.g.
-``rig.toml: [controller] kp_v_per_m must be a number (V/m), got "25"``.
+``rig.toml: [controller] kp_v_per_m must be a number (V/m), got "25"``. Keys carry their
+unit like the fields they set; a key from before a field was renamed to carry its unit is
+refused with a message naming the new one, e.g.
+``rig.toml: [tank] key 'fill' was renamed 'fill_m' (m)`` (:data:`~sloshshaper.rig.rig.FORMER_NAMES`).
 
 ``sloshshaper rig show --preset thesis-lab`` prints a working file to start from.
 
@@ -31,6 +34,7 @@ from typing import Any
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.rig import Cart, Command, Controller, Friction, Liquid, Motor, Rig, Tank
+from sloshshaper.rig.rig import FORMER_NAMES
 
 __all__ = ["SECTIONS", "load_rig", "rig_from_dict", "rig_from_toml", "rig_to_dict", "rig_to_toml", "save_rig"]
 
@@ -56,11 +60,11 @@ SECTIONS: dict[str, tuple[type, dict[str, str]]] = {
         "sample_period_s": "discrete controller period, s (leave out: continuous)",
     }),
     "tank": (Tank, {
-        "length": "inside length along the motion L, m",
-        "width": "inside width B, m",
-        "wall_height": "wall height, m",
-        "fill": "liquid depth h, m (< wall_height)",
-        "density": "liquid density ρ, kg/m³",
+        "length_m": "inside length along the motion L, m",
+        "width_m": "inside width B, m",
+        "wall_height_m": "wall height, m",
+        "fill_m": "liquid depth h, m (< wall_height_m)",
+        "density_kg_per_m3": "liquid density ρ, kg/m³",
     }),
     "liquid": (Liquid, {
         "zeta_k_s": "stiffness-proportional damping ζK, s (ζn = ζK·ωn/2, ωn after frequency_scale)",
@@ -91,6 +95,23 @@ _STRS = {("liquid", "model")}
 
 def _where(source: str) -> str:
     return f"{source}: " if source else ""
+
+
+def _unit(comment: str) -> str:
+    """The unit a key comment ends with: ``"liquid depth h, m (< wall_height_m)"`` → ``"m"``."""
+    return comment.split(" (")[0].rsplit(", ", 1)[-1]
+
+
+def _refuse_former_keys(source: str, section: str, table: dict[str, Any]) -> None:
+    """Raise for a key that a field had before it was renamed to carry its unit."""
+    renamed = {old: new for new, old in FORMER_NAMES.get(section, {}).items()}
+    for key in table:
+        if key in renamed:
+            new = renamed[key]
+            raise SloshshaperError(
+                f"{_where(source)}[{section}] key {key!r} was renamed {new!r} "
+                f"({_unit(SECTIONS[section][1][new])})"
+            )
 
 
 def _check_value(source: str, section: str, key: str, value: Any) -> Any:
@@ -134,6 +155,7 @@ def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
         table = data[section]
         if not isinstance(table, dict):
             raise SloshshaperError(f"{_where(source)}[{section}] must be a table, got {table!r}")
+        _refuse_former_keys(source, section, table)
         bad = sorted(set(table) - set(fields))
         if bad:
             raise SloshshaperError(
@@ -179,10 +201,16 @@ def load_rig(path: str | os.PathLike[str]) -> Rig:
 
 
 def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
-    """Nested dict in the TOML layout; ``json_safe`` writes infinities as the string "inf"."""
+    """Nested dict in the TOML layout (unset optional keys left out).
+
+    ``json_safe`` gives what ``rig show --json`` prints: infinities as the string "inf",
+    and the keys JSON outputs have always used, i.e. the former names of the fields that
+    were renamed to carry their unit (:data:`~sloshshaper.rig.rig.FORMER_NAMES`).
+    """
     out: dict[str, Any] = {"name": rig.name}
     for section in SECTIONS:
         obj = getattr(rig, section)
+        former = FORMER_NAMES.get(section, {}) if json_safe else {}
         table = {}
         for f in dataclasses.fields(obj):
             v = getattr(obj, f.name)
@@ -192,7 +220,7 @@ def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
                 v = list(v)
             if json_safe and isinstance(v, float) and math.isinf(v):
                 v = "inf" if v > 0 else "-inf"
-            table[f.name] = v
+            table[former.get(f.name, f.name)] = v
         out[section] = table
     return out
 

@@ -28,7 +28,7 @@ MODELS = ("fe", "analytic")
 def tank_dimensions(tank: Tank | Sequence[float]) -> tuple[float, float, float, float]:
     """``(length, width, fill, density)`` from a :class:`Tank` or a ``(length, width, fill)`` triple, m."""
     if isinstance(tank, Tank):
-        return tank.length, tank.width, tank.fill, tank.density
+        return tank.length_m, tank.width_m, tank.fill_m, tank.density_kg_per_m3
     try:
         length, width, fill = tank
     except (TypeError, ValueError):

@@ -1,9 +1,9 @@
 """`Tank`: an upright rectangular open container partly filled with liquid.
 
-The tank moves along its ``length`` (x); ``width`` is the out-of-plane size (y) and
-``wall_height`` the inside height of the walls. The liquid stands ``fill`` deep and must
-stay below the wall top (``fill < wall_height``); ``freeboard = wall_height - fill`` is
-the height the free surface may rise at a wall before it spills (DESIGN.md "Metrics").
+The tank moves along its ``length_m`` (x); ``width_m`` is the out-of-plane size (y) and
+``wall_height_m`` the inside height of the walls. The liquid stands ``fill_m`` deep and must
+stay below the wall top (``fill_m < wall_height_m``); ``freeboard_m = wall_height_m - fill_m``
+is the height the free surface may rise at a wall before it spills (DESIGN.md "Metrics").
 """
 
 from __future__ import annotations
@@ -33,16 +33,16 @@ class Tank:
 
     Parameters
     ----------
-    length : float
+    length_m : float
         Inside length along the motion, m.
-    width : float
+    width_m : float
         Inside width across the motion, m.
-    wall_height : float
+    wall_height_m : float
         Inside height of the walls, m.
-    fill : float
-        Liquid depth, m; ``0 < fill < wall_height``. Every size lies in
+    fill_m : float
+        Liquid depth, m; ``0 < fill_m < wall_height_m``. Every size lies in
         :data:`TANK_SIZE_RANGE_M` = [1e-4, 1e3] m.
-    density : float
+    density_kg_per_m3 : float
         Liquid density, kg/m³ (water: 1000).
 
     Examples
@@ -50,46 +50,46 @@ class Tank:
     The thesis lab tank (10 × 10 × 8 cm, 4 cm of water; thesis §3.1 and table 2-1):
 
     >>> tank = Tank.lab()
-    >>> round(tank.liquid_mass, 6), round(tank.freeboard, 6)
+    >>> round(tank.liquid_mass_kg, 6), round(tank.freeboard_m, 6)
     (0.4, 0.04)
-    >>> tank.with_fill(0.03).fill
+    >>> tank.with_fill(0.03).fill_m
     0.03
     """
 
-    length: float
-    width: float
-    wall_height: float
-    fill: float
-    density: float = 1000.0
+    length_m: float
+    width_m: float
+    wall_height_m: float
+    fill_m: float
+    density_kg_per_m3: float = 1000.0
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
-        set_(self, "length", check_tank_size("length", self.length))
-        set_(self, "width", check_tank_size("width", self.width))
-        set_(self, "wall_height", check_tank_size("wall_height", self.wall_height))
-        set_(self, "fill", check_tank_size("fill", self.fill))
-        set_(self, "density", check_positive("density", self.density, "kg/m^3"))
-        if self.fill >= self.wall_height:
+        set_(self, "length_m", check_tank_size("length_m", self.length_m))
+        set_(self, "width_m", check_tank_size("width_m", self.width_m))
+        set_(self, "wall_height_m", check_tank_size("wall_height_m", self.wall_height_m))
+        set_(self, "fill_m", check_tank_size("fill_m", self.fill_m))
+        set_(self, "density_kg_per_m3", check_positive("density_kg_per_m3", self.density_kg_per_m3, "kg/m^3"))
+        if self.fill_m >= self.wall_height_m:
             raise SloshshaperError(
-                f"fill must be below the wall height: 0 < fill < {self.wall_height:.6g} m, "
-                f"got {self.fill:.6g} m"
+                f"fill_m must be below the wall height: 0 < fill_m < {self.wall_height_m:.6g} m, "
+                f"got {self.fill_m:.6g} m"
             )
 
     @classmethod
     def lab(cls) -> Tank:
         """The thesis lab tank: L = B = 0.1 m, walls 0.08 m, 0.04 m of water (thesis §2.3.2, §3.1)."""
-        return cls(length=0.1, width=0.1, wall_height=0.08, fill=0.04)
+        return cls(length_m=0.1, width_m=0.1, wall_height_m=0.08, fill_m=0.04)
 
     @property
-    def liquid_mass(self) -> float:
+    def liquid_mass_kg(self) -> float:
         """ρ·L·B·h, kg."""
-        return self.density * self.length * self.width * self.fill
+        return self.density_kg_per_m3 * self.length_m * self.width_m * self.fill_m
 
     @property
-    def freeboard(self) -> float:
-        """wall_height − fill, m: how far the surface may rise at a wall before spilling."""
-        return self.wall_height - self.fill
+    def freeboard_m(self) -> float:
+        """wall_height_m − fill_m, m: how far the surface may rise at a wall before spilling."""
+        return self.wall_height_m - self.fill_m
 
-    def with_fill(self, fill: float) -> Tank:
-        """Return a copy with another liquid depth (validated like the original)."""
-        return dataclasses.replace(self, fill=fill)
+    def with_fill(self, fill_m: float) -> Tank:
+        """Return a copy with another liquid depth, m (validated like the original)."""
+        return dataclasses.replace(self, fill_m=fill_m)

@@ -25,7 +25,7 @@ def _thesis_lab() -> Rig:
         cart=Cart(mass_kg=0.815),
         friction=Friction(mu=0.01, mu_static=None, stick_velocity_m_per_s=0.025),
         controller=Controller(kp_v_per_m=25.0, saturation_v=5.0, sample_period_s=None),
-        tank=Tank(length=0.1, width=0.1, wall_height=0.08, fill=0.04, density=1000.0),
+        tank=Tank(length_m=0.1, width_m=0.1, wall_height_m=0.08, fill_m=0.04, density_kg_per_m3=1000.0),
         liquid=Liquid(
             zeta_k_s=0.0025,
             damping_ratio=None,

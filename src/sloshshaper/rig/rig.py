@@ -33,7 +33,21 @@ from sloshshaper.rig.components import (
     Tank,
 )
 
-__all__ = ["Rig", "liquid_modes_for"]
+__all__ = ["FORMER_NAMES", "Rig", "liquid_modes_for"]
+
+#: Fields renamed to carry their unit: section → {field: the name it had before}. Rig files
+#: must use the new names (:mod:`sloshshaper.io.config` refuses an old key with a message
+#: naming the new one); JSON outputs (:meth:`Rig.to_dict`, the report's rig table,
+#: ``rig show --json``) keep the former names, so their readers see no change.
+FORMER_NAMES: dict[str, dict[str, str]] = {
+    "tank": {
+        "length_m": "length",
+        "width_m": "width",
+        "wall_height_m": "wall_height",
+        "fill_m": "fill",
+        "density_kg_per_m3": "density",
+    },
+}
 
 
 @functools.lru_cache(maxsize=256)
@@ -81,7 +95,7 @@ class Rig:
     >>> rig = preset("thesis-lab")
     >>> round(rig.normal_force_n, 3)      # (0.815 kg + 0.4 kg) · 9.81 m/s²
     11.919
-    >>> rig.with_fill(0.03).tank.fill
+    >>> rig.with_fill(0.03).tank.fill_m
     0.03
     """
 
@@ -109,7 +123,7 @@ class Rig:
     @property
     def liquid_mass_kg(self) -> float:
         """ρ·L·B·h, kg."""
-        return self.tank.liquid_mass
+        return self.tank.liquid_mass_kg
 
     @property
     def normal_force_n(self) -> float:
@@ -173,14 +187,20 @@ class Rig:
         return self.with_friction(mu=0.0, mu_static=None).with_controller(saturation_v=float("inf"))
 
     def to_dict(self) -> dict:
-        """Plain nested dict, one section per component (the TOML layout)."""
+        """Plain nested dict, one section per component, every field (None included).
+
+        Keys are the field names, except that fields renamed to carry their unit keep
+        their former name (:data:`FORMER_NAMES`, e.g. ``tank.fill`` for ``Tank.fill_m``), as
+        the JSON outputs have always written them.
+        """
         out: dict = {"name": self.name}
         for f in dataclasses.fields(self):
             if f.name == "name":
                 continue
             obj = getattr(self, f.name)
+            former = FORMER_NAMES.get(f.name, {})
             out[f.name] = {
-                g.name: (list(v) if isinstance(v := getattr(obj, g.name), tuple) else v)
+                former.get(g.name, g.name): (list(v) if isinstance(v := getattr(obj, g.name), tuple) else v)
                 for g in dataclasses.fields(obj)
             }
         return out

@@ -191,14 +191,14 @@ def run(args: argparse.Namespace) -> int:
             d["profile"] = _profile_dict(args.profile, profile, res)
         print_json(d)
         return 0
-    fb = rig.tank.freeboard
+    fb = rig.tank.freeboard_m
     imp = ""
     if res.impulse_times_s is not None and shaper is not None:
         imp = "  (executed: " + ", ".join(
             f"{a:.4g}@{t:.4g}" for a, t in zip(res.impulse_amplitudes, res.impulse_times_s, strict=True)
         ) + " s)"
     lines = [
-        f"rig             {rig.name}: fill {rig.tank.fill:g} m, move {rig.command.distance_m:g} m, "
+        f"rig             {rig.name}: fill {rig.tank.fill_m:g} m, move {rig.command.distance_m:g} m, "
         f"Kp {rig.controller.kp_v_per_m:g} V/m, +/-{rig.controller.saturation_v:g} V",
         f"command         {label}{imp}",
         *(_profile_lines(profile, res) if profile is not None else []),

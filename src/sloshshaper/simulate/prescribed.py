@@ -151,7 +151,7 @@ def simulate_prescribed(
     ts = metrics.settling_time(t, xs, X)
     res = metrics.residual_slosh(wall, xs, X)
     peak = metrics.peak_slosh(nodes, wall, res)
-    fb = rig.tank.freeboard
+    fb = rig.tank.freeboard_m
     k, _ = metrics.settling_index(xs, X)
     return SimResult(
         t=t, x=xs, v=v, x_cmd=xs, voltage=None, wall_elevation=wall,

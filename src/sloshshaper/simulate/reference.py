@@ -218,7 +218,7 @@ def simulate_reference(
     ts = metrics.settling_time(t_grid, x, X)
     resid = metrics.residual_slosh(wall, x, X)
     peak = metrics.peak_slosh(nodes, wall, resid)
-    fb = rig.tank.freeboard
+    fb = rig.tank.freeboard_m
     sat_time = float(np.count_nonzero(np.abs(kp_ * (xcmd - x))[:-1] > vs) * h)
     return SimResult(
         t=t_grid, x=x, v=v, x_cmd=xcmd, voltage=volt_s, wall_elevation=wall, node_elevation=nodes,

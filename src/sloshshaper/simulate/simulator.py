@@ -406,7 +406,7 @@ def simulate(
     if mode == "open-loop":
         sat_time = float(np.count_nonzero(clipped[:-1]) * h)
     peak = float(out[2])
-    freeboard = rig.tank.freeboard
+    freeboard = rig.tank.freeboard_m
     x_cmd = None if mode == "open-loop" else c
     return SimResult(
         t=t_grid, x=x, v=v, x_cmd=x_cmd, voltage=volt, wall_elevation=wall,
@@ -471,7 +471,7 @@ def simulate_batch(
     if nb == 0:
         raise SloshshaperError("amplitudes must hold at least one candidate row")
     if fills_m is None:
-        fills = np.full(nb, rig.tank.fill)
+        fills = np.full(nb, rig.tank.fill_m)
     else:
         fills = as_float_array("fills_m", fills_m)
         if fills.shape != (nb,):
@@ -509,7 +509,7 @@ def simulate_batch(
             nsteps, ctrl_every, idx[sel], amp[sel] * X, kps[sel], X,
         )
     _check_status(out, "simulate_batch")
-    freeboard = np.array([rig.tank.wall_height - f for f in fills])
+    freeboard = np.array([rig.tank.wall_height_m - f for f in fills])
     peak = out[:, 2]
     return BatchMetrics(
         settling_time_s=out[:, 0].copy(), residual_slosh_m=out[:, 1].copy(), peak_slosh_m=peak.copy(),
