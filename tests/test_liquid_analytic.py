@@ -56,7 +56,8 @@ def test_masses_sum_below_liquid_mass_and_modes_balance():
     m = rectangular_sloshing_masses(L, B, H, 41)
     assert 0 < m.sum() < 1000 * L * B * H
     modes = rectangular_modes(L, B, H, count=12)
-    assert modes.impulsive_mass + modes.sloshing_masses.sum() == pytest.approx(modes.liquid_mass, rel=1e-12)
+    total = modes.impulsive_mass_kg + modes.sloshing_masses_kg.sum()
+    assert total == pytest.approx(modes.liquid_mass_kg, rel=1e-12)
 
 
 def test_springs_are_mass_times_omega_squared():
@@ -89,8 +90,8 @@ def test_mass_heights_give_the_pressure_moment(h):
 
 def test_spring_mass_model_keeps_centre_of_gravity_and_force():
     sm = rectangular_spring_mass(L, B, H, 3)
-    assert sm.impulsive_mass * sm.impulsive_height + np.dot(sm.masses, sm.heights) == pytest.approx(
-        sm.liquid_mass * H / 2
+    assert sm.impulsive_mass_kg * sm.impulsive_height_m + np.dot(sm.masses_kg, sm.heights_m) == pytest.approx(
+        sm.liquid_mass_kg * H / 2
     )
     # force equivalence with the SloshModes convention, η_n = −Γ_n u_n (modes module docstring)
     modes = rectangular_modes(L, B, H, count=6).truncated()
@@ -113,14 +114,14 @@ def test_force_coefficient_from_wall_pressure_integration():
 def test_analytic_velocity_field_satisfies_boundary_conditions():
     for mode in (1, 2, 3):
         v = rectangular_velocity_field(L, H, mode, grid=(11, 6))
-        at_wall = (v.x == 0) | (v.x == L)
-        at_bottom = v.z == -H
+        at_wall = (v.x_m == 0) | (v.x_m == L)
+        at_bottom = v.z_m == -H
         assert np.max(np.abs(v.u[at_wall])) < 1e-12 * v.speed.max()
         assert np.max(np.abs(v.w[at_bottom])) < 1e-12 * v.speed.max()
         # surface: vertical velocity = ω·η, η = cos(kx) with wall value 1
-        top = v.z == 0
+        top = v.z_m == 0
         k = mode * np.pi / L
-        np.testing.assert_allclose(v.w[top], 2 * np.pi * v.frequency_hz * np.cos(k * v.x[top]), atol=1e-12)
+        np.testing.assert_allclose(v.w[top], 2 * np.pi * v.frequency_hz * np.cos(k * v.x_m[top]), atol=1e-12)
 
 
 def test_laminar_damping_lower_bound_properties():
@@ -162,7 +163,7 @@ def test_cylinder_participation_sum_and_force_coefficient():
     np.testing.assert_allclose(modes.force_coefficients, 1000 * G * np.pi * R**2 * np.tanh(xi * h / R) / xi,
                                rtol=1e-12)
     assert modes.shapes[0, -1] == pytest.approx(-1.0)  # front wall moves opposite to the rear wall
-    assert modes.length == pytest.approx(2 * R)
+    assert modes.length_m == pytest.approx(2 * R)
 
 
 @settings(max_examples=40, deadline=None)
@@ -170,8 +171,8 @@ def test_cylinder_participation_sum_and_force_coefficient():
 def test_rectangular_modes_invariants(length, ratio, width):
     h = ratio * length
     m = rectangular_modes(length, width, h, count=30)
-    assert m.impulsive_mass >= 0
-    assert m.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(m.liquid_mass, rel=1e-9)
+    assert m.impulsive_mass_kg >= 0
+    assert m.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(m.liquid_mass_kg, rel=1e-9)
     assert m.static_wall_rise_per_accel < length / (2 * G)
     assert m.static_wall_rise_per_accel > 0.98 * length / (2 * G)  # 30 modes: tail below 2 %
     assert np.all(np.diff(m.frequencies_hz) > 0)

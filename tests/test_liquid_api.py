@@ -37,7 +37,7 @@ def test_default_keeps_six_excited_modes_up_to_10_hz(model):
     assert m.count == 6 and m.excited.all()
     assert m.frequencies_hz.max() <= DEFAULT_MAX_FREQUENCY_HZ
     assert m.frequencies_hz[0] == pytest.approx(2.5783 if model == "fe" else 2.5762, abs=5e-5)  # table 2-1
-    assert m.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(m.liquid_mass, rel=1e-9)
+    assert m.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(m.liquid_mass_kg, rel=1e-9)
     np.testing.assert_allclose(m.damping_ratios, 0.0025 * m.omegas / 2)  # thesis ζ_K = 0.0025 s
 
 
@@ -65,7 +65,7 @@ def test_truncated_set_keeps_the_static_force():
     m = liquid_modes(Tank.lab())
     a = 1.3
     eta = m.wall_participation * a / m.omegas**2  # quasi-static modal coordinates
-    assert m.liquid_force(a, eta) == pytest.approx(-m.liquid_mass * a, rel=1e-9)
+    assert m.liquid_force(a, eta) == pytest.approx(-m.liquid_mass_kg * a, rel=1e-9)
     assert eta.sum() > 0  # rear wall (x = 0) rises under +x acceleration
     assert eta.sum() == pytest.approx(a * L / (2 * G), rel=0.03)  # 6 modes carry ~97 % of a L/(2g)
 

@@ -76,7 +76,7 @@ def test_both_condensations_agree(mesh):
     scale = np.abs(a.stiffness).max()
     np.testing.assert_allclose(b.stiffness, a.stiffness, rtol=0, atol=1e-11 * scale)
     np.testing.assert_allclose(b.load, a.load, rtol=0, atol=1e-11 * np.abs(a.load).max())
-    assert b.impulsive_mass == pytest.approx(a.impulsive_mass, rel=1e-11)
+    assert b.impulsive_mass_kg == pytest.approx(a.impulsive_mass_kg, rel=1e-11)
     np.testing.assert_allclose(b.frequencies_hz, a.frequencies_hz, rtol=1e-11)
     ps = np.linspace(-1.0, 1.0, mesh[0] + 1)
     np.testing.assert_allclose(b.nodal_pressure(ps, 0.3), a.nodal_pressure(ps, 0.3), atol=1e-9)
@@ -87,7 +87,7 @@ def test_both_condensations_agree(mesh):
 def test_mass_balance_with_the_fe_impulsive_mass(lab20):
     m = lab20.modes()
     # the FE's own impulsive mass (B/ρ) f_iᵀK_ii⁻¹f_i, not a difference
-    total = lab20.impulsive_mass + m.sloshing_masses.sum()
+    total = lab20.impulsive_mass_kg + m.sloshing_masses_kg.sum()
     assert total == pytest.approx(1000.0 * L * B * H, rel=1e-9)
 
 
@@ -99,7 +99,7 @@ def test_masses_and_participation_approach_analytic():
         m = build_fe_model(L, B, H, (n, n)).modes()
         ex = np.flatnonzero(m.excited)[:3]
         errs.append(
-            np.concatenate([m.sloshing_masses[ex] / m_an - 1.0, m.wall_participation[ex] / g_an - 1.0])
+            np.concatenate([m.sloshing_masses_kg[ex] / m_an - 1.0, m.wall_participation[ex] / g_an - 1.0])
         )
     errs = np.abs(np.array(errs))
     assert np.all(errs[1:] < errs[:-1] / 3.0)  # converging (about 4x per halving)
@@ -122,13 +122,13 @@ def test_quasi_static_wall_rise_and_force(lab20):
     eta = lab20.surface_elevation(ps)
     assert eta[0] == pytest.approx(a * L / (2 * G), rel=1e-10)  # rear wall rises by a L/(2g)
     assert eta[0] == pytest.approx(static_wall_rise(L, a), rel=1e-10)
-    np.testing.assert_allclose(eta, a * (L / 2 - lab20.surface_x) / G, atol=1e-14)
+    np.testing.assert_allclose(eta, a * (L / 2 - lab20.surface_x_m) / G, atol=1e-14)
     assert lab20.force(ps, a) == pytest.approx(-1000.0 * L * B * H * a, rel=1e-10)
     # the same through the SloshModes convention: η_n = Γ_n a/ω_n²
     m = lab20.modes()
     assert m.static_wall_rise_per_accel == pytest.approx(L / (2 * G), rel=1e-10)
     eta_n = m.wall_participation * a / m.omegas**2
-    assert m.liquid_force(a, eta_n) == pytest.approx(-m.liquid_mass * a, rel=1e-10)
+    assert m.liquid_force(a, eta_n) == pytest.approx(-m.liquid_mass_kg * a, rel=1e-10)
 
 
 def test_force_and_elevation_match_the_modes_convention(lab20):
@@ -176,7 +176,7 @@ def _fe_direct_wall(fe, t):
         sol = solve_ivp(rhs, span, y, method="DOP853", t_eval=sel, rtol=1e-10, atol=1e-12)
         out.append(sol.y[0])
         y = sol.y[:, -1]
-    return np.concatenate(out) / (fe.density * fe.gravity)
+    return np.concatenate(out) / (fe.density_kg_per_m3 * fe.gravity_m_per_s2)
 
 
 def _analytic_superposition_wall(t):
@@ -217,7 +217,7 @@ def test_velocity_field_converges_to_potential_flow():
         e = []
         for mode in (1, 2, 3):
             v = fe.velocity_field(mode)
-            u, w = _analytic_velocity(mode, v.x, v.z)
+            u, w = _analytic_velocity(mode, v.x_m, v.z_m)
             e.append(max(np.abs(v.u - u).max(), np.abs(v.w - w).max()) / np.hypot(u, w).max())
         errs.append(e)
     errs = np.array(errs)
@@ -255,7 +255,7 @@ def test_exact_invariants_on_any_mesh(length, depth_ratio, width, nx, ny, lumped
     fe = build_fe_model(length, width, h, (nx, ny), lumped=lumped)
     m = fe.modes()
     m_liq = 1000.0 * length * width * h
-    assert fe.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(m_liq, rel=1e-9)
+    assert fe.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(m_liq, rel=1e-9)
     assert m.static_wall_rise_per_accel == pytest.approx(length / (2 * G), rel=1e-9)
     rise = fe.surface_elevation(fe.static_surface_pressure(1.0))[0]
     assert rise == pytest.approx(length / (2 * G), rel=1e-9)

@@ -23,10 +23,11 @@ def test_thesis_table_2_1_analytic_column():
 )
 def test_mass_balance_and_truncation(L, ratio, count):
     modes = rectangular_modes(L, 0.1, ratio * L, count=count)
-    total = modes.impulsive_mass + modes.sloshing_masses.sum()
-    assert total == pytest.approx(modes.liquid_mass, rel=1e-12)
+    total = modes.impulsive_mass_kg + modes.sloshing_masses_kg.sum()
+    assert total == pytest.approx(modes.liquid_mass_kg, rel=1e-12)
     cut = modes.truncated(max(1, count // 2))
-    assert cut.impulsive_mass + cut.sloshing_masses.sum() == pytest.approx(modes.liquid_mass, rel=1e-12)
+    cut_total = cut.impulsive_mass_kg + cut.sloshing_masses_kg.sum()
+    assert cut_total == pytest.approx(modes.liquid_mass_kg, rel=1e-12)
     assert np.all(cut.excited)
 
 
@@ -40,8 +41,8 @@ def test_force_coefficients_give_minus_m_liquid_a_quasi_statically():
     modes = rectangular_modes(0.1, 0.1, 0.04, count=201)
     a = 2.0
     eta = modes.wall_participation * a / modes.omegas**2
-    force = -modes.impulsive_mass * a - np.dot(modes.force_coefficients, eta)
-    assert force == pytest.approx(-modes.liquid_mass * a, rel=1e-12)
+    force = -modes.impulsive_mass_kg * a - np.dot(modes.force_coefficients, eta)
+    assert force == pytest.approx(-modes.liquid_mass_kg * a, rel=1e-12)
 
 
 def test_bad_mass_balance_rejected():
@@ -49,4 +50,4 @@ def test_bad_mass_balance_rejected():
     import dataclasses
 
     with pytest.raises(SloshshaperError, match="must equal liquid_mass"):
-        dataclasses.replace(modes, impulsive_mass=modes.impulsive_mass + 1e-3)
+        dataclasses.replace(modes, impulsive_mass_kg=modes.impulsive_mass_kg + 1e-3)

@@ -515,7 +515,7 @@ def test_free_surface_animation_follows_the_simulation():
     anim = free_surface_animation(rig, {"unshaped": None, "ZV": zv}, duration_s=2.0, fps=10)
     assert anim.names == ("unshaped", "ZV")
     assert anim.t.size == 21 and anim.elevation.shape == (2, 21, anim.surface_x.size)
-    np.testing.assert_allclose(anim.surface_x, rig.modes().surface_x)
+    np.testing.assert_allclose(anim.surface_x, rig.modes().surface_x_m)
     one = simulate(rig, zv, duration_s=2.0, keep_nodes=True)
     # the wall node of the frames is the simulated wall elevation at the frame times
     np.testing.assert_allclose(

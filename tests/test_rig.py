@@ -130,8 +130,8 @@ def test_modes_retained_excited_and_cached():
     assert a.frequencies_hz[0] == pytest.approx(2.5762, abs=5e-4)  # thesis table 2-1, "Analytical"
     assert r.with_liquid(max_modes=2).modes().count == 2
     m3 = r.with_fill(0.03).modes()
-    assert m3.fill_height == 0.03 and m3.frequencies_hz[0] < m.frequencies_hz[0]
-    assert m.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(r.liquid_mass_kg, rel=1e-9)
+    assert m3.fill_m == 0.03 and m3.frequencies_hz[0] < m.frequencies_hz[0]
+    assert m.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(r.liquid_mass_kg, rel=1e-9)
 
 
 def test_unknown_preset():
@@ -153,11 +153,12 @@ def test_frequency_scale_multiplies_the_retained_frequencies(s, model, ratio):
     one, scaled = r.modes(), r.with_liquid(frequency_scale=s).modes()
     assert scaled.count == one.count and scaled.model == one.model
     assert np.allclose(scaled.frequencies_hz, s * one.frequencies_hz, rtol=1e-13, atol=0.0)
-    assert np.array_equal(scaled.sloshing_masses, one.sloshing_masses)
+    assert np.array_equal(scaled.sloshing_masses_kg, one.sloshing_masses_kg)
     assert np.array_equal(scaled.wall_participation, one.wall_participation)
     assert np.array_equal(scaled.shapes, one.shapes)
-    assert scaled.impulsive_mass == one.impulsive_mass
-    assert scaled.impulsive_mass + scaled.sloshing_masses.sum() == pytest.approx(r.liquid_mass_kg, rel=1e-9)
+    assert scaled.impulsive_mass_kg == one.impulsive_mass_kg
+    scaled_total = scaled.impulsive_mass_kg + scaled.sloshing_masses_kg.sum()
+    assert scaled_total == pytest.approx(r.liquid_mass_kg, rel=1e-9)
     # the force coefficients m_n ω_n²/Γ_n follow ω_n²; with Γ_n kept the quasi-static wall rise
     # Σ Γ_n/ω_n² = L/(2g) becomes L/(2g·s²), as for a gravity s²·g (ω_n² ∝ g, Γ_n independent of g)
     assert np.allclose(scaled.force_coefficients, s**2 * one.force_coefficients, rtol=1e-12)
@@ -165,7 +166,7 @@ def test_frequency_scale_multiplies_the_retained_frequencies(s, model, ratio):
     assert scaled.static_wall_rise_per_accel == pytest.approx(rise, rel=1e-12)
     # ... while a steady acceleration still pulls with the whole liquid mass: Σ c_n Γ_n/ω_n² = Σ m_n
     steady = scaled.force_coefficients @ (scaled.wall_participation / scaled.omegas**2)
-    assert steady == pytest.approx(scaled.sloshing_masses.sum(), rel=1e-12)
+    assert steady == pytest.approx(scaled.sloshing_masses_kg.sum(), rel=1e-12)
     if ratio:
         assert np.all(scaled.damping_ratios == 0.02)
     else:

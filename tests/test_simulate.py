@@ -80,7 +80,7 @@ def _linear_closed_loop(rig):
     m = rig.modes()
     n = m.count
     c1, c2, kp = rig.motor.c1_n_per_v, rig.motor.c2_n_s_per_m, rig.controller.kp_v_per_m
-    M = rig.cart.mass_kg + m.impulsive_mass
+    M = rig.cart.mass_kg + m.impulsive_mass_kg
     d = 3 + 2 * n
     a = np.zeros((d, d))
     acc = np.zeros(d)  # M ẍ = c1 kp (X − x) − c2 ẋ − Σ c_n η_n
@@ -154,7 +154,7 @@ def test_open_loop_voltage_linear_exact():
     assert r.x_cmd is None and r.mode == "open-loop"
     a, n = _linear_closed_loop(lin)
     m = lin.modes()
-    M = lin.cart.mass_kg + m.impulsive_mass
+    M = lin.cart.mass_kg + m.impulsive_mass_kg
     c1 = lin.motor.c1_n_per_v
     # open loop: remove the position feedback, the channel is the voltage with gain c1
     d = a.shape[0]

@@ -155,7 +155,7 @@ def free_surface_animation(
         rs.append(metric_value(res, "residual_slosh_m"))
         if surface_x is None:
             sx = getattr(res, "surface_x", None)
-            surface_x = np.asarray(sx if sx is not None else rig.modes().surface_x, dtype=float)
+            surface_x = np.asarray(sx if sx is not None else rig.modes().surface_x_m, dtype=float)
     tank = rig.tank
 
     def size(name: str) -> float:

@@ -55,7 +55,7 @@ def _first_excited_hz(modes: Any) -> float:
 def _design_fill(rig: Any) -> tuple[float, float]:
     """(fill height, tank length) of the rig, m, read from its modes."""
     modes = rig.modes()
-    return float(modes.fill_height), float(modes.length)
+    return float(modes.fill_m), float(modes.length_m)
 
 
 @dataclass(frozen=True, eq=False)

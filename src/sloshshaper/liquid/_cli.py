@@ -80,9 +80,9 @@ def run(args: argparse.Namespace) -> int:
             "model": shown.model,
             "frequencies_hz": shown.frequencies_hz.tolist(),
             "excited": shown.excited.tolist(),
-            "sloshing_masses_kg": shown.sloshing_masses.tolist(),
-            "impulsive_mass_kg": shown.impulsive_mass,
-            "liquid_mass_kg": shown.liquid_mass,
+            "sloshing_masses_kg": shown.sloshing_masses_kg.tolist(),
+            "impulsive_mass_kg": shown.impulsive_mass_kg,
+            "liquid_mass_kg": shown.liquid_mass_kg,
         })
         return 0
     where = f"{mesh[0]}x{mesh[1]} Q4 mesh" if args.model == "fe" else "potential-flow theory"
@@ -93,10 +93,10 @@ def run(args: argparse.Namespace) -> int:
         ex = bool(shown.excited[n])
         print(
             f"{n + 1:>4}  {shown.frequencies_hz[n]:>9.4f}  {'yes' if ex else 'no':>7}  "
-            f"{shown.wall_participation[n]:>8.4f}  {shown.sloshing_masses[n]:>10.6f}  "
+            f"{shown.wall_participation[n]:>8.4f}  {shown.sloshing_masses_kg[n]:>10.6f}  "
             f"{shown.damping_ratios[n]:>7.4f}"
         )
-    print(f"impulsive mass {shown.impulsive_mass:.6f} kg, liquid mass {shown.liquid_mass:.6f} kg "
+    print(f"impulsive mass {shown.impulsive_mass_kg:.6f} kg, liquid mass {shown.liquid_mass_kg:.6f} kg "
           f"(modes not listed count as impulsive)")
     if args.plot:
         print(f"wrote {args.plot}")

@@ -154,14 +154,14 @@ def rectangular_modes(
         frequencies_hz=f,
         damping_ratios=zeta,
         wall_participation=gam,
-        sloshing_masses=m,
-        impulsive_mass=m_liq - float(m.sum()),
-        liquid_mass=m_liq,
-        surface_x=x,
+        sloshing_masses_kg=m,
+        impulsive_mass_kg=m_liq - float(m.sum()),
+        liquid_mass_kg=m_liq,
+        surface_x_m=x,
         shapes=shapes,
-        length=L,
-        fill_height=h,
-        gravity=float(gravity),
+        length_m=L,
+        fill_m=h,
+        gravity_m_per_s2=float(gravity),
     )
 
 
@@ -242,35 +242,37 @@ def rectangular_mass_heights(
 class SpringMassModel:
     """Equivalent mechanical model of a rectangular tank's sloshing (thesis Fig. 2-3).
 
-    A rigid (impulsive) mass ``impulsive_mass`` at ``impulsive_height`` moves with the tank;
-    each excited mode n is a mass ``masses[n]`` on a spring ``springs[n]`` at
-    ``heights[n]`` above the bottom. With u_n the displacement of mass n relative to the
+    A rigid (impulsive) mass ``impulsive_mass_kg`` at ``impulsive_height_m`` moves with the tank;
+    each excited mode n is a mass ``masses_kg[n]`` on a spring ``springs_n_per_m[n]`` at
+    ``heights_m[n]`` above the bottom. With u_n the displacement of mass n relative to the
     tank, ``u_n'' + ω_n² u_n = −a`` and the liquid pushes the tank with
-    ``F = −impulsive_mass·a + Σ springs[n]·u_n``. The wall modal coordinate of
+    ``F = −impulsive_mass_kg·a + Σ springs_n_per_m[n]·u_n``. The wall modal coordinate of
     :mod:`sloshshaper.liquid.modes` is ``η_n = −Γ_n u_n``.
 
     The impulsive height follows from condition 2 of thesis §2.3.1 (the centre of gravity
-    is preserved): ``impulsive_mass·impulsive_height + Σ m_n H_n = m_liquid·h/2``.
+    is preserved): ``impulsive_mass_kg·impulsive_height_m + Σ m_n H_n = m_liquid·h/2``.
     """
 
     mode_numbers: np.ndarray
-    masses: np.ndarray
-    springs: np.ndarray
-    heights: np.ndarray
+    masses_kg: np.ndarray
+    springs_n_per_m: np.ndarray
+    heights_m: np.ndarray
     frequencies_hz: np.ndarray
-    impulsive_mass: float
-    impulsive_height: float
-    liquid_mass: float
+    impulsive_mass_kg: float
+    impulsive_height_m: float
+    liquid_mass_kg: float
 
     def __post_init__(self) -> None:
-        names = ("mode_numbers", "masses", "springs", "heights", "frequencies_hz")
+        names = ("mode_numbers", "masses_kg", "springs_n_per_m", "heights_m", "frequencies_hz")
         arrays = [as_float_array(k, getattr(self, k)) for k in names]
         if len({a.size for a in arrays}) != 1:
-            raise SloshshaperError("mode_numbers, masses, springs, heights, frequencies_hz differ in length")
+            raise SloshshaperError(
+                "mode_numbers, masses_kg, springs_n_per_m, heights_m, frequencies_hz differ in length"
+            )
         for k, a in zip(names, arrays, strict=True):
             object.__setattr__(self, k, a)
-        liq = check_positive("liquid_mass", self.liquid_mass, "kg")
-        total = float(self.impulsive_mass) + float(self.masses.sum())
+        liq = check_positive("liquid_mass_kg", self.liquid_mass_kg, "kg")
+        total = float(self.impulsive_mass_kg) + float(self.masses_kg.sum())
         if abs(total - liq) > 1e-9 * liq:
             raise SloshshaperError(
                 f"impulsive + sloshing masses = {total:.12g} kg, liquid mass {liq:.12g} kg"
@@ -279,7 +281,7 @@ class SpringMassModel:
     def force(self, accel: float, displacements: np.ndarray) -> float:
         """Liquid force on the tank along +x, N, for tank acceleration and relative displacements u_n."""
         u = np.asarray(displacements, dtype=float)
-        return float(-self.impulsive_mass * accel + np.dot(self.springs, u))
+        return float(-self.impulsive_mass_kg * accel + np.dot(self.springs_n_per_m, u))
 
 
 def rectangular_spring_mass(
@@ -301,7 +303,7 @@ def rectangular_spring_mass(
     Examples
     --------
     >>> sm = rectangular_spring_mass(0.1, 0.1, 0.04, 2)
-    >>> sm.mode_numbers.tolist(), round(float(sm.impulsive_mass + sm.masses.sum()), 12)
+    >>> sm.mode_numbers.tolist(), round(float(sm.impulsive_mass_kg + sm.masses_kg.sum()), 12)
     ([1.0, 3.0], 0.4)
     """
     if int(count) != count or count < 1:
@@ -320,8 +322,8 @@ def rectangular_spring_mass(
     m0 = m_liq - float(m.sum())
     h0 = (m_liq * h / 2.0 - float(np.dot(m, H))) / m0
     return SpringMassModel(
-        mode_numbers=np.arange(1, n_all + 1, 2, dtype=float), masses=m, springs=k, heights=H,
-        frequencies_hz=f, impulsive_mass=m0, impulsive_height=h0, liquid_mass=m_liq,
+        mode_numbers=np.arange(1, n_all + 1, 2, dtype=float), masses_kg=m, springs_n_per_m=k, heights_m=H,
+        frequencies_hz=f, impulsive_mass_kg=m0, impulsive_height_m=h0, liquid_mass_kg=m_liq,
     )
 
 
@@ -406,8 +408,8 @@ def rectangular_velocity_field(
     u = -c * np.sin(k * X) * np.cosh(k * (Z + h))
     w = c * np.cos(k * X) * np.sinh(k * (Z + h))
     return VelocityField(
-        x=X.ravel(), z=Z.ravel(), u=u.ravel(), w=w.ravel(), mode=n, frequency_hz=omega / (2 * np.pi),
-        length=L, fill_height=h, model="analytic",
+        x_m=X.ravel(), z_m=Z.ravel(), u=u.ravel(), w=w.ravel(), mode=n, frequency_hz=omega / (2 * np.pi),
+        length_m=L, fill_m=h, model="analytic",
     )
 
 
@@ -515,8 +517,8 @@ def cylinder_modes(
     zeta = _damping(f, damping_ratio, zeta_k_s)
     return SloshModes(
         model="analytic-cylinder", frequencies_hz=f, damping_ratios=zeta, wall_participation=gam,
-        sloshing_masses=m, impulsive_mass=m_liq - float(m.sum()), liquid_mass=m_liq, surface_x=x,
-        shapes=shapes, length=2.0 * R, fill_height=h, gravity=float(gravity),
+        sloshing_masses_kg=m, impulsive_mass_kg=m_liq - float(m.sum()), liquid_mass_kg=m_liq,
+        surface_x_m=x, shapes=shapes, length_m=2.0 * R, fill_m=h, gravity_m_per_s2=float(gravity),
     )
 
 

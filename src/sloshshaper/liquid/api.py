@@ -82,7 +82,7 @@ def liquid_modes(
     -------
     SloshModes
         Truncated with :meth:`SloshModes.truncated`: masses of dropped modes are rigid, so
-        ``impulsive_mass + Σ sloshing_masses == liquid_mass`` still holds.
+        ``impulsive_mass_kg + Σ sloshing_masses_kg == liquid_mass_kg`` still holds.
 
     Examples
     --------

@@ -205,19 +205,21 @@ class FEModel:
 
     Attributes
     ----------
-    length, width, fill, density, gravity : float
-        Tank and liquid (SI).
+    length_m, width_m, fill_m : float
+        Tank length, width and liquid depth, m.
+    density_kg_per_m3, gravity_m_per_s2 : float
+        Liquid density, kg/m³, and gravitational acceleration, m/s².
     nx, ny : int
         Elements along x and along the depth.
     lumped : bool
         Whether the surface matrix is lumped.
-    surface_x : (nx+1,) array
+    surface_x_m : (nx+1,) array
         Surface node positions, m (node 0 on the rear wall x = 0).
     mass, stiffness : (nx+1, nx+1) arrays
         M = (1/g)∫NNᵀ dx (s²) and the condensed K_c of ``M p̈_s + K_c p_s = b_c ẍ`` (per unit width).
     load : (nx+1,) array
         b_c, kg/m², per unit tank acceleration.
-    impulsive_mass : float
+    impulsive_mass_kg : float
         (B/ρ) f_iᵀ K_ii⁻¹ f_i, kg: the liquid moving rigidly when the surface pressure is held.
     omega2 : (nx+1,) array
         Eigenvalues ω² of (K_c, M), rad²/s², ascending; ``omega2[0]`` is the zero (volume) mode.
@@ -225,19 +227,19 @@ class FEModel:
         M-orthonormal eigenvectors, one per column.
     """
 
-    length: float
-    width: float
-    fill: float
-    density: float
-    gravity: float
+    length_m: float
+    width_m: float
+    fill_m: float
+    density_kg_per_m3: float
+    gravity_m_per_s2: float
     nx: int
     ny: int
     lumped: bool
-    surface_x: np.ndarray
+    surface_x_m: np.ndarray
     mass: np.ndarray
     stiffness: np.ndarray
     load: np.ndarray
-    impulsive_mass: float
+    impulsive_mass_kg: float
     omega2: np.ndarray
     vectors: np.ndarray
     _factor: spla.SuperLU = field(repr=False)
@@ -246,9 +248,9 @@ class FEModel:
 
     # ------------------------------------------------------------- basic views
     @property
-    def liquid_mass(self) -> float:
+    def liquid_mass_kg(self) -> float:
         """ρ·L·B·h, kg."""
-        return self.density * self.length * self.width * self.fill
+        return self.density_kg_per_m3 * self.length_m * self.width_m * self.fill_m
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -262,8 +264,8 @@ class FEModel:
 
     def node_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
         """(x, z) of every mesh node, m, in node order ``j*(nx+1) + i`` (z = −fill … 0)."""
-        xs = np.linspace(0.0, self.length, self.nx + 1)
-        X, Z = np.meshgrid(xs, np.linspace(-self.fill, 0.0, self.ny + 1))
+        xs = np.linspace(0.0, self.length_m, self.nx + 1)
+        X, Z = np.meshgrid(xs, np.linspace(-self.fill_m, 0.0, self.ny + 1))
         return X.ravel(), Z.ravel()
 
     def damping_matrix(self, zeta_k_s: float = 0.0025) -> np.ndarray:
@@ -287,12 +289,13 @@ class FEModel:
 
     def surface_elevation(self, surface_pressure: np.ndarray) -> np.ndarray:
         """η = p_s/(ρg) at every surface node, m."""
-        return np.asarray(surface_pressure, dtype=float) / (self.density * self.gravity)
+        return np.asarray(surface_pressure, dtype=float) / (self.density_kg_per_m3 * self.gravity_m_per_s2)
 
     def force(self, surface_pressure: np.ndarray, accel: float) -> float:
-        """Liquid force on the tank along +x, N: −(B/ρ) b_cᵀ p_s − impulsive_mass·ẍ."""
+        """Liquid force on the tank along +x, N: −(B/ρ) b_cᵀ p_s − impulsive_mass_kg·ẍ."""
         ps = np.asarray(surface_pressure, dtype=float)
-        return float(-(self.width / self.density) * (self.load @ ps) - self.impulsive_mass * accel)
+        per_width = self.width_m / self.density_kg_per_m3
+        return float(-per_width * (self.load @ ps) - self.impulsive_mass_kg * accel)
 
     def static_surface_pressure(self, accel: float) -> np.ndarray:
         """Surface pressure under a steady acceleration, Pa: K_c p = b_c a with 1ᵀM p = 0 (volume kept).
@@ -314,19 +317,19 @@ class FEModel:
         if int(mode) != mode or not 1 <= mode <= self.nx:
             raise SloshshaperError(f"mode must be a whole number in [1, {self.nx}], got {mode!r}")
         phi = self.vectors[:, int(mode)]
-        ps = phi * (self.density * self.gravity / phi[0])  # wall elevation 1 m
+        ps = phi * (self.density_kg_per_m3 * self.gravity_m_per_s2 / phi[0])  # wall elevation 1 m
         p = self.nodal_pressure(ps).reshape(self.ny + 1, self.nx + 1)
-        dx, dz = self.length / self.nx, self.fill / self.ny
+        dx, dz = self.length_m / self.nx, self.fill_m / self.ny
         dpdx = ((p[:-1, 1:] - p[:-1, :-1]) + (p[1:, 1:] - p[1:, :-1])) / (2.0 * dx)
         dpdz = ((p[1:, :-1] - p[:-1, :-1]) + (p[1:, 1:] - p[:-1, 1:])) / (2.0 * dz)
         omega = float(np.sqrt(self.omega2[int(mode)]))
         xc = (np.arange(self.nx) + 0.5) * dx
-        zc = -self.fill + (np.arange(self.ny) + 0.5) * dz
+        zc = -self.fill_m + (np.arange(self.ny) + 0.5) * dz
         X, Z = np.meshgrid(xc, zc)
-        scale = 1.0 / (self.density * omega)
+        scale = 1.0 / (self.density_kg_per_m3 * omega)
         return VelocityField(
-            x=X.ravel(), z=Z.ravel(), u=(dpdx * scale).ravel(), w=(dpdz * scale).ravel(), mode=int(mode),
-            frequency_hz=omega / (2.0 * np.pi), length=self.length, fill_height=self.fill, model="fe",
+            x_m=X.ravel(), z_m=Z.ravel(), u=(dpdx * scale).ravel(), w=(dpdz * scale).ravel(), mode=int(mode),
+            frequency_hz=omega / (2.0 * np.pi), length_m=self.length_m, fill_m=self.fill_m, model="fe",
         )
 
     # ------------------------------------------------------------- modes
@@ -337,7 +340,7 @@ class FEModel:
         from ``zeta_k_s`` (s), capped at ``MAX_DAMPING_RATIO`` for the overdamped mesh-scale
         modes; ``zeta_k_s=None`` and no ratio: undamped.
         """
-        rho_g = self.density * self.gravity
+        rho_g = self.density_kg_per_m3 * self.gravity_m_per_s2
         w2 = self.omega2[1:]
         phi = self.vectors[:, 1:]
         wall = phi[0]
@@ -345,7 +348,7 @@ class FEModel:
             raise SloshshaperError("a mode has no elevation at the wall node; cannot normalize its shape")
         beta = phi.T @ self.load
         gam = wall * beta / rho_g
-        masses = (self.width / self.density) * beta**2 / w2
+        masses = (self.width_m / self.density_kg_per_m3) * beta**2 / w2
         unexcited = np.abs(gam) <= _EXCITED_RTOL * np.abs(gam).max()
         folded = float(masses[unexcited].sum())  # ~1e-30 kg: symmetric modes, rounding only
         gam[unexcited] = 0.0
@@ -367,14 +370,14 @@ class FEModel:
             frequencies_hz=f,
             damping_ratios=zeta,
             wall_participation=gam,
-            sloshing_masses=masses,
-            impulsive_mass=self.impulsive_mass + folded,
-            liquid_mass=self.liquid_mass,
-            surface_x=self.surface_x,
+            sloshing_masses_kg=masses,
+            impulsive_mass_kg=self.impulsive_mass_kg + folded,
+            liquid_mass_kg=self.liquid_mass_kg,
+            surface_x_m=self.surface_x_m,
             shapes=(phi / wall).T,
-            length=self.length,
-            fill_height=self.fill,
-            gravity=self.gravity,
+            length_m=self.length_m,
+            fill_m=self.fill_m,
+            gravity_m_per_s2=self.gravity_m_per_s2,
         )
 
 
@@ -454,8 +457,9 @@ def build_fe_model(
     for arr in (surface_x, M, k_c, b_c, w2, vecs, f_i):
         arr.setflags(write=False)  # models are shared through the cache
     return FEModel(
-        length=L, width=B, fill=h, density=rho, gravity=g, nx=nx, ny=ny, lumped=bool(lumped),
-        surface_x=surface_x, mass=M, stiffness=k_c, load=b_c, impulsive_mass=m_imp, omega2=w2,
+        length_m=L, width_m=B, fill_m=h, density_kg_per_m3=rho, gravity_m_per_s2=g, nx=nx, ny=ny,
+        lumped=bool(lumped), surface_x_m=surface_x, mass=M, stiffness=k_c, load=b_c,
+        impulsive_mass_kg=m_imp, omega2=w2,
         vectors=vecs, _factor=factor, _k_is=k_is, _f_i=f_i,
     )
 

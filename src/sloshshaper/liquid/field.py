@@ -24,8 +24,8 @@ class VelocityField:
 
     Parameters
     ----------
-    x, z : (k,) arrays
-        Sample points, m; 0 ≤ x ≤ length, −fill ≤ z ≤ 0 (z = 0 is the still surface).
+    x_m, z_m : (k,) arrays
+        Sample points, m; 0 ≤ x ≤ length_m, −fill_m ≤ z ≤ 0 (z = 0 is the still surface).
     u, w : (k,) arrays
         Horizontal and vertical velocity per unit wall elevation amplitude, m/s per m
         (∇p/(ρω) with the mode's surface pressure scaled so the wall elevation is 1 m).
@@ -33,35 +33,35 @@ class VelocityField:
         Mode number, 1-based, in ascending frequency order.
     frequency_hz : float
         Natural frequency of the mode, Hz.
-    length, fill_height : float
+    length_m, fill_m : float
         Liquid region, m.
     model : str
         Which model computed it (``"fe"`` or ``"analytic"``).
     """
 
-    x: np.ndarray
-    z: np.ndarray
+    x_m: np.ndarray
+    z_m: np.ndarray
     u: np.ndarray
     w: np.ndarray
     mode: int
     frequency_hz: float
-    length: float
-    fill_height: float
+    length_m: float
+    fill_m: float
     model: str
 
     def __post_init__(self) -> None:
-        arrays = {k: as_float_array(k, getattr(self, k)) for k in ("x", "z", "u", "w")}
+        arrays = {k: as_float_array(k, getattr(self, k)) for k in ("x_m", "z_m", "u", "w")}
         sizes = {a.size for a in arrays.values()}
         if len(sizes) != 1:
-            raise SloshshaperError(f"x, z, u, w must have equal lengths, got {sorted(sizes)}")
+            raise SloshshaperError(f"x_m, z_m, u, w must have equal lengths, got {sorted(sizes)}")
         for k, a in arrays.items():
             object.__setattr__(self, k, a)
         if int(self.mode) != self.mode or self.mode < 1:
             raise SloshshaperError(f"mode must be a whole number >= 1, got {self.mode!r}")
         object.__setattr__(self, "mode", int(self.mode))
         object.__setattr__(self, "frequency_hz", check_positive("frequency_hz", self.frequency_hz, "Hz"))
-        object.__setattr__(self, "length", check_positive("length", self.length, "m"))
-        object.__setattr__(self, "fill_height", check_positive("fill_height", self.fill_height, "m"))
+        object.__setattr__(self, "length_m", check_positive("length_m", self.length_m, "m"))
+        object.__setattr__(self, "fill_m", check_positive("fill_m", self.fill_m, "m"))
 
     @property
     def speed(self) -> np.ndarray:

@@ -14,14 +14,14 @@ The elevation at surface node ``j`` is ``sum_n shapes[n, j] * eta_n`` with
 
 The liquid pushes on the tank (force along +x, newtons)
 
-    F_liquid = -impulsive_mass * a - sum_n force_coefficients[n] * eta_n,
+    F_liquid = -impulsive_mass_kg * a - sum_n force_coefficients[n] * eta_n,
 
 with ``force_coefficients[n] = m_n omega_n**2 / Gamma_n`` for excited modes (0 otherwise),
 ``m_n`` the equivalent sloshing masses (Abramson, NASA SP-106; thesis eq. 2-8). The
-cart therefore obeys ``(M_cart + impulsive_mass) a = F_motor - F_friction - sum c_n eta_n``
-(DESIGN.md "Rig"). Under a steady acceleration the liquid force is ``-liquid_mass * a``.
+cart therefore obeys ``(M_cart + impulsive_mass_kg) a = F_motor - F_friction - sum c_n eta_n``
+(DESIGN.md "Rig"). Under a steady acceleration the liquid force is ``-liquid_mass_kg * a``.
 
-Invariant: ``impulsive_mass + sum(sloshing_masses) == liquid_mass`` (to 1e-9
+Invariant: ``impulsive_mass_kg + sum(sloshing_masses_kg) == liquid_mass_kg`` (to 1e-9
 relative). A truncated set of modes keeps it by moving the masses of the dropped
 modes into the impulsive (rigid) mass, which is exact in the quasi-static limit.
 """
@@ -70,19 +70,19 @@ class SloshModes:
         Modal damping ratios ζ_n, each in [0, 1).
     wall_participation : (n,) array
         Γ_n (dimensionless), see the module docstring; 0 for modes lateral motion does not excite.
-    sloshing_masses : (n,) array
+    sloshing_masses_kg : (n,) array
         Equivalent sloshing masses m_n, kg (0 for unexcited modes).
-    impulsive_mass : float
+    impulsive_mass_kg : float
         Mass that moves rigidly with the tank, kg.
-    liquid_mass : float
+    liquid_mass_kg : float
         Total liquid mass, kg.
-    surface_x : (m,) array
-        Positions of the free-surface nodes along the motion, m, ascending, ``surface_x[0] == 0``.
+    surface_x_m : (m,) array
+        Positions of the free-surface nodes along the motion, m, ascending, ``surface_x_m[0] == 0``.
     shapes : (n, m) array
         Elevation at each surface node per unit wall modal coordinate; ``shapes[:, 0] == 1``.
-    length, fill_height : float
+    length_m, fill_m : float
         Tank length along the motion and liquid depth, m (for reference and plots).
-    gravity : float
+    gravity_m_per_s2 : float
         Gravitational acceleration used, m/s².
     """
 
@@ -90,14 +90,14 @@ class SloshModes:
     frequencies_hz: np.ndarray
     damping_ratios: np.ndarray
     wall_participation: np.ndarray
-    sloshing_masses: np.ndarray
-    impulsive_mass: float
-    liquid_mass: float
-    surface_x: np.ndarray
+    sloshing_masses_kg: np.ndarray
+    impulsive_mass_kg: float
+    liquid_mass_kg: float
+    surface_x_m: np.ndarray
     shapes: np.ndarray
-    length: float
-    fill_height: float
-    gravity: float = 9.81
+    length_m: float
+    fill_m: float
+    gravity_m_per_s2: float = 9.81
     force_coefficients: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -108,32 +108,32 @@ class SloshModes:
             raise SloshshaperError(f"frequencies_hz must be positive and ascending, got {f.tolist()}")
         z = as_float_array("damping_ratios", self.damping_ratios)
         g_ = as_float_array("wall_participation", self.wall_participation)
-        m = as_float_array("sloshing_masses", self.sloshing_masses)
-        for name, arr in (("damping_ratios", z), ("wall_participation", g_), ("sloshing_masses", m)):
+        m = as_float_array("sloshing_masses_kg", self.sloshing_masses_kg)
+        for name, arr in (("damping_ratios", z), ("wall_participation", g_), ("sloshing_masses_kg", m)):
             if arr.size != n:
                 raise SloshshaperError(f"{name} has {arr.size} entries, frequencies_hz has {n}")
         if np.any((z < 0) | (z >= 1)):
             raise SloshshaperError(f"damping_ratios must be in [0, 1), got {z.tolist()}")
         if np.any(m < 0):
-            raise SloshshaperError(f"sloshing_masses must be >= 0 kg, got {m.tolist()}")
-        x = as_float_array("surface_x", self.surface_x)
+            raise SloshshaperError(f"sloshing_masses_kg must be >= 0 kg, got {m.tolist()}")
+        x = as_float_array("surface_x_m", self.surface_x_m)
         if x.size < 2 or x[0] != 0.0 or np.any(np.diff(x) <= 0):
-            raise SloshshaperError("surface_x must start at 0 (the wall node) and ascend")
+            raise SloshshaperError("surface_x_m must start at 0 (the wall node) and ascend")
         s = as_float_array("shapes", np.reshape(self.shapes, (n, x.size)), ndim=2)
         if n and not np.allclose(s[:, 0], 1.0, rtol=0, atol=1e-9):
             raise SloshshaperError("shapes must be normalized to 1 at the wall node (column 0)")
-        length = check_positive("length", self.length, "m")
-        fill = check_positive("fill_height", self.fill_height, "m")
-        grav = check_positive("gravity", self.gravity, "m/s^2")
-        liq = check_positive("liquid_mass", self.liquid_mass, "kg")
-        imp = float(self.impulsive_mass)
+        length = check_positive("length_m", self.length_m, "m")
+        fill = check_positive("fill_m", self.fill_m, "m")
+        grav = check_positive("gravity_m_per_s2", self.gravity_m_per_s2, "m/s^2")
+        liq = check_positive("liquid_mass_kg", self.liquid_mass_kg, "kg")
+        imp = float(self.impulsive_mass_kg)
         if not np.isfinite(imp) or imp < -_MASS_RTOL * liq:
-            raise SloshshaperError(f"impulsive_mass must be >= 0 kg, got {imp}")
+            raise SloshshaperError(f"impulsive_mass_kg must be >= 0 kg, got {imp}")
         total = imp + float(m.sum())
         if abs(total - liq) > _MASS_RTOL * liq:
             raise SloshshaperError(
-                f"impulsive_mass + sum(sloshing_masses) = {total:.12g} kg must equal "
-                f"liquid_mass = {liq:.12g} kg"
+                f"impulsive_mass_kg + sum(sloshing_masses_kg) = {total:.12g} kg must equal "
+                f"liquid_mass_kg = {liq:.12g} kg"
             )
         omega2 = (2.0 * np.pi * f) ** 2
         excited = g_ != 0.0
@@ -142,12 +142,12 @@ class SloshModes:
         c.setflags(write=False)
         for name, val in (
             ("frequencies_hz", f), ("damping_ratios", z), ("wall_participation", g_),
-            ("sloshing_masses", m), ("surface_x", x), ("shapes", s), ("force_coefficients", c),
+            ("sloshing_masses_kg", m), ("surface_x_m", x), ("shapes", s), ("force_coefficients", c),
         ):
             set_(self, name, val)
         for name, val in (
-            ("impulsive_mass", imp), ("liquid_mass", liq), ("length", length),
-            ("fill_height", fill), ("gravity", grav),
+            ("impulsive_mass_kg", imp), ("liquid_mass_kg", liq), ("length_m", length),
+            ("fill_m", fill), ("gravity_m_per_s2", grav),
         ):
             set_(self, name, val)
 
@@ -174,8 +174,9 @@ class SloshModes:
         return float(np.sum(self.wall_participation / w2)) if self.count else 0.0
 
     def liquid_force(self, accel: float, eta: np.ndarray) -> float:
-        """Liquid force on the tank along +x, N: ``-impulsive_mass * accel - force_coefficients @ eta``."""
-        return float(-self.impulsive_mass * float(accel) - self.force_coefficients @ np.asarray(eta, float))
+        """Liquid force on the tank along +x, N: ``-impulsive_mass_kg * accel - force_coefficients @ eta``."""
+        rigid = self.impulsive_mass_kg * float(accel)
+        return float(-rigid - self.force_coefficients @ np.asarray(eta, float))
 
     def surface_elevation(self, eta: np.ndarray) -> np.ndarray:
         """Elevation at every surface node, m, from the wall modal coordinates: ``shapes.T @ eta``."""
@@ -210,15 +211,15 @@ class SloshModes:
             if int(count) != count or count < 1:
                 raise SloshshaperError(f"count must be a whole number >= 1, got {count!r}")
             idx = idx[: int(count)]
-        kept_mass = float(self.sloshing_masses[idx].sum())
+        kept_mass = float(self.sloshing_masses_kg[idx].sum())
         return dataclasses.replace(
             self,
             frequencies_hz=self.frequencies_hz[idx],
             damping_ratios=self.damping_ratios[idx],
             wall_participation=self.wall_participation[idx],
-            sloshing_masses=self.sloshing_masses[idx],
+            sloshing_masses_kg=self.sloshing_masses_kg[idx],
             shapes=self.shapes[idx],
-            impulsive_mass=self.liquid_mass - kept_mass,
+            impulsive_mass_kg=self.liquid_mass_kg - kept_mass,
         )
 
     def with_damping(self, damping_ratios: np.ndarray | float) -> SloshModes:
@@ -241,9 +242,9 @@ class SloshModes:
             "excited": self.excited.tolist(),
             "damping_ratios": self.damping_ratios.tolist(),
             "wall_participation": self.wall_participation.tolist(),
-            "sloshing_masses_kg": self.sloshing_masses.tolist(),
-            "impulsive_mass_kg": self.impulsive_mass,
-            "liquid_mass_kg": self.liquid_mass,
-            "length_m": self.length,
-            "fill_height_m": self.fill_height,
+            "sloshing_masses_kg": self.sloshing_masses_kg.tolist(),
+            "impulsive_mass_kg": self.impulsive_mass_kg,
+            "liquid_mass_kg": self.liquid_mass_kg,
+            "length_m": self.length_m,
+            "fill_height_m": self.fill_m,
         }

@@ -32,16 +32,16 @@ def plot_mode_shapes(modes, ax=None, count: int = 6):
     plt = _plt()
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 3))
-    x_mm = modes.surface_x * 1e3
+    x_mm = modes.surface_x_m * 1e3
     for n in range(min(count, modes.count)):
         ex = bool(modes.excited[n])
-        marker = "." if modes.surface_x.size <= 41 else None
+        marker = "." if modes.surface_x_m.size <= 41 else None
         ax.plot(x_mm, modes.shapes[n], ls="-" if ex else "--", marker=marker,
                 label=f"mode {n + 1}: {modes.frequencies_hz[n]:.3f} Hz{'' if ex else ' (not excited)'}")
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("x along the motion [mm]")
     ax.set_ylabel("elevation / wall elevation [-]")
-    ax.set_title(f"Free-surface mode shapes ({modes.model} model, fill {modes.fill_height * 1e3:g} mm)")
+    ax.set_title(f"Free-surface mode shapes ({modes.model} model, fill {modes.fill_m * 1e3:g} mm)")
     ax.set_ylim(-1.15, 2.0)
     ax.legend(fontsize="x-small", ncol=3, loc="upper center")
     return ax
@@ -49,15 +49,15 @@ def plot_mode_shapes(modes, ax=None, count: int = 6):
 
 def _thin(field) -> tuple[np.ndarray, ...]:
     """Subsample a gridded field to at most ``_MAX_ARROWS`` arrows per direction."""
-    xs, zs = np.unique(field.x), np.unique(field.z)
-    if xs.size * zs.size != field.x.size:
-        return field.x, field.z, field.u, field.w
+    xs, zs = np.unique(field.x_m), np.unique(field.z_m)
+    if xs.size * zs.size != field.x_m.size:
+        return field.x_m, field.z_m, field.u, field.w
     shape = (zs.size, xs.size)
     # evenly spread picks that keep the first and last columns/rows (both walls, bottom and surface)
     ix = np.unique(np.round(np.linspace(0, xs.size - 1, min(xs.size, _MAX_ARROWS[0]))).astype(int))
     iz = np.unique(np.round(np.linspace(0, zs.size - 1, min(zs.size, _MAX_ARROWS[1]))).astype(int))
-    order = np.lexsort((field.x, field.z))  # rows of constant z, x ascending
-    arrays = (field.x, field.z, field.u, field.w)
+    order = np.lexsort((field.x_m, field.z_m))  # rows of constant z, x ascending
+    arrays = (field.x_m, field.z_m, field.u, field.w)
     return tuple(np.asarray(a)[order].reshape(shape)[np.ix_(iz, ix)].ravel() for a in arrays)
 
 
@@ -69,10 +69,10 @@ def plot_velocity_field(field, ax=None):
     x, z, u, w = _thin(field)
     speed = np.hypot(u, w)
     vmax = float(speed.max()) if speed.size and speed.max() > 0 else 1.0
-    arrow_mm = 1.5 * 1e3 * field.length / _MAX_ARROWS[0]  # longest arrow: 1.5 grid spacings
+    arrow_mm = 1.5 * 1e3 * field.length_m / _MAX_ARROWS[0]  # longest arrow: 1.5 grid spacings
     q = ax.quiver(x * 1e3, z * 1e3, u / vmax, w / vmax, speed / vmax, cmap="viridis", pivot="mid",
                   angles="xy", scale_units="xy", scale=1.0 / arrow_mm, width=0.004)
-    L_mm, h_mm = field.length * 1e3, field.fill_height * 1e3
+    L_mm, h_mm = field.length_m * 1e3, field.fill_m * 1e3
     ax.plot([0, 0, L_mm, L_mm], [0, -h_mm, -h_mm, 0], color="k", lw=1.5, label="tank walls and bottom")
     ax.plot([0, L_mm], [0, 0], color="tab:blue", lw=1.0, ls=":", label="still free surface")
     ax.set_xlim(-0.03 * L_mm, 1.03 * L_mm)

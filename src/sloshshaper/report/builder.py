@@ -439,8 +439,8 @@ def _s1_rig(ctx: _Ctx, s: _Parts) -> None:
         f1_hz=float(kf[0]),
         zeta1=float(kept.damping_ratios[0]),
         zeta_k=float(rig.liquid.zeta_k_s or 0.0),
-        imp_kg=float(kept.impulsive_mass),
-        slosh_kg=float(np.sum(kept.sloshing_masses)),
+        imp_kg=float(kept.impulsive_mass_kg),
+        slosh_kg=float(np.sum(kept.sloshing_masses_kg)),
     )
     s.table(
         "kept-modes",
@@ -451,7 +451,7 @@ def _s1_rig(ctx: _Ctx, s: _Parts) -> None:
                 i + 1,
                 float(kf[i]),
                 float(kept.damping_ratios[i]),
-                float(kept.sloshing_masses[i]),
+                float(kept.sloshing_masses_kg[i]),
                 float(kept.wall_participation[i]),
             )
             for i in range(kf.size)

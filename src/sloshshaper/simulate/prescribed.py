@@ -134,7 +134,7 @@ def simulate_prescribed(
                 f"x has {xs.size} samples, more than the {n} of duration_s = {duration_s} s"
             )
         xs = np.concatenate([xs, np.full(n - xs.size, xs[-1])])
-    _check_nodes(xs.size - 1, int(m.surface_x.size))  # every node's series is computed here
+    _check_nodes(xs.size - 1, int(m.surface_x_m.size))  # every node's series is computed here
     t = np.arange(xs.size) * h
     if interpolation == "linear":
         eta = modal_response(m, h, xs, drive="position")
@@ -155,7 +155,7 @@ def simulate_prescribed(
     k, _ = metrics.settling_index(xs, X)
     return SimResult(
         t=t, x=xs, v=v, x_cmd=xs, voltage=None, wall_elevation=wall,
-        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x,
+        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x_m,
         settling_time_s=ts, residual_slosh_m=res, peak_slosh_m=peak, final_position_m=float(xs[-1]),
         final_error_m=float(xs[-1] - X), freeboard_margin_m=fb - peak, spill=bool(peak >= fb),
         settled=metrics.is_settled(

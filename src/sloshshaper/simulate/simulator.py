@@ -349,7 +349,7 @@ def simulate(
     h = choose_step(rig, m, dt_s)
     nsteps = _nsteps(duration_s, h)
     if keep_nodes:
-        _check_nodes(nsteps, int(m.surface_x.size))
+        _check_nodes(nsteps, int(m.surface_x_m.size))
     sys_ = CoupledSystem.from_rig(rig, m)
     prm = _params(sys_, h)
     X = rig.command.distance_m
@@ -410,7 +410,7 @@ def simulate(
     x_cmd = None if mode == "open-loop" else c
     return SimResult(
         t=t_grid, x=x, v=v, x_cmd=x_cmd, voltage=volt, wall_elevation=wall,
-        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x,
+        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x_m,
         settling_time_s=float(out[0]), residual_slosh_m=float(out[1]), peak_slosh_m=peak,
         final_position_m=float(out[3]), final_error_m=float(out[3] - X),
         freeboard_margin_m=float(freeboard - peak), spill=bool(peak >= freeboard),

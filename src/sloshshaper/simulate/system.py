@@ -63,7 +63,7 @@ class CoupledSystem:
         return cls(
             c1=rig.motor.c1_n_per_v,
             c2=rig.motor.c2_n_s_per_m,
-            mass_kg=rig.cart.mass_kg + m.impulsive_mass,
+            mass_kg=rig.cart.mass_kg + m.impulsive_mass_kg,
             kp=float(rig.controller.kp_v_per_m if kp is None else kp),
             v_sat=float(rig.controller.saturation_v),
             f_coulomb=rig.coulomb_force_n,
