@@ -89,7 +89,7 @@ def test_simulate_csv_is_a_valid_run(rig, tmp_path):
     # the staircase command is read back as the shaper that made it
     assert setup.shaper is not None and setup.command_m is None
     np.testing.assert_allclose(setup.shaper.amplitudes, ZV.amplitudes, atol=1e-9)
-    np.testing.assert_allclose(setup.shaper.times, ZV.times, atol=1e-9)
+    np.testing.assert_allclose(setup.shaper.times_s, ZV.times_s, atol=1e-9)
     c = compare(rig, run)
     assert c.closed_loop.errors.x_rms_m < 1e-6
     assert c.closed_loop.errors.level_rms_m < 1e-6

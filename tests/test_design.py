@@ -74,7 +74,7 @@ def test_grid_finds_closed_form_zv(zeta):
     plant = LinearPlant(zeta=zeta, time_resolution_s=0.001)
     r = design(plant, "zv", time_bounds_s=(0.1, 0.3), grid_steps=(0.005, 0.001), robustness_points=0)
     ref = zv(F40, zeta)  # Singer & Seering 1990; thesis eq. 1-9, 1-10
-    assert r.shaper.times[1] == pytest.approx(ref.times[1], abs=0.001)
+    assert r.shaper.times_s[1] == pytest.approx(ref.times_s[1], abs=0.001)
     assert r.shaper.amplitudes[0] == pytest.approx(ref.amplitudes[0], abs=0.0026)
     assert r.residual_ratio < 0.01
     assert r.surface is not None and r.surface.residual_m.shape == (201, 101)
@@ -87,7 +87,7 @@ def test_ga_and_de_find_closed_form_zv(method):
     plant = LinearPlant(zeta=0.02)  # continuous times
     r = design(plant, "zv", method=method, time_bounds_s=ZV_WINDOW, seed=3, robustness_points=0)
     ref = zv(F40, 0.02)
-    assert r.shaper.times[1] == pytest.approx(ref.times[1], abs=0.002)
+    assert r.shaper.times_s[1] == pytest.approx(ref.times_s[1], abs=0.002)
     assert r.shaper.amplitudes[0] == pytest.approx(ref.amplitudes[0], abs=0.02)
     assert r.residual_ratio < 0.01
     assert len(r.history) == 20  # one row per generation (thesis appendix B: 20 generations)
@@ -109,7 +109,7 @@ def test_de_polish_finds_closed_form_zvd():
         robustness_points=0,
     )
     ref = zvd(F40, 0.02)  # Singer & Seering 1990
-    np.testing.assert_allclose(r.shaper.times, ref.times, atol=0.004)
+    np.testing.assert_allclose(r.shaper.times_s, ref.times_s, atol=0.004)
     np.testing.assert_allclose(r.shaper.amplitudes, ref.amplitudes, atol=0.01)
 
 
@@ -128,7 +128,7 @@ def test_ga_finds_the_enumeration_optimum_on_zv():
     plant = LinearPlant(zeta=0.02, time_resolution_s=0.01)
     g = design(plant, "zv", method="grid", robustness_points=0, time_bounds_s=(0.05, 0.8))
     ga = design(plant, "zv", method="ga", robustness_points=0, time_bounds_s=(0.05, 0.8), seed=0)
-    assert ga.shaper.times[1] == pytest.approx(g.shaper.times[1], abs=1e-9)
+    assert ga.shaper.times_s[1] == pytest.approx(g.shaper.times_s[1], abs=1e-9)
     assert ga.objective <= g.objective * 1.02 + 1e-9
 
 

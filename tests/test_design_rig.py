@@ -65,7 +65,7 @@ def test_ga_finds_the_enumeration_optimum_and_is_deterministic(rig, zv4):
     a = design(rig, "zv", method="ga", fill_m=0.04, seed=0, robustness_points=0)
     b = design(rig, "zv", method="ga", fill_m=0.04, seed=0, robustness_points=0)
     assert a.shaper == b.shaper and a.objective == b.objective
-    assert a.shaper.times[1] == pytest.approx(zv4.shaper.times[1], abs=1e-9)  # same t2 on the 0.01 s grid
+    assert a.shaper.times_s[1] == pytest.approx(zv4.shaper.times_s[1], abs=1e-9)  # same t2 on the 0.01 s grid
     assert a.objective <= zv4.objective * 1.001  # continuous A1 may do slightly better than the 0.015 grid
     assert a.evaluations < zv4.evaluations / 2
 
@@ -77,7 +77,7 @@ def test_default_zvd_at_5cm_has_three_impulses_and_beats_the_thesis_zvd(rig):
     same problem (same simulator, heights and weights).
     """
     r = design(rig, "zvd", fill_m=0.05, robustness_points=0)
-    a, t = r.shaper.amplitudes, r.shaper.times
+    a, t = r.shaper.amplitudes, r.shaper.times_s
     assert a.size == 3 and np.all(a > 0.0) and np.all(np.diff(t) > 0.0)
     p = build_problem(rig, "zvd", fill_m=0.05)
     thesis = p.encode([0.2, 0.19, 0.61], [0.0, 1.02, 1.22])  # thesis appendix C, ZVD

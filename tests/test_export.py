@@ -385,7 +385,7 @@ def test_cli_csv_impulses(zvd_json, capsys):
     rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
     shaper = load_shaper_file(zvd_json).shaper
     assert [float(r["amplitude"]) for r in rows] == shaper.amplitudes.tolist()
-    assert [float(r["time_s"]) for r in rows] == shaper.times.tolist()
+    assert [float(r["time_s"]) for r in rows] == shaper.times_s.tolist()
     assert main(["export", str(zvd_json), "--format", "csv", "--sample-rate", "100"]) == 0
     rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
     assert [int(r["delay_samples"]) for r in rows] == [0, 19, 39]

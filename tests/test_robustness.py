@@ -67,9 +67,9 @@ def test_plumbing_maps_every_shaper_and_fill(fake_batch):
     assert curve.names == ("ZVD", "unshaped", "ZV")
     np.testing.assert_allclose(curve.normalized_fill, [0.5, 0.75, 1.0])  # sorted, unique
     for name, sh in (("ZV", zv), ("ZVD", zvd)):
-        want = [_fake_residual(sh.amplitudes, sh.times, h) for h in curve.fills_m]
+        want = [_fake_residual(sh.amplitudes, sh.times_s, h) for h in curve.fills_m]
         np.testing.assert_allclose(curve.residual(name), want, rtol=1e-12)
-        np.testing.assert_allclose(curve.settling_time_s[curve.index(name)], 1.0 + sh.times[-1])
+        np.testing.assert_allclose(curve.settling_time_s[curve.index(name)], 1.0 + sh.times_s[-1])
     np.testing.assert_allclose(curve.residual("unshaped"), curve.unshaped_residual_slosh_m)
     np.testing.assert_allclose(curve.percent_of_unshaped("unshaped"), 100.0)
     # one batched call per impulse count, moves at one fill contiguous (grouped by their modes)
@@ -115,7 +115,7 @@ def test_any_mix_of_shapers_lands_in_its_own_row(data, fills):
     finally:
         mp.undo()
     for name, sh in shapers.items():
-        want = [_fake_residual(sh.amplitudes, sh.times, h) for h in curve.fills_m]
+        want = [_fake_residual(sh.amplitudes, sh.times_s, h) for h in curve.fills_m]
         np.testing.assert_allclose(curve.residual(name), want, rtol=1e-12)
         unshaped = [_fake_residual(np.array([1.0]), np.array([0.0]), h) for h in curve.fills_m]
         np.testing.assert_allclose(curve.percent_of_unshaped(name), 100 * np.array(want) / unshaped)

@@ -110,7 +110,7 @@ def test_header_metadata_is_stored(tmp_path):
     assert r.distance_m == 0.6
     assert r.fill_m == 0.04
     assert r.shaper.amplitudes.tolist() == [0.4, 0.6]
-    assert r.shaper.times.tolist() == [0.0, 0.52]
+    assert r.shaper.times_s.tolist() == [0.0, 0.52]
     assert r.comments == ("# recorded on the Quanser cart, ZV run 3",)
     np.testing.assert_allclose(r.x_cmd_m, [0.24, 0.24])
     with pytest.raises(SloshshaperError, match="disagrees"):
@@ -119,7 +119,7 @@ def test_header_metadata_is_stored(tmp_path):
 
 def test_json_shaper_in_header(tmp_path):
     text = '# shaper: {"amplitudes": [0.5, 0.5], "times": [0, 0.19]}\nt_s,x_m,level_m\n0,0,0\n0.01,0,0\n'
-    assert read_run(_write(tmp_path, text)).shaper.times.tolist() == [0.0, 0.19]
+    assert read_run(_write(tmp_path, text)).shaper.times_s.tolist() == [0.0, 0.19]
 
 
 def test_units_from_the_caller(tmp_path):

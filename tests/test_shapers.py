@@ -19,11 +19,11 @@ def test_docstring_examples_run():
 
 def test_arrays_are_read_only_float64():
     s = Shaper([0.5, 0.5], [0, 1])
-    assert s.amplitudes.dtype == np.float64 and s.times.dtype == np.float64
+    assert s.amplitudes.dtype == np.float64 and s.times_s.dtype == np.float64
     with pytest.raises(ValueError):
         s.amplitudes[0] = 1.0
     with pytest.raises(ValueError):
-        s.times[1] = 2.0
+        s.times_s[1] = 2.0
 
 
 @pytest.mark.parametrize(
@@ -74,14 +74,14 @@ def test_pickle_keeps_validation_and_read_only_arrays():
     s = Shaper([1.0, -1.0, 1.0], [0.0, 0.1, 0.2], allow_negative=True, name="um")
     t = pickle.loads(pickle.dumps(s))
     assert t == s and t.name == "um" and t.allow_negative
-    assert not t.amplitudes.flags.writeable and not t.times.flags.writeable
+    assert not t.amplitudes.flags.writeable and not t.times_s.flags.writeable
 
 
 def test_convolution_merges_coincident_impulses():
     a = Shaper([0.5, 0.5], [0.0, 0.1])
     b = Shaper([0.5, 0.5], [0.0, 0.1 + 1e-13])
     c = a.convolved(b)
-    assert c.times.tolist() == pytest.approx([0.0, 0.1, 0.2])
+    assert c.times_s.tolist() == pytest.approx([0.0, 0.1, 0.2])
     assert c.amplitudes.tolist() == pytest.approx([0.25, 0.5, 0.25])
 
 
@@ -129,6 +129,6 @@ def test_shape_holds_end_values_and_splits_fractional_delays():
 @given(positive_shapers, st.floats(1e-3, 0.05))
 def test_digitized_is_on_the_grid_and_keeps_the_sum(s, period):
     d = s.digitized(period)
-    assert np.allclose(d.times / period, np.round(d.times / period), atol=1e-9)
+    assert np.allclose(d.times_s / period, np.round(d.times_s / period), atol=1e-9)
     assert d.amplitudes.sum() == pytest.approx(1.0, abs=1e-12)
     assert d.duration <= s.duration + period / 2 + 1e-12

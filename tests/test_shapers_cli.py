@@ -29,7 +29,7 @@ def test_json_keys_and_values(capsys):
     assert set(d) == KEYS
     ref = zvd(2.578, 0.02)
     assert d["name"] == "zvd" and d["freq_hz"] == 2.578 and d["zeta"] == 0.02
-    assert d["amplitudes"] == ref.amplitudes.tolist() and d["times"] == ref.times.tolist()
+    assert d["amplitudes"] == ref.amplitudes.tolist() and d["times"] == ref.times_s.tolist()
     assert d["duration_s"] == ref.duration
     assert d["residual_at_design"] < 1e-12
     assert 0.25 < d["insensitivity_5pct"] < 0.35

@@ -58,7 +58,7 @@ def test_zv_is_thesis_eq_1_9_and_1_10(f, zeta):
     s = zv(f, zeta)
     wd = 2 * math.pi * f * math.sqrt(1 - zeta**2)
     a1 = 1.0 / (1.0 + math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2)))
-    assert s.times.tolist() == pytest.approx([0.0, math.pi / wd], rel=1e-14)
+    assert s.times_s.tolist() == pytest.approx([0.0, math.pi / wd], rel=1e-14)
     assert s.amplitudes.tolist() == pytest.approx([a1, 1 - a1], rel=1e-14)
 
 
@@ -69,10 +69,10 @@ def test_zvd_and_zvdd_are_singer_seering_1990(f, zeta):
     k, td = _K(zeta), _Td(f, zeta)
     s = zvd(f, zeta)
     assert s.amplitudes.tolist() == pytest.approx(np.array([1, 2 * k, k * k]) / (1 + k) ** 2)
-    assert s.times.tolist() == pytest.approx([0, td / 2, td])
+    assert s.times_s.tolist() == pytest.approx([0, td / 2, td])
     s = zvdd(f, zeta)
     assert s.amplitudes.tolist() == pytest.approx(np.array([1, 3 * k, 3 * k * k, k**3]) / (1 + k) ** 3)
-    assert s.times.tolist() == pytest.approx([0, td / 2, td, 1.5 * td])
+    assert s.times_s.tolist() == pytest.approx([0, td / 2, td, 1.5 * td])
 
 
 def test_mzv_is_the_issue_and_klipper_form():
@@ -80,12 +80,12 @@ def test_mzv_is_the_issue_and_klipper_form():
     # A = [1 − 1/√2, √2 − 1, 1 − 1/√2], t = [0, 0.375, 0.75]·T.
     s = mzv(2.0, 0.0)
     assert s.amplitudes.round(6).tolist() == [0.292893, 0.414214, 0.292893]
-    assert s.times.tolist() == pytest.approx([0.0, 0.1875, 0.375])
+    assert s.times_s.tolist() == pytest.approx([0.0, 0.1875, 0.375])
     z = 0.1
     kp = math.exp(-0.75 * z * math.pi / math.sqrt(1 - z * z))
     a = np.array([1 - 1 / math.sqrt(2), (math.sqrt(2) - 1) * kp, (1 - 1 / math.sqrt(2)) * kp**2])
     assert mzv(2.0, z).amplitudes == pytest.approx(a / a.sum())
-    assert mzv(2.0, z).times == pytest.approx(np.array([0, 0.375, 0.75]) * _Td(2.0, z))
+    assert mzv(2.0, z).times_s == pytest.approx(np.array([0, 0.375, 0.75]) * _Td(2.0, z))
 
 
 @pytest.mark.parametrize("v", [0.01, 0.05, 0.1, 0.2])
@@ -93,7 +93,7 @@ def test_ei_undamped_closed_form(v):
     # Singhose, Seering & Singer 1994: A = [(1+V)/4, (1−V)/2, (1+V)/4], t = [0, T/2, T].
     s = ei(4.0, 0.0, v)
     assert s.amplitudes.tolist() == pytest.approx([(1 + v) / 4, (1 - v) / 2, (1 + v) / 4], abs=1e-12)
-    assert s.times.tolist() == pytest.approx([0.0, 0.125, 0.25], abs=1e-12)
+    assert s.times_s.tolist() == pytest.approx([0.0, 0.125, 0.25], abs=1e-12)
 
 
 @pytest.mark.parametrize("v", [0.01, 0.05, 0.1])
@@ -104,7 +104,7 @@ def test_two_hump_ei_undamped_closed_form(v):
     a1 = (3 * x * x + 2 * x + 3 * v * v) / (16 * x)
     s = ei2hump(1.0, 0.0, v)
     assert s.amplitudes.tolist() == pytest.approx([a1, 0.5 - a1, 0.5 - a1, a1], abs=1e-12)
-    assert s.times.tolist() == pytest.approx([0.0, 0.5, 1.0, 1.5], abs=1e-12)
+    assert s.times_s.tolist() == pytest.approx([0.0, 0.5, 1.0, 1.5], abs=1e-12)
 
 
 @pytest.mark.parametrize("v", [0.01, 0.05, 0.1])
@@ -115,14 +115,14 @@ def test_three_hump_ei_undamped_closed_form(v):
     a2 = (1 - v) / 4
     s = ei3hump(1.0, 0.0, v)
     assert s.amplitudes.tolist() == pytest.approx([a1, a2, 1 - 2 * (a1 + a2), a2, a1], abs=1e-12)
-    assert s.times.tolist() == pytest.approx([0.0, 0.5, 1.0, 1.5, 2.0], abs=1e-12)
+    assert s.times_s.tolist() == pytest.approx([0.0, 0.5, 1.0, 1.5, 2.0], abs=1e-12)
 
 
 def test_um_zv_undamped_closed_form():
     # Singhose, Singer & Seering 1997 (time-optimal negative shapers): A = [1, −1, 1], t = [0, T/6, T/3].
     s = um_zv(3.0, 0.0)
     assert s.amplitudes.tolist() == [1.0, -1.0, 1.0]
-    assert s.times.tolist() == pytest.approx([0.0, 1 / 18, 1 / 9], abs=1e-14)
+    assert s.times_s.tolist() == pytest.approx([0.0, 1 / 18, 1 / 9], abs=1e-14)
     assert s.allow_negative and s.has_negative
 
 
@@ -155,17 +155,17 @@ def test_damped_ei_against_singhose_fits(zeta):
     td = _Td(1.0, zeta)
     fixed = ei(1.0, zeta, 0.05, fixed_duration=True)
     assert fixed.amplitudes == pytest.approx(a_fit, abs=1e-3)
-    assert fixed.times / td == pytest.approx(t_fit, abs=5e-4)
+    assert fixed.times_s / td == pytest.approx(t_fit, abs=5e-4)
     peak = ei(1.0, zeta, 0.05)
     assert peak.amplitudes == pytest.approx(a_fit, abs=1e-3)
-    assert peak.times / td == pytest.approx(t_fit, abs=1.5e-2)
+    assert peak.times_s / td == pytest.approx(t_fit, abs=1.5e-2)
 
 
 @pytest.mark.parametrize("zeta", [0.0, 0.02, 0.05, 0.1, 0.2])
 def test_damped_two_hump_ei_against_singhose_fits(zeta):
     s = ei2hump(1.0, zeta, 0.05)
     assert s.amplitudes == pytest.approx(_fit(_EI2_A, zeta), abs=1.5e-3)
-    assert s.times == pytest.approx(_fit(_EI2_T, zeta), abs=3e-3)  # fit times in units of T = 1/f
+    assert s.times_s == pytest.approx(_fit(_EI2_T, zeta), abs=3e-3)  # fit times in units of T = 1/f
 
 
 @pytest.mark.parametrize("zeta", [0.0, 0.02, 0.05, 0.1])

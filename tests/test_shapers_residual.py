@@ -33,10 +33,10 @@ def _thesis_eq_1_5(shaper, f, zeta):
     """Thesis eq. 1-5 written out literally: e^{−ζωt_n} √(C² + S²)."""
     w = 2 * math.pi * f
     wd = w * math.sqrt(1 - zeta * zeta)
-    pairs = list(zip(shaper.amplitudes, shaper.times, strict=True))
+    pairs = list(zip(shaper.amplitudes, shaper.times_s, strict=True))
     c = sum(a * math.exp(zeta * w * t) * math.cos(wd * t) for a, t in pairs)
     s = sum(a * math.exp(zeta * w * t) * math.sin(wd * t) for a, t in pairs)
-    return math.exp(-zeta * w * shaper.times[-1]) * math.hypot(c, s)
+    return math.exp(-zeta * w * shaper.times_s[-1]) * math.hypot(c, s)
 
 
 @settings(max_examples=60, deadline=None)

@@ -60,7 +60,7 @@ def test_si_is_the_shortest_on_its_grid():
 
 def test_si_on_a_controller_grid_needs_no_rounding():
     d = si_design(2.2, 2.9, 0.02, 0.05, dt=0.01)
-    assert np.allclose(d.shaper.times / 0.01, np.round(d.shaper.times / 0.01), atol=1e-9)
+    assert np.allclose(d.shaper.times_s / 0.01, np.round(d.shaper.times_s / 0.01), atol=1e-9)
     assert d.shaper.digitized(0.01) == d.shaper
 
 

@@ -63,7 +63,7 @@ def test_thesis_table_4_1_in_kind():
 
     def residuals(shaper):
         a = np.tile(shaper.amplitudes, (3, 1))
-        t = np.tile(shaper.times, (3, 1))
+        t = np.tile(shaper.times_s, (3, 1))
         return np.asarray(simulate_batch(RIG, a, t, fills_m=fills).residual_slosh_m)
 
     unshaped = residuals(Shaper([1.0], [0.0]))
@@ -104,7 +104,7 @@ def test_linear_case_matches_matrix_exponential(shaper):
     lin = RIG.linear()
     r = simulate(lin, shaper, duration_s=4.0)
     a, n = _linear_closed_loop(lin)
-    amps, times = ([1.0], [0.0]) if shaper is None else (shaper.amplitudes, shaper.times)
+    amps, times = ([1.0], [0.0]) if shaper is None else (shaper.amplitudes, shaper.times_s)
     x_ref = np.zeros(r.t.size)
     wall_ref = np.zeros(r.t.size)
     for k, tk in enumerate(r.t):

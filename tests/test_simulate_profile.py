@@ -60,7 +60,7 @@ def test_zv_shaped_trapezoid_lowers_residual_slosh_at_the_design_fill(capsys):
     p = d1["profile"]
     zv = make_shaper("zv", f, z)
     res = preset("thesis-lab").command.time_resolution_s
-    t_exec = np.round(zv.times / res) * res  # what the step path executes
+    t_exec = np.round(zv.times_s / res) * res  # what the step path executes
     assert p["executed_impulse_times_s"] == pytest.approx(t_exec.tolist(), abs=1e-12)
     assert p["added_move_time_s"] == pytest.approx(t_exec[-1], abs=1e-9)
     # a shaper with non-negative amplitudes never raises the peaks (Singhose 2009)

@@ -82,7 +82,7 @@ def test_rounding_report():
     assert r.max_abs_time_error_s == pytest.approx(0.0037)
     assert r.buffer_len == 40
     assert r.delay_s == pytest.approx(0.39)
-    np.testing.assert_array_equal(r.shaper.times, sh.digitized(1 / fs).times)
+    np.testing.assert_array_equal(r.shaper.times_s, sh.digitized(1 / fs).times_s)
     d = r.to_dict()
     assert d["delays_samples"] == [0, 19, 39] and d["buffer_len"] == 40
 
@@ -91,7 +91,7 @@ def test_rounding_uses_digitized_rounding_on_ties():
     """Half-sample ties round like Shaper.digitized (half to even), so the two never disagree."""
     fs = 10.0
     sh = Shaper([0.5, 0.25, 0.25], [0.0, 0.25, 0.55])  # 2.5 and 5.5 samples
-    np.testing.assert_allclose(round_to_grid(sh, fs).rounded_times_s, sh.digitized(0.1).times)
+    np.testing.assert_allclose(round_to_grid(sh, fs).rounded_times_s, sh.digitized(0.1).times_s)
 
 
 @given(

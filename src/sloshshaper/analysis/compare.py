@@ -198,7 +198,7 @@ def run_setup(rig: Any, run: Run) -> RunSetup:
         if stairs is not None:
             shaper = stairs
             notes.append("command: the steps of the recorded command column, read as the shaper "
-                         + ", ".join(f"{a:.4g}@{t:.4g}" for a, t in zip(stairs.amplitudes, stairs.times,
+                         + ", ".join(f"{a:.4g}@{t:.4g}" for a, t in zip(stairs.amplitudes, stairs.times_s,
                                                                         strict=True)))
         else:
             command = np.asarray(run.x_cmd_m, dtype=float)

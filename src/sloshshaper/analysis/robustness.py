@@ -412,7 +412,7 @@ def robustness(
     for k, idx in by_k.items():
         # fill-major order: all moves at one fill are contiguous (one modal model each)
         amps = np.array([runs[r].amplitudes for _ in fills for r in idx], dtype=float).reshape(-1, k)
-        times = np.array([runs[r].times for _ in fills for r in idx], dtype=float).reshape(-1, k)
+        times = np.array([runs[r].times_s for _ in fills for r in idx], dtype=float).reshape(-1, k)
         fill_col = np.repeat(fills, len(idx))
         batch = simulate_batch(rig, amps, times, fills_m=fill_col, duration_s=duration)
         shape = (n_fill, len(idx))

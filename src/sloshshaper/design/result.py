@@ -213,7 +213,7 @@ class DesignResult:
         sh = self.shaper
         r_mm, ru_mm = m["residual_slosh_m"] * 1e3, u["residual_slosh_m"] * 1e3
         p_mm, pu_mm = m["peak_slosh_m"] * 1e3, u["peak_slosh_m"] * 1e3
-        imp = ", ".join(f"{a:.4g} @ {t:.4g} s" for a, t in zip(sh.amplitudes, sh.times, strict=True))
+        imp = ", ".join(f"{a:.4g} @ {t:.4g} s" for a, t in zip(sh.amplitudes, sh.times_s, strict=True))
         lines = [
             f"{self.kind.upper()} shaper by {self.method} at fill {self.fill_m * 100:.3g} cm "
             f"({self.evaluations} simulated moves, {self.elapsed_s:.2f} s)",

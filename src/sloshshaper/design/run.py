@@ -209,7 +209,7 @@ def design(
     >>> from sloshshaper.design import LinearPlant
     >>> r = design(LinearPlant(zeta=0.0, time_resolution_s=0.001), "zv", time_bounds_s=(0.05, 0.4),
     ...            grid_steps=(0.005, 0.001), robustness_points=0)
-    >>> r.shaper.amplitudes.round(2).tolist(), r.shaper.times.round(3).tolist()
+    >>> r.shaper.amplitudes.round(2).tolist(), r.shaper.times_s.round(3).tolist()
     ([0.5, 0.5], [0.0, 0.194])
     """
     t0 = time.perf_counter()

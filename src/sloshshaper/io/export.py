@@ -403,7 +403,7 @@ def export_json(
         "freq_hz": loaded.freq_hz,
         "zeta": loaded.zeta,
         "amplitudes": s.amplitudes.tolist(),
-        "times": s.times.tolist(),
+        "times": s.times_s.tolist(),
         "duration_s": s.duration,
         "allow_negative": s.has_negative,
         "generator": f"sloshshaper {__version__}",
@@ -423,7 +423,7 @@ def export_csv_impulses(shaper: Shaper, rounding: GridRounding | None = None) ->
     if rounding is not None:
         head += ["delay_samples", "rounded_time_s", "time_error_s"]
     w.writerow(head)
-    for i, (a, t) in enumerate(zip(shaper.amplitudes, shaper.times, strict=True)):
+    for i, (a, t) in enumerate(zip(shaper.amplitudes, shaper.times_s, strict=True)):
         row = [str(i), _f(a), _f(t)]
         if rounding is not None:
             row += [str(int(rounding.delays_samples[i])), _f(rounding.rounded_times_s[i]),

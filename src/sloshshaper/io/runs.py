@@ -388,7 +388,7 @@ def parse_impulses(text: str) -> Shaper:
 
     Examples
     --------
-    >>> parse_impulses("0.4@0, 0.6@0.52").times.tolist()
+    >>> parse_impulses("0.4@0, 0.6@0.52").times_s.tolist()
     [0.0, 0.52]
     """
     amps, times = [], []
@@ -787,7 +787,7 @@ def format_run(run: Run, *, counts: bool = False, separator: str = ",",
         lines.append(f"# fill_m: {run.fill_m:.12g}")
     if run.shaper is not None:
         lines.append("# shaper: " + ", ".join(
-            f"{a:.12g}@{t:.12g}" for a, t in zip(run.shaper.amplitudes, run.shaper.times, strict=True)))
+            f"{a:.12g}@{t:.12g}" for a, t in zip(run.shaper.amplitudes, run.shaper.times_s, strict=True)))
     cols: list[tuple[str, np.ndarray, str]] = [("t_s", run.t_s, "%.9g")]
     if counts:
         lines.append(f"# cart_cm_per_count: {cal.cart_cm_per_count:.12g}")

@@ -109,7 +109,8 @@ def plot_impulses(shapers: Sequence[Any], ax: Any = None, *, title: str | None =
     for k, s in enumerate(shapers):
         offset = (k - (len(shapers) - 1) / 2) * 0.006 * span
         colour = shaper_colour(s.name, f"C{k}")
-        markers, stems, base = ax.stem((s.times + offset) * 1e3, s.amplitudes, label=s.name or f"shaper {k}")
+        label = s.name or f"shaper {k}"
+        markers, stems, base = ax.stem((s.times_s + offset) * 1e3, s.amplitudes, label=label)
         markers.set_color(colour)
         stems.set_color(colour)
         base.set_visible(False)

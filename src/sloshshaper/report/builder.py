@@ -497,7 +497,7 @@ def _s2_unshaped(ctx: _Ctx, s: _Parts) -> None:
     vsat = float(rig.controller.saturation_v)
     sat = np.abs(v) >= 0.999 * vsat
     sat_end = float(t[np.flatnonzero(sat)[-1]]) if np.any(sat) else 0.0
-    t2 = float(lin.times[-1])
+    t2 = float(lin.times_s[-1])
     x_t2 = float(np.interp(t2, t, np.asarray(lr.x, dtype=float)))
     dist = float(rig.command.distance_m)
     diff_pct = 100.0 * (r_lin - r_un) / r_un
@@ -649,7 +649,7 @@ def _s3_zv(ctx: _Ctx, s: _Parts) -> None:
         "{ts_un:.2f} s (+{dts:.2f} s)." + thesis,
         a1=float(zv.amplitudes[0]),
         a2=float(zv.amplitudes[1]),
-        t2_s=float(zv.times[1]),
+        t2_s=float(zv.times_s[1]),
         res_mm=r.metrics["residual_slosh_m"] * 1e3,
         res_un_mm=r.unshaped["residual_slosh_m"] * 1e3,
         pct=pct,
@@ -805,11 +805,11 @@ def _s4_zvd(ctx: _Ctx, s: _Parts) -> None:
         "{zv_a2:.3f} at {zv_t2:.2f} s.",
         impulses=_impulses(zvd),
         amplitudes=zvd.amplitudes.tolist(),
-        times_s=zvd.times.tolist(),
+        times_s=zvd.times_s.tolist(),
         obj=float(r.objective),
         zv_a1=float(zv5.amplitudes[0]),
         zv_a2=float(zv5.amplitudes[1]),
-        zv_t2=float(zv5.times[1]),
+        zv_t2=float(zv5.times_s[1]),
     )
     _terms_table(s, "zvd-terms", "Objective of the ZVD design broken into its terms ([[eq. 4-4]])", r)
     conv = plot_convergence(r.history, title="ZVD by GA: convergence")
@@ -932,7 +932,7 @@ def _s4_zvd(ctx: _Ctx, s: _Parts) -> None:
 
 def _impulses(shaper: Any) -> str:
     """``"0.241 @ 0.00 s, 0.759 @ 0.14 s"``: the impulses of a shaper as shown in the report."""
-    return ", ".join(f"{a:.3f} @ {t:.2f} s" for a, t in zip(shaper.amplitudes, shaper.times, strict=True))
+    return ", ".join(f"{a:.3f} @ {t:.2f} s" for a, t in zip(shaper.amplitudes, shaper.times_s, strict=True))
 
 
 def _merged_note(shaper: Any, designed: int) -> str:
@@ -1012,7 +1012,7 @@ def _s5_dl(ctx: _Ctx, s: _Parts) -> None:
         "settling time {ts:.2f} s (+{dts:.2f} s). The designer's verdict: {message}.",
         impulses=_impulses(dl),
         amplitudes=dl.amplitudes.tolist(),
-        times_s=dl.times.tolist(),
+        times_s=dl.times_s.tolist(),
         peak_mm=peak * 1e3,
         met=met,
         res_mm=metric_value(dr, "residual_slosh_m") * 1e3,

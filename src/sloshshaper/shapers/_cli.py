@@ -83,7 +83,7 @@ def _summary(shaper: Shaper, name: str, freq_hz: float, zeta: float) -> dict[str
         "freq_hz": freq_hz,
         "zeta": zeta,
         "amplitudes": shaper.amplitudes.tolist(),
-        "times": shaper.times.tolist(),
+        "times": shaper.times_s.tolist(),
         "duration_s": shaper.duration,
         "residual_at_design": float(residual_vibration(shaper, freq_hz, zeta)),
         "insensitivity_5pct": insensitivity(shaper, freq_hz, zeta, 0.05),

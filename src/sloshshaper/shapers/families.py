@@ -112,7 +112,7 @@ def zv_dn(freq_hz: float, zeta: float, n: int) -> Shaper:
     Examples
     --------
     >>> s = zv_dn(1.0, 0.0, 2)
-    >>> s.amplitudes.tolist(), s.times.tolist()
+    >>> s.amplitudes.tolist(), s.times_s.tolist()
     ([0.125, 0.375, 0.375, 0.125], [0.0, 0.5, 1.0, 1.5])
     """
     f, z = _check(freq_hz, zeta)
@@ -154,7 +154,7 @@ def zvdd(freq_hz: float, zeta: float) -> Shaper:
 
     Examples
     --------
-    >>> zvdd(2.0, 0.0).times.tolist()
+    >>> zvdd(2.0, 0.0).times_s.tolist()
     [0.0, 0.25, 0.5, 0.75]
     """
     return zv_dn(freq_hz, zeta, 2)
@@ -445,7 +445,7 @@ def um_zv(freq_hz: float, zeta: float) -> Shaper:
 
     Examples
     --------
-    >>> um_zv(1.0, 0.0).times.round(6).tolist()
+    >>> um_zv(1.0, 0.0).times_s.round(6).tolist()
     [0.0, 0.166667, 0.333333]
     """
     f, z = _check(freq_hz, zeta)
@@ -531,7 +531,7 @@ def make_shaper(name: str, freq_hz: float, zeta: float, vtol: float | None = Non
 
     Examples
     --------
-    >>> make_shaper("ZVD", 2.0, 0.0).times.tolist()
+    >>> make_shaper("ZVD", 2.0, 0.0).times_s.tolist()
     [0.0, 0.25, 0.5]
     """
     return get_family(name)(freq_hz, zeta, vtol)

@@ -143,7 +143,7 @@ def residual_vibration(shaper: Shaper, freq_hz: Any, zeta: Any = 0.0) -> np.ndar
     f = _check_freq_array(freq_hz)
     z = _check_zeta_array(zeta)
     f, z = np.broadcast_arrays(f, z)
-    w, _ = _vector_sum(shaper.amplitudes, shaper.times, 2.0 * np.pi * f, z)
+    w, _ = _vector_sum(shaper.amplitudes, shaper.times_s, 2.0 * np.pi * f, z)
     v = np.abs(w)
     return float(v) if v.ndim == 0 else v
 
@@ -156,7 +156,7 @@ def residual_vibration_slope(shaper: Shaper, freq_hz: Any, zeta: Any = 0.0) -> n
     f = _check_freq_array(freq_hz)
     z = _check_zeta_array(zeta)
     f, z = np.broadcast_arrays(f, z)
-    w, dw = _vector_sum(shaper.amplitudes, shaper.times, 2.0 * np.pi * f, z)
+    w, dw = _vector_sum(shaper.amplitudes, shaper.times_s, 2.0 * np.pi * f, z)
     v = np.abs(w)
     with np.errstate(invalid="ignore", divide="ignore"):
         slope = np.where(v > 0.0, np.real(np.conj(w) * dw) / np.where(v > 0.0, v, 1.0), 0.0)
@@ -317,7 +317,7 @@ def step_response(shaper: Shaper, freq_hz: float, zeta: float, t: Any) -> np.nda
     tt = as_float_array("t", np.atleast_1d(np.asarray(t, dtype=np.float64)).ravel())
     w = 2.0 * np.pi * f0
     beta = np.sqrt(1.0 - z * z)
-    tau = tt[:, None] - shaper.times
+    tau = tt[:, None] - shaper.times_s
     pos = np.maximum(tau, 0.0)
     g = 1.0 - np.exp(-z * w * pos) * (np.cos(w * beta * pos) + z / beta * np.sin(w * beta * pos))
     g = np.where(tau >= 0.0, g, 0.0)

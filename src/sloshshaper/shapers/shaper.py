@@ -63,7 +63,7 @@ class Shaper:
     amplitudes : (n,) array_like
         Impulse amplitudes ``A_i``; they must sum to 1 within 1e-9 so the shaped
         command reaches the reference. Stored as a read-only float64 array.
-    times : (n,) array_like
+    times_s : (n,) array_like
         Impulse times ``t_i`` in seconds: ``t_1 = 0`` (|t_1| ≤ 1e-12 is snapped to 0)
         and strictly ascending. Stored as a read-only float64 array.
     allow_negative : bool, default False
@@ -91,13 +91,13 @@ class Shaper:
     """
 
     amplitudes: np.ndarray
-    times: np.ndarray
+    times_s: np.ndarray
     allow_negative: bool = False
     name: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         a = as_float_array("shaper amplitudes", self.amplitudes)
-        t = np.array(as_float_array("shaper times", self.times))
+        t = np.array(as_float_array("shaper times", self.times_s))
         if a.size == 0:
             raise SloshshaperError("a shaper needs at least one impulse, got 0 amplitudes")
         if a.shape != t.shape:
@@ -129,7 +129,7 @@ class Shaper:
                 "unless the shaper is built with allow_negative=True (UM / negative-impulse families)"
             )
         object.__setattr__(self, "amplitudes", a)
-        object.__setattr__(self, "times", t)
+        object.__setattr__(self, "times_s", t)
         object.__setattr__(self, "allow_negative", bool(self.allow_negative))
         object.__setattr__(self, "name", str(self.name))
 
@@ -143,27 +143,27 @@ class Shaper:
         return (
             self.allow_negative == other.allow_negative
             and np.array_equal(self.amplitudes, other.amplitudes)
-            and np.array_equal(self.times, other.times)
+            and np.array_equal(self.times_s, other.times_s)
         )
 
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
         # Rebuild through the constructor so unpickled arrays are validated and read-only.
-        return (Shaper, (self.amplitudes, self.times, self.allow_negative, self.name))
+        return (Shaper, (self.amplitudes, self.times_s, self.allow_negative, self.name))
 
     def __hash__(self) -> int:
-        return hash((self.amplitudes.tobytes(), self.times.tobytes(), self.allow_negative))
+        return hash((self.amplitudes.tobytes(), self.times_s.tobytes(), self.allow_negative))
 
     def __repr__(self) -> str:
         label = f"{self.name!r}, " if self.name else ""
         return (
             f"Shaper({label}amplitudes={np.array2string(self.amplitudes, precision=6)}, "
-            f"times={np.array2string(self.times, precision=6)} s)"
+            f"times_s={np.array2string(self.times_s, precision=6)})"
         )
 
     @property
     def duration(self) -> float:
         """Time of the last impulse, s (the delay the shaper adds to a move)."""
-        return float(self.times[-1])
+        return float(self.times_s[-1])
 
     @property
     def has_negative(self) -> bool:
@@ -172,7 +172,7 @@ class Shaper:
 
     def named(self, name: str) -> Shaper:
         """A copy with another label."""
-        return Shaper(self.amplitudes, self.times, allow_negative=self.allow_negative, name=name)
+        return Shaper(self.amplitudes, self.times_s, allow_negative=self.allow_negative, name=name)
 
     # ------------------------------------------------------------- operations
     def convolved(self, other: Shaper) -> Shaper:
@@ -193,7 +193,7 @@ class Shaper:
         if not isinstance(other, Shaper):
             raise SloshshaperError(f"can only convolve a Shaper with a Shaper, got {type(other).__name__}")
         amps = np.multiply.outer(self.amplitudes, other.amplitudes).ravel()
-        times = np.add.outer(self.times, other.times).ravel()
+        times = np.add.outer(self.times_s, other.times_s).ravel()
         tol = 1e-9 * (self.duration + other.duration) + 1e-12
         a, t = _merge(amps, times, tol)
         names = [n for n in (self.name, other.name) if n]
@@ -211,7 +211,7 @@ class Shaper:
         Σ A_i = 1 from :attr:`duration` on.
         """
         tt = np.asarray(t, dtype=np.float64)
-        steps = tt[..., None] >= self.times
+        steps = tt[..., None] >= self.times_s
         return (steps * self.amplitudes).sum(axis=-1)
 
     def shape(self, signal: np.ndarray, sample_rate: float) -> np.ndarray:
@@ -253,7 +253,7 @@ class Shaper:
         k = np.arange(n_out, dtype=np.float64)
         y = np.zeros(n_out)
         idx = np.arange(u.size, dtype=np.float64)
-        for a_i, t_i in zip(self.amplitudes, self.times, strict=True):
+        for a_i, t_i in zip(self.amplitudes, self.times_s, strict=True):
             y += a_i * np.interp(k - t_i * fs, idx, u)  # np.interp holds the end values
         return y
 
@@ -279,19 +279,23 @@ class Shaper:
 
         Examples
         --------
-        >>> Shaper([0.5, 0.5], [0.0, 0.194]).digitized(0.01).times.tolist()
+        >>> Shaper([0.5, 0.5], [0.0, 0.194]).digitized(0.01).times_s.tolist()
         [0.0, 0.19]
         """
         dt = check_positive("period", period, "s")
-        steps = np.round(self.times / dt)
+        steps = np.round(self.times_s / dt)
         times = steps * dt
         a, t = _merge(self.amplitudes.copy(), times, 0.5 * dt)
         return Shaper(a, t, allow_negative=self.allow_negative, name=self.name)
 
     # -------------------------------------------------------------- exchange
     def to_dict(self) -> dict[str, list[float]]:
-        """``{"amplitudes": [...], "times": [...]}`` (plain floats, seconds), JSON-ready."""
-        return {"amplitudes": self.amplitudes.tolist(), "times": self.times.tolist()}
+        """``{"amplitudes": [...], "times": [...]}`` (plain floats, seconds), JSON-ready.
+
+        The key stays ``"times"`` (the shaper.json / ``shaper --json`` format) although the
+        field is :attr:`times_s`.
+        """
+        return {"amplitudes": self.amplitudes.tolist(), "times": self.times_s.tolist()}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], *, allow_negative: bool | None = None) -> Shaper:

@@ -184,7 +184,7 @@ def round_to_grid(
         raise SloshshaperError(f"shaper must be a Shaper, got {type(shaper).__name__}")
     fs = check_positive("sample_rate_hz", sample_rate_hz, "Hz")
     period = 1.0 / fs
-    t = shaper.times
+    t = shaper.times_s
     spacing = np.diff(t)
     # A spacing that is exactly one period may come out of float arithmetic a hair short.
     if spacing.size and float(spacing.min()) * fs < 1.0 - 1e-9:
@@ -219,7 +219,7 @@ def round_to_grid(
     return GridRounding(
         sample_rate_hz=fs,
         amplitudes=shaper.amplitudes,
-        times_s=shaper.times,
+        times_s=shaper.times_s,
         delays_samples=delays,
         rounded_times_s=rounded,
         time_errors_s=errors,

@@ -167,10 +167,10 @@ def _check_fits(last_impulse_s: float, nsteps: int, h: float, duration_s: float)
 def _shaper_arrays(shaper: object) -> tuple[np.ndarray, np.ndarray]:
     try:
         a = as_float_array("shaper.amplitudes", shaper.amplitudes)  # type: ignore[attr-defined]
-        t = as_float_array("shaper.times", shaper.times)  # type: ignore[attr-defined]
+        t = as_float_array("shaper.times_s", shaper.times_s)  # type: ignore[attr-defined]
     except AttributeError:
         raise SloshshaperError(
-            f"shaper must have .amplitudes and .times (a sloshshaper.shapers.Shaper), got {shaper!r}"
+            f"shaper must have .amplitudes and .times_s (a sloshshaper.shapers.Shaper), got {shaper!r}"
         ) from None
     if a.size != t.size or a.size == 0:
         raise SloshshaperError(f"shaper has {a.size} amplitudes and {t.size} times; they must match, > 0")
