@@ -409,7 +409,7 @@ def test_invalid_config_is_one_line_exit_2(tmp_path, capsys):
 
 
 def test_a_config_file_runs_and_a_changed_rig_shows_no_thesis_columns(tmp_path):
-    text = re.sub(r"(\[tank\][^\[]*?\nfill\s*=\s*)0\.04", r"\g<1>0.035", _lab_toml(), count=1, flags=re.S)
+    text = re.sub(r"(\[tank\][^\[]*?\nfill_m\s*=\s*)0\.04", r"\g<1>0.035", _lab_toml(), count=1, flags=re.S)
     assert "0.035" in text
     cfg = tmp_path / "rig.toml"
     cfg.write_text(text)
