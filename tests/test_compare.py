@@ -80,9 +80,9 @@ def test_simulate_csv_is_a_valid_run(rig, tmp_path):
     res.to_csv(p)
     assert open(p).readline().strip() == "t_s,x_m,v_m_per_s,x_cmd_m,voltage_V,wall_elevation_m"
     run = read_run(p)
-    np.testing.assert_allclose(run.x_m, res.x, rtol=1e-8, atol=1e-12)
-    np.testing.assert_allclose(run.level_m, res.wall_elevation, rtol=1e-8, atol=1e-12)
-    np.testing.assert_allclose(run.voltage_v, res.voltage, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(run.x_m, res.x_m, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(run.level_m, res.wall_elevation_m, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(run.voltage_v, res.voltage_v, rtol=1e-8, atol=1e-12)
     assert run.v_m_per_s is not None and run.x_cmd_m is not None
     setup = run_setup(rig, run)
     assert setup.distance_m == pytest.approx(0.6)

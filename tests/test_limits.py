@@ -117,7 +117,7 @@ def test_a_shaper_longer_than_the_run_is_refused(capsys: pytest.CaptureFixture[s
         simulate(rig, late, duration_s=3.0)
     with pytest.raises(SloshshaperError, match="shaper's duration, 3 s"):
         simulate_reference(rig, late, duration_s=2.0)
-    assert simulate(rig, late, duration_s=3.5).t[-1] == pytest.approx(3.5)  # shorter than the run: fine
+    assert simulate(rig, late, duration_s=3.5).t_s[-1] == pytest.approx(3.5)  # shorter than the run: fine
 
 
 @pytest.mark.parametrize(

@@ -519,9 +519,9 @@ def test_free_surface_animation_follows_the_simulation():
     one = simulate(rig, zv, duration_s=2.0, keep_nodes=True)
     # the wall node of the frames is the simulated wall elevation at the frame times
     np.testing.assert_allclose(
-        anim.elevation[1, :, 0], np.interp(anim.t, one.t, one.wall_elevation), atol=1e-12
+        anim.elevation[1, :, 0], np.interp(anim.t, one.t_s, one.wall_elevation_m), atol=1e-12
     )
-    np.testing.assert_allclose(anim.cart_x[1], np.interp(anim.t, one.t, one.x), atol=1e-12)
+    np.testing.assert_allclose(anim.cart_x[1], np.interp(anim.t, one.t_s, one.x_m), atol=1e-12)
     assert np.all(anim.elevation[:, 0] == 0.0)  # the liquid starts at rest
     assert anim.peak_slosh_m[1] == pytest.approx(one.peak_slosh_m)
     gif = anim.to_gif()

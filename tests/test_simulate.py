@@ -105,9 +105,9 @@ def test_linear_case_matches_matrix_exponential(shaper):
     r = simulate(lin, shaper, duration_s=4.0)
     a, n = _linear_closed_loop(lin)
     amps, times = ([1.0], [0.0]) if shaper is None else (shaper.amplitudes, shaper.times_s)
-    x_ref = np.zeros(r.t.size)
-    wall_ref = np.zeros(r.t.size)
-    for k, tk in enumerate(r.t):
+    x_ref = np.zeros(r.t_s.size)
+    wall_ref = np.zeros(r.t_s.size)
+    for k, tk in enumerate(r.t_s):
         y = np.zeros(a.shape[0])
         t_prev = 0.0
         for ai, ti in zip(amps, times, strict=True):
@@ -119,8 +119,8 @@ def test_linear_case_matches_matrix_exponential(shaper):
         y = expm(a * (tk - t_prev)) @ y
         x_ref[k] = y[0]
         wall_ref[k] = y[2:2 + n].sum()
-    assert np.max(np.abs(r.x - x_ref)) <= 1e-6 * np.max(np.abs(x_ref))
-    assert np.max(np.abs(r.wall_elevation - wall_ref)) <= 1e-6 * np.max(np.abs(wall_ref))
+    assert np.max(np.abs(r.x_m - x_ref)) <= 1e-6 * np.max(np.abs(x_ref))
+    assert np.max(np.abs(r.wall_elevation_m - wall_ref)) <= 1e-6 * np.max(np.abs(wall_ref))
 
 
 def test_sampled_ramp_command_exact_in_linear_case():
@@ -142,7 +142,7 @@ def test_sampled_ramp_command_exact_in_linear_case():
         y[d] = (cmd[k + 1] - cmd[k]) / h
         y = expm(aug * h) @ y
         xs.append(y[0])
-    assert np.max(np.abs(r.x - np.array(xs))) <= 1e-6 * 0.5
+    assert np.max(np.abs(r.x_m - np.array(xs))) <= 1e-6 * 0.5
 
 
 def test_open_loop_voltage_linear_exact():
@@ -151,7 +151,7 @@ def test_open_loop_voltage_linear_exact():
     volt = np.where(t < 0.5, 2.0, 0.0)
     volt[t.size // 3:] = 0.0
     r = simulate(lin, command=volt, mode="open-loop", duration_s=1.5)
-    assert r.x_cmd is None and r.mode == "open-loop"
+    assert r.x_cmd_m is None and r.mode == "open-loop"
     a, n = _linear_closed_loop(lin)
     m = lin.modes()
     M = lin.cart.mass_kg + m.impulsive_mass_kg
@@ -174,7 +174,7 @@ def test_open_loop_voltage_linear_exact():
         y[d] = (volt[k + 1] - volt[k]) / h
         y = expm(aug * h) @ y
         xs.append(y[0])
-    assert np.max(np.abs(r.x - np.array(xs))) <= 1e-6 * np.max(np.abs(xs))
+    assert np.max(np.abs(r.x_m - np.array(xs))) <= 1e-6 * np.max(np.abs(xs))
 
 
 # ------------------------------------------------------------------ step independence, reference
@@ -196,16 +196,16 @@ def test_engine_agrees_with_solve_ivp_reference(shaper):
     assert r.residual_slosh_m == pytest.approx(ref.residual_slosh_m, rel=1e-3)
     assert r.peak_slosh_m == pytest.approx(ref.peak_slosh_m, rel=1e-3)
     assert r.final_position_m == pytest.approx(ref.final_position_m, abs=1e-5)
-    assert np.max(np.abs(r.x - ref.x)) < 1e-5
-    assert np.max(np.abs(r.wall_elevation - ref.wall_elevation)) < 1e-5
+    assert np.max(np.abs(r.x_m - ref.x_m)) < 1e-5
+    assert np.max(np.abs(r.wall_elevation_m - ref.wall_elevation_m)) < 1e-5
 
 
 def test_stick_slip_is_exercised_without_chattering(unshaped):
     # the slosh force (c_1 η_1 ≈ 53 N/m · cm) exceeds μN ≈ 0.12 N: the cart sticks and slips again
     assert unshaped.switching_events >= 4
-    stuck = unshaped.v == 0.0
+    stuck = unshaped.v_m_per_s == 0.0
     assert stuck[-10:].all()  # at rest at the end
-    assert np.isfinite(unshaped.x).all() and np.isfinite(unshaped.wall_elevation).all()
+    assert np.isfinite(unshaped.x_m).all() and np.isfinite(unshaped.wall_elevation_m).all()
 
 
 # ------------------------------------------------------------------ batch engine
@@ -292,7 +292,7 @@ def test_discrete_controller_converges_to_continuous():
 def test_impulse_times_follow_the_command_resolution():
     r = simulate(RIG, Shaper([0.5, 0.5], [0.0, 0.1939]))
     assert r.impulse_times_s.tolist() == pytest.approx([0.0, 0.19])
-    assert r.x_cmd[r.t < 0.185].max() == pytest.approx(0.3)
+    assert r.x_cmd_m[r.t_s < 0.185].max() == pytest.approx(0.3)
 
 
 @pytest.mark.parametrize(
@@ -317,15 +317,15 @@ def test_result_object(unshaped, tmp_path):
     assert {"settling_time_s", "residual_slosh_m", "peak_slosh_m", "final_position_m", "spill"} <= set(d)
     assert d["spill"] is False and math.isfinite(d["residual_slosh_m"])
     with pytest.raises(ValueError):
-        unshaped.x[0] = 1.0
+        unshaped.x_m[0] = 1.0
     assert unshaped.csv_text().splitlines()[0] == "t_s,x_m,v_m_per_s,x_cmd_m,voltage_V,wall_elevation_m"
     back = np.loadtxt(unshaped.to_csv(tmp_path / "run.csv"), delimiter=",", skiprows=1)
-    assert back.shape == (unshaped.t.size, 6)
-    assert np.allclose(back[:, 5], unshaped.wall_elevation, rtol=1e-8, atol=1e-12)
+    assert back.shape == (unshaped.t_s.size, 6)
+    assert np.allclose(back[:, 5], unshaped.wall_elevation_m, rtol=1e-8, atol=1e-12)
     r = simulate(RIG, keep_nodes=True, duration_s=2.0)
-    assert r.node_elevation.shape == (r.t.size, r.surface_x.size)
-    assert np.allclose(r.node_elevation[:, 0], r.wall_elevation)
-    raw = np.abs(r.node_elevation).max()
+    assert r.node_elevation_m.shape == (r.t_s.size, r.surface_x_m.size)
+    assert np.allclose(r.node_elevation_m[:, 0], r.wall_elevation_m)
+    raw = np.abs(r.node_elevation_m).max()
     assert raw <= r.peak_slosh_m <= raw * 1.003  # sampled maximum, refined between samples
     out = tmp_path / "sim.png"
     r.plot(out)

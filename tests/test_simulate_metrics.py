@@ -63,7 +63,7 @@ def test_a_cart_still_moving_at_the_end_is_not_settled():
     rig = preset("thesis-lab")
     long_move = rig.with_command(distance_m=1000.0)
     r = simulate(long_move, duration_s=6.0)
-    assert abs(r.v[-1]) > 0.5 and not r.settled
+    assert abs(r.v_m_per_s[-1]) > 0.5 and not r.settled
     ref = simulate_reference(long_move, duration_s=6.0)
     assert not ref.settled
     b = simulate_batch(long_move, np.array([[1.0]]), np.array([[0.0]]), duration_s=6.0)

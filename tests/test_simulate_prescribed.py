@@ -68,7 +68,7 @@ def test_smooth_trajectory_converges_at_second_order():
         t = np.arange(0, 2.0 + h / 2, h)
         x = 0.6 * (np.minimum(t, 1.0) - np.sin(2 * np.pi * np.minimum(t, 1.0)) / (2 * np.pi))
         r = simulate_prescribed(RIG, x, dt_s=h)
-        return t, r.wall_elevation
+        return t, r.wall_elevation_m
 
     # exact wall response to a(t) = A sin(Ωt) on [0, 1] from rest (sum over modes), evaluated at t = 2 s
     def exact_at(tq):
@@ -95,10 +95,10 @@ def test_smooth_trajectory_converges_at_second_order():
 def test_closed_loop_trace_drives_the_same_liquid():
     # feed the coupled engine's cart motion back as a prescribed motion: the wall elevation must agree
     r = simulate(RIG, dt_s=0.001, duration_s=3.0)
-    p = simulate(RIG, command=r.x, mode="prescribed", dt_s=0.001, duration_s=3.0)
-    assert p.mode == "prescribed" and p.voltage is None
-    err = np.max(np.abs(p.wall_elevation - r.wall_elevation))
-    assert err < 2e-3 * np.max(np.abs(r.wall_elevation))
+    p = simulate(RIG, command=r.x_m, mode="prescribed", dt_s=0.001, duration_s=3.0)
+    assert p.mode == "prescribed" and p.voltage_v is None
+    err = np.max(np.abs(p.wall_elevation_m - r.wall_elevation_m))
+    assert err < 2e-3 * np.max(np.abs(r.wall_elevation_m))
     assert p.settling_time_s == pytest.approx(r.settling_time_s, abs=1e-3)
     assert p.residual_slosh_m == pytest.approx(r.residual_slosh_m, rel=0.02)
     assert "voltage_V" not in p.csv_text().splitlines()[0]
@@ -112,4 +112,4 @@ def test_prescribed_input_checks():
     with pytest.raises(SloshshaperError, match="drive"):
         modal_response(MODES, 0.01, np.zeros(10), drive="jerk")
     r = simulate_prescribed(RIG, np.linspace(0, 0.3, 50), dt_s=0.01, duration_s=2.0, interpolation="cubic")
-    assert r.t[-1] == pytest.approx(2.0) and r.x[-1] == pytest.approx(0.3)
+    assert r.t_s[-1] == pytest.approx(2.0) and r.x_m[-1] == pytest.approx(0.3)

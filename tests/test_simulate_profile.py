@@ -77,9 +77,9 @@ def test_zv_shaped_trapezoid_cancels_the_mode_when_the_tank_follows_the_command(
     late = []
     for sh in (None, make_shaper("zv", f, z)):
         r = simulate(rig, sh, command=move)
-        free = simulate(rig, command=np.array(r.x_cmd), mode="prescribed")
+        free = simulate(rig, command=np.array(r.x_cmd_m), mode="prescribed")
         end = r.extra["profile"].shaped_move_time_s
-        late.append(float(np.abs(free.wall_elevation[r.t >= end + 0.5]).max()))
+        late.append(float(np.abs(free.wall_elevation_m[r.t_s >= end + 0.5]).max()))
     assert late[1] < 0.2 * late[0]
 
 
@@ -115,18 +115,18 @@ def test_final_command_is_the_profiles_final_setpoint_exactly():
     rig = preset("thesis-lab")
     move = TrapezoidProfile(0.6, 0.5, 2.0)
     r = simulate(rig, command=move)
-    assert r.x_cmd[-1] == move.position(np.array([move.duration_s]))[0] == 0.6
+    assert r.x_cmd_m[-1] == move.position(np.array([move.duration_s]))[0] == 0.6
     # on the simulation grid, held after the end
     t, x = move.sample(1.0 / r.dt_s)
-    np.testing.assert_allclose(t, r.t[: t.size], rtol=1e-14, atol=0)
-    np.testing.assert_array_equal(r.x_cmd[: x.size], x)
-    assert np.all(r.x_cmd[x.size:] == 0.6)
+    np.testing.assert_allclose(t, r.t_s[: t.size], rtol=1e-14, atol=0)
+    np.testing.assert_array_equal(r.x_cmd_m[: x.size], x)
+    assert np.all(r.x_cmd_m[x.size:] == 0.6)
     # shaped: exactly the library's shaping with the executed (rounded) impulses
     zv = make_shaper("zv", 2.578, 0.02)
     rs = simulate(rig, zv, command=move)
     sp = shape_profile(move, zv.digitized(rig.command.time_resolution_s), 1.0 / rs.dt_s)
-    np.testing.assert_array_equal(rs.x_cmd[: sp.shaped_m.size], sp.shaped_m)
-    assert rs.x_cmd[-1] == sp.shaped_m[-1] == pytest.approx(0.6, rel=1e-15)
+    np.testing.assert_array_equal(rs.x_cmd_m[: sp.shaped_m.size], sp.shaped_m)
+    assert rs.x_cmd_m[-1] == sp.shaped_m[-1] == pytest.approx(0.6, rel=1e-15)
     assert rs.distance_m == 0.6
 
 
@@ -141,7 +141,8 @@ def test_off_grid_impulse_times_are_executed_as_for_a_step(capsys):
     assert prof.impulse_times_s[-1] == pytest.approx(0.2)
     _, x = move.sample(1.0 / prof.dt_s)
     xh = np.concatenate([np.zeros(20), x, np.full(20, x[-1])])  # 20 samples = 0.2 s at 10 ms
-    np.testing.assert_allclose(prof.x_cmd[: x.size + 20], 0.5 * xh[20:] + 0.5 * xh[:-20], rtol=0, atol=1e-15)
+    want = 0.5 * xh[20:] + 0.5 * xh[:-20]
+    np.testing.assert_allclose(prof.x_cmd_m[: x.size + 20], want, rtol=0, atol=1e-15)
     d = _json(capsys, ["simulate", "--profile", "scurve:distance=0.6,v=0.5,a=2,j=20",
                        "--impulses", "0.5@0,0.5@0.196", "--json"])
     assert d["profile"]["executed_impulse_times_s"] == pytest.approx([0.0, 0.2])
@@ -161,7 +162,7 @@ def test_text_csv_and_plot_with_a_profile(capsys, tmp_path):
     assert csv.read_text().splitlines()[0].split(",")[3] == "x_cmd_m"
     zvd, move = make_shaper("zvd", 2.578, 0.02), TrapezoidProfile(0.6, 0.5, 2.0)
     r = simulate(preset("thesis-lab"), zvd, command=move)
-    np.testing.assert_allclose(data[:, 3], r.x_cmd, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(data[:, 3], r.x_cmd_m, rtol=1e-9, atol=1e-12)
     assert data[-1, 3] == pytest.approx(0.6, abs=1e-10)
     assert png.stat().st_size > 10_000
 
@@ -225,6 +226,6 @@ def test_profile_command_holds_the_final_setpoint(distance, v, a, delay):
     sh = Shaper([0.5, 0.5], [0.0, delay * 0.01])
     r = simulate(rig, sh, command=move, duration_s=move.duration_s + 0.5)
     assert r.distance_m == move.distance_m
-    assert r.x_cmd[-1] == pytest.approx(distance, rel=1e-14)
+    assert r.x_cmd_m[-1] == pytest.approx(distance, rel=1e-14)
     assert r.extra["profile"].added_move_time_s == pytest.approx(delay * 0.01, abs=1e-9)
     assert r.final_error_m == pytest.approx(r.final_position_m - distance, abs=1e-15)

@@ -69,7 +69,7 @@ def _fake_result(ts: float):
     # before the cart settles: a large 1 Hz sway; after: a small 3 Hz residual
     t = np.arange(0.0, 10.0, 0.005)
     y = np.where(t < ts, 0.05 * np.sin(2 * np.pi * 1.0 * t), 0.002 * np.sin(2 * np.pi * 3.0 * (t - ts)))
-    return SimpleNamespace(t=t, wall_elevation=y, metrics={"settling_time_s": ts})
+    return SimpleNamespace(t_s=t, wall_elevation_m=y, metrics={"settling_time_s": ts})
 
 
 def test_residual_spectrum_uses_only_the_segment_after_settling():

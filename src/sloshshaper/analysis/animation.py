@@ -140,21 +140,21 @@ def free_surface_animation(
     surface_x = None
     for name, shaper in shapers.items():
         res = simulate(rig, shaper, duration_s=dur, keep_nodes=True)
-        t = np.asarray(res.t, dtype=float)
-        nodes = getattr(res, "node_elevation", None)
+        t = np.asarray(res.t_s, dtype=float)
+        nodes = getattr(res, "node_elevation_m", None)
         if nodes is None:
             raise SloshshaperError(f"the simulation of {name!r} kept no surface nodes (node_elevation)")
         nodes = np.asarray(nodes, dtype=float)
         if nodes.shape[0] != t.size and nodes.shape[-1] == t.size:
             nodes = nodes.T
-        cart.append(np.interp(frames, t, np.asarray(res.x, dtype=float)))
-        cmd.append(np.interp(frames, t, np.asarray(res.x_cmd, dtype=float)))
+        cart.append(np.interp(frames, t, np.asarray(res.x_m, dtype=float)))
+        cmd.append(np.interp(frames, t, np.asarray(res.x_cmd_m, dtype=float)))
         elev.append(np.stack([np.interp(frames, t, nodes[:, j]) for j in range(nodes.shape[1])], axis=1))
         ts.append(metric_value(res, "settling_time_s"))
         pk.append(metric_value(res, "peak_slosh_m"))
         rs.append(metric_value(res, "residual_slosh_m"))
         if surface_x is None:
-            sx = getattr(res, "surface_x", None)
+            sx = getattr(res, "surface_x_m", None)
             surface_x = np.asarray(sx if sx is not None else rig.modes().surface_x_m, dtype=float)
     tank = rig.tank
 

@@ -267,11 +267,11 @@ def model_on_run(
                        mode="open-loop" if setup.open_loop else "closed-loop")
     else:
         res = simulate(rig, duration_s=duration, dt_s=h, modes=m)
-    t = np.asarray(res.t)
-    x = np.interp(run.t_s, t, np.asarray(res.x), left=0.0)
+    t = np.asarray(res.t_s)
+    x = np.interp(run.t_s, t, np.asarray(res.x_m), left=0.0)
     if mode == "prescribed":
         x = np.asarray(run.x_m, dtype=float)
-    lvl = np.interp(run.t_s, t, np.asarray(res.wall_elevation), left=0.0)
+    lvl = np.interp(run.t_s, t, np.asarray(res.wall_elevation_m), left=0.0)
     return x, lvl, res
 
 
@@ -453,8 +453,8 @@ def compare(rig: Any, run: Run, *, prescribed: bool = True, modes: Any | None = 
     measured = run_metrics(run.t_s, run.x_m, run.level_m, dist)
     x_cl, l_cl, res = model_on_run(setup, run, modes=m)
     cmd = None
-    if res.x_cmd is not None:
-        cmd = np.interp(run.t_s, np.asarray(res.t), np.asarray(res.x_cmd), left=0.0)
+    if res.x_cmd_m is not None:
+        cmd = np.interp(run.t_s, np.asarray(res.t_s), np.asarray(res.x_cmd_m), left=0.0)
     closed = ModelTrace(
         "closed-loop", x_cl, l_cl, cmd, run_metrics(run.t_s, x_cl, l_cl, dist),
         _errors(run, x_cl, l_cl if setup.has_liquid else None),

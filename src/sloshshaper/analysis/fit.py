@@ -648,13 +648,13 @@ def synthetic_run(
     else:
         res = simulate(r, shaper, duration_s=duration_s, dt_s=sample_period_s)
     rng = np.random.default_rng(seed)
-    xc = np.rint(np.asarray(res.x) / cal.cart_m_per_count + rng.normal(0, noise_counts, res.t.size))
-    lv = np.zeros(res.t.size) if dry else np.asarray(res.wall_elevation)
-    lc = np.rint(lv / cal.level_m_per_count + rng.normal(0, noise_counts, res.t.size))
+    xc = np.rint(np.asarray(res.x_m) / cal.cart_m_per_count + rng.normal(0, noise_counts, res.t_s.size))
+    lv = np.zeros(res.t_s.size) if dry else np.asarray(res.wall_elevation_m)
+    lc = np.rint(lv / cal.level_m_per_count + rng.normal(0, noise_counts, res.t_s.size))
     return Run(
-        t_s=np.asarray(res.t), x_m=xc * cal.cart_m_per_count, level_m=lc * cal.level_m_per_count,
-        x_cmd_m=None if res.x_cmd is None else np.asarray(res.x_cmd), shaper=shaper,
-        voltage_v=None if voltage_v is None else np.asarray(res.voltage),
+        t_s=np.asarray(res.t_s), x_m=xc * cal.cart_m_per_count, level_m=lc * cal.level_m_per_count,
+        x_cmd_m=None if res.x_cmd_m is None else np.asarray(res.x_cmd_m), shaper=shaper,
+        voltage_v=None if voltage_v is None else np.asarray(res.voltage_v),
         distance_m=None if voltage_v is not None else r.command.distance_m,
         fill_m=0.0 if dry else tank_fill_m(r), source=source,
         notes=(f"synthetic: simulated, noise {noise_counts:g} counts rms, quantized to counts",),

@@ -291,14 +291,14 @@ def residual_spectrum(
 ) -> Spectrum:
     """Spectrum of the wall elevation after the cart settles (thesis Fig. 4-8).
 
-    ``result`` is a :class:`sloshshaper.simulate.SimResult` (``t``, ``wall_elevation``
+    ``result`` is a :class:`sloshshaper.simulate.SimResult` (``t_s``, ``wall_elevation_m``
     and the ``settling_time_s`` metric); the segment is ``T_s ≤ t ≤ T_f``.
     """
     ts = check_positive("settling_time_s", _settling_time(result), "s")
-    t = np.asarray(result.t, dtype=float)
+    t = np.asarray(result.t_s, dtype=float)
     return amplitude_spectrum(
         t,
-        np.asarray(result.wall_elevation, dtype=float),
+        np.asarray(result.wall_elevation_m, dtype=float),
         t_start_s=ts,
         window=window,
         pad_factor=pad_factor,
@@ -324,8 +324,8 @@ def response_spectrum(
     would weight the move itself (the first second) almost to zero.
     """
     return amplitude_spectrum(
-        np.asarray(result.t, dtype=float),
-        np.asarray(result.wall_elevation, dtype=float),
+        np.asarray(result.t_s, dtype=float),
+        np.asarray(result.wall_elevation_m, dtype=float),
         window=window,
         pad_factor=pad_factor,
         label=label,

@@ -28,7 +28,7 @@ whose steps vary by more than 0.1 % of the median step is resampled (linear
 interpolation) onto a uniform grid with the median step, and :attr:`Run.notes` says so.
 
 Sign conventions: the level is the free-surface elevation at the sensor wall, positive
-up, zero at rest; it corresponds to the simulator's ``wall_elevation`` (the wall node at
+up, zero at rest; it corresponds to the simulator's ``wall_elevation_m`` (the wall node at
 x = 0, the rear wall when the cart moves towards +x, see :mod:`sloshshaper.liquid.modes`).
 A sensor mounted the other way round is handled with a negative calibration constant.
 

@@ -53,24 +53,24 @@ def moves_figure(
     ax_x, ax_eta = axes[0], axes[1]
     for name, res in results.items():
         st = shaper_style(name)
-        t = np.asarray(res.t)
-        ax_x.plot(t, np.asarray(res.x), lw=1.6, label=f"{name}: cart", **st)
+        t = np.asarray(res.t_s)
+        ax_x.plot(t, np.asarray(res.x_m), lw=1.6, label=f"{name}: cart", **st)
         ax_x.plot(
             t,
-            np.asarray(res.x_cmd),
+            np.asarray(res.x_cmd_m),
             lw=0.9,
             alpha=0.8,
             color=st["color"],
             ls=(0, (4, 2)),
             label=f"{name}: command",
         )
-        ax_eta.plot(t, np.asarray(res.wall_elevation) * 1e3, lw=1.2, label=name, **st)
+        ax_eta.plot(t, np.asarray(res.wall_elevation_m) * 1e3, lw=1.2, label=name, **st)
         ts = metric_value(res, "settling_time_s")
         if np.isfinite(ts):
             for ax in axes[:2]:
                 ax.axvline(ts, color=st["color"], lw=0.8, ls=":", alpha=0.9)
         if show_voltage:
-            axes[2].plot(t, np.asarray(res.voltage), lw=1.0, label=name, **st)
+            axes[2].plot(t, np.asarray(res.voltage_v), lw=1.0, label=name, **st)
     if peak_limit_m is not None:
         for sgn in (1, -1):
             ax_eta.axhline(

@@ -45,11 +45,11 @@ def plot_simulations(
     colours = list(colours) if colours is not None else default[:n] + default[: max(0, n - len(default))]
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(8.0, 6.0), constrained_layout=True)
     for res, lab, col in zip(results, labels, colours, strict=False):
-        t = np.asarray(res.t)
-        ax1.plot(t, res.x, color=col, lw=1.6, label=f"{lab}: cart position")
-        if res.x_cmd is not None and res.mode != "prescribed":
-            ax1.step(t, res.x_cmd, where="post", color=col, lw=1.0, ls="--", label=f"{lab}: command")
-        ax2.plot(t, np.asarray(res.wall_elevation) * 100.0, color=col, lw=1.2,
+        t = np.asarray(res.t_s)
+        ax1.plot(t, res.x_m, color=col, lw=1.6, label=f"{lab}: cart position")
+        if res.x_cmd_m is not None and res.mode != "prescribed":
+            ax1.step(t, res.x_cmd_m, where="post", color=col, lw=1.0, ls="--", label=f"{lab}: command")
+        ax2.plot(t, np.asarray(res.wall_elevation_m) * 100.0, color=col, lw=1.2,
                  label=f"{lab}: residual {res.residual_slosh_m * 100:.2f} cm, "
                  f"peak (surface) {res.peak_slosh_m * 100:.2f} cm")
         for ax in (ax1, ax2):

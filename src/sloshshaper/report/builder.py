@@ -323,15 +323,16 @@ class _Ctx:
 # ---------------------------------------------------------------------------- helpers
 def _series_rows(results: Mapping[str, Any]) -> tuple[list[str], list[list[float]]]:
     names = list(results)
-    t = np.asarray(results[names[0]].t, dtype=float)
+    t = np.asarray(results[names[0]].t_s, dtype=float)
     header = ["t_s"]
     cols = [t]
     for n in names:
         r = results[n]
         key = "".join(ch if ch.isalnum() else "_" for ch in n.lower()).strip("_")
-        for attr, unit in (("x", "m"), ("x_cmd", "m"), ("voltage", "v"), ("wall_elevation", "m")):
-            header.append(f"{key}_{attr}_{unit}")
-            cols.append(np.interp(t, np.asarray(r.t, dtype=float), np.asarray(getattr(r, attr), dtype=float)))
+        for attr in ("x_m", "x_cmd_m", "voltage_v", "wall_elevation_m"):
+            header.append(f"{key}_{attr}")
+            series = np.asarray(getattr(r, attr), dtype=float)
+            cols.append(np.interp(t, np.asarray(r.t_s, dtype=float), series))
     step = max(1, t.size // 1500)
     return header, np.column_stack(cols)[::step].tolist()
 
@@ -492,13 +493,13 @@ def _s2_unshaped(ctx: _Ctx, s: _Parts) -> None:
     lr = ctx.simulate(lin)
     ctx.cache["linear"] = lin
     r_un, r_lin = metric_value(un, "residual_slosh_m"), metric_value(lr, "residual_slosh_m")
-    t = np.asarray(lr.t, dtype=float)
-    v = np.asarray(lr.voltage, dtype=float)
+    t = np.asarray(lr.t_s, dtype=float)
+    v = np.asarray(lr.voltage_v, dtype=float)
     vsat = float(rig.controller.saturation_v)
     sat = np.abs(v) >= 0.999 * vsat
     sat_end = float(t[np.flatnonzero(sat)[-1]]) if np.any(sat) else 0.0
     t2 = float(lin.times_s[-1])
-    x_t2 = float(np.interp(t2, t, np.asarray(lr.x, dtype=float)))
+    x_t2 = float(np.interp(t2, t, np.asarray(lr.x_m, dtype=float)))
     dist = float(rig.command.distance_m)
     diff_pct = 100.0 * (r_lin - r_un) / r_un
     s.p(

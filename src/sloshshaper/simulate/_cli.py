@@ -208,7 +208,7 @@ def run(args: argparse.Namespace) -> int:
         f"{res.freeboard_margin_m * 1e3:.1f} mm{', SPILLS' if res.spill else ''})",
         f"final position  {res.final_position_m:.4f} m  (error {res.final_error_m * 1e3:+.2f} mm)",
         f"saturation      {res.saturation_time_s:.2f} s at the voltage limit",
-        f"step            {res.dt_s * 1e3:g} ms, {res.t.size - 1} steps, "
+        f"step            {res.dt_s * 1e3:g} ms, {res.t_s.size - 1} steps, "
         f"{res.switching_events} switching events",
     ]
     if args.csv:

@@ -154,8 +154,8 @@ def simulate_prescribed(
     fb = rig.tank.freeboard_m
     k, _ = metrics.settling_index(xs, X)
     return SimResult(
-        t=t, x=xs, v=v, x_cmd=xs, voltage=None, wall_elevation=wall,
-        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x_m,
+        t_s=t, x_m=xs, v_m_per_s=v, x_cmd_m=xs, voltage_v=None, wall_elevation_m=wall,
+        node_elevation_m=nodes if keep_nodes else None, surface_x_m=m.surface_x_m,
         settling_time_s=ts, residual_slosh_m=res, peak_slosh_m=peak, final_position_m=float(xs[-1]),
         final_error_m=float(xs[-1] - X), freeboard_margin_m=fb - peak, spill=bool(peak >= fb),
         settled=metrics.is_settled(

@@ -221,8 +221,9 @@ def simulate_reference(
     fb = rig.tank.freeboard_m
     sat_time = float(np.count_nonzero(np.abs(kp_ * (xcmd - x))[:-1] > vs) * h)
     return SimResult(
-        t=t_grid, x=x, v=v, x_cmd=xcmd, voltage=volt_s, wall_elevation=wall, node_elevation=nodes,
-        surface_x=m.surface_x_m, settling_time_s=ts, residual_slosh_m=resid, peak_slosh_m=peak,
+        t_s=t_grid, x_m=x, v_m_per_s=v, x_cmd_m=xcmd, voltage_v=volt_s, wall_elevation_m=wall,
+        node_elevation_m=nodes,
+        surface_x_m=m.surface_x_m, settling_time_s=ts, residual_slosh_m=resid, peak_slosh_m=peak,
         final_position_m=float(x[-1]), final_error_m=float(x[-1] - X), freeboard_margin_m=fb - peak,
         spill=bool(peak >= fb), settled=metrics.is_settled(
             ts, t_f, float(v[-1]), metrics.rest_speed(rig.friction.stick_velocity_m_per_s),

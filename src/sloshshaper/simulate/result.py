@@ -29,14 +29,14 @@ class SimResult:
 
     Attributes
     ----------
-    t : (N,) s, the fixed grid t_k = k·dt.
-    x, v : cart (tank) position, m, and velocity, m/s.
-    x_cmd : position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
+    t_s : (N,) s, the fixed grid t_k = k·dt.
+    x_m, v_m_per_s : cart (tank) position, m, and velocity, m/s.
+    x_cmd_m : position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
         None in open loop, whose command is the voltage).
-    voltage : motor voltage actually applied, V (after saturation; None in prescribed mode).
-    wall_elevation : η at the wall node x = 0 (the rear wall for a move towards +x), m.
-    node_elevation : (N, nodes) elevation of every surface node, m, when ``keep_nodes`` was
-        asked, else None; ``surface_x`` the node positions, m.
+    voltage_v : motor voltage actually applied, V (after saturation; None in prescribed mode).
+    wall_elevation_m : η at the wall node x = 0 (the rear wall for a move towards +x), m.
+    node_elevation_m : (N, nodes) elevation of every surface node, m, when ``keep_nodes`` was
+        asked, else None; ``surface_x_m`` the node positions, m.
     settling_time_s, residual_slosh_m, peak_slosh_m, final_position_m, final_error_m,
     freeboard_margin_m, spill : the metrics. ``settled`` is False when the cart was not at
     rest inside the ±2 % band by the end of the run (then T_s and the residual refer to
@@ -47,14 +47,14 @@ class SimResult:
     resolution grid), or None for a sampled command.
     """
 
-    t: np.ndarray
-    x: np.ndarray
-    v: np.ndarray
-    x_cmd: np.ndarray | None
-    voltage: np.ndarray | None
-    wall_elevation: np.ndarray
-    node_elevation: np.ndarray | None
-    surface_x: np.ndarray
+    t_s: np.ndarray
+    x_m: np.ndarray
+    v_m_per_s: np.ndarray
+    x_cmd_m: np.ndarray | None
+    voltage_v: np.ndarray | None
+    wall_elevation_m: np.ndarray
+    node_elevation_m: np.ndarray | None
+    surface_x_m: np.ndarray
     settling_time_s: float
     residual_slosh_m: float
     peak_slosh_m: float
@@ -81,7 +81,7 @@ class SimResult:
     @property
     def saturation_fraction(self) -> float:
         """Fraction of the run spent demanding more than the saturation voltage."""
-        return float(self.saturation_time_s / self.t[-1]) if self.t[-1] > 0 else 0.0
+        return float(self.saturation_time_s / self.t_s[-1]) if self.t_s[-1] > 0 else 0.0
 
     def metrics_dict(self) -> dict:
         """The ``simulate --json`` keys (and a few more), plain JSON types."""
@@ -105,12 +105,12 @@ class SimResult:
         Columns that do not exist for the mode (x_cmd_m in open loop, voltage_V in
         prescribed motion) are left out rather than filled with placeholders.
         """
-        cols = [("t_s", self.t), ("x_m", self.x), ("v_m_per_s", self.v)]
-        if self.x_cmd is not None:
-            cols.append(("x_cmd_m", self.x_cmd))
-        if self.voltage is not None:
-            cols.append(("voltage_V", self.voltage))
-        cols.append(("wall_elevation_m", self.wall_elevation))
+        cols = [("t_s", self.t_s), ("x_m", self.x_m), ("v_m_per_s", self.v_m_per_s)]
+        if self.x_cmd_m is not None:
+            cols.append(("x_cmd_m", self.x_cmd_m))
+        if self.voltage_v is not None:
+            cols.append(("voltage_V", self.voltage_v))
+        cols.append(("wall_elevation_m", self.wall_elevation_m))
         buf = io.StringIO()
         buf.write(",".join(c for c, _ in cols) + "\n")
         data = np.column_stack([a for _, a in cols])

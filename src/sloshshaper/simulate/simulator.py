@@ -326,7 +326,7 @@ def simulate(
     >>> from sloshshaper.shapers import TrapezoidProfile, make_shaper
     >>> zv, move = make_shaper("zv", 2.578, 0.02), TrapezoidProfile(0.6, 0.5, 2.0)
     >>> p = simulate(preset("thesis-lab"), zv, command=move)
-    >>> float(p.x_cmd[-1]), round(p.extra["profile"].added_move_time_s, 2)
+    >>> float(p.x_cmd_m[-1]), round(p.extra["profile"].added_move_time_s, 2)
     (0.6, 0.19)
     """
     if mode not in MODES:
@@ -409,8 +409,8 @@ def simulate(
     freeboard = rig.tank.freeboard_m
     x_cmd = None if mode == "open-loop" else c
     return SimResult(
-        t=t_grid, x=x, v=v, x_cmd=x_cmd, voltage=volt, wall_elevation=wall,
-        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x_m,
+        t_s=t_grid, x_m=x, v_m_per_s=v, x_cmd_m=x_cmd, voltage_v=volt, wall_elevation_m=wall,
+        node_elevation_m=nodes if keep_nodes else None, surface_x_m=m.surface_x_m,
         settling_time_s=float(out[0]), residual_slosh_m=float(out[1]), peak_slosh_m=peak,
         final_position_m=float(out[3]), final_error_m=float(out[3] - X),
         freeboard_margin_m=float(freeboard - peak), spill=bool(peak >= freeboard),
