@@ -514,19 +514,19 @@ def test_free_surface_animation_follows_the_simulation():
     zv = Shaper([0.4, 0.6], [0.0, 0.52])  # thesis appendix C
     anim = free_surface_animation(rig, {"unshaped": None, "ZV": zv}, duration_s=2.0, fps=10)
     assert anim.names == ("unshaped", "ZV")
-    assert anim.t.size == 21 and anim.elevation.shape == (2, 21, anim.surface_x.size)
-    np.testing.assert_allclose(anim.surface_x, rig.modes().surface_x_m)
+    assert anim.t_s.size == 21 and anim.elevation_m.shape == (2, 21, anim.surface_x_m.size)
+    np.testing.assert_allclose(anim.surface_x_m, rig.modes().surface_x_m)
     one = simulate(rig, zv, duration_s=2.0, keep_nodes=True)
     # the wall node of the frames is the simulated wall elevation at the frame times
     np.testing.assert_allclose(
-        anim.elevation[1, :, 0], np.interp(anim.t, one.t_s, one.wall_elevation_m), atol=1e-12
+        anim.elevation_m[1, :, 0], np.interp(anim.t_s, one.t_s, one.wall_elevation_m), atol=1e-12
     )
-    np.testing.assert_allclose(anim.cart_x[1], np.interp(anim.t, one.t_s, one.x_m), atol=1e-12)
-    assert np.all(anim.elevation[:, 0] == 0.0)  # the liquid starts at rest
+    np.testing.assert_allclose(anim.cart_x_m[1], np.interp(anim.t_s, one.t_s, one.x_m), atol=1e-12)
+    assert np.all(anim.elevation_m[:, 0] == 0.0)  # the liquid starts at rest
     assert anim.peak_slosh_m[1] == pytest.approx(one.peak_slosh_m)
     gif = anim.to_gif()
     with Image.open(io.BytesIO(gif)) as im:
-        assert im.format == "GIF" and im.n_frames == anim.t.size
+        assert im.format == "GIF" and im.n_frames == anim.t_s.size
     for kwargs, match in (({"fps": 0.5}, "fps"), ({"duration_s": -1.0}, "duration_s")):
         with pytest.raises(SloshshaperError, match=match):
             free_surface_animation(rig, {"unshaped": None}, **kwargs)

@@ -38,13 +38,13 @@ class SloshAnimation:
     ----------
     names : tuple of str
         One label per move (``"unshaped"``, ``"ZV"``...), the panel titles.
-    t : (T,) array
+    t_s : (T,) array
         Frame times, s.
-    cart_x, command_x : (S, T) arrays
+    cart_x_m, command_x_m : (S, T) arrays
         Cart position and position command at each frame, m.
-    surface_x : (m,) array
+    surface_x_m : (m,) array
         Positions of the free-surface nodes in the tank, m (0 = rear wall).
-    elevation : (S, T, m) array
+    elevation_m : (S, T, m) array
         Free-surface elevation at each node, m.
     length_m, fill_m, wall_height_m : float
         Tank length, liquid depth and wall height, m.
@@ -55,11 +55,11 @@ class SloshAnimation:
     """
 
     names: tuple[str, ...]
-    t: np.ndarray
-    cart_x: np.ndarray
-    command_x: np.ndarray
-    surface_x: np.ndarray
-    elevation: np.ndarray
+    t_s: np.ndarray
+    cart_x_m: np.ndarray
+    command_x_m: np.ndarray
+    surface_x_m: np.ndarray
+    elevation_m: np.ndarray
     length_m: float
     fill_m: float
     wall_height_m: float
@@ -70,27 +70,27 @@ class SloshAnimation:
 
     def __post_init__(self) -> None:
         s = len(self.names)
-        t = as_float_array("t", self.t)
-        x = as_float_array("surface_x", self.surface_x)
-        for name in ("cart_x", "command_x"):
+        t = as_float_array("t_s", self.t_s)
+        x = as_float_array("surface_x_m", self.surface_x_m)
+        for name in ("cart_x_m", "command_x_m"):
             arr = as_float_array(name, np.reshape(getattr(self, name), (s, t.size)), ndim=2)
             object.__setattr__(self, name, arr)
-        el = np.array(self.elevation, dtype=float)
+        el = np.array(self.elevation_m, dtype=float)
         if el.shape != (s, t.size, x.size) or not np.all(np.isfinite(el)):
             raise SloshshaperError(
-                f"elevation must be finite with shape {(s, t.size, x.size)}, got {el.shape}"
+                f"elevation_m must be finite with shape {(s, t.size, x.size)}, got {el.shape}"
             )
         el.setflags(write=False)
-        object.__setattr__(self, "elevation", el)
-        object.__setattr__(self, "t", t)
-        object.__setattr__(self, "surface_x", x)
+        object.__setattr__(self, "elevation_m", el)
+        object.__setattr__(self, "t_s", t)
+        object.__setattr__(self, "surface_x_m", x)
         for name in ("settling_time_s", "peak_slosh_m", "residual_slosh_m"):
             object.__setattr__(self, name, np.asarray(getattr(self, name), dtype=float).reshape(s))
 
     @property
     def fps(self) -> float:
         """Frames per second."""
-        return float(1.0 / np.mean(np.diff(self.t))) if self.t.size > 1 else 1.0
+        return float(1.0 / np.mean(np.diff(self.t_s))) if self.t_s.size > 1 else 1.0
 
     def to_gif(self, *, dpi: int = 72) -> bytes:
         """The animation as GIF bytes (:func:`sloshshaper.plotting.animation.animation_gif`)."""
@@ -143,7 +143,7 @@ def free_surface_animation(
         t = np.asarray(res.t_s, dtype=float)
         nodes = getattr(res, "node_elevation_m", None)
         if nodes is None:
-            raise SloshshaperError(f"the simulation of {name!r} kept no surface nodes (node_elevation)")
+            raise SloshshaperError(f"the simulation of {name!r} kept no surface nodes (node_elevation_m)")
         nodes = np.asarray(nodes, dtype=float)
         if nodes.shape[0] != t.size and nodes.shape[-1] == t.size:
             nodes = nodes.T
@@ -164,11 +164,11 @@ def free_surface_animation(
 
     return SloshAnimation(
         names=tuple(str(k) for k in shapers),
-        t=frames,
-        cart_x=np.array(cart),
-        command_x=np.array(cmd),
-        surface_x=surface_x,
-        elevation=np.array(elev),
+        t_s=frames,
+        cart_x_m=np.array(cart),
+        command_x_m=np.array(cmd),
+        surface_x_m=surface_x,
+        elevation_m=np.array(elev),
         length_m=size("length"),
         fill_m=size("fill"),
         wall_height_m=size("wall_height"),

@@ -30,7 +30,7 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     L = anim.length_m * 1e3
     h = anim.fill_m * 1e3
     wall = anim.wall_height_m * 1e3
-    x_nodes = anim.surface_x * 1e3
+    x_nodes = anim.surface_x_m * 1e3
     dist = anim.distance_m
     fig, axes = plt.subplots(
         2,
@@ -41,7 +41,7 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
         layout="constrained",
     )
     surf_polys, surf_lines, labels, carts, cmds = [], [], [], [], []
-    track_hi = max(dist * 1.15, float(np.max(anim.cart_x)) + anim.length_m)
+    track_hi = max(dist * 1.15, float(np.max(anim.cart_x_m)) + anim.length_m)
     for i, name in enumerate(anim.names):
         col = shaper_style(name)["color"]
         ax = axes[0, i]
@@ -86,15 +86,15 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     background = fig.canvas.copy_from_bbox(fig.bbox)
     frames: list[Image.Image] = []
     palette_img = None
-    for k, t in enumerate(anim.t):
+    for k, t in enumerate(anim.t_s):
         for i in range(s_count):
-            eta = anim.elevation[i, k] * 1e3
+            eta = anim.elevation_m[i, k] * 1e3
             pts = np.column_stack([np.r_[x_nodes, L, 0.0], np.r_[eta, -h, -h]])
             surf_polys[i].set_xy(pts)
             surf_lines[i].set_data(x_nodes, eta)
             labels[i].set_text(f"wall η = {eta[0] + 0.0:+.1f} mm".replace("-0.0 ", "+0.0 "))
-            carts[i].set_x(float(anim.cart_x[i, k]))
-            cmds[i].set_data([float(anim.command_x[i, k]) + 0.5 * anim.length_m], [1.35])
+            carts[i].set_x(float(anim.cart_x_m[i, k]))
+            cmds[i].set_data([float(anim.command_x_m[i, k]) + 0.5 * anim.length_m], [1.35])
         title.set_text(f"Free surface to true scale, t = {t:4.2f} s")
         fig.canvas.restore_region(background)
         for a in moving:

@@ -1279,7 +1279,7 @@ def _s8_animation(ctx: _Ctx, s: _Parts) -> None:
         n_moves=len(shapers),
         fps=st.animation_fps,
         dur_s=st.animation_duration_s,
-        frames=int(anim.t.size),
+        frames=int(anim.t_s.size),
         gif_kb=len(s.gif) / 1024,
     )
     s.p(
