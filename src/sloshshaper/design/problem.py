@@ -107,10 +107,10 @@ class Evaluation:
         Multi-objective values and hard constraints (feasible when G ≤ 0).
     metrics : dict
         ``simulate --json`` keys (and ``settled``) → (P, H) arrays, one column per height.
-    amplitudes, times : (P, n) ndarray
-        Decoded shapers (times on the grid, ascending).
-    kp : (P,) ndarray or None
-        Controller gains when Kp is designed.
+    amplitudes, times_s : (P, n) ndarray
+        Decoded shapers (impulse times on the grid, ascending, s).
+    kp_v_per_m : (P,) ndarray or None
+        Controller gains, V/m, when Kp is designed.
     moves : int
         Simulated moves of this call (P·H).
     """
@@ -122,8 +122,8 @@ class Evaluation:
     G: np.ndarray
     metrics: dict[str, np.ndarray]
     amplitudes: np.ndarray
-    times: np.ndarray
-    kp: np.ndarray | None
+    times_s: np.ndarray
+    kp_v_per_m: np.ndarray | None
     moves: int
 
     def to_dict(self) -> dict[str, np.ndarray]:
@@ -134,10 +134,10 @@ class Evaluation:
             "F": self.F,
             "G": self.G,
             "amplitudes": self.amplitudes,
-            "times": self.times,
+            "times": self.times_s,
         }
-        if self.kp is not None:
-            out["kp_v_per_m"] = self.kp
+        if self.kp_v_per_m is not None:
+            out["kp_v_per_m"] = self.kp_v_per_m
         out.update(self.metrics)
         out.update({f"term_{k}": v for k, (_w, v) in self.terms.items()})
         return out
@@ -529,8 +529,8 @@ class DesignProblem:
             G=G,
             metrics=metrics,
             amplitudes=amps,
-            times=times,
-            kp=kp,
+            times_s=times,
+            kp_v_per_m=kp,
             moves=int(amps.shape[0] * self.heights_m.size),
         )
 

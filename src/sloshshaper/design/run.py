@@ -260,7 +260,7 @@ def design(
         )
     feasible = bool(final.feasible[0])
     message = _message(problem, m, feasible, rec.min_peak_m)
-    kp = None if final.kp is None else float(final.kp[0])
+    kp = None if final.kp_v_per_m is None else float(final.kp_v_per_m[0])
     return DesignResult(
         shaper=problem.shaper(x).named(f"{kind}-designed"),
         kind=kind,
