@@ -358,7 +358,7 @@ def test_kind_rules():
     with pytest.raises(SloshshaperError, match="method"):
         build_problem(plant, "zvd", method="annealing")
     with pytest.raises(SloshshaperError, match="Kp"):
-        build_problem(plant, "zvd", kp_bounds=(10, 40))  # the linear model has no controller
+        build_problem(plant, "zvd", kp_bounds_v_per_m=(10, 40))  # the linear model has no controller
 
 
 def test_result_round_trips_and_reports():

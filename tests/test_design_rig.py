@@ -232,10 +232,11 @@ def test_cli_out_dir_holds_exactly_one_run(tmp_path, capsys, monkeypatch):
 
 def test_kp_as_a_design_variable(rig):
     r = design(
-        rig, "zv", method="ga", fill_m=0.04, kp_bounds=(10.0, 40.0), generations=3, robustness_points=0
+        rig, "zv", method="ga", fill_m=0.04, kp_bounds_v_per_m=(10.0, 40.0), generations=3,
+        robustness_points=0,
     )
     assert r.variable_names == ("A1", "t2", "Kp") and 10.0 <= r.kp_v_per_m <= 40.0
-    p = build_problem(rig, "dl", fill_m=0.04, kp_bounds=(10.0, 40.0))
+    p = build_problem(rig, "dl", fill_m=0.04, kp_bounds_v_per_m=(10.0, 40.0))
     assert p.variable_names == ("A1", "f2", "t2", "t3", "Kp")
     assert p.variable_kinds == ("amplitude", "amplitude", "time", "time", "gain")
     assert r.shaper_dict()["kp_v_per_m"] == r.kp_v_per_m

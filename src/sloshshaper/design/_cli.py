@@ -115,7 +115,7 @@ def _problem_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     if args.time_bounds is not None:
         kw["time_bounds_s"] = parse_range("--time-bounds", args.time_bounds)
     if args.kp_range is not None:
-        kw["kp_bounds"] = parse_range("--kp-range", args.kp_range)
+        kw["kp_bounds_v_per_m"] = parse_range("--kp-range", args.kp_range)
     from sloshshaper.design.problem import MAX_DURATION_S
 
     kw["duration_s"] = check_in_range(

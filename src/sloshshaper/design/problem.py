@@ -173,7 +173,7 @@ class DesignProblem:
         Bounds on each free impulse time, s. Default ``(0.2, T_s,u)`` for ZV (thesis §4.3,
         ``T_s,u`` the unshaped settling time), ``(grid, 1.5 T_s,u)`` otherwise (the thesis's
         ZVD and DL of appendix C end before 1.3 s, about 1.2 T_s,u of its model).
-    kp_bounds : (float, float), optional
+    kp_bounds_v_per_m : (float, float), optional
         Make the controller gain Kp (V/m) a design variable within these bounds
         (thesis chapter 5, future work). The unshaped reference keeps the rig's Kp.
     duration_s : float, default 6.0
@@ -206,7 +206,7 @@ class DesignProblem:
     allow_negative: bool = False
     amplitude_bounds: tuple[float, float] | None = None
     time_bounds_s: tuple[float, float] | None = None
-    kp_bounds: tuple[float, float] | None = None
+    kp_bounds_v_per_m: tuple[float, float] | None = None
     duration_s: float = 6.0
     time_resolution_s: float | None = None
     plant: Any = field(init=False, repr=False)
@@ -263,15 +263,15 @@ class DesignProblem:
             if tb[0] < 0.0:
                 raise SloshshaperError(f"time bounds must be >= 0 s, got low {tb[0]:g} s")
             object.__setattr__(self, "time_bounds_s", tb)
-        if self.kp_bounds is not None:
-            kb = _bounds("Kp bounds", self.kp_bounds, "V/m")
+        if self.kp_bounds_v_per_m is not None:
+            kb = _bounds("Kp bounds", self.kp_bounds_v_per_m, "V/m")
             if kb[0] <= 0.0:
                 raise SloshshaperError(f"Kp bounds must be > 0 V/m, got low {kb[0]:g}")
             if plant.nominal_kp is None:
                 raise SloshshaperError(
                     f"the {plant.label} has no controller gain, so Kp cannot be a design variable"
                 )
-            object.__setattr__(self, "kp_bounds", kb)
+            object.__setattr__(self, "kp_bounds_v_per_m", kb)
         # unshaped reference at every height, once
         H = heights.size
         ref = plant.run_batch(np.ones((H, 1)), np.zeros((H, 1)), np.array(heights), None, self.duration_s)
@@ -329,7 +329,7 @@ class DesignProblem:
     @property
     def n_var(self) -> int:
         """Number of design variables."""
-        return 2 * (self.n_impulses - 1) + (self.kp_bounds is not None)
+        return 2 * (self.n_impulses - 1) + (self.kp_bounds_v_per_m is not None)
 
     @property
     def variable_names(self) -> tuple[str, ...]:
@@ -339,7 +339,7 @@ class DesignProblem:
         n = self.n_impulses
         amp = [f"f{i}" if (self._stick_breaking and i > 1) else f"A{i}" for i in range(1, n)]
         names = amp + [f"t{i}" for i in range(2, n + 1)]
-        if self.kp_bounds is not None:
+        if self.kp_bounds_v_per_m is not None:
             names.append("Kp")
         return tuple(names)
 
@@ -347,7 +347,7 @@ class DesignProblem:
     def variable_kinds(self) -> tuple[str, ...]:
         """``"amplitude"``, ``"time"`` or ``"gain"`` for each design variable."""
         m = self.n_impulses - 1
-        return ("amplitude",) * m + ("time",) * m + (("gain",) if self.kp_bounds is not None else ())
+        return ("amplitude",) * m + ("time",) * m + (("gain",) if self.kp_bounds_v_per_m is not None else ())
 
     @property
     def lower(self) -> np.ndarray:
@@ -362,8 +362,8 @@ class DesignProblem:
     def _bound(self, i: int) -> np.ndarray:
         n = self.n_impulses - 1
         b = [self.amplitude_bounds[i]] * n + [self.time_bounds_s[i]] * n  # type: ignore[index]
-        if self.kp_bounds is not None:
-            b.append(self.kp_bounds[i])
+        if self.kp_bounds_v_per_m is not None:
+            b.append(self.kp_bounds_v_per_m[i])
         return np.array(b, dtype=np.float64)
 
     @property
@@ -402,7 +402,7 @@ class DesignProblem:
         # t_1 = 0 must stay first: the zero column sorts first (times >= 0, stable sort)
         times = np.take_along_axis(times, order, axis=1)
         amps = np.take_along_axis(amps, order, axis=1)
-        kp = X[:, -1].copy() if self.kp_bounds is not None else None
+        kp = X[:, -1].copy() if self.kp_bounds_v_per_m is not None else None
         return amps, times, kp
 
     def encode(self, amplitudes, times_s, kp_v_per_m: float | None = None) -> np.ndarray:
@@ -456,9 +456,9 @@ class DesignProblem:
             )
         if t[0] != 0.0:
             raise SloshshaperError(f"the first impulse time must be 0 s, got {t[0]:g} s")
-        if (kp_v_per_m is None) != (self.kp_bounds is None):
+        if (kp_v_per_m is None) != (self.kp_bounds_v_per_m is None):
             raise SloshshaperError(
-                "give kp_v_per_m exactly when Kp is a design variable (kp_bounds set)"
+                "give kp_v_per_m exactly when Kp is a design variable (kp_bounds_v_per_m set)"
             )
         if self._stick_breaking:
             left = 1.0 - np.concatenate([[0.0], np.cumsum(a[: n - 2])])

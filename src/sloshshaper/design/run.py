@@ -65,7 +65,7 @@ def build_problem(
     allow_negative: bool = False,
     amplitude_bounds: tuple[float, float] | None = None,
     time_bounds_s: tuple[float, float] | None = None,
-    kp_bounds: tuple[float, float] | None = None,
+    kp_bounds_v_per_m: tuple[float, float] | None = None,
     duration_s: float = 6.0,
     time_resolution_s: float | None = None,
 ) -> DesignProblem:
@@ -136,7 +136,7 @@ def build_problem(
         allow_negative=allow_negative,
         amplitude_bounds=amplitude_bounds,
         time_bounds_s=time_bounds_s,
-        kp_bounds=kp_bounds,
+        kp_bounds_v_per_m=kp_bounds_v_per_m,
         duration_s=duration_s,
         time_resolution_s=time_resolution_s,
     )
@@ -196,7 +196,7 @@ def design(
         Fills of the robustness sweep after the design (0 to skip).
     **problem_kw
         Passed to :func:`build_problem`: ``fill_m``, ``n_impulses``, ``weights``,
-        ``heights``, ``fill_range_m``, ``peak_limit_m``, bounds, ``kp_bounds`` ...
+        ``heights``, ``fill_range_m``, ``peak_limit_m``, bounds, ``kp_bounds_v_per_m`` ...
 
     Returns
     -------
