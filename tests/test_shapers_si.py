@@ -52,8 +52,8 @@ def test_si_is_shorter_than_zvdd_when_zvdd_also_meets_the_band(lo, hi, zeta, vto
 
 def test_si_is_the_shortest_on_its_grid():
     d = si_design(2.0, 3.0, 0.02, 0.05)
-    n = round(d.shaper.duration / d.dt)
-    prog = _Programme(d.dt, np.linspace(2.0, 3.0, 200), np.array([0.02]))
+    n = round(d.shaper.duration / d.dt_s)
+    prog = _Programme(d.dt_s, np.linspace(2.0, 3.0, 200), np.array([0.02]))
     assert prog.solve(n)[0] <= 0.05 * _COS * 1.01
     assert prog.solve(n - 1)[0] > 0.05 * _CHECK_MARGIN * _COS  # one grid step shorter cannot
 

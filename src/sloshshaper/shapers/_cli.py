@@ -141,7 +141,7 @@ def _run_si(args: argparse.Namespace) -> int:
             "zeta_range": list(zr),
             "vtol": vtol,
             "max_residual_in_band": design.max_vibration,
-            "dt_s": design.dt,
+            "dt_s": design.dt_s,
         }
     )
     if args.plot:
@@ -156,7 +156,7 @@ def _run_si(args: argparse.Namespace) -> int:
             [
                 f"band               {lo:.6g} .. {hi:.6g} Hz, zeta {zr[0]:.4g} .. {zr[1]:.4g}",
                 f"max V in band      {design.max_vibration:.4f} <= vtol {vtol:.4g} (dense check)",
-                f"time grid          {design.dt:.6g} s ({design.lp_solves} linear programmes)",
+                f"time grid          {design.dt_s:.6g} s ({design.lp_solves} linear programmes)",
             ],
         )
         if args.plot:

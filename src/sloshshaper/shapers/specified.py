@@ -80,7 +80,7 @@ class SIDesign:
         The damping range.
     vtol : float
         The tolerance V_tol.
-    dt : float
+    dt_s : float
         Time-grid step, s; ``shaper.duration`` is a whole number of steps and at most one
         step longer than the shortest feasible shaper.
     max_vibration : float
@@ -93,7 +93,7 @@ class SIDesign:
     band_hz: tuple[float, float]
     zeta_range: tuple[float, float]
     vtol: float
-    dt: float
+    dt_s: float
     max_vibration: float
     lp_solves: int = field(default=0)
 
