@@ -150,29 +150,30 @@ class Profile:
 
 @dataclass(frozen=True, eq=False)
 class _Piecewise(Profile):
-    """Piecewise-cubic motion: on segment k, jerk ``jerk[k]`` from state (x, v, a) at its start."""
+    """Piecewise-cubic motion: on segment k (starting at ``t0_s[k]``), jerk ``jerk_m_per_s3[k]`` from
+    the state ``x0_m[k]``, ``v0_m_per_s[k]``, ``a0_m_per_s2[k]``; held at ``end_x_m`` from ``end_t_s``."""
 
-    t0: np.ndarray
-    x0: np.ndarray
-    v0: np.ndarray
-    a0: np.ndarray
-    jerk: np.ndarray
-    end_t: float
-    end_x: float
+    t0_s: np.ndarray
+    x0_m: np.ndarray
+    v0_m_per_s: np.ndarray
+    a0_m_per_s2: np.ndarray
+    jerk_m_per_s3: np.ndarray
+    end_t_s: float
+    end_x_m: float
 
     def _eval(self, t_s: np.ndarray, order: int) -> np.ndarray:
         t = np.asarray(t_s, dtype=np.float64)
-        k = np.clip(np.searchsorted(self.t0, t, side="right") - 1, 0, self.t0.size - 1)
-        tau = np.clip(t, 0.0, self.end_t) - self.t0[k]
-        x0, v0, a0, j = self.x0[k], self.v0[k], self.a0[k], self.jerk[k]
+        k = np.clip(np.searchsorted(self.t0_s, t, side="right") - 1, 0, self.t0_s.size - 1)
+        tau = np.clip(t, 0.0, self.end_t_s) - self.t0_s[k]
+        x0, v0, a0, j = self.x0_m[k], self.v0_m_per_s[k], self.a0_m_per_s2[k], self.jerk_m_per_s3[k]
         if order == 0:
             out = x0 + tau * (v0 + tau * (a0 / 2.0 + tau * j / 6.0))
-            return np.where(t >= self.end_t, self.end_x, out)
+            return np.where(t >= self.end_t_s, self.end_x_m, out)
         if order == 1:
             out = v0 + tau * (a0 + tau * j / 2.0)
         else:
             out = a0 + tau * j
-        return np.where((t >= self.end_t) | (t < 0.0), 0.0, out)
+        return np.where((t >= self.end_t_s) | (t < 0.0), 0.0, out)
 
     def position(self, t_s: np.ndarray) -> np.ndarray:
         """Setpoint x(t), m."""
@@ -260,8 +261,8 @@ class TrapezoidProfile(_Piecewise):
         for name, value in (
             ("distance_m", d), ("v_max_m_s", v), ("a_max_m_s2", a), ("start_m", s0),
             ("peak_velocity_m_s", vp), ("duration_s", end),
-            ("t0", t0), ("x0", x0), ("v0", v0), ("a0", a0), ("jerk", j),
-            ("end_t", end), ("end_x", s0 + d),
+            ("t0_s", t0), ("x0_m", x0), ("v0_m_per_s", v0), ("a0_m_per_s2", a0), ("jerk_m_per_s3", j),
+            ("end_t_s", end), ("end_x_m", s0 + d),
         ):
             object.__setattr__(self, name, value)
 
@@ -355,8 +356,8 @@ class SCurveProfile(_Piecewise):
         for name, value in (
             ("distance_m", d), ("v_max_m_s", v), ("a_max_m_s2", a), ("j_max_m_s3", j),
             ("start_m", s0), ("peak_velocity_m_s", vp), ("peak_acceleration_m_s2", ap),
-            ("duration_s", end), ("t0", t0), ("x0", x0), ("v0", v0), ("a0", a0), ("jerk", jk),
-            ("end_t", end), ("end_x", s0 + d),
+            ("duration_s", end), ("t0_s", t0), ("x0_m", x0), ("v0_m_per_s", v0), ("a0_m_per_s2", a0),
+            ("jerk_m_per_s3", jk), ("end_t_s", end), ("end_x_m", s0 + d),
         ):
             object.__setattr__(self, name, value)
 
