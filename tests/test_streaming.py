@@ -114,12 +114,8 @@ def test_rounding_error_bounded_and_residual_reported(amps, gaps, fs):
     assert np.all(np.diff(r.delays_samples) >= 1)
 
 
-def test_residual_cost_reported_when_available():
-    residual = streaming_mod._residual_function()
+def test_residual_cost_reported_with_the_design_mode():
     r = round_to_grid(zvd(), 100.0, freq_hz=F_HZ, zeta=ZETA)
-    if residual is None:
-        assert r.residual_rounded is None
-        pytest.skip("sloshshaper.shapers.residual_vibration not on main yet")
     assert r.residual_exact < 1e-9  # ZVD is exact at its design point (Singer & Seering 1990)
     assert r.residual_rounded > r.residual_exact
     # digitized() docstring bound: ΔV ≲ π f_d period Σ|A|

@@ -1,72 +1,78 @@
 """Figures of the analyses: spectra, robustness to the fill level, frequency vs fill.
 
 Only reads result objects (:mod:`sloshshaper.analysis`); never computes physics.
-Colours are consistent across every figure of the project (see :func:`shaper_style`):
-unshaped ``tab:gray``, ZV ``tab:blue``, ZVD ``tab:orange``, DL ``tab:green``; closed-form
-(linear) shapers are dashed in the colour of their family.
+Colours are consistent across every figure of the project (see :func:`shaper_style`, which
+reads :data:`sloshshaper.shapers.families.STYLES`): unshaped ``tab:gray``, ZV ``tab:blue``,
+ZVD ``tab:orange``, DL ``tab:green``; closed-form (linear) shapers are dashed in the colour of
+their family.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from sloshshaper.plotting.figure import new_axes
+from sloshshaper.shapers.families import style_of
+
 __all__ = [
     "fill_frequency_plot",
-    "new_axes",
     "robustness_plot",
     "shaper_style",
     "spectra_plot",
 ]
 
-_OTHERS = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
-
-
-def _mpl() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def new_axes(ax: Any = None, *, figsize: tuple[float, float] = (6.4, 3.8)) -> tuple[Any, Any]:
-    """``(fig, ax)``: the given axes and its figure, or a new figure with one axes."""
-    if ax is not None:
-        return ax.figure, ax
-    plt = _mpl()
-    fig, ax = plt.subplots(figsize=figsize, layout="constrained")
-    return fig, ax
+#: Colours for a label that names no kind of :data:`~sloshshaper.shapers.families.STYLES`
+#: (picked by a hash of the label, so a label keeps its colour from figure to figure).
+_UNKNOWN = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+#: Words of a label that mean a kind without naming it.
+_LABEL_WORDS = {"step": "unshaped", "deflection": "dl"}
+#: Words of a label that mark a closed-form (linear-theory) variant, drawn dashed.
+_CLOSED_FORM = ("closed", "linear", "analytic", "formula")
 
 
 def shaper_style(name: str) -> dict[str, Any]:
-    """Matplotlib line style for a shaper label: colour by family, dashed if closed-form.
+    """Matplotlib line style for a shaper label, from the registry's one colour table.
 
+    The first word of the label that names a kind of
+    :data:`sloshshaper.shapers.families.STYLES` (a family, ``unshaped``, ``dl``...) gives
+    colour and line style; a closed-form variant (``"linear ZV (closed-form)"``) is dashed.
+
+    Parameters
+    ----------
+    name : str
+        The label of a curve (``"ZVD (GA)"``, ``"unshaped"``, ``"zv-designed"``...).
+
+    Returns
+    -------
+    dict
+        ``{"color": ..., "linestyle": ...}``, ready to pass to ``Axes.plot``.
+
+    Examples
+    --------
     >>> shaper_style("ZVD (GA)")["color"]
     'tab:orange'
     >>> shaper_style("unshaped")["color"]
     'tab:gray'
+    >>> shaper_style("linear ZV (closed-form)")
+    {'color': 'tab:blue', 'linestyle': '--'}
     """
-    key = name.lower().replace("-", "").replace("_", " ")
-    dashed = any(w in key for w in ("closed", "linear", "analytic", "formula"))
-    if key.startswith("unshaped") or key.startswith("step"):
-        color = "tab:gray"
-    elif "zvdd" in key:
-        color = "tab:red"
-    elif "zvd" in key:
-        color = "tab:orange"
-    elif "zv" in key:
-        color = "tab:blue"
-    elif key.startswith("dl") or "deflection" in key:
-        color = "tab:green"
-    elif "ei" in key.split() or key.startswith("ei"):
-        color = "tab:purple"
+    key = str(name).lower()
+    style = None
+    for word in re.split(r"[\s(),:;/-]+", key):
+        style = style_of(_LABEL_WORDS.get(word, word)) if word else None
+        if style is not None:
+            break
+    dashed = any(w in key for w in _CLOSED_FORM)
+    if style is None:
+        code = sum(map(ord, key.replace("-", "").replace("_", " ")))
+        color, linestyle = _UNKNOWN[code % len(_UNKNOWN)], "-"
     else:
-        color = _OTHERS[sum(map(ord, key)) % len(_OTHERS)]
-    return {"color": color, "linestyle": "--" if dashed else "-"}
+        color, linestyle = style.color, style.linestyle
+    return {"color": color, "linestyle": "--" if dashed else linestyle}
 
 
 def spectra_plot(

@@ -2,7 +2,8 @@
 
 Each column shows the tank to true scale with the liquid surface through the FE surface
 nodes, the wall the slosh is measured at, and below it the cart on its track with the
-position command. Frames are drawn with matplotlib (Agg) and assembled with pillow.
+position command. Frames are drawn on an Agg canvas of their own (the user's backend is
+not touched) and assembled with pillow.
 """
 
 from __future__ import annotations
@@ -13,16 +14,13 @@ from typing import Any
 import numpy as np
 
 from sloshshaper.plotting.analysis import shaper_style
+from sloshshaper.plotting.figure import agg_canvas, new_subplots
 
 __all__ = ["animation_gif"]
 
 
 def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     """Render a :class:`~sloshshaper.analysis.animation.SloshAnimation` to GIF bytes."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon, Rectangle
     from PIL import Image
 
@@ -32,7 +30,7 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     wall = anim.wall_height_m * 1e3
     x_nodes = anim.surface_x * 1e3
     dist = anim.distance_m
-    fig, axes = plt.subplots(
+    fig, axes = new_subplots(
         2,
         s_count,
         figsize=(3.6 * s_count, 4.2),
@@ -40,6 +38,7 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
         gridspec_kw={"height_ratios": [3.2, 1.0]},
         layout="constrained",
     )
+    agg_canvas(fig)  # frames are read back as pixels
     surf_polys, surf_lines, labels, carts, cmds = [], [], [], [], []
     track_hi = max(dist * 1.15, float(np.max(anim.cart_x)) + anim.length_m)
     for i, name in enumerate(anim.names):
@@ -106,7 +105,6 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
             frames.append(palette_img)
         else:
             frames.append(img.quantize(palette=palette_img, dither=Image.Dither.NONE))
-    plt.close(fig)
     buf = io.BytesIO()
     duration_ms = round(1000.0 / anim.fps)
     frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:], duration=duration_ms, loop=0)

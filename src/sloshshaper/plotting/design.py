@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from sloshshaper.plotting.analysis import shaper_style
+from sloshshaper.plotting.figure import new_figure, new_subplots
+
 __all__ = [
-    "KIND_COLORS",
     "plot_convergence",
     "plot_design",
     "plot_pareto",
@@ -18,30 +20,10 @@ __all__ = [
     "plot_robustness",
 ]
 
-#: Colours shared by every figure of the project (unshaped gray, ZV blue, ZVD orange, DL green).
-KIND_COLORS = {
-    "unshaped": "tab:gray",
-    "zv": "tab:blue",
-    "zvd": "tab:orange",
-    "dl": "tab:green",
-    "custom": "tab:purple",
-}
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def plot_residual_surface(surface, ax=None, *, title: str | None = None):
     """3-D residual slosh (mm) over t_2 (s) and A_1 from a grid enumeration (thesis Fig. 4-4)."""
-    plt = _plt()
     if ax is None:
-        fig = plt.figure(figsize=(7.5, 5.5))
+        fig = new_figure(figsize=(7.5, 5.5))
         ax = fig.add_subplot(projection="3d")
     T, A = np.meshgrid(surface.times_s, surface.amplitudes, indexing="ij")
     R = surface.residual_m * 1e3
@@ -66,12 +48,13 @@ def plot_residual_surface(surface, ax=None, *, title: str | None = None):
 
 def plot_residual_slice(surface, ax=None, *, title: str | None = None):
     """Residual slosh vs t_2 at the optimum's A_1 (thesis Fig. 4-5), unshaped level dashed."""
-    plt = _plt()
     if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4))
+        _, ax = new_subplots(figsize=(7, 4))
     t, r = surface.slice_at_best()
-    ax.plot(t, r * 1e3, color=KIND_COLORS["zv"], label=f"ZV, A1 = {surface.best_amplitude:.3f}")
-    ax.axhline(surface.unshaped_residual_m * 1e3, color=KIND_COLORS["unshaped"], ls="--", label="unshaped")
+    zv_color = shaper_style("zv")["color"]
+    ax.plot(t, r * 1e3, color=zv_color, label=f"ZV, A1 = {surface.best_amplitude:.3f}")
+    gray = shaper_style("unshaped")["color"]
+    ax.axhline(surface.unshaped_residual_m * 1e3, color=gray, ls="--", label="unshaped")
     ax.plot(
         [surface.best_time_s],
         [surface.residual_m[surface.best] * 1e3],
@@ -89,9 +72,8 @@ def plot_residual_slice(surface, ax=None, *, title: str | None = None):
 
 def plot_convergence(history, ax=None, *, title: str | None = None, color: str = "tab:orange"):
     """Best-so-far, population best and mean objective per generation (thesis appendix B figure)."""
-    plt = _plt()
     if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4))
+        _, ax = new_subplots(figsize=(7, 4))
     gen = np.array([h["generation"] for h in history])
     best = np.array([h["best_objective"] for h in history])
     pbest = np.array([h["population_best"] for h in history])
@@ -114,9 +96,8 @@ def plot_pareto(front, axes=None, *, title: str | None = None, chosen=None):
 
     ``chosen`` is an optional (settling_increase_s, residual_m, peak_m) of the picked design.
     """
-    plt = _plt()
     if axes is None:
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+        fig, axes = new_subplots(1, 2, figsize=(11, 4.2))
     else:
         fig = axes[0].figure
     names = list(front.names)
@@ -161,14 +142,17 @@ def plot_robustness(
     unshaped: bool = True,
 ):
     """Residual slosh vs fill / design fill, shaped and unshaped (thesis Fig. 4-10, 4-12)."""
-    plt = _plt()
     if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4))
+        _, ax = new_subplots(figsize=(7, 4))
     x = robustness.fills_m / robustness.design_fill_m
     ax.plot(x, robustness.residual_m * 1e3, "-o", ms=3, color=color, label=label)
     if unshaped:
         ax.plot(
-            x, robustness.unshaped_residual_m * 1e3, "--", color=KIND_COLORS["unshaped"], label="unshaped"
+            x,
+            robustness.unshaped_residual_m * 1e3,
+            "--",
+            color=shaper_style("unshaped")["color"],
+            label="unshaped",
         )
     ax.axvline(1.0, color="k", lw=0.5)
     ax.set_xlabel("fill / design fill [-]")
@@ -181,7 +165,7 @@ def plot_robustness(
 
 def plot_design(result, which: str = "all"):
     """Figures of a :class:`~sloshshaper.design.DesignResult`: dict name → Figure, or one Figure."""
-    color = KIND_COLORS.get(result.kind, "tab:purple")
+    color = shaper_style(result.kind)["color"]
     label = f"{result.kind.upper()} ({result.method})"
     makers = {}
     if result.surface is not None:

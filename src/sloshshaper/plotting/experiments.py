@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from sloshshaper.plotting.figure import new_subplots, release
+
 __all__ = ["STYLES", "comparison_plot", "comparisons_plot"]
 
 #: Line styles of the traces.
@@ -23,15 +25,6 @@ STYLES: dict[str, dict[str, Any]] = {
     "prescribed": {"color": "tab:purple", "linewidth": 1.0, "linestyle": "--"},
     "command": {"color": "tab:gray", "linewidth": 0.9, "linestyle": ":"},
 }
-
-
-def _mpl() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _draw(cmp: Any, axes: Sequence[Any], *, max_freq_hz: float) -> None:
@@ -102,9 +95,8 @@ def comparison_plot(cmp: Any, path: str | os.PathLike[str] | None = None, *,
 def comparisons_plot(cmps: Sequence[Any], path: str | os.PathLike[str] | None = None, *,
                      max_freq_hz: float = 8.0) -> Any:
     """One row of three panels (position, level, spectrum) per comparison."""
-    plt = _mpl()
     n = len(cmps)
-    fig, axes = plt.subplots(n, 3, figsize=(15, 3.8 * n), layout="constrained", squeeze=False)
+    fig, axes = new_subplots(n, 3, figsize=(15, 3.8 * n), layout="constrained", squeeze=False)
     for row, cmp in zip(axes, cmps, strict=True):
         _draw(cmp, row, max_freq_hz=max_freq_hz)
     if path is not None:
@@ -112,5 +104,5 @@ def comparisons_plot(cmps: Sequence[Any], path: str | os.PathLike[str] | None = 
 
         fmt = check_figure_path(path)
         atomic_write(path, lambda p: fig.savefig(p, dpi=110, format=fmt))
-        plt.close(fig)
+        release(fig)
     return fig

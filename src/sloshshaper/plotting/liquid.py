@@ -12,26 +12,17 @@ from collections.abc import Sequence
 import numpy as np
 
 from sloshshaper._files import atomic_write
+from sloshshaper.plotting.figure import new_subplots, release
 
 __all__ = ["modes_figure", "plot_mode_shapes", "plot_velocity_field", "save_modes_figure"]
 
 _MAX_ARROWS = (22, 9)  # along x, along z
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def plot_mode_shapes(modes, ax=None, count: int = 6):
     """Surface elevation shapes (wall node = 1) of the first ``count`` modes; excited ones solid."""
-    plt = _plt()
     if ax is None:
-        _, ax = plt.subplots(figsize=(7, 3))
+        _, ax = new_subplots(figsize=(7, 3))
     x_mm = modes.surface_x * 1e3
     for n in range(min(count, modes.count)):
         ex = bool(modes.excited[n])
@@ -63,9 +54,8 @@ def _thin(field) -> tuple[np.ndarray, ...]:
 
 def plot_velocity_field(field, ax=None):
     """Arrows of the modal velocity over the liquid region, coloured by speed (thesis Fig. 2-5)."""
-    plt = _plt()
     if ax is None:
-        _, ax = plt.subplots(figsize=(7, 3))
+        _, ax = new_subplots(figsize=(7, 3))
     x, z, u, w = _thin(field)
     speed = np.hypot(u, w)
     vmax = float(speed.max()) if speed.size and speed.max() > 0 else 1.0
@@ -83,15 +73,14 @@ def plot_velocity_field(field, ax=None):
     ax.set_ylabel("z [mm]")
     ax.set_title(f"Mode {field.mode} ({field.frequency_hz:.4f} Hz): velocity field, {field.model} model")
     ax.legend(loc="lower center", fontsize="x-small", ncol=2, frameon=False)
-    plt.colorbar(q, ax=ax, label="|v| / max |v| [-]", fraction=0.03, pad=0.02)
+    ax.figure.colorbar(q, ax=ax, label="|v| / max |v| [-]", fraction=0.03, pad=0.02)
     return ax
 
 
 def modes_figure(modes, fields: Sequence = ()):
     """Figure: the mode shapes on top, one velocity-field panel per entry of ``fields`` below."""
-    plt = _plt()
     rows = 1 + len(fields)
-    fig, axes = plt.subplots(rows, 1, figsize=(8, 3.2 + 3.9 * len(fields)), squeeze=False)
+    fig, axes = new_subplots(rows, 1, figsize=(8, 3.2 + 3.9 * len(fields)), squeeze=False)
     plot_mode_shapes(modes, ax=axes[0, 0])
     for ax, fld in zip(axes[1:, 0], fields, strict=True):
         plot_velocity_field(fld, ax=ax)
@@ -101,9 +90,8 @@ def modes_figure(modes, fields: Sequence = ()):
 
 def save_modes_figure(path: str | os.PathLike[str], modes, fields: Sequence = (), dpi: int = 120):
     """Write :func:`modes_figure` to ``path`` atomically (PNG, or any format matplotlib infers)."""
-    plt = _plt()
     fig = modes_figure(modes, fields)
     try:
         return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
     finally:
-        plt.close(fig)
+        release(fig)

@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from sloshshaper.plotting.analysis import _mpl, shaper_style
-from sloshshaper.simulate.result import metric_value
+from sloshshaper.plotting.analysis import shaper_style
+from sloshshaper.plotting.figure import new_subplots, release
 
 __all__ = [
     "figure_png",
@@ -26,15 +26,12 @@ __all__ = [
 
 def figure_png(fig: Any, *, dpi: int = 90) -> bytes:
     """PNG bytes of a matplotlib figure (the figure is closed afterwards)."""
-    plt = _mpl()
     buf = io.BytesIO()
     try:
         fig.savefig(buf, format="png", dpi=dpi)
     finally:
-        plt.close(fig)
+        release(fig)
     return buf.getvalue()
-
-
 
 
 def moves_figure(
@@ -47,9 +44,8 @@ def moves_figure(
 ) -> Any:
     """Cart position and command, wall elevation and motor voltage of several moves
     (thesis Figs. 3-6, 4-1, 4-3, 4-6, 4-7, 4-19 in one layout). Returns the figure."""
-    plt = _mpl()
     rows = 3 if show_voltage else 2
-    fig, axes = plt.subplots(rows, 1, figsize=(8.0, 2.3 * rows + 0.6), sharex=True, layout="constrained")
+    fig, axes = new_subplots(rows, 1, figsize=(8.0, 2.3 * rows + 0.6), sharex=True, layout="constrained")
     ax_x, ax_eta = axes[0], axes[1]
     for name, res in results.items():
         st = shaper_style(name)
@@ -65,7 +61,7 @@ def moves_figure(
             label=f"{name}: command",
         )
         ax_eta.plot(t, np.asarray(res.wall_elevation) * 1e3, lw=1.2, label=name, **st)
-        ts = metric_value(res, "settling_time_s")
+        ts = float(res.settling_time_s)
         if np.isfinite(ts):
             for ax in axes[:2]:
                 ax.axvline(ts, color=st["color"], lw=0.8, ls=":", alpha=0.9)
@@ -107,8 +103,7 @@ def sensitivity_beside_robustness_figure(
     """Left: residual vibration V(f/f_d) of closed-form shapers (thesis Fig. 1-6, linear theory).
     Right: simulated residual slosh of the same and the optimized shapers vs normalized fill,
     with the linear prediction ``V(f_1(h)/f_d)`` dashed beside the simulated points."""
-    plt = _mpl()
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12.0, 5.4), layout="constrained")
+    fig, (a1, a2) = new_subplots(1, 2, figsize=(12.0, 5.4), layout="constrained")
     for c in sensitivity:
         a1.plot(
             c.frequency_ratio,
@@ -164,10 +159,9 @@ def sensitivity_beside_robustness_figure(
 
 def summary_figure(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers at the design fill") -> Any:
     """Bars: residual slosh, peak slosh and settling time per move (the one-glance comparison)."""
-    plt = _mpl()
     names = [r["name"] for r in rows]
     colors = [shaper_style(n)["color"] for n in names]
-    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.6), layout="constrained")
+    fig, axes = new_subplots(1, 3, figsize=(12.0, 3.6), layout="constrained")
     specs = (
         ("residual_mm", "residual slosh after settling [mm]"),
         ("peak_mm", "peak slosh during the move [mm]"),
@@ -190,8 +184,7 @@ def summary_figure(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers a
 
 def history_figure(history: Sequence[Mapping[str, float]], *, title: str, key: str = "best") -> Any:
     """Convergence history of an optimizer: best objective per generation (thesis appendix B)."""
-    plt = _mpl()
-    fig, ax = plt.subplots(figsize=(6.4, 3.6), layout="constrained")
+    fig, ax = new_subplots(figsize=(6.4, 3.6), layout="constrained")
     gens = [h.get("generation", i) for i, h in enumerate(history)]
     for k, st in ((key, "-o"), ("mean", "--")):
         vals = [h.get(k) for h in history]

@@ -12,17 +12,9 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._files import atomic_write, check_figure_path
+from sloshshaper.plotting.figure import new_subplots, release
 
 __all__ = ["plot_simulation", "plot_simulations"]
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def plot_simulations(
@@ -38,12 +30,11 @@ def plot_simulations(
     Vertical dotted lines mark each run's settling time; the residual-slosh band is
     shaded from T_s on. Returns the figure (also written to ``path`` when given).
     """
-    plt = _plt()
     n = len(results)
     labels = list(labels) if labels is not None else [f"run {i + 1}" for i in range(n)]
     default = ["tab:gray", "tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
     colours = list(colours) if colours is not None else default[:n] + default[: max(0, n - len(default))]
-    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(8.0, 6.0), constrained_layout=True)
+    fig, (ax1, ax2) = new_subplots(2, 1, sharex=True, figsize=(8.0, 6.0), layout="constrained")
     for res, lab, col in zip(results, labels, colours, strict=False):
         t = np.asarray(res.t)
         ax1.plot(t, res.x, color=col, lw=1.6, label=f"{lab}: cart position")
@@ -69,7 +60,7 @@ def plot_simulations(
     if path is not None:
         fmt = check_figure_path(path)
         atomic_write(path, lambda p: fig.savefig(p, dpi=120, format=fmt))
-        plt.close(fig)
+        release(fig)
     return fig
 
 

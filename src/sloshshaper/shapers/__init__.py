@@ -1,7 +1,9 @@
 """sloshshaper.shapers: the :class:`Shaper` value object, closed-form families, residual vibration.
 
-Modules: ``shaper`` (value object), ``families`` (closed forms + registry), ``residual``
-(eq. 1-5 and what follows), ``specified`` (specified insensitivity), ``_cli``.
+Modules: ``shaper`` (value object), ``design_mode`` (accepted design frequency and damping),
+``families`` (closed forms + registry with the project's colour table), ``residual`` (eq. 1-5
+and what follows), ``specified`` (specified insensitivity), ``overview`` (what the shaper
+figures draw), ``streaming`` / ``profiles`` (deployment), ``_cli``.
 
 Public surface (see each module's ``__all__``):
 
@@ -10,7 +12,8 @@ Public surface (see each module's ``__all__``):
   :data:`SHAPERS` registry (:func:`make_shaper`, :func:`get_family`);
 - :func:`si` / :func:`si_design` — specified insensitivity over a band (linear programming);
 - :func:`residual_vibration` (thesis eq. 1-5), :func:`insensitivity`, :func:`sensitivity_curve`,
-  :func:`step_response`.
+  :func:`step_response`;
+- :func:`shaped_step` / :func:`shaper_overview` — the data of the shaper figures (``.plot()``).
 """
 
 from sloshshaper.shapers.families import (
@@ -30,6 +33,7 @@ from sloshshaper.shapers.families import (
     zvdd,
     zvddd,
 )
+from sloshshaper.shapers.overview import ShapedStep, ShaperOverview, shaped_step, shaper_overview
 from sloshshaper.shapers.residual import (
     SensitivityCurve,
     insensitive_band,
@@ -46,8 +50,10 @@ __all__ = [
     "SHAPERS",
     "SIDesign",
     "SensitivityCurve",
+    "ShapedStep",
     "Shaper",
     "ShaperFamily",
+    "ShaperOverview",
     "ei",
     "ei2hump",
     "ei3hump",
@@ -60,6 +66,8 @@ __all__ = [
     "residual_vibration",
     "residual_vibration_slope",
     "sensitivity_curve",
+    "shaped_step",
+    "shaper_overview",
     "si",
     "si_design",
     "step_response",

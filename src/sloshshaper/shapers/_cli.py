@@ -103,9 +103,10 @@ def _print_text(d: dict[str, Any], extra: list[str]) -> None:
 
 
 def _plot(path: str, shaper: Shaper, freq_hz: float, zeta: float, vtol: float, band: Any = None) -> None:
-    from sloshshaper.plotting.shapers import save_figure, shaper_figure
+    from sloshshaper.plotting.shapers import save_figure
+    from sloshshaper.shapers.overview import shaper_overview
 
-    save_figure(shaper_figure(shaper, freq_hz, zeta, vtol=vtol, band_hz=band), path)
+    save_figure(shaper_overview(shaper, freq_hz, zeta, vtol=vtol, band_hz=band).plot(), path)
 
 
 def _run_si(args: argparse.Namespace) -> int:

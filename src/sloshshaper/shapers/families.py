@@ -57,14 +57,15 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-from scipy.optimize import root
 
 from sloshshaper._errors import SloshshaperError, check_in_range
-from sloshshaper.shapers.residual import check_design_mode
-from sloshshaper.shapers.shaper import Shaper
+from sloshshaper.shapers.design_mode import check_design_mode
+from sloshshaper.shapers.shaper import NEGATIVE_FAMILIES, Shaper
 
 __all__ = [
     "SHAPERS",
+    "STYLES",
+    "LineStyle",
     "ShaperFamily",
     "ei",
     "ei2hump",
@@ -73,6 +74,7 @@ __all__ = [
     "get_family",
     "make_shaper",
     "mzv",
+    "style_of",
     "um_zv",
     "zv",
     "zv_dn",
@@ -87,7 +89,7 @@ DEFAULT_VTOL = 0.05
 
 
 def _check(freq_hz: float, zeta: float) -> tuple[float, float]:
-    """f in DESIGN_FREQ_RANGE_HZ = [1e-3, 1e4] Hz, ζ in [0, 0.99] (see :mod:`.residual`)."""
+    """f in DESIGN_FREQ_RANGE_HZ = [1e-3, 1e4] Hz, ζ in [0, 0.99] (see :mod:`.design_mode`)."""
     return check_design_mode(freq_hz, zeta)
 
 
@@ -293,6 +295,8 @@ def _critical_ratios(a: np.ndarray, t: np.ndarray, layout: _Layout) -> tuple[np.
 
 
 def _solve(kind: str, x0: np.ndarray, zeta: float, vtol: float) -> np.ndarray | None:
+    from scipy.optimize import root  # heavy: imported where the EI families are solved
+
     layout = _LAYOUTS[kind]
     with np.errstate(over="ignore", invalid="ignore"):
         sol = root(_equations, x0, args=(layout, zeta, vtol), method="hybr", options={"xtol": 1e-13})
@@ -419,6 +423,8 @@ def ei_critical_frequencies(kind: str, freq_hz: float, zeta: float, vtol: float 
 
 @functools.lru_cache(maxsize=512)
 def _um_zv_unit(zeta: float) -> np.ndarray:
+    from scipy.optimize import root
+
     s = complex(zeta, math.sqrt(1.0 - zeta * zeta))
 
     def eqs(x: np.ndarray) -> list[float]:
@@ -456,14 +462,43 @@ def um_zv(freq_hz: float, zeta: float) -> Shaper:
 
 # --------------------------------------------------------------------------- registry
 @dataclass(frozen=True)
+class LineStyle:
+    """How every figure of the project draws one shaper kind.
+
+    Parameters
+    ----------
+    color : str
+        Matplotlib colour.
+    linestyle : str
+        Matplotlib line style of the kind's own curves (closed-form variants of a
+        designed kind are drawn dashed by the plotting package).
+    """
+
+    color: str
+    linestyle: str = "-"
+
+    def __post_init__(self) -> None:
+        if not self.color or not isinstance(self.color, str):
+            raise SloshshaperError(f"a line style needs a colour name, got {self.color!r}")
+
+
+@dataclass(frozen=True)
 class ShaperFamily:
-    """One registry entry: how to build a family and what to say about it."""
+    """One registry entry: how to build a family, what to say about it, how to draw it."""
 
     name: str
     build: Callable[..., Shaper]
     summary: str
     uses_vtol: bool = False
     negative: bool = False
+    style: LineStyle = LineStyle("tab:brown")
+
+    def __post_init__(self) -> None:
+        if self.negative != (self.name in NEGATIVE_FAMILIES):
+            raise SloshshaperError(
+                f"family {self.name!r}: negative={self.negative} disagrees with "
+                f"shaper.NEGATIVE_FAMILIES {sorted(NEGATIVE_FAMILIES)}"
+            )
 
     def __call__(self, freq_hz: float, zeta: float, vtol: float | None = None) -> Shaper:
         if self.uses_vtol:
@@ -479,28 +514,75 @@ class ShaperFamily:
 SHAPERS: Mapping[str, ShaperFamily] = MappingProxyType({
     f.name: f
     for f in (
-        ShaperFamily("zv", zv, "zero vibration, 2 impulses, T_d/2 (Singer & Seering 1990)"),
-        ShaperFamily("zvd", zvd, "zero vibration + zero slope, 3 impulses, T_d (Singer & Seering 1990)"),
-        ShaperFamily("zvdd", zvdd, "ZV + two zero derivatives, 4 impulses, 1.5 T_d (Singer & Seering 1990)"),
-        ShaperFamily("zvddd", zvddd, "ZV-D^3, 5 impulses, 2 T_d; any order as zvd<n>, e.g. zvd4"),
-        ShaperFamily("mzv", mzv, "modified ZV, 3 impulses at 0, 0.375, 0.75 T_d (Klipper firmware form)"),
         ShaperFamily(
-            "ei", ei, "extra-insensitive, V = vtol at f, zeros either side, ~T_d (Singhose et al. 1994)", True
+            "zv", zv, "zero vibration, 2 impulses, T_d/2 (Singer & Seering 1990)", style=LineStyle("tab:blue")
         ),
         ShaperFamily(
-            "2hump_ei", ei2hump, "two-hump EI, 4 impulses, ~1.5 T_d (Singhose et al. 1997)", True
+            "zvd",
+            zvd,
+            "zero vibration + zero slope, 3 impulses, T_d (Singer & Seering 1990)",
+            style=LineStyle("tab:orange"),
         ),
         ShaperFamily(
-            "3hump_ei", ei3hump, "three-hump EI, 5 impulses, ~2 T_d (Singhose et al. 1997)", True
+            "zvdd",
+            zvdd,
+            "ZV + two zero derivatives, 4 impulses, 1.5 T_d (Singer & Seering 1990)",
+            style=LineStyle("tab:purple"),
+        ),
+        ShaperFamily(
+            "zvddd",
+            zvddd,
+            "ZV-D^3, 5 impulses, 2 T_d; any order as zvd<n>, e.g. zvd4",
+            style=LineStyle("tab:brown"),
+        ),
+        ShaperFamily(
+            "mzv",
+            mzv,
+            "modified ZV, 3 impulses at 0, 0.375, 0.75 T_d (Klipper firmware form)",
+            style=LineStyle("tab:olive"),
+        ),
+        ShaperFamily(
+            "ei",
+            ei,
+            "extra-insensitive, V = vtol at f, zeros either side, ~T_d (Singhose et al. 1994)",
+            True,
+            style=LineStyle("tab:red"),
+        ),
+        ShaperFamily(
+            "2hump_ei",
+            ei2hump,
+            "two-hump EI, 4 impulses, ~1.5 T_d (Singhose et al. 1997)",
+            True,
+            style=LineStyle("tab:pink"),
+        ),
+        ShaperFamily(
+            "3hump_ei",
+            ei3hump,
+            "three-hump EI, 5 impulses, ~2 T_d (Singhose et al. 1997)",
+            True,
+            style=LineStyle("tab:cyan"),
         ),
         ShaperFamily(
             "um_zv",
             um_zv,
             "unity-magnitude negative ZV [1, -1, 1], ~T/3 (Singhose et al. 1997); overshoots",
             negative=True,
+            style=LineStyle("black"),
         ),
     )
 })
+
+#: The project's one colour table: every registry family's style, plus the kinds a figure
+#: shows that are not closed-form families (the unshaped move, specified insensitivity, the
+#: designed deflection-limiting and custom shapers of :mod:`sloshshaper.design`).
+STYLES: Mapping[str, LineStyle] = MappingProxyType({
+    "unshaped": LineStyle("tab:gray"),
+    **{name: fam.style for name, fam in SHAPERS.items()},
+    "si": LineStyle("darkred"),
+    "dl": LineStyle("tab:green"),
+    "custom": LineStyle("teal"),
+})
+
 
 _ALIASES = {
     "ei2": "2hump_ei",
@@ -520,7 +602,8 @@ def get_family(name: str) -> ShaperFamily:
     m = re.fullmatch(r"zvd(\d{1,2})", key.replace("_", ""))
     if m and 1 <= int(m.group(1)) <= 20:
         n = int(m.group(1))
-        return ShaperFamily(f"zvd{n}", functools.partial(zv_dn, n=n), f"ZV-D^{n}")
+        style = SHAPERS[{1: "zvd", 2: "zvdd"}.get(n, "zvddd")].style
+        return ShaperFamily(f"zvd{n}", functools.partial(zv_dn, n=n), f"ZV-D^{n}", style=style)
     raise SloshshaperError(
         f"unknown shaper family {name!r}; accepted: {', '.join(SHAPERS)}, zvd<n> (n = 1..20), si"
     )
@@ -535,3 +618,33 @@ def make_shaper(name: str, freq_hz: float, zeta: float, vtol: float | None = Non
     [0.0, 0.25, 0.5]
     """
     return get_family(name)(freq_hz, zeta, vtol)
+
+
+def style_of(name: str) -> LineStyle | None:
+    """The :data:`STYLES` entry of a kind name (registry spellings and aliases accepted), or None.
+
+    Parameters
+    ----------
+    name : str
+        A family name (``"ZVD"``, ``"ei2"``, ``"zvd4"``...) or one of the other kinds of
+        :data:`STYLES` (``"unshaped"``, ``"si"``, ``"dl"``, ``"custom"``).
+
+    Returns
+    -------
+    LineStyle or None
+        None for a name that is no kind.
+
+    Examples
+    --------
+    >>> style_of("ZVD").color
+    'tab:orange'
+    >>> style_of("unshaped").color
+    'tab:gray'
+    """
+    key = str(name).strip().lower().replace("-", "_")
+    if key in STYLES:
+        return STYLES[key]
+    try:
+        return get_family(key).style
+    except SloshshaperError:
+        return None

@@ -28,7 +28,12 @@ import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 
-__all__ = ["Shaper"]
+__all__ = ["NEGATIVE_FAMILIES", "Shaper"]
+
+#: Registry families (:data:`sloshshaper.shapers.SHAPERS`) whose amplitudes include negatives:
+#: :meth:`Shaper.from_dict` accepts a mapping that names one of them. Their registry entries
+#: read ``negative`` from here, so the two cannot disagree.
+NEGATIVE_FAMILIES: frozenset[str] = frozenset({"um_zv"})
 
 #: Tolerance on Σ A_i = 1 (issue 2).
 SUM_TOL = 1e-9
@@ -318,9 +323,4 @@ class Shaper:
 
 
 def _family_allows_negative(name: str) -> bool:
-    try:
-        from sloshshaper.shapers.families import SHAPERS
-    except ImportError:  # pragma: no cover - families not importable
-        return False
-    fam = SHAPERS.get(name)
-    return bool(fam is not None and fam.negative)
+    return name in NEGATIVE_FAMILIES

@@ -53,18 +53,10 @@ import numpy as np
 from numba import njit
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
+from sloshshaper.shapers.residual import residual_vibration
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = ["GridRounding", "StreamingShaper", "round_to_grid"]
-
-
-def _residual_function():
-    """`sloshshaper.shapers.residual_vibration` if that module exists yet, else None."""
-    try:
-        from sloshshaper import shapers
-    except ImportError:  # pragma: no cover
-        return None
-    return getattr(shapers, "residual_vibration", None)
 
 
 @dataclass(frozen=True, eq=False)
@@ -211,11 +203,9 @@ def round_to_grid(
     if freq_hz is not None and zeta is not None:
         freq_hz = check_positive("freq_hz", freq_hz, "Hz")
         zeta = check_finite("zeta", zeta)
-        residual = _residual_function()
-        if residual is not None:
-            rounded_shaper = Shaper(shaper.amplitudes, rounded, allow_negative=shaper.has_negative)
-            r_exact = float(np.asarray(residual(shaper, freq_hz, zeta)))
-            r_rounded = float(np.asarray(residual(rounded_shaper, freq_hz, zeta)))
+        rounded_shaper = Shaper(shaper.amplitudes, rounded, allow_negative=shaper.has_negative)
+        r_exact = float(np.asarray(residual_vibration(shaper, freq_hz, zeta)))
+        r_rounded = float(np.asarray(residual_vibration(rounded_shaper, freq_hz, zeta)))
     return GridRounding(
         sample_rate_hz=fs,
         amplitudes=shaper.amplitudes,
