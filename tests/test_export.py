@@ -484,7 +484,11 @@ def test_cli_bad_input(zvd_json, umzv_json, tmp_path, capsys):
 
 
 def test_docstring_examples():
+    import importlib
+
     assert doctest.testmod(export_mod).failed == 0
+    for name in ("export_common", "export_c", "export_st", "export_tables"):
+        assert doctest.testmod(importlib.import_module(f"sloshshaper.io.{name}")).failed == 0, name
 
 
 def test_buffer_above_the_limit_is_refused(zvd_json, tmp_path, capsys):

@@ -160,6 +160,34 @@ def _to_shaper(amps: np.ndarray, dt: float) -> Shaper:
     return Shaper(a / a.sum(), (k - k[0]) * dt, name="si")
 
 
+def _check_band(f_lo: float, f_hi: float) -> tuple[float, float]:
+    """(f_lo, f_hi) in Hz of an SI band, or raise naming the accepted ratio."""
+    lo = check_positive("f_lo", f_lo, "Hz")
+    hi = check_positive("f_hi", f_hi, "Hz")
+    if not hi > lo:
+        raise SloshshaperError(f"band must have f_lo < f_hi, got {lo:.6g}:{hi:.6g} Hz (swapped?)")
+    if hi > MAX_SI_BAND_RATIO * lo:
+        raise SloshshaperError(
+            f"band {lo:.6g}:{hi:.6g} Hz is too wide for one LP: f_hi / f_lo = {hi / lo:.6g} must be in "
+            f"(1, {MAX_SI_BAND_RATIO:g}]; design for a narrower band"
+        )
+    return lo, hi
+
+
+def _cutting_planes(
+    v: np.ndarray, check_f: np.ndarray, check_z: np.ndarray, limit: float
+) -> list[tuple[float, float]]:
+    """(f, ζ) of the worst frequency of each stretch where V > limit, per damping sample."""
+    over = v > limit
+    new: list[tuple[float, float]] = []
+    for j in range(check_z.size):
+        idx = np.nonzero(over[:, j])[0]
+        if idx.size:
+            runs = np.split(idx, np.nonzero(np.diff(idx) > 1)[0] + 1)
+            new += [(float(check_f[r[np.argmax(v[r, j])]]), float(check_z[j])) for r in runs]
+    return new
+
+
 def si_design(
     f_lo: float,
     f_hi: float,
@@ -203,15 +231,7 @@ def si_design(
     >>> bool(d.max_vibration <= 0.05), round(d.shaper.duration, 3)
     (True, 0.4)
     """
-    lo = check_positive("f_lo", f_lo, "Hz")
-    hi = check_positive("f_hi", f_hi, "Hz")
-    if not hi > lo:
-        raise SloshshaperError(f"band must have f_lo < f_hi, got {lo:.6g}:{hi:.6g} Hz (swapped?)")
-    if hi > MAX_SI_BAND_RATIO * lo:
-        raise SloshshaperError(
-            f"band {lo:.6g}:{hi:.6g} Hz is too wide for one LP: f_hi / f_lo = {hi / lo:.6g} must be in "
-            f"(1, {MAX_SI_BAND_RATIO:g}]; design for a narrower band"
-        )
+    lo, hi = _check_band(f_lo, f_hi)
     zr = _zeta_range(zeta)
     vt = check_in_range("vtol", vtol, 0.0, 1.0, lo_open=True, hi_open=True)
     step = check_positive("dt", dt, "s") if dt is not None else 1.0 / (40.0 * hi)
@@ -271,15 +291,7 @@ def si_design(
         worst = float(v.max())
         if worst <= vt * _CHECK_MARGIN:
             return SIDesign(shaper, (lo, hi), zr, vt, step, worst, prog.solves)
-        # Cutting planes: add the worst frequency of each violating stretch, per damping sample.
-        over = v > vt * _CHECK_MARGIN
-        new: list[tuple[float, float]] = []
-        for j in range(check_z.size):
-            idx = np.nonzero(over[:, j])[0]
-            if idx.size:
-                runs = np.split(idx, np.nonzero(np.diff(idx) > 1)[0] + 1)
-                new += [(float(check_f[r[np.argmax(v[r, j])]]), float(check_z[j])) for r in runs]
-        prog.add(new)
+        prog.add(_cutting_planes(v, check_f, check_z, vt * _CHECK_MARGIN))
     raise SloshshaperError(
         f"no shaper up to {t_max:.4g} s keeps V <= {vt:.6g} over {lo:.6g}:{hi:.6g} Hz on the dense check; "
         "widen vtol or narrow the band"
