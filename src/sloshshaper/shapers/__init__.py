@@ -1,9 +1,10 @@
 """sloshshaper.shapers: the :class:`Shaper` value object, closed-form families, residual vibration.
 
 Modules: ``shaper`` (value object), ``design_mode`` (accepted design frequency and damping),
-``families`` (closed forms + registry with the project's colour table), ``residual`` (eq. 1-5
+``families`` (closed forms + registry with the project's colour table), ``solved`` (EI
+and UM-ZV, solved numerically), ``residual`` (eq. 1-5
 and what follows), ``specified`` (specified insensitivity), ``overview`` (what the shaper
-figures draw), ``streaming`` / ``profiles`` (deployment), ``_cli``.
+figures draw), ``streaming`` / ``profiles`` / ``profile_types`` (deployment), ``_cli``.
 
 Public surface (see each module's ``__all__``):
 
