@@ -13,8 +13,12 @@ import numpy as np
 
 from sloshshaper._files import atomic_write, check_figure_path
 from sloshshaper.plotting.figure import new_subplots, release
+from sloshshaper.shapers.families import STYLES
 
 __all__ = ["plot_simulation", "plot_simulations"]
+
+#: Colours of runs given without colours, in order: the registry styles of these kinds.
+_DEFAULT_KINDS = ("unshaped", "zv", "zvd", "dl", "ei", "zvdd")
 
 
 def plot_simulations(
@@ -32,7 +36,7 @@ def plot_simulations(
     """
     n = len(results)
     labels = list(labels) if labels is not None else [f"run {i + 1}" for i in range(n)]
-    default = ["tab:gray", "tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
+    default = [STYLES[k].color for k in _DEFAULT_KINDS]
     colours = list(colours) if colours is not None else default[:n] + default[: max(0, n - len(default))]
     fig, (ax1, ax2) = new_subplots(2, 1, sharex=True, figsize=(8.0, 6.0), layout="constrained")
     for res, lab, col in zip(results, labels, colours, strict=False):
