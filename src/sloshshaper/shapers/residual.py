@@ -27,7 +27,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_in_range, check_positive
 from sloshshaper.shapers.design_mode import DESIGN_FREQ_RANGE_HZ, DESIGN_ZETA_MAX, check_design_mode
@@ -174,6 +173,8 @@ def insensitive_band(
         if out.size == 0:
             return float(ratios[-1]) if ratios[-1] > 1.0 else 0.0
         k = int(out[0])
+        from scipy.optimize import brentq  # heavy: imported where a band edge is solved
+
         return brentq(excess, float(ratios[k - 1]), float(ratios[k]), xtol=1e-12)
 
     return (edge(down) * f0, edge(up) * f0)

@@ -43,7 +43,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linprog
 
 from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
 from sloshshaper.shapers.residual import residual_vibration
@@ -142,6 +141,8 @@ class _Programme:
         # a_N >= 1e-9 keeps an impulse at t_N, so |W| here is exactly the V (eq. 1-5, measured
         # at the last impulse) of the shaper returned, whatever the LP does with the others.
         bounds = [(0.0, None)] * n + [(1e-9, None), (None, None)]
+        from scipy.optimize import linprog  # heavy: imported where the LP is solved
+
         res = linprog(c, A_ub=a_ub, b_ub=b_ub, A_eq=a_eq, b_eq=[1.0], bounds=bounds, method="highs")
         if res.status != 0:  # feasible and bounded in exact arithmetic; HiGHS fails on absurd scales
             f_all = [p[0] for p in self.points]
