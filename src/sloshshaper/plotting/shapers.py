@@ -111,9 +111,9 @@ def plot_step_response(step: ShapedStep, ax: Any = None) -> Any:
         _, ax = new_subplots(figsize=(7, 3))
     shaper = step.shaper
     colour = shaper_style(shaper.name or "shaped")["color"]
-    ax.plot(step.t, step.unshaped, color=shaper_style("unshaped")["color"], label="unshaped response")
-    ax.plot(step.t, step.shaped, color=colour, label=f"{shaper.name or 'shaped'} response")
-    ax.step(step.t, step.command, where="post", color=colour, ls=":", lw=1.0, label="shaped command")
+    ax.plot(step.t_s, step.unshaped, color=shaper_style("unshaped")["color"], label="unshaped response")
+    ax.plot(step.t_s, step.shaped, color=colour, label=f"{shaper.name or 'shaped'} response")
+    ax.step(step.t_s, step.command, where="post", color=colour, ls=":", lw=1.0, label="shaped command")
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("mode output / step size [-]")
     ax.set_title(f"Unit step into a {step.freq_hz:.4g} Hz, ζ = {step.zeta:.3g} mode")

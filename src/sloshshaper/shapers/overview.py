@@ -27,7 +27,7 @@ class ShapedStep:
 
     Attributes
     ----------
-    t : (m,) ndarray
+    t_s : (m,) ndarray
         Times, s.
     unshaped, shaped : (m,) ndarray
         Mode output / step size for the plain and the shaped step, -.
@@ -38,7 +38,7 @@ class ShapedStep:
     shaper : Shaper
     """
 
-    t: np.ndarray
+    t_s: np.ndarray
     unshaped: np.ndarray
     shaped: np.ndarray
     command: np.ndarray
@@ -98,7 +98,7 @@ def shaped_step(
     f0 = check_positive("freq_hz", freq_hz, "Hz")
     t = np.linspace(0.0, shaper.duration + check_positive("periods", periods) / f0, points)
     return ShapedStep(
-        t=t,
+        t_s=t,
         unshaped=step_response(Shaper([1.0], [0.0]), f0, zeta, t),
         shaped=step_response(shaper, f0, zeta, t),
         command=shaper.shape_step(t),
