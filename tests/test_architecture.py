@@ -311,7 +311,8 @@ def backend_switches(src: Path) -> list[str]:
 
 
 def test_matplotlib_use_nowhere_in_src():
-    _fail_listing("mention(s) of matplotlib.use in src/ (never switch the user's backend)", backend_switches(SRC))
+    what = "mention(s) of matplotlib.use in src/ (never switch the user's backend)"
+    _fail_listing(what, backend_switches(SRC))
 
 
 # --------------------------------------------------------------------------- the checker itself
