@@ -16,6 +16,7 @@ import pytest
 
 from sloshshaper.cli import main
 from sloshshaper.design import build_problem, design
+from sloshshaper.design import run as design_run
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
 from sloshshaper.simulate import simulate_batch  # noqa: F401  (the design's plant: a broken API fails here)
@@ -222,7 +223,7 @@ def test_cli_out_dir_holds_exactly_one_run(tmp_path, capsys, monkeypatch):
     def no_design(*a, **k):
         raise AssertionError("the design ran before --out was checked")
 
-    monkeypatch.setattr("sloshshaper.design.run.design", no_design)
+    monkeypatch.setattr(design_run, "design", no_design)
     (tmp_path / "file").write_text("x")
     assert main(["design", "zv", "--out", str(tmp_path / "file")]) == 2
     err = capsys.readouterr().err

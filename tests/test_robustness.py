@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import sloshshaper.simulate as simulate_pkg
 from sloshshaper import SloshshaperError
 from sloshshaper.analysis.robustness import RobustnessCurve, fill_frequency_curve, robustness
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz, rectangular_modes
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
+
+# the subpackage (``sloshshaper.simulate`` as an attribute is the function ss.simulate)
+simulate_pkg = importlib.import_module("sloshshaper.simulate")
 
 L = 0.1  # lab tank length, m (thesis table 2-1)
 

@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._repr import short_repr
 from sloshshaper.io.runs import Run
 
 __all__ = [
@@ -374,7 +375,7 @@ def first_peak_hz(spec: Any, near_hz: float, rel_band: float = 0.3) -> float:
 
 # ---------------------------------------------------------------------------- comparison
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Comparison:
     """Model vs measurement for one run (see the module docstring)."""
 
@@ -386,6 +387,16 @@ class Comparison:
     spectra: dict = field(default_factory=dict)
     mode_frequencies_hz: np.ndarray = field(default_factory=lambda: np.zeros(0))
     first_peak_hz: dict = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            run=self.run.label,
+            samples=self.run.t_s.size,
+            distance_m=self.setup.distance_m,
+            has_liquid=self.has_liquid,
+            prescribed=self.prescribed is not None,
+        )
 
     @property
     def has_liquid(self) -> bool:

@@ -82,6 +82,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
+from sloshshaper._repr import short_repr
 from sloshshaper.io.runs import Calibration, Run
 
 __all__ = [
@@ -241,7 +242,7 @@ class Estimate:
         }
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class FitResult:
     """Outcome of :func:`fit`: the tuned rig, estimates, costs and conditioning.
 
@@ -265,6 +266,17 @@ class FitResult:
     rms_after: dict = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     njev: int = 0
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            params=self.params,
+            runs=len(self.runs),
+            cost_before=self.cost_before,
+            cost_after=self.cost_after,
+            success=self.success,
+            nfev=self.nfev,
+        )
 
     @property
     def model_evaluations(self) -> int:

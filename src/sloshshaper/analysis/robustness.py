@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
+from sloshshaper._repr import short_repr
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 from sloshshaper.shapers import Shaper
 
@@ -134,7 +135,7 @@ def fill_frequency_curve(
     return FillFrequencyCurve(h_d, c, fills, analytic, model, name)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class RobustnessCurve:
     """Simulated metrics of several shapers over a range of fill heights.
 
@@ -203,6 +204,16 @@ class RobustnessCurve:
         ok = ok.reshape(s, f)
         ok.setflags(write=False)
         object.__setattr__(self, "settled", ok)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            names=self.names,
+            design_fill_m=self.design_fill_m,
+            fills=self.fills_m.size,
+            fills_m=(float(self.fills_m[0]), float(self.fills_m[-1])) if self.fills_m.size else (),
+            duration_s=self.duration_s,
+        )
 
     # ------------------------------------------------------------------ views
     @property

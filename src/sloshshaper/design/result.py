@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from sloshshaper._repr import short_repr
 from sloshshaper.design.plants import METRIC_KEYS
 
 __all__ = ["DesignResult", "Robustness"]
@@ -54,7 +55,7 @@ class Robustness:
         return plot_robustness(self, **kw)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class DesignResult:
     """A designed shaper, its objective broken into terms, and the reference it beat.
 
@@ -123,6 +124,19 @@ class DesignResult:
     robustness: Robustness | None = None
     plant: str = ""
     extras: dict[str, Any] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            kind=self.kind,
+            method=self.method,
+            fill_m=self.fill_m,
+            impulses=self.shaper.amplitudes.size,
+            duration_s=self.shaper.duration,
+            objective=self.objective,
+            feasible=self.feasible,
+            evaluations=self.evaluations,
+        )
 
     @property
     def residual_ratio(self) -> float:

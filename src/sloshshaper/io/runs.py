@@ -52,6 +52,7 @@ from pathlib import Path
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_nonnegative, check_positive
+from sloshshaper._repr import short_repr
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = [
@@ -128,7 +129,7 @@ def _frozen(name: str, values: object, n: int | None = None) -> np.ndarray:
     return arr
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Run:
     """One recorded (or simulated) move, in SI units on a uniform time grid.
 
@@ -215,6 +216,17 @@ class Run:
         set_(self, "notes", tuple(str(s) for s in self.notes))
         set_(self, "comments", tuple(str(s) for s in self.comments))
         set_(self, "source", str(self.source))
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            label=self.label,
+            samples=self.t_s.size,
+            dt_s=self.dt_s,
+            distance_m=self.distance_m,
+            fill_m=self.fill_m,
+            shaper=None if self.shaper is None else self.shaper.name,
+        )
 
     # ------------------------------------------------------------------ views
     @property

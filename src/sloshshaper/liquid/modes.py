@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
+from sloshshaper._repr import short_repr
 
 __all__ = ["MAX_DAMPING_RATIO", "SloshModes", "stiffness_damping_ratios"]
 
@@ -56,7 +57,7 @@ def stiffness_damping_ratios(omegas: np.ndarray, zeta_k_s: float) -> np.ndarray:
     return np.minimum(zk * np.asarray(omegas, dtype=float) / 2.0, MAX_DAMPING_RATIO)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class SloshModes:
     """Linear sloshing modes of a liquid in a rigid tank moving along x (SI units).
 
@@ -150,6 +151,16 @@ class SloshModes:
             ("fill_height", fill), ("gravity", grav),
         ):
             set_(self, name, val)
+
+    def __repr__(self) -> str:
+        excited = self.frequencies_hz[self.excited]
+        return short_repr(
+            self,
+            model=self.model,
+            modes=self.count,
+            excited=int(excited.size),
+            first_excited_hz=float(excited[0]) if excited.size else None,
+        )
 
     # ------------------------------------------------------------------ views
     @property

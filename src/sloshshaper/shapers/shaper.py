@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
+from sloshshaper._repr import short_repr
 
 __all__ = ["Shaper"]
 
@@ -52,6 +53,10 @@ def _merge(amplitudes: np.ndarray, times: np.ndarray, tol_s: float) -> tuple[np.
     # Impulses that cancelled exactly (possible with negative amplitudes) carry nothing.
     keep = [i for i, ai in enumerate(out_a) if i == 0 or abs(ai) > 1e-15]
     return np.array([out_a[i] for i in keep]), np.array([out_t[i] for i in keep])
+
+
+#: a Shaper's repr lists its impulses up to this many, else only counts them
+_REPR_IMPULSES = 6
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,6 +159,8 @@ class Shaper:
         return hash((self.amplitudes.tobytes(), self.times.tobytes(), self.allow_negative))
 
     def __repr__(self) -> str:
+        if self.amplitudes.size > _REPR_IMPULSES:  # a long (digitized, SI) shaper: no array dump
+            return short_repr(self, name=self.name, impulses=self.amplitudes.size, duration_s=self.duration)
         label = f"{self.name!r}, " if self.name else ""
         return (
             f"Shaper({label}amplitudes={np.array2string(self.amplitudes, precision=6)}, "

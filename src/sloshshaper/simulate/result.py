@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from sloshshaper._repr import short_repr
+
 __all__ = ["BatchMetrics", "SimResult", "metric_value"]
 
 
@@ -23,7 +25,7 @@ def _ro(a: np.ndarray | None) -> np.ndarray | None:
     return a
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class SimResult:
     """One simulated move: time series and metrics (SI units; DESIGN.md "Metrics").
 
@@ -77,6 +79,20 @@ class SimResult:
             v = getattr(self, f.name)
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _ro(v))
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            mode=self.mode,
+            steps=self.t.size,
+            dt_s=self.dt_s,
+            distance_m=self.distance_m,
+            settling_time_s=self.settling_time_s,
+            residual_slosh_m=self.residual_slosh_m,
+            peak_slosh_m=self.peak_slosh_m,
+            settled=self.settled,
+            spill=self.spill,
+        )
 
     @property
     def saturation_fraction(self) -> float:
@@ -133,7 +149,7 @@ class SimResult:
         return plot_simulation(self, path=path, **kwargs)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class BatchMetrics:
     """Metrics of B candidate moves, each a read-only (B,) array (SI units).
 
@@ -168,6 +184,16 @@ class BatchMetrics:
 
     def __len__(self) -> int:
         return int(self.settling_time_s.size)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            candidates=len(self),
+            settled=int(np.count_nonzero(self.settled)),
+            dt_s=self.dt_s,
+            duration_s=self.duration_s,
+            best_residual_slosh_m=float(np.min(self.residual_slosh_m)) if len(self) else None,
+        )
 
     @property
     def did_not_settle(self) -> np.ndarray:
