@@ -40,7 +40,20 @@ def _scalar(value: object) -> str | None:
 
 
 def format_value(value: object) -> str:
-    """One value as :func:`short_repr` shows it (never more than a line, never an array dump)."""
+    """One value as :func:`short_repr` shows it (never more than a line, never an array dump).
+
+    Parameters
+    ----------
+    value : object
+        A scalar, array, sequence, mapping or any object.
+
+    Returns
+    -------
+    str
+        Scalars with four significant digits, arrays as ``<array (shape)>``, short tuples of
+        scalars written out, longer ones and mappings by their length, other objects by their
+        ``repr`` when it is short and lists no array, else ``<ClassName>``.
+    """
     text = _scalar(value)
     if text is not None:
         return text
