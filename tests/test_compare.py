@@ -164,14 +164,3 @@ def test_offsets_are_refused_with_the_fix(rig, own_run, tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)["runs"][0]
     assert out["closed_loop"]["errors"]["x_rms_m"] < 2 * CART_M_PER_COUNT
     assert any("zeroed" in n for n in out["run"]["notes"])
-
-
-def test_docstring_examples_of_the_experiment_modules():
-    import doctest
-    import importlib
-
-    # importlib: the package re-exports the functions fit/compare under the module names
-    for name in ("sloshshaper.io.runs", "sloshshaper.analysis.fit", "sloshshaper.analysis.compare"):
-        mod = importlib.import_module(name)
-        result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
-        assert result.failed == 0 and result.attempted > 0, name

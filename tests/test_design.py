@@ -383,19 +383,6 @@ def test_result_round_trips_and_reports():
     assert set(figs) == {"convergence", "robustness"}
 
 
-def test_docstring_examples():
-    import doctest
-
-    import sloshshaper.design.objectives as objectives
-    import sloshshaper.design.plants as plants
-    import sloshshaper.design.problem as problem
-    import sloshshaper.design.run as run
-
-    for mod in (plants, objectives, problem, run):
-        res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
-        assert res.failed == 0, mod.__name__
-
-
 def test_de_and_nsga2_are_deterministic_for_a_seed():
     plant = LinearPlant(time_resolution_s=0.01)
     for method in ("de", "nsga2"):

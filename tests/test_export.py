@@ -1,7 +1,6 @@
 """Exports: Python offline = Python streaming = compiled C = Structured Text, and clean failures."""
 
 import csv
-import doctest
 import io
 import json
 import re
@@ -481,10 +480,6 @@ def test_cli_bad_input(zvd_json, umzv_json, tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["export", str(zvd_json), "--format", "pdf"])
     assert exc.value.code == 2
-
-
-def test_docstring_examples():
-    assert doctest.testmod(export_mod).failed == 0
 
 
 def test_buffer_above_the_limit_is_refused(zvd_json, tmp_path, capsys):

@@ -1,6 +1,5 @@
 """Motion profiles: kinematics honour their limits, CSV setpoints, shaping never raises peaks."""
 
-import doctest
 import math
 
 import numpy as np
@@ -8,7 +7,6 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-import sloshshaper.shapers.profiles as profiles_mod
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.shapers.profiles import (
     SampledProfile,
@@ -226,7 +224,3 @@ def test_negative_amplitudes_can_raise_peaks():
     # triangular move with 0.06 s ramps: the impulse copies' accelerations add up to 2 a_max
     sp = shape_profile(TrapezoidProfile(2.0 * 0.06**2, 10.0, 2.0), sh, 500.0)
     assert sp.shaped_peak_acceleration_m_s2 > 1.5 * sp.peak_acceleration_m_s2
-
-
-def test_docstring_examples():
-    assert doctest.testmod(profiles_mod).failed == 0

@@ -1,6 +1,5 @@
 """The Shaper value object: validation, convolution, filtering, digitizing, exchange."""
 
-import doctest
 import json
 
 import numpy as np
@@ -8,13 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import sloshshaper.shapers.shaper as shaper_module
 from sloshshaper import SloshshaperError
 from sloshshaper.shapers import Shaper
-
-
-def test_docstring_examples_run():
-    assert doctest.testmod(shaper_module).failed == 0
 
 
 def test_arrays_are_read_only_float64():

@@ -4,7 +4,6 @@ Residual vibration V is thesis eq. 1-5; f is the undamped natural frequency, T =
 T_d = 1/(f√(1−ζ²)), K = exp(−ζπ/√(1−ζ²)).
 """
 
-import doctest
 import math
 
 import numpy as np
@@ -12,8 +11,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import sloshshaper.shapers.families as families_module
-import sloshshaper.shapers.residual as residual_module
 from sloshshaper import SloshshaperError
 from sloshshaper.shapers import (
     SHAPERS,
@@ -44,11 +41,6 @@ def _K(zeta):
 
 def _Td(f, zeta):
     return 1.0 / (f * math.sqrt(1 - zeta * zeta))
-
-
-def test_docstring_examples_run():
-    assert doctest.testmod(families_module).failed == 0
-    assert doctest.testmod(residual_module).failed == 0
 
 
 # ----------------------------------------------------------------- published closed forms

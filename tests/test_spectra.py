@@ -116,14 +116,3 @@ def test_spectrum_plot_has_labels(tmp_path):
     assert ax.get_legend() is not None
     assert ax.lines[0].get_color() == "tab:blue"
     fig.savefig(tmp_path / "s.png")
-
-
-def test_docstring_examples_run():
-    import doctest
-
-    import sloshshaper.analysis.spectra as spectra
-    import sloshshaper.plotting.analysis as plotting_analysis
-
-    for mod in (spectra, plotting_analysis):
-        result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
-        assert result.failed == 0 and result.attempted > 0

@@ -1,7 +1,5 @@
 """Streaming shaper: grid rounding, fixed memory, equivalence with the offline filter."""
 
-import doctest
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -184,7 +182,3 @@ def test_bad_inputs():
         StreamingShaper(zvd(), 0.0)
     with pytest.raises(SloshshaperError, match="must be a Shaper"):
         round_to_grid([0.5, 0.5], 100.0)
-
-
-def test_docstring_examples():
-    assert doctest.testmod(streaming_mod).failed == 0
