@@ -23,8 +23,9 @@ The subpackages (:mod:`sloshshaper.shapers`, :mod:`sloshshaper.liquid`, :mod:`sl
 :mod:`sloshshaper.simulate`, :mod:`sloshshaper.design`, :mod:`sloshshaper.analysis`,
 :mod:`sloshshaper.io`, :mod:`sloshshaper.report`, :mod:`sloshshaper.plotting`) hold the rest.
 Two names are both a function here and a subpackage: ``ss.simulate`` and ``ss.design`` are
-always the functions; reach the subpackages with ``from sloshshaper.simulate import ...`` (or
-``importlib.import_module``), not with ``import sloshshaper.simulate as ...``.
+always the functions; reach the subpackages with ``from sloshshaper.simulate import ...`` or
+``importlib.import_module("sloshshaper.simulate")`` — not with ``import sloshshaper.simulate as
+...`` or a dotted ``monkeypatch.setattr("sloshshaper.simulate....")``, which walk attributes.
 
 SI units everywhere (m, s, kg, N, V, Hz where a name says ``_hz``).
 
