@@ -18,9 +18,6 @@ import sloshshaper as ss
 
 HEAVY = ("scipy", "numba", "matplotlib", "pymoo")
 
-#: names other branches of issue 12 add; a strict xfail, so the mark must go once they exist
-PENDING = {"simulate_voltage"}
-
 
 def _run_python(code: str) -> str:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
@@ -36,15 +33,7 @@ def test_import_is_cheap():
     assert heavy == "[]", f"import sloshshaper pulled in {heavy}"
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(n, marks=pytest.mark.xfail(strict=True, reason="added by another branch of issue 12"))
-        if n in PENDING
-        else n
-        for n in ss.__all__
-    ],
-)
+@pytest.mark.parametrize("name", ss.__all__)
 def test_every_public_name_resolves(name):
     value = getattr(ss, name)
     assert value is not None

@@ -84,7 +84,6 @@ _SOURCES: dict[str, str] = {
     "simulate_batch": "sloshshaper.simulate",
     "simulate_prescribed": "sloshshaper.simulate",
     "simulate_reference": "sloshshaper.simulate",
-    # being added by the simulate helper (issue 12, Build 5); tests/test_api.py marks it pending
     "simulate_voltage": "sloshshaper.simulate",
     "SimResult": "sloshshaper.simulate",
     "BatchMetrics": "sloshshaper.simulate",
