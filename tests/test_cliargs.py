@@ -1,4 +1,4 @@
-"""The shared command-line value parsers and rig options (sloshshaper._cliargs)."""
+"""The shared command-line value parsers and rig options (sloshshaper.cli._args)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sloshshaper._cliargs import (
+from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli import main
+from sloshshaper.cli._args import (
     add_rig_arguments,
     parse_float,
     parse_floats,
@@ -17,8 +19,6 @@ from sloshshaper._cliargs import (
     parse_range,
     rig_from_args,
 )
-from sloshshaper._errors import SloshshaperError
-from sloshshaper.cli import main
 
 
 @given(st.floats(allow_nan=False, allow_infinity=False))

@@ -405,7 +405,7 @@ def test_de_and_nsga2_are_deterministic_for_a_seed():
 
 
 def test_out_dir_is_written_whole_or_not_at_all(tmp_path, monkeypatch):
-    from sloshshaper.design import _cli
+    from sloshshaper.cli import design as _cli
     from sloshshaper.design.result import DesignResult
 
     r = design(LinearPlant(time_resolution_s=0.01), "zv", time_bounds_s=(0.05, 0.4))

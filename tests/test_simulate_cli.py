@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from sloshshaper.cli import main
+from sloshshaper.cli.simulate import parse_impulses
 from sloshshaper.io.config import rig_to_toml
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
 from sloshshaper.simulate import simulate
-from sloshshaper.simulate._cli import parse_impulses
 
 JSON_KEYS = {"settling_time_s", "residual_slosh_m", "peak_slosh_m", "final_position_m", "spill"}
 

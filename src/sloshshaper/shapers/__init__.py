@@ -1,7 +1,7 @@
 """sloshshaper.shapers: the :class:`Shaper` value object, closed-form families, residual vibration.
 
 Modules: ``shaper`` (value object), ``families`` (closed forms + registry), ``residual``
-(eq. 1-5 and what follows), ``specified`` (specified insensitivity), ``_cli``.
+(eq. 1-5 and what follows), ``specified`` (specified insensitivity).
 
 Public surface (see each module's ``__all__``):
 

@@ -20,7 +20,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from sloshshaper._cliargs import (
+from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
+from sloshshaper.cli._args import (
     add_rig_arguments,
     parse_float,
     parse_floats,
@@ -28,7 +29,6 @@ from sloshshaper._cliargs import (
     parse_range,
     rig_from_args,
 )
-from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
 
 __all__ = ["add_parser", "check_out_dir", "run", "write_outputs"]
 

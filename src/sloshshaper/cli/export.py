@@ -27,9 +27,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper._files import write_text
+from sloshshaper.cli._args import parse_float
 from sloshshaper.io.export import (
     FORMATS,
     NUMERIC_FORMATS,

@@ -19,8 +19,8 @@ import sys
 import time
 from typing import Any
 
-from sloshshaper._cliargs import add_rig_arguments, rig_from_args
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli._args import add_rig_arguments, rig_from_args
 
 __all__ = ["add_parser", "run"]
 

@@ -22,15 +22,15 @@ import json
 from pathlib import Path
 from typing import Any
 
-from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_positive
+from sloshshaper.cli._args import parse_float
 
 __all__ = ["add_parser", "parse_impulses", "run"]
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from sloshshaper._cliargs import add_rig_arguments
-    from sloshshaper.rig._cli import RIG_HELP
+    from sloshshaper.cli._args import add_rig_arguments
+    from sloshshaper.cli.rig import RIG_HELP
 
     p = subparsers.add_parser(
         "simulate",
@@ -155,7 +155,7 @@ def _profile_lines(profile: Any, res: Any) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sloshshaper._cliargs import rig_from_args
+    from sloshshaper.cli._args import rig_from_args
     from sloshshaper.simulate import simulate
 
     if args.plot:

@@ -31,8 +31,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper._cliargs import add_rig_arguments, parse_float, rig_from_args
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli._args import add_rig_arguments, parse_float, rig_from_args
 from sloshshaper.io.runs import Calibration, Run, parse_impulses, read_run
 
 __all__ = ["FIT_RIG_HELP", "add_parser", "add_run_arguments", "load_runs", "run"]

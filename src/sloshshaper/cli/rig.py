@@ -11,8 +11,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper._cliargs import add_rig_arguments, rig_from_args
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli._args import add_rig_arguments, rig_from_args
 
 __all__ = ["RIG_HELP", "add_parser"]
 

@@ -12,8 +12,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
+from sloshshaper.cli._args import parse_float
 from sloshshaper.shapers.families import SHAPERS, get_family
 from sloshshaper.shapers.residual import insensitivity, residual_vibration
 from sloshshaper.shapers.shaper import Shaper

@@ -19,8 +19,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper._cliargs import add_rig_arguments, rig_from_args
-from sloshshaper.analysis._fit_cli import FIT_RIG_HELP, add_run_arguments, load_runs
+from sloshshaper.cli._args import add_rig_arguments, rig_from_args
+from sloshshaper.cli.fit import FIT_RIG_HELP, add_run_arguments, load_runs
 
 __all__ = ["add_parser", "run"]
 

@@ -24,15 +24,15 @@ __all__ = ["main", "print_json"]
 
 #: (command name, module that defines ``add_parser``), in the order ``--help`` lists them.
 COMMANDS: tuple[tuple[str, str], ...] = (
-    ("shaper", "sloshshaper.shapers._cli"),
-    ("modes", "sloshshaper.liquid._cli"),
-    ("rig", "sloshshaper.rig._cli"),
-    ("simulate", "sloshshaper.simulate._cli"),
-    ("design", "sloshshaper.design._cli"),
-    ("export", "sloshshaper.io._export_cli"),
-    ("report", "sloshshaper.report._cli"),
-    ("compare", "sloshshaper.analysis._compare_cli"),
-    ("fit", "sloshshaper.analysis._fit_cli"),
+    ("shaper", "sloshshaper.cli.shaper"),
+    ("modes", "sloshshaper.cli.modes"),
+    ("rig", "sloshshaper.cli.rig"),
+    ("simulate", "sloshshaper.cli.simulate"),
+    ("design", "sloshshaper.cli.design"),
+    ("export", "sloshshaper.cli.export"),
+    ("report", "sloshshaper.cli.report"),
+    ("compare", "sloshshaper.cli.compare"),
+    ("fit", "sloshshaper.cli.fit"),
 )
 
 
