@@ -1,7 +1,5 @@
 """``python -m sloshshaper`` is the same as the ``sloshshaper`` console script."""
 
-import sys
+from sloshshaper.cli import console_main
 
-from sloshshaper.cli import main
-
-sys.exit(main())
+console_main()

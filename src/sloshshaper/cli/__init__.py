@@ -1,8 +1,12 @@
 """Thin command line over the library: parse, call, print or write.
 
-Each command lives beside the library code it drives, in a module that defines
-``add_parser(subparsers)``; the parser it adds sets ``func(args) -> int``. This
-file only lists them, so adding a command never touches another's code.
+One module per command in this package (``sloshshaper.cli.shaper``, ``.modes``, …), each
+defining ``add_parser(subparsers)``; the parser it adds sets ``func(args) -> int``.
+Argument parsing shared by several commands is in :mod:`sloshshaper.cli._args`.
+
+Start-up is kept short: :data:`COMMANDS` names every command with its one-line help, so
+``sloshshaper --help`` lists them without importing any command module, and
+``sloshshaper CMD ...`` imports only CMD's module (which imports the library it drives).
 
 Bad input never ends in a traceback: a :class:`~sloshshaper.SloshshaperError`
 (or an unreadable/unwritable file) prints one line on stderr and exits with 2.
@@ -13,33 +17,51 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NamedTuple, NoReturn
 
 from sloshshaper import __version__
 from sloshshaper._errors import SloshshaperError
 
-__all__ = ["main", "print_json"]
+__all__ = ["COMMANDS", "build_parser", "console_main", "main", "print_json"]
 
-#: (command name, module that defines ``add_parser``), in the order ``--help`` lists them.
-COMMANDS: tuple[tuple[str, str], ...] = (
-    ("shaper", "sloshshaper.cli.shaper"),
-    ("modes", "sloshshaper.cli.modes"),
-    ("rig", "sloshshaper.cli.rig"),
-    ("simulate", "sloshshaper.cli.simulate"),
-    ("design", "sloshshaper.cli.design"),
-    ("export", "sloshshaper.cli.export"),
-    ("report", "sloshshaper.cli.report"),
-    ("compare", "sloshshaper.cli.compare"),
-    ("fit", "sloshshaper.cli.fit"),
+
+class Command(NamedTuple):
+    """A subcommand: its name, the module that defines ``add_parser``, its one-line help."""
+
+    name: str
+    module: str
+    help: str
+
+
+#: every command, in the order ``--help`` lists them; ``help`` is the module's own
+#: ``add_parser(help=...)`` text (a test keeps the two equal)
+COMMANDS: tuple[Command, ...] = (
+    Command("shaper", "sloshshaper.cli.shaper",
+            "list shaper families, build one, or design a specified-insensitivity shaper"),
+    Command("modes", "sloshshaper.cli.modes", "sloshing modes of a rectangular tank (FE or analytic)"),
+    Command("rig", "sloshshaper.cli.rig",
+            "show a rig (motor, cart, friction, controller, tank, liquid, command) as TOML"),
+    Command("simulate", "sloshshaper.cli.simulate",
+            "simulate one move of the rig (coupled cart + liquid) and print its metrics"),
+    Command("design", "sloshshaper.cli.design",
+            "design a shaper by optimizing simulated moves (enumeration, GA, DE, NSGA-II)"),
+    Command("export", "sloshshaper.cli.export",
+            "export a shaper as JSON, CSV, C99 or IEC 61131-3 Structured Text"),
+    Command("report", "sloshshaper.cli.report",
+            "run the whole pipeline and write a self-contained HTML report"),
+    Command("compare", "sloshshaper.cli.compare",
+            "model vs measurement for recorded runs (errors, metrics, spectra, overlay plot)"),
+    Command("fit", "sloshshaper.cli.fit", "tune the rig model to recorded runs (nonlinear least squares)"),
 )
 
 
 class _Parser(argparse.ArgumentParser):
     """ArgumentParser whose errors are one line and exit code 2."""
 
-    def error(self, message: str) -> None:  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
@@ -48,26 +70,59 @@ def print_json(obj: Any) -> None:
     print(json.dumps(obj, indent=2, allow_nan=False))
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_of(argv: Sequence[str]) -> str | None:
+    """The subcommand ``argv`` names, or None: the first word that is not an option.
+
+    The top-level parser has no option that takes a value, so that word is where
+    argparse will look for the command too.
+    """
+    for i, word in enumerate(argv):
+        if word == "--":
+            return argv[i + 1] if i + 1 < len(argv) else None
+        if not word.startswith("-"):
+            return word
+    return None
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``sloshshaper`` parser with the full subparser of ``command`` only.
+
+    The other commands are listed by name and help (for ``--help`` and for the
+    "invalid choice" message) without importing their modules.
+    """
     parser = _Parser(
         prog="sloshshaper",
         description="Design input shapers that move open liquid containers without sloshing.",
     )
     parser.add_argument("--version", action="version", version=f"sloshshaper {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for _name, module in COMMANDS:
-        importlib.import_module(module).add_parser(sub)
+    for cmd in COMMANDS:
+        if cmd.name == command:
+            importlib.import_module(cmd.module).add_parser(sub)
+        else:
+            sub.add_parser(cmd.name, help=cmd.help)
     return parser
+
+
+def _no_command(parser: argparse.ArgumentParser) -> int:
+    """``sloshshaper`` alone: the usage line and the command names on stderr, exit 2."""
+    names = ", ".join(cmd.name for cmd in COMMANDS)
+    sys.stderr.write(
+        parser.format_usage()
+        + f"commands: {names}\n"
+        + "`sloshshaper --help` says what each does, `sloshshaper COMMAND --help` lists its options\n"
+    )
+    return 2
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the process exit code (0 ok, 2 bad input)."""
-    parser = build_parser()
-    args = parser.parse_args(list(argv) if argv is not None else None)
+    argv = list(argv) if argv is not None else sys.argv[1:]
+    parser = build_parser(_command_of(argv))
+    args = parser.parse_args(argv)
     func = getattr(args, "func", None)
     if func is None:
-        parser.print_help(sys.stderr)
-        return 2
+        return _no_command(parser)
     try:
         return int(func(args))
     except SloshshaperError as exc:
@@ -81,3 +136,39 @@ def main(argv: Sequence[str] | None = None) -> int:
         where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
         print(f"sloshshaper {args.command}: error: {where}{exc.strerror or exc}", file=sys.stderr)
         return 2
+
+
+def _exit_code(exc: SystemExit) -> int:
+    """The process status ``sys.exit(exc.code)`` would give (argparse exits this way)."""
+    if exc.code is None:
+        return 0
+    if isinstance(exc.code, int):
+        return exc.code
+    print(exc.code, file=sys.stderr)
+    return 1
+
+
+def console_main() -> NoReturn:
+    """The ``sloshshaper`` console script and ``python -m sloshshaper``: :func:`main`, then exit.
+
+    Ends with :func:`os._exit` after flushing stdout and stderr. That skips the
+    interpreter's shutdown: the final garbage collection and the teardown of every
+    imported module (numpy, scipy, numba/llvmlite, matplotlib hold many objects; this
+    is 0.1-0.4 s on a loaded 2-core machine) and the atexit hooks, none of which
+    sloshshaper needs (everything it writes is written and closed before ``main``
+    returns; files are renamed into place, not cleaned up at exit). Tests call
+    :func:`main`, which returns normally.
+    """
+    try:
+        code = main()
+    except SystemExit as exc:  # --help, --version, usage errors
+        code = _exit_code(exc)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None and not stream.closed:
+                stream.flush()
+        except BrokenPipeError:
+            pass  # the reader went away (`| head`): what it read is all it wanted
+        except OSError:
+            code = code or 1  # e.g. disk full on a redirected stdout: do not report success
+    os._exit(code)

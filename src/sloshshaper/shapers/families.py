@@ -57,7 +57,6 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-from scipy.optimize import root
 
 from sloshshaper._errors import SloshshaperError, check_in_range
 from sloshshaper.shapers.residual import check_design_mode
@@ -293,6 +292,8 @@ def _critical_ratios(a: np.ndarray, t: np.ndarray, layout: _Layout) -> tuple[np.
 
 
 def _solve(kind: str, x0: np.ndarray, zeta: float, vtol: float) -> np.ndarray | None:
+    from scipy.optimize import root  # here, not at import: scipy.optimize costs ~0.3 s of start-up
+
     layout = _LAYOUTS[kind]
     with np.errstate(over="ignore", invalid="ignore"):
         sol = root(_equations, x0, args=(layout, zeta, vtol), method="hybr", options={"xtol": 1e-13})
@@ -419,6 +420,8 @@ def ei_critical_frequencies(kind: str, freq_hz: float, zeta: float, vtol: float 
 
 @functools.lru_cache(maxsize=512)
 def _um_zv_unit(zeta: float) -> np.ndarray:
+    from scipy.optimize import root  # here, not at import (start-up time)
+
     s = complex(zeta, math.sqrt(1.0 - zeta * zeta))
 
     def eqs(x: np.ndarray) -> list[float]:

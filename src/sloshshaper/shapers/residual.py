@@ -27,9 +27,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_in_range, check_positive
+from sloshshaper._roots import brentq  # scipy.optimize.brentq, bit for bit, without its 0.3 s import
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = [

@@ -43,7 +43,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linprog
 
 from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
 from sloshshaper.shapers.residual import residual_vibration
@@ -126,6 +125,8 @@ class _Programme:
 
     def solve(self, n: int) -> tuple[float, np.ndarray]:
         """Min over amplitudes of the max projected |W|; returns (s, amplitudes)."""
+        from scipy.optimize import linprog  # here, not at import: scipy.optimize costs ~0.3 s of start-up
+
         self.solves += 1
         tau = (np.arange(n + 1) - n) * self.dt
         f = np.array([p[0] for p in self.points])

@@ -47,10 +47,10 @@ References
 from __future__ import annotations
 
 import array
+import functools
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
 from sloshshaper.shapers.shaper import Shaper
@@ -230,8 +230,15 @@ def round_to_grid(
     )
 
 
-@njit(cache=True)
-def _stream_block(buf, head, amps, delays, x, out):  # pragma: no cover - compiled
+@functools.cache
+def _stream_block():
+    """The compiled :func:`_stream_block_py`; numba is imported on first use, not at import (start-up)."""
+    from numba import njit
+
+    return njit(cache=True)(_stream_block_py)
+
+
+def _stream_block_py(buf, head, amps, delays, x, out):  # pragma: no cover - compiled
     """Push ``x`` sample by sample through the ring buffer; returns the new head index."""
     n = buf.size
     m = amps.size
@@ -364,7 +371,7 @@ class StreamingShaper:
             raise SloshshaperError(
                 f"out must be a float64 array of shape {xs.shape}, got {out.dtype} {out.shape}"
             )
-        self._head = int(_stream_block(self._np_buf, self._head, self._amps, self._delays, xs, out))
+        self._head = int(_stream_block()(self._np_buf, self._head, self._amps, self._delays, xs, out))
         return out
 
     def run(self, signal: np.ndarray, *, initial: float | None = None) -> np.ndarray:
