@@ -1,11 +1,11 @@
-"""Parsing of command-line values and the rig-selection options, shared by the command modules.
+"""Parsing of command-line values, the rig-selection and the run-file options, shared by the commands.
 
 Every command module used to carry its own copy of these; they live here once so that
 ``--fill abc`` says the same thing in every command. Each parser takes the flag name
 (for the message) and the text argparse handed over, and raises
 :class:`~sloshshaper._errors.SloshshaperError` (one line, exit code 2 in the CLI) on bad
-input. This module imports only :mod:`sloshshaper._errors` at load time; the rig and its
-TOML reader are imported when a rig is actually loaded.
+input. This module imports only :mod:`sloshshaper._errors` at load time; the rig, its
+TOML reader and the run reader are imported when a rig or a run is actually loaded.
 
 Example
 -------
@@ -18,12 +18,19 @@ Example
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sloshshaper._errors import SloshshaperError, check_finite
 
+if TYPE_CHECKING:
+    from sloshshaper.io.runs import Run
+
 __all__ = [
+    "FIT_RIG_HELP",
+    "RIG_HELP",
     "add_rig_arguments",
+    "add_run_arguments",
+    "load_runs",
     "parse_float",
     "parse_floats",
     "parse_int",
@@ -120,3 +127,77 @@ def rig_from_args(args: argparse.Namespace, *, apply_fill: bool = False) -> Any:
     if apply_fill and getattr(args, "fill", None) is not None:
         rig = rig.with_fill(parse_float("--fill", args.fill))
     return rig
+
+
+#: help texts of ``rig show`` / ``simulate`` (which share them)
+RIG_HELP = dict(
+    preset_help="built-in rig (default thesis-lab; see `rig list`)",
+    config_metavar="FILE",
+    config_help="TOML rig file (start from `rig show`)",
+    fill_help="liquid depth, m (overrides the rig's)",
+)
+
+#: help texts of the ``--preset`` / ``--config`` options of ``fit`` and ``compare``
+FIT_RIG_HELP = dict(
+    preset_metavar=None,
+    preset_help="built-in rig (default thesis-lab)",
+    config_metavar="RIG.toml",
+    config_help="rig TOML file (sloshshaper rig show prints one)",
+)
+
+
+def add_run_arguments(p: argparse.ArgumentParser) -> None:
+    """Options that say how to read the run files."""
+    p.add_argument("runs", nargs="+", metavar="RUN.csv", help="recorded runs (CSV)")
+    p.add_argument("--units", metavar="SPEC",
+                   help="units of columns that carry none, e.g. t=s,x=counts,level=counts")
+    p.add_argument("--cart-cm-per-count", metavar="C",
+                   help="cart encoder constant (default 0.00454, thesis app. A)")
+    p.add_argument("--level-cm-per-count", metavar="C",
+                   help="water-level encoder constant (default 0.0087, thesis app. A)")
+    p.add_argument("--distance", metavar="X", help="move distance, m, for runs that do not declare it")
+    p.add_argument("--fill", metavar="H",
+                   help="fill height, m, for runs that do not declare it (0: no liquid)")
+    p.add_argument("--impulses", metavar="A@T,...",
+                   help="shaper of runs that do not declare one, e.g. 0.4@0,0.6@0.52")
+    p.add_argument("--move-start", metavar="S",
+                   help="time of the move command in the files' time base, s (subtracted)")
+    p.add_argument("--zero-start", action="store_true",
+                   help="take cart position and level relative to their values at the move start")
+
+
+def _opt_float(name: str, text: str | None) -> float | None:
+    return None if text is None else parse_float(name, text)
+
+
+def load_runs(args: argparse.Namespace) -> list[Run]:
+    """Read every run file of ``fit`` / ``compare`` with the command-line units, calibration and metadata.
+
+    The command-line ``--distance/--fill/--impulses`` fill in only what a file leaves open;
+    a value the file declares and the command line contradicts is an error (read_run says so).
+    """
+    from sloshshaper.io.runs import Calibration, parse_impulses, read_run
+
+    cart = _opt_float("--cart-cm-per-count", args.cart_cm_per_count)
+    level = _opt_float("--level-cm-per-count", args.level_cm_per_count)
+    cal = None
+    if cart is not None or level is not None:
+        kw = {}
+        if cart is not None:
+            kw["cart_cm_per_count"] = cart
+        if level is not None:
+            kw["level_cm_per_count"] = level
+        cal = Calibration(**kw)
+    dist = _opt_float("--distance", args.distance)
+    fill = _opt_float("--fill", args.fill)
+    shaper = parse_impulses(args.impulses) if args.impulses else None
+    t0 = _opt_float("--move-start", getattr(args, "move_start", None))
+    runs = []
+    for path in args.runs:
+        r = read_run(path, units=args.units, calibration=cal, distance_m=dist, fill_m=fill, shaper=shaper)
+        if t0 is not None:
+            r = r.shifted(t0)
+        if getattr(args, "zero_start", False):
+            r = r.zeroed()
+        runs.append(r)
+    return runs

@@ -19,8 +19,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper.cli._args import add_rig_arguments, rig_from_args
-from sloshshaper.cli.fit import FIT_RIG_HELP, add_run_arguments, load_runs
+from sloshshaper.cli._args import FIT_RIG_HELP, add_rig_arguments, add_run_arguments, load_runs, rig_from_args
 
 __all__ = ["add_parser", "run"]
 

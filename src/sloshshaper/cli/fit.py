@@ -32,78 +32,16 @@ import argparse
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
-from sloshshaper.cli._args import add_rig_arguments, parse_float, rig_from_args
-from sloshshaper.io.runs import Calibration, Run, parse_impulses, read_run
-
-__all__ = ["FIT_RIG_HELP", "add_parser", "add_run_arguments", "load_runs", "run"]
-
-#: help texts of the ``--preset`` / ``--config`` options of ``fit`` and ``compare``
-FIT_RIG_HELP = dict(
-    preset_metavar=None,
-    preset_help="built-in rig (default thesis-lab)",
-    config_metavar="RIG.toml",
-    config_help="rig TOML file (sloshshaper rig show prints one)",
+from sloshshaper.cli._args import (
+    FIT_RIG_HELP,
+    add_rig_arguments,
+    add_run_arguments,
+    load_runs,
+    parse_float,
+    rig_from_args,
 )
 
-
-def add_run_arguments(p: argparse.ArgumentParser) -> None:
-    """Options that say how to read the run files."""
-    p.add_argument("runs", nargs="+", metavar="RUN.csv", help="recorded runs (CSV)")
-    p.add_argument("--units", metavar="SPEC",
-                   help="units of columns that carry none, e.g. t=s,x=counts,level=counts")
-    p.add_argument("--cart-cm-per-count", metavar="C",
-                   help="cart encoder constant (default 0.00454, thesis app. A)")
-    p.add_argument("--level-cm-per-count", metavar="C",
-                   help="water-level encoder constant (default 0.0087, thesis app. A)")
-    p.add_argument("--distance", metavar="X", help="move distance, m, for runs that do not declare it")
-    p.add_argument("--fill", metavar="H",
-                   help="fill height, m, for runs that do not declare it (0: no liquid)")
-    p.add_argument("--impulses", metavar="A@T,...",
-                   help="shaper of runs that do not declare one, e.g. 0.4@0,0.6@0.52")
-    p.add_argument("--move-start", metavar="S",
-                   help="time of the move command in the files' time base, s (subtracted)")
-    p.add_argument("--zero-start", action="store_true",
-                   help="take cart position and level relative to their values at the move start")
-
-
-def _opt_float(name: str, text: str | None) -> float | None:
-    return None if text is None else parse_float(name, text)
-
-
-def load_runs(args: argparse.Namespace) -> list[Run]:
-    """Read every run file with the command-line units, calibration and metadata."""
-    cart = _opt_float("--cart-cm-per-count", args.cart_cm_per_count)
-    level = _opt_float("--level-cm-per-count", args.level_cm_per_count)
-    cal = None
-    if cart is not None or level is not None:
-        kw = {}
-        if cart is not None:
-            kw["cart_cm_per_count"] = cart
-        if level is not None:
-            kw["level_cm_per_count"] = level
-        cal = Calibration(**kw)
-    dist = _opt_float("--distance", args.distance)
-    fill = _opt_float("--fill", args.fill)
-    shaper = parse_impulses(args.impulses) if args.impulses else None
-    t0 = _opt_float("--move-start", getattr(args, "move_start", None))
-    runs = []
-    for path in args.runs:
-        r = _read_with_defaults(path, args.units, cal, dist, fill, shaper)
-        if t0 is not None:
-            r = r.shifted(t0)
-        if getattr(args, "zero_start", False):
-            r = r.zeroed()
-        runs.append(r)
-    return runs
-
-
-def _read_with_defaults(path: str, units: str | None, cal: Calibration | None, dist: float | None,
-                        fill: float | None, shaper: Any) -> Run:
-    """Read ``path``; the command-line metadata fills in only what the file leaves open.
-
-    A value the file declares and the command line contradicts is an error (read_run says so).
-    """
-    return read_run(path, units=units, calibration=cal, distance_m=dist, fill_m=fill, shaper=shaper)
+__all__ = ["add_parser", "run"]
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:

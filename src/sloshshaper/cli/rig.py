@@ -12,17 +12,9 @@ import argparse
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
-from sloshshaper.cli._args import add_rig_arguments, rig_from_args
+from sloshshaper.cli._args import RIG_HELP, add_rig_arguments, rig_from_args
 
-__all__ = ["RIG_HELP", "add_parser"]
-
-#: help texts of ``rig show`` / ``simulate`` (which share them)
-RIG_HELP = dict(
-    preset_help="built-in rig (default thesis-lab; see `rig list`)",
-    config_metavar="FILE",
-    config_help="TOML rig file (start from `rig show`)",
-    fill_help="liquid depth, m (overrides the rig's)",
-)
+__all__ = ["add_parser"]
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:

@@ -29,8 +29,7 @@ __all__ = ["add_parser", "parse_impulses", "run"]
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from sloshshaper.cli._args import add_rig_arguments
-    from sloshshaper.cli.rig import RIG_HELP
+    from sloshshaper.cli._args import RIG_HELP, add_rig_arguments
 
     p = subparsers.add_parser(
         "simulate",
