@@ -1,8 +1,12 @@
-"""The command line: exit codes and no tracebacks."""
+"""The command line: exit codes, no tracebacks, and a start-up that imports only what it runs."""
+
+import json
+import subprocess
+import sys
 
 import pytest
 
-from sloshshaper.cli import main
+from sloshshaper.cli import COMMANDS, build_parser, main
 
 
 def test_version(capsys):
@@ -14,6 +18,69 @@ def test_version(capsys):
 
 def test_no_command_exits_2():
     assert main([]) == 2
+
+
+def test_no_command_prints_the_usage_and_the_commands_in_a_few_lines(capsys):
+    assert main([]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    lines = err.splitlines()
+    assert lines[0].startswith("usage: sloshshaper") and len(lines) <= 4
+    assert lines[1] == "commands: " + ", ".join(cmd.name for cmd in COMMANDS)
+
+
+def test_static_command_table_says_what_each_module_says():
+    """--help lists the commands from COMMANDS: each line must be the module's own help."""
+    listed = build_parser().format_help()
+    for cmd in COMMANDS:
+        assert build_parser(cmd.name).format_help() == listed, cmd.name
+
+
+def _loaded_after(argv: list[str]) -> dict:
+    """Run ``main(argv)`` in a fresh interpreter; the exit code and which heavy modules it imported."""
+    code = (
+        "import json, sys\n"
+        "from sloshshaper.cli import main\n"
+        "try:\n"
+        f"    rc = main({argv!r})\n"
+        "except SystemExit as exc:\n"
+        "    rc = exc.code\n"
+        "heavy = ('scipy.optimize', 'scipy.integrate', 'scipy.signal', 'scipy.linalg', 'numba', 'pymoo',\n"
+        "         'matplotlib')\n"
+        "mods = sorted(m for m in sys.modules if m.startswith('sloshshaper.cli.') or m in heavy)\n"
+        "sys.stderr.write(json.dumps({'rc': rc, 'modules': mods}))\n"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                         check=True)
+    return json.loads(res.stderr.splitlines()[-1])
+
+
+def test_help_imports_no_command_module_and_nothing_heavy():
+    got = _loaded_after(["--help"])
+    assert got == {"rc": 0, "modules": []}
+
+
+def test_a_command_imports_only_its_module():
+    got = _loaded_after(["shaper", "zv", "--freq", "2.5", "--zeta", "0.02"])
+    assert got == {"rc": 0, "modules": ["sloshshaper.cli._args", "sloshshaper.cli.shaper"]}
+    got = _loaded_after(["rig", "list"])
+    assert got == {"rc": 0, "modules": ["sloshshaper.cli._args", "sloshshaper.cli.rig"]}
+
+
+def test_console_script_exit_codes_and_output():
+    """python -m sloshshaper runs console_main (flush, then os._exit): same codes and output as main."""
+    def run(*argv: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "sloshshaper", *argv], capture_output=True, text=True,
+                              timeout=120, check=False)
+
+    ok = run("shaper", "zv", "--freq", "2.5", "--zeta", "0.02", "--json")
+    assert ok.returncode == 0 and json.loads(ok.stdout)["name"] == "zv"
+    bad = run("shaper", "zv", "--freq", "-1", "--zeta", "0.02")
+    assert bad.returncode == 2 and bad.stdout == "" and bad.stderr.count("\n") == 1
+    assert run().returncode == 2
+    assert run("--help").returncode == 0
+    usage = run("--no-such-option")
+    assert usage.returncode == 2 and "error" in usage.stderr
 
 
 def test_unknown_command_one_line_exit_2(capsys):
@@ -51,3 +118,43 @@ def test_write_into_missing_directory_is_a_clear_error(tmp_path):
 
     with pytest.raises(SloshshaperError, match="does not exist"):
         write_text(tmp_path / "nope" / "x.txt", "x")
+
+
+def test_library_errors_speak_in_parameters_and_the_cli_in_flags(tmp_path, capsys):
+    from sloshshaper import SloshshaperError
+    from sloshshaper.design.run import design
+    from sloshshaper.io.export import export_st
+    from sloshshaper.rig import preset
+    from sloshshaper.shapers import make_shaper
+
+    with pytest.raises(SloshshaperError, match="got n_impulses=3;") as lib:
+        design(preset("thesis-lab"), "zv", n_impulses=3)
+    assert "--" not in str(lib.value)
+    with pytest.raises(SloshshaperError, match="numeric='int32-q30' is not available") as lib:
+        export_st(make_shaper("zvd", 2.5, 0.02), 100.0, numeric="int32-q30")
+    assert "--" not in str(lib.value)
+
+    def cli_error(argv):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1
+        return err
+
+    assert "got --impulses 3; use 'custom' or 'dl'" in cli_error(["design", "zv", "--impulses", "3"])
+    assert "pass --negative to design" in cli_error(["design", "zvd", "--amp-bounds=-0.5:1"])
+    shaper = tmp_path / "zvd.json"
+    assert main(["shaper", "zvd", "--freq", "2.5", "--zeta", "0.02", "--json"]) == 0
+    shaper.write_text(capsys.readouterr().out)
+    export = ["export", str(shaper), "--format", "st"]
+    assert "--numeric int32-q30 is not available" in cli_error([*export, "--sample-rate", "100", "--numeric",
+                                                                 "int32-q30"])
+    assert "error: --sample-rate 1e9 Hz needs a" in cli_error([*export, "--sample-rate", "1e9"])
+
+
+def test_in_flags_rewords_terms_only():
+    from sloshshaper.cli._args import in_flags
+
+    words = {"allow_negative=True": "--negative", "n_impulses=": "--impulses", "(heights)": "(--heights)"}
+    assert in_flags("got n_impulses=3; or n_impulses='5'", words) == "got --impulses 3; or --impulses 5"
+    assert in_flags("pass allow_negative=True (heights)", words) == "pass --negative (--heights)"
+    assert in_flags("my_n_impulses=3 and the heights", words) == "my_n_impulses=3 and the heights"

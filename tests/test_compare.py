@@ -148,18 +148,20 @@ def test_compare_cli_bad_file(tmp_path, capsys):
 
 def test_offsets_are_refused_with_the_fix(rig, own_run, tmp_path, capsys):
     late = own_run.shifted(-3.0)  # times 3..9 s: the move start is not in the record
-    with pytest.raises(SloshshaperError, match="--move-start"):
+    with pytest.raises(SloshshaperError, match=r"Run\.shifted"):  # library terms; the CLI says --move-start
         compare(rig, late)
     import dataclasses
 
     offset = dataclasses.replace(own_run, x_m=own_run.x_m + 0.2)
-    with pytest.raises(SloshshaperError, match="--zero-start"):
+    with pytest.raises(SloshshaperError, match=r"Run\.zeroed"):  # the CLI says --zero-start
         compare(rig, offset)
     # the command line repairs both, and says so
     p = tmp_path / "late.csv"
     write_run(p, dataclasses.replace(late, x_m=late.x_m + 0.2, x_cmd_m=late.x_cmd_m + 0.2), counts=True)
     assert main(["compare", str(p)]) == 2
     assert "--move-start" in capsys.readouterr().err
+    assert main(["compare", str(p), "--move-start", "3"]) == 2
+    assert "--zero-start" in capsys.readouterr().err
     assert main(["compare", str(p), "--move-start", "3", "--zero-start", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)["runs"][0]
     assert out["closed_loop"]["errors"]["x_rms_m"] < 2 * CART_M_PER_COUNT

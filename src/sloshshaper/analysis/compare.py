@@ -155,7 +155,7 @@ def run_setup(rig: Any, run: Run) -> RunSetup:
     if run.t_s[0] > run.dt_s * (1 + 1e-9) or run.t_s[-1] <= 0.0:
         raise SloshshaperError(
             f"{name}: spans {run.t_s[0]:.6g}..{run.t_s[-1]:.6g} s, but the model starts the move at "
-            "t = 0 s; shift the time axis to the move start (--move-start S)"
+            "t = 0 s; shift the time axis to the move start (Run.shifted(move_start_s))"
         )
     open_loop = run.voltage_v is not None and run.x_cmd_m is None and run.shaper is None
     if run.distance_m is not None:
@@ -169,13 +169,13 @@ def run_setup(rig: Any, run: Run) -> RunSetup:
     else:
         raise SloshshaperError(
             f"{run.source or 'run'}: no move distance: declare '# distance_m: ...' in the file, "
-            "record the command column, or pass --distance"
+            "record the command column, or pass distance_m to read_run"
         )
     x0 = float(np.interp(0.0, run.t_s, run.x_m))
     if abs(x0) > 0.02 * abs(dist):
         raise SloshshaperError(
             f"{name}: the cart is at {x0:.6g} m when the move starts, the model at 0 m; "
-            "zero the encoder trace at the start (--zero-start) or check the units"
+            "zero the encoder trace at the start (Run.zeroed()) or check the units"
         )
     r = rig.with_command(distance_m=dist) if hasattr(rig, "with_command") else dataclasses.replace(
         rig, command=dataclasses.replace(rig.command, distance_m=dist)

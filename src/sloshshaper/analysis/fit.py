@@ -159,13 +159,13 @@ def parse_params(text: str | Sequence[str]) -> tuple[str, ...]:
         name = _ALIAS.get(it.lower())
         if name is None:
             raise SloshshaperError(
-                f"unknown parameter {it!r} for --params; accepted: {', '.join(PARAMETERS)}"
+                f"unknown parameter {it!r} in params; accepted: {', '.join(PARAMETERS)}"
             )
         if name in out:
-            raise SloshshaperError(f"parameter {it!r} given twice in --params")
+            raise SloshshaperError(f"parameter {it!r} given twice in params")
         out.append(name)
     if not out:
-        raise SloshshaperError("--params must name at least one parameter, e.g. t1,t2,mu")
+        raise SloshshaperError("params must name at least one parameter, e.g. t1,t2,mu")
     return tuple(out)
 
 

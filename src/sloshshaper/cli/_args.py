@@ -18,6 +18,9 @@ Example
 from __future__ import annotations
 
 import argparse
+import re
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
 from sloshshaper._errors import SloshshaperError, check_finite
@@ -28,8 +31,11 @@ if TYPE_CHECKING:
 __all__ = [
     "FIT_RIG_HELP",
     "RIG_HELP",
+    "RUN_FLAG_WORDS",
     "add_rig_arguments",
     "add_run_arguments",
+    "flag_words",
+    "in_flags",
     "load_runs",
     "parse_float",
     "parse_floats",
@@ -201,3 +207,58 @@ def load_runs(args: argparse.Namespace) -> list[Run]:
             r = r.zeroed()
         runs.append(r)
     return runs
+
+
+#: how the run-file errors of io.runs / analysis.compare (raised in ``fit`` and ``compare``) read
+#: on the command line
+RUN_FLAG_WORDS: Mapping[str, str] = {
+    "Run.shifted(move_start_s)": "--move-start S",
+    "Run.zeroed()": "--zero-start",
+    "pass distance_m to read_run": "pass --distance",
+}
+
+_VALUE = re.compile(r"'([^']*)'|([^\s,;()']*)")
+
+
+def in_flags(message: str, words: Mapping[str, str]) -> str:
+    """A library message worded for the command line: each library term replaced by its flag.
+
+    Library errors name the parameter a caller passes (``n_impulses=5``,
+    ``allow_negative=True``, ``(heights)``); the user of a command gave a flag instead.
+    ``words`` maps each term to its flag, applied in order: a key ``"name="`` turns
+    ``name=value`` (value quoted or not) into ``flag value``; any other key is replaced
+    as it stands.
+
+    >>> in_flags("got n_impulses=3; use 'custom'", {"n_impulses=": "--impulses"})
+    "got --impulses 3; use 'custom'"
+    >>> in_flags("numeric='q15' is not available", {"numeric=": "--numeric"})
+    '--numeric q15 is not available'
+    """
+    for term, flag in words.items():
+        if term.endswith("=") and term[:-1].isidentifier():
+            head = re.compile(rf"(?<![\w.-]){re.escape(term)}")
+            out, pos = [], 0
+            for m in head.finditer(message):
+                v = _VALUE.match(message, m.end())
+                value = v.group(1) if v.group(1) is not None else v.group(2)
+                out += [message[pos : m.start()], f"{flag} {value}"]
+                pos = v.end()
+            message = "".join([*out, message[pos:]])
+        else:
+            message = message.replace(term, flag)
+    return message
+
+
+@contextmanager
+def flag_words(words: Mapping[str, str]) -> Iterator[None]:
+    """Re-raise a :class:`SloshshaperError` of the library calls inside with its terms as flags.
+
+    See :func:`in_flags`; an error that names none of the terms passes unchanged.
+    """
+    try:
+        yield
+    except SloshshaperError as exc:
+        worded = in_flags(str(exc), words)
+        if worded == str(exc):
+            raise
+        raise SloshshaperError(worded) from None

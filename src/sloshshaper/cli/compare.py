@@ -19,7 +19,15 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper.cli._args import FIT_RIG_HELP, add_rig_arguments, add_run_arguments, load_runs, rig_from_args
+from sloshshaper.cli._args import (
+    FIT_RIG_HELP,
+    RUN_FLAG_WORDS,
+    add_rig_arguments,
+    add_run_arguments,
+    flag_words,
+    load_runs,
+    rig_from_args,
+)
 
 __all__ = ["add_parser", "run"]
 
@@ -73,6 +81,12 @@ def _human(c: Any) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Entry point of ``sloshshaper compare``; run-file errors name the flags (:data:`RUN_FLAG_WORDS`)."""
+    with flag_words(RUN_FLAG_WORDS):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from sloshshaper.analysis.compare import compare
     from sloshshaper.cli import print_json
 

@@ -23,6 +23,8 @@ from typing import Any
 from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
 from sloshshaper.cli._args import (
     add_rig_arguments,
+    flag_words,
+    in_flags,
     parse_float,
     parse_floats,
     parse_int,
@@ -213,7 +215,23 @@ def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
     return target
 
 
+#: library terms of the design errors and messages, as the flags of this command
+FLAG_WORDS = {
+    "the 'ga' or 'de' method": "--method ga or de",
+    "allow_negative=True": "--negative",
+    "n_impulses=": "--impulses",
+    "(heights)": "(--heights)",
+    "(fill_range_m)": "(--fill-range)",
+}
+
+
 def run(args: argparse.Namespace) -> int:
+    """Entry point of ``sloshshaper design``; library errors name the flags (:data:`FLAG_WORDS`)."""
+    with flag_words(FLAG_WORDS):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from sloshshaper.cli import print_json
     from sloshshaper.design.run import design
 
@@ -240,12 +258,12 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(result.to_dict())
     else:
-        print(result.summary())
+        print(in_flags(result.summary(), FLAG_WORDS))
         if args.out is not None:
             print(f"  wrote {args.out}/ (shaper.json, result.json, history.csv, figures)")
     if not result.feasible:
         import sys
 
-        print(f"sloshshaper design: warning: {result.message}", file=sys.stderr)
+        print(f"sloshshaper design: warning: {in_flags(result.message, FLAG_WORDS)}", file=sys.stderr)
         return 1
     return 0

@@ -29,7 +29,7 @@ from typing import Any
 
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper._files import write_text
-from sloshshaper.cli._args import parse_float
+from sloshshaper.cli._args import flag_words, parse_float
 from sloshshaper.io.export import (
     FORMATS,
     NUMERIC_FORMATS,
@@ -92,7 +92,21 @@ def _c_base(out: str) -> Path:
     return p.with_suffix("") if p.suffix in (".c", ".h") else p
 
 
+#: library terms of the export errors, as the flags of this command
+FLAG_WORDS = {
+    "numeric='double', 'float' or 'int32-q30'": "--numeric double, float or int32-q30",
+    "numeric=": "--numeric",
+    "sample_rate_hz=": "--sample-rate",
+}
+
+
 def run(args: argparse.Namespace) -> int:
+    """Entry point of ``sloshshaper export``; library errors name the flags (:data:`FLAG_WORDS`)."""
+    with flag_words(FLAG_WORDS):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from sloshshaper.cli import print_json
     from sloshshaper.shapers.profiles import parse_profile_spec, shape_profile
     from sloshshaper.shapers.streaming import round_to_grid

@@ -34,8 +34,10 @@ from typing import Any
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.cli._args import (
     FIT_RIG_HELP,
+    RUN_FLAG_WORDS,
     add_rig_arguments,
     add_run_arguments,
+    flag_words,
     load_runs,
     parse_float,
     rig_from_args,
@@ -128,7 +130,17 @@ def _human(res: Any, decays: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+#: library terms of the fit errors (run files, --params), as the flags of this command
+FLAG_WORDS = {**RUN_FLAG_WORDS, " in params": " in --params", "params must": "--params must"}
+
+
 def run(args: argparse.Namespace) -> int:
+    """Entry point of ``sloshshaper fit``; library errors name the flags (:data:`FLAG_WORDS`)."""
+    with flag_words(FLAG_WORDS):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from sloshshaper.analysis.fit import fit, free_decay, parse_params
     from sloshshaper.cli import print_json
 

@@ -102,7 +102,7 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
     if total > MAX_GRID_POINTS:
         raise SloshshaperError(
             f"the grid over {', '.join(names)} has {total} points (limit {MAX_GRID_POINTS}); "
-            "enumeration is for the 2-variable ZV problem — use --method ga or de"
+            "enumeration is for the 2-variable ZV problem — use the 'ga' or 'de' method"
         )
     return axes
 

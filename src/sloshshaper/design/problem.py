@@ -300,8 +300,8 @@ class DesignProblem:
             object.__setattr__(self, "amplitude_bounds", ab)
         elif not self.allow_negative and self.amplitude_bounds[0] < 0.0:
             raise SloshshaperError(
-                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative "
-                "(--negative) to design shapers with negative impulses"
+                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative=True "
+                "to design shapers with negative impulses"
             )
         elif self._stick_breaking and self.amplitude_bounds[1] > 1.0:
             raise SloshshaperError(

@@ -84,11 +84,11 @@ def build_problem(
     n = n_default if n_impulses is None else n_impulses
     if kind in ("zv", "zvd") and n != n_default:
         raise SloshshaperError(
-            f"a {kind.upper()} shaper has {n_default} impulses, got --impulses {n}; use 'custom' or 'dl'"
+            f"a {kind.upper()} shaper has {n_default} impulses, got n_impulses={n}; use 'custom' or 'dl'"
         )
     if heights is not None and fill_range_m is not None:
         raise SloshshaperError(
-            "give either height factors (--heights) or a fill range (--fill-range), not both"
+            "give either height factors (heights) or a fill range (fill_range_m), not both"
         )
     limit = peak_default if peak_limit_m is None else peak_limit_m
     peak_obj = kind == "dl" and method == "nsga2"
@@ -307,7 +307,7 @@ def _message(problem: DesignProblem, m: dict[str, np.ndarray], feasible: bool, m
                 f"could not meet the {lim * 100:.3g} cm peak-slosh limit: best peak reached "
                 f"{min(peak, min_peak_m) * 100:.3g} cm {where} (this design {peak * 100:.3g} cm, unshaped "
                 f"{scoped(problem.unshaped) * 100:.3g} cm); try more impulses "
-                f"(--impulses {problem.n_impulses + 2}), another seed, more generations or a looser limit"
+                f"(n_impulses={problem.n_impulses + 2}), another seed, more generations or a looser limit"
             )
     if np.any(m["spill"]):
         parts.append("the design spills (peak slosh above the freeboard) at some evaluated fill")

@@ -146,7 +146,7 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
     ... except SloshshaperError as exc:
     ...     for part in str(exc).split("; "):
     ...         print(part)
-    --sample-rate 1e9 Hz needs a 200 million-sample buffer for this 0.2 s shaper
+    sample_rate_hz=1e9 Hz needs a 200 million-sample buffer for this 0.2 s shaper
     the exporter's limit is 1e6 samples (use <= 4.99 MHz)
     """
     n = int(rounding.buffer_len)
@@ -154,7 +154,7 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
         fs = float(rounding.sample_rate_hz)
         dur = float(rounding.delay_s) if float(rounding.delay_s) > 0 else (n - 1) / fs
         raise SloshshaperError(
-            f"--sample-rate {_g(fs)} Hz needs a {_count(n)}-sample buffer for this {dur:.3g} s shaper; "
+            f"sample_rate_hz={_g(fs)} Hz needs a {_count(n)}-sample buffer for this {dur:.3g} s shaper; "
             f"the exporter's limit is {_g(MAX_BUFFER_SAMPLES)} samples "
             f"(use <= {_rate((MAX_BUFFER_SAMPLES - 1) / dur)})"
         )
@@ -297,7 +297,7 @@ def quantize_amplitudes(amplitudes: np.ndarray, frac_bits: int, *, signed: bool 
         i = int(np.argmax(a < 0.0))
         raise SloshshaperError(
             f"amplitude A[{i}] = {a[i]:.6g} is negative and the unsigned fixed-point format cannot "
-            "represent it; use --numeric double, float or int32-q30"
+            "represent it; use numeric='double', 'float' or 'int32-q30'"
         )
     one = 1 << frac_bits
     scaled = a * one
@@ -771,7 +771,7 @@ def export_st(
     fmt = _numeric(numeric)
     if fmt.st_type is None:
         raise SloshshaperError(
-            f"--numeric {fmt.name} is not available for Structured Text; use double (LREAL) or float (REAL)"
+            f"numeric={fmt.name!r} is not available for Structured Text; use double (LREAL) or float (REAL)"
         )
     pre = _check_prefix(name or default_prefix((loaded.name if loaded else "") or shaper.name))
     fb = f"FB_{pre}"

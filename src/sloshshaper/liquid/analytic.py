@@ -36,7 +36,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
 from sloshshaper.liquid.field import VelocityField
@@ -420,6 +419,8 @@ def cylinder_xi(count: int = 5) -> np.ndarray:
     """Roots ξ_1n of J1'(ξ) = 0, n = 1..count (1.8412, 5.3314, 8.5363, ...)."""
     if int(count) != count or count < 1:
         raise SloshshaperError(f"count must be a whole number >= 1, got {count!r}")
+    from scipy import special  # here, not at import: scipy.special costs ~0.2 s of start-up
+
     return special.jnp_zeros(1, int(count))
 
 
@@ -510,6 +511,8 @@ def cylinder_modes(
     m = cylinder_sloshing_masses(R, h, count, density=rho)
     xi = cylinder_xi(count)
     x = np.linspace(0.0, 2.0 * R, int(surface_nodes))
+    from scipy import special  # here, not at import (start-up time)
+
     shapes = special.j1(np.outer(xi, (R - x) / R)) / special.j1(xi)[:, None]
     m_liq = rho * np.pi * R**2 * h
     zeta = _damping(f, damping_ratio, zeta_k_s)

@@ -48,16 +48,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
 from sloshshaper.liquid.analytic import GRAVITY
 from sloshshaper.liquid.field import VelocityField
 from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes, stiffness_damping_ratios
+
+if TYPE_CHECKING:  # scipy.linalg / scipy.sparse are imported where used: ~0.2 s of start-up
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
 
 __all__ = [
     "MAX_DAMPING_RATIO", "MAX_MESH_ELEMENTS", "MAX_MESH_NX", "FEModel", "build_fe_model", "cached_fe_model",
@@ -119,6 +121,8 @@ def _q4_stiffness(dx: float, dz: float) -> np.ndarray:
 
 def _assemble(length: float, fill: float, nx: int, ny: int) -> sp.csr_matrix:
     """Sparse K on nodes ``j*(nx+1) + i`` (j = 0 bottom … ny surface), vectorized COO assembly."""
+    import scipy.sparse as sp
+
     dx, dz = length / nx, fill / ny
     i, j = np.meshgrid(np.arange(nx), np.arange(ny))
     base = (j * (nx + 1) + i).ravel()
@@ -175,6 +179,9 @@ def _condense(
     m × m blocks of the factors: K_si K_ii⁻¹ K_is = C_lᵀ (L₂₂ U₂₂)⁻¹ C_l. The band LU costs
     about ni·m² flops and needs no m right-hand sides; it wins for large meshes.
     """
+    import scipy.linalg as sla
+    import scipy.sparse.linalg as spla
+
     ni = k_ii.shape[0]
     if method not in CONDENSATIONS:
         raise SloshshaperError(f"condensation must be one of {', '.join(CONDENSATIONS)}, got {method!r}")
@@ -446,6 +453,8 @@ def build_fe_model(
     b_c = f_s - k_is.T @ y_i
     m_imp = (B / rho) * float(f_i @ y_i)
     M = _surface_mass(nx, dx, g, lumped)
+    import scipy.linalg as sla
+
     w2, vecs = sla.eigh(k_c, M)
     if abs(w2[0]) > 1e-8 * abs(w2[1]):
         raise SloshshaperError(f"the condensed FE system lost its zero (volume) mode: ω0² = {w2[0]:.3g}")

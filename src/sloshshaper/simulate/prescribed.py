@@ -33,7 +33,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.linalg import expm
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 from sloshshaper.liquid.modes import SloshModes
@@ -55,6 +54,8 @@ def _foh_blocks(omega: float, zeta: float, drive_pos: float, drive_vel: float, h
     m[1, 2] = drive_pos
     m[1, 3] = drive_vel
     m[2, 3] = 1.0
+    from scipy.linalg import expm  # here, not at import (start-up time)
+
     return expm(m * h)
 
 

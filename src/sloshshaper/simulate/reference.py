@@ -13,7 +13,6 @@ Used to validate the engine and as the per-move baseline of ``bench/simulate.py`
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.liquid.modes import SloshModes
@@ -162,6 +161,8 @@ def simulate_reference(
         else:
             state["sat"] = sat_state(t, y)
         return y
+
+    from scipy.integrate import solve_ivp  # here, not at import: scipy.integrate costs start-up time
 
     t_grid = np.arange(nsteps + 1) * h
     y = np.zeros(2 + 2 * n)
