@@ -25,7 +25,7 @@ from typing import Any, NamedTuple, NoReturn
 from sloshshaper import __version__
 from sloshshaper._errors import SloshshaperError
 
-__all__ = ["COMMANDS", "build_parser", "console_main", "main", "print_json"]
+__all__ = ["COMMANDS", "Command", "build_parser", "console_main", "main", "print_json"]
 
 
 class Command(NamedTuple):
