@@ -54,7 +54,7 @@ def export_st(
     fmt = numeric_format(numeric)
     if fmt.st_type is None:
         raise SloshshaperError(
-            f"--numeric {fmt.name} is not available for Structured Text; use double (LREAL) or float (REAL)"
+            f"numeric={fmt.name!r} is not available for Structured Text; use double (LREAL) or float (REAL)"
         )
     pre = check_prefix(name or default_prefix((loaded.name if loaded else "") or shaper.name))
     fb = f"FB_{pre}"

@@ -4,7 +4,7 @@ Modules: ``shaper`` (value object), ``design_mode`` (accepted design frequency a
 ``families`` (closed forms + registry with the project's colour table), ``solved`` (EI
 and UM-ZV, solved numerically), ``residual`` (eq. 1-5
 and what follows), ``specified`` (specified insensitivity), ``overview`` (what the shaper
-figures draw), ``streaming`` / ``profiles`` / ``profile_types`` (deployment), ``_cli``.
+figures draw), ``streaming`` / ``profiles`` / ``profile_types`` (deployment).
 
 Public surface (see each module's ``__all__``):
 

@@ -15,7 +15,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.liquid.modes import SloshModes
@@ -153,6 +152,8 @@ def _integrate(
     model: _HybridModel, t_f: float, h: float, rtol: float, atol: float, method: str
 ) -> tuple[list[tuple[float, float, object, bool]], int]:
     """Integrate from rest to ``t_f`` piece by piece; (pieces (t0, t1, dense, stuck), events)."""
+    from scipy.integrate import solve_ivp  # here, not at import: scipy.integrate costs start-up time
+
     y = np.zeros(2 + 2 * model.n)
     pieces: list[tuple[float, float, object, bool]] = []
     t = 0.0

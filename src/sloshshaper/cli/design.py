@@ -16,15 +16,17 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper._cliargs import (
+from sloshshaper._errors import check_in_range, check_positive
+from sloshshaper.cli._args import (
     add_rig_arguments,
+    flag_words,
+    in_flags,
     parse_float,
     parse_floats,
     parse_int,
     parse_range,
     rig_from_args,
 )
-from sloshshaper._errors import check_in_range, check_positive
 from sloshshaper.design.output import check_out_dir, write_outputs
 
 __all__ = ["add_parser", "run"]
@@ -121,7 +123,23 @@ def _problem_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return kw
 
 
+#: library terms of the design errors and messages, as the flags of this command
+FLAG_WORDS = {
+    "the 'ga' or 'de' method": "--method ga or de",
+    "allow_negative=True": "--negative",
+    "n_impulses=": "--impulses",
+    "(heights)": "(--heights)",
+    "(fill_range_m)": "(--fill-range)",
+}
+
+
 def run(args: argparse.Namespace) -> int:
+    """Entry point of ``sloshshaper design``; library errors name the flags (:data:`FLAG_WORDS`)."""
+    with flag_words(FLAG_WORDS):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from sloshshaper.cli import print_json
     from sloshshaper.design.run import design
 
@@ -148,12 +166,12 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(result.to_dict())
     else:
-        print(result.summary())
+        print(in_flags(result.summary(), FLAG_WORDS))
         if args.out is not None:
             print(f"  wrote {args.out}/ (shaper.json, result.json, history.csv, figures)")
     if not result.feasible:
         import sys
 
-        print(f"sloshshaper design: warning: {result.message}", file=sys.stderr)
+        print(f"sloshshaper design: warning: {in_flags(result.message, FLAG_WORDS)}", file=sys.stderr)
         return 1
     return 0
