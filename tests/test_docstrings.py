@@ -1,7 +1,8 @@
 """numpydoc sections on the public API (issue 12, Build 6; python-control's ``docstrings_test.py``).
 
-Every function and class in ``sloshshaper.__all__``, and every public method of those classes,
-has a docstring that numpydoc's ``docscrape`` parses, with
+Every function and class in ``sloshshaper.__all__`` and in the ``__all__`` of every public
+subpackage (``sloshshaper.shapers``, ``.liquid``, … — the surface each package declares), and every
+public method of those classes, has a docstring that numpydoc's ``docscrape`` parses, with
 
 - a ``Parameters`` (or ``Other Parameters``) entry for every parameter of the signature (not
   ``self``/``cls``; ``*args``/``**kwargs`` by their name; ``a, b : float`` documents both); for
@@ -17,6 +18,7 @@ findings grouped by source file.
 from __future__ import annotations
 
 import ast
+import importlib
 import inspect
 import textwrap
 import warnings
@@ -222,7 +224,25 @@ def findings(namespace: object = sloshshaper) -> list[Finding]:
     return sorted(out, key=lambda f: (f.source, f.lineno, f.qualname))
 
 
-PUBLIC = sorted({qualname: (obj, is_method) for qualname, obj, is_method in public_objects()}.items())
+#: the public subpackages whose ``__all__`` is checked beside ``sloshshaper.__all__``
+SUBPACKAGES = ("shapers", "liquid", "rig", "simulate", "design", "analysis", "io", "report", "plotting")
+
+
+def _public_everywhere() -> dict[str, tuple[object, bool]]:
+    """Every public object once (the first name it is exported under), top level first."""
+    out: dict[str, tuple[object, bool]] = {}
+    seen: set[int] = set()
+    spaces = [("", sloshshaper)]
+    spaces += [(f"{p}.", importlib.import_module(f"sloshshaper.{p}")) for p in SUBPACKAGES]
+    for prefix, namespace in spaces:
+        for qualname, obj, is_method in public_objects(namespace):
+            if id(obj) not in seen:
+                seen.add(id(obj))
+                out[prefix + qualname] = (obj, is_method)
+    return out
+
+
+PUBLIC = sorted(_public_everywhere().items())
 
 
 @pytest.mark.parametrize(("qualname", "entry"), PUBLIC, ids=[q for q, _ in PUBLIC])

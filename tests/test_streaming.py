@@ -5,7 +5,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import sloshshaper.shapers.streaming as streaming_mod
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.shapers.shaper import Shaper
 from sloshshaper.shapers.streaming import StreamingShaper, round_to_grid
