@@ -246,6 +246,51 @@ def test_no_private_names_imported_across_modules():
     _fail_listing("private name(s) imported from another module", private_import_report(SRC))
 
 
+#: The packages in the order data flows (README "Architecture"): a package imports only packages
+#: before it in this list, plus ``plotting`` (which results' ``.plot()`` reach lazily, and which
+#: itself reads only the shapers' style table) and the private helpers (``_errors``, ``_files``, …).
+LAYERS = ("liquid", "shapers", "rig", "io", "simulate", "analysis", "design", "report", "cli")
+
+
+def _package_of(module: str) -> str:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def layer_report(src: Path) -> list[str]:
+    """Imports from a package to one at or after it in LAYERS (shapers/liquid: none)."""
+    rank = {name: i for i, name in enumerate(LAYERS)}
+    out = []
+    for imp in all_imports(src):
+        a, b = _package_of(imp.source), _package_of(imp.target)
+        if a == b or b == "plotting" or b.startswith("_") or b in ("", "__main__"):
+            continue
+        if a == "plotting":
+            bad = b != "shapers"
+        elif a in rank and b in rank:
+            bad = rank[b] >= rank[a]
+        else:
+            bad = False
+        if bad:
+            out.append(f"{imp.source} imports {imp.target}")
+    return sorted(set(out))
+
+
+def test_packages_import_only_the_layers_before_them():
+    _fail_listing("import(s) against the data flow of README 'Architecture'", layer_report(SRC))
+
+
+def test_layer_check_sees_a_back_edge(tmp_path):
+    pkg = tmp_path / PACKAGE
+    for sub in ("rig", "simulate"):
+        (pkg / sub).mkdir(parents=True)
+        (pkg / sub / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("")
+    (pkg / "rig" / "r.py").write_text("def f():\n    from sloshshaper.simulate import s\n")
+    (pkg / "simulate" / "s.py").write_text("from sloshshaper.rig import r\n")
+    assert layer_report(tmp_path) == ["sloshshaper.rig.r imports sloshshaper.simulate.s"]
+
+
 # --------------------------------------------------------------------------- sizes
 
 
