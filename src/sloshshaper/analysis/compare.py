@@ -242,6 +242,7 @@ def model_on_run(
     liquid with the measured cart trace.
     """
     from sloshshaper.simulate import choose_step, simulate, simulate_prescribed, simulate_voltage
+    from sloshshaper.simulate.grid import MAX_STEPS
 
     rig = setup.rig
     m = rig.modes() if modes is None else modes
@@ -250,6 +251,11 @@ def model_on_run(
     if t_end <= 2 * h:
         raise SloshshaperError(f"{run.source or 'run'}: ends at {t_end:.3g} s, before the move has started")
     n = math.ceil(t_end / h - 1e-9)
+    if n > MAX_STEPS:  # before the grid below is allocated
+        raise SloshshaperError(
+            f"{run.source or 'run'}: ends at {t_end:.6g} s, {n} model steps of {h:g} s, above the "
+            f"simulator's limit of {MAX_STEPS} steps; shorten the run"
+        )
     duration = n * h
     grid = np.arange(n + 1) * h
     if mode == "prescribed":

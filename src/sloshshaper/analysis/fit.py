@@ -93,6 +93,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_PARAMS",
+    "MAX_NFEV",
     "PARAMETERS",
     "Estimate",
     "FitResult",
@@ -148,6 +149,10 @@ DEFAULT_PARAMS = ("t1", "t2", "mu", "static", "damping", "freq_scale")
 
 #: Relative forward-difference step of the Jacobian (on parameters scaled to ~1).
 DIFF_STEP = 1e-3
+#: Largest ``max_nfev``: each residual evaluation simulates every run (~10 ms for a 6 s
+#: run on a 1 ms grid), each Jacobian P more, so 2 000 evaluations of 6 parameters are
+#: ~2–3 minutes per run on two cores; 10× the default 200 and above scipy's own 100·P.
+MAX_NFEV = 2_000
 
 
 def parse_params(text: str | Sequence[str]) -> tuple[str, ...]:
@@ -304,8 +309,8 @@ def fit(
     start : dict, optional
         Start values overriding the rig's (physical units; ``static`` is μ_s).
     max_nfev : int
-        Budget of residual evaluations (each simulates every run once; the
-        forward-difference Jacobians, P evaluations each, come on top).
+        Budget of residual evaluations, in [1, :data:`MAX_NFEV`] (each simulates every run
+        once; the forward-difference Jacobians, P evaluations each, come on top).
     channels : {"both", "x"}
         ``"x"``: fit the cart position only (what :func:`fit_motor` uses).
 
@@ -341,6 +346,12 @@ def fit(
     if channels not in ("both", "x"):
         raise SloshshaperError(f"channels must be 'both' or 'x', got {channels!r}")
     wx, wl = (check_positive("weights[0]", weights[0]), check_positive("weights[1]", weights[1]))
+    whole = isinstance(max_nfev, int | np.integer) and not isinstance(max_nfev, bool)
+    if not whole or not 1 <= max_nfev <= MAX_NFEV:
+        raise SloshshaperError(
+            f"max_nfev (--max-nfev) must be a whole number in [1, {MAX_NFEV}] (each evaluation simulates "
+            f"every run), got {max_nfev!r}"
+        )
     data = _prepare(rig, runs)
     liquid_runs = [d for d in data if d.setup.has_liquid]
     for nm in ("damping", "freq_scale"):

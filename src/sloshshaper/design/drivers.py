@@ -25,19 +25,18 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sloshshaper._errors import SloshshaperError
 from sloshshaper.design._recorder import Recorder, progress_bar
+from sloshshaper.design.limits import MAX_POLISH_ITERATIONS, SearchPlan, check_count
 from sloshshaper.design.problem import DesignProblem
 
 __all__ = ["ParetoFront", "polish", "run_de", "run_ga", "run_nsga2"]
 
 
-def _check_sizes(pop_size: int, generations: int) -> tuple[int, int]:
-    if int(pop_size) != pop_size or pop_size < 4:
-        raise SloshshaperError(f"population size must be a whole number >= 4, got {pop_size!r}")
-    if int(generations) != generations or generations < 1:
-        raise SloshshaperError(f"generations must be a whole number >= 1, got {generations!r}")
-    return int(pop_size), int(generations)
+def _check_sizes(problem: DesignProblem, method: str, pop_size: int, generations: int) -> tuple[int, int]:
+    """Population and generations within :mod:`.limits`, and the whole run within its budget."""
+    plan = SearchPlan(method, pop_size, generations)
+    plan.check(problem.n_heights, problem.n_var, float(problem.duration_s))
+    return plan.pop_size, plan.generations
 
 
 def _pymoo_problem(problem: DesignProblem, recorder: Recorder, multi: bool):
@@ -89,7 +88,7 @@ def run_ga(
     """Real-coded GA (thesis appendix B sizes); returns the best design vector found."""
     from pymoo.algorithms.soo.nonconvex.ga import GA
 
-    pop_size, generations = _check_sizes(pop_size, generations)
+    pop_size, generations = _check_sizes(problem, "ga", pop_size, generations)
     wrapped = _pymoo_problem(problem, recorder, multi=False)
     _run_pymoo(GA(pop_size=pop_size, eliminate_duplicates=True), wrapped, generations, seed, progress, "GA")
     assert recorder.best_x is not None
@@ -108,7 +107,7 @@ def run_de(
     """scipy differential evolution, vectorized: one call per generation of ≈ ``pop_size``."""
     from scipy.optimize import differential_evolution
 
-    pop_size, generations = _check_sizes(pop_size, generations)
+    pop_size, generations = _check_sizes(problem, "de", pop_size, generations)
     n = problem.n_var
 
     def func(x: np.ndarray) -> np.ndarray:  # x: (n_var, S)
@@ -151,6 +150,7 @@ def polish(
     Amplitude/Kp steps start at 1/10 of their range and stop below 1e-3 of it; time
     steps start at 1/10 of the range and stop at the controller grid.
     """
+    max_iter = check_count("polish iterations", max_iter, 1, MAX_POLISH_ITERATIONS, "one batched call each")
     lo, hi = problem.lower, problem.upper
     names, kinds = problem.variable_names, problem.variable_kinds
     dt = problem.time_resolution_s
@@ -278,7 +278,7 @@ def run_nsga2(
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
-    pop_size, generations = _check_sizes(pop_size, generations)
+    pop_size, generations = _check_sizes(problem, "nsga2", pop_size, generations)
     recorder.keep_archive = True
     wrapped = _pymoo_problem(problem, recorder, multi=True)
     _run_pymoo(NSGA2(pop_size=pop_size), wrapped, generations, seed, progress, "NSGA-II")

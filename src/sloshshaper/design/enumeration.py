@@ -17,16 +17,19 @@ import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper.design._recorder import Recorder
+from sloshshaper.design.limits import SearchPlan
 from sloshshaper.design.problem import DesignProblem
 
-__all__ = ["THESIS_ZV_STEPS", "EnumerationSurface", "grid_axes", "run_grid"]
+__all__ = ["MAX_GRID_POINTS", "THESIS_ZV_STEPS", "EnumerationSurface", "grid_axes", "run_grid"]
 
 #: Thesis §4.3 steps: 0.015 in A_1, 0.01 s in t_2.
 THESIS_ZV_STEPS: tuple[float, float] = (0.015, 0.01)
-#: Refuse grids larger than this (use the GA instead).
+#: Refuse grids larger than this (use the GA instead): 500 000 points of one fill are
+#: half the :data:`~sloshshaper.design.limits.MAX_DESIGN_MOVES` budget, and the thesis's
+#: own grid has 3 570 (§4.3). The count is computed from the steps before any axis exists.
 MAX_GRID_POINTS = 500_000
-#: Simulate at most this many candidates per plant call.
-_CHUNK = 50_000
+#: Simulate at most this many moves (grid points × fills) per plant call.
+_CHUNK_MOVES = 50_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,39 +90,57 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
         steps = tuple(default[k] for k in kinds)
     if len(steps) != len(names):
         raise SloshshaperError(f"grid steps must have {len(names)} values {names}, got {len(steps)}")
-    axes = []
+    # every axis is (start, count, stride): sized and checked before any array exists
+    specs = []
     for name, kind, step, lo, hi in zip(names, kinds, steps, problem.lower, problem.upper, strict=True):
         s = check_positive(f"grid step of {name}", step)
         if kind == "time" and problem.time_resolution_s:
             dt = problem.time_resolution_s
             k0, k1 = math.ceil(lo / dt - 1e-9), math.floor(hi / dt + 1e-9)
             stride = max(1, round(s / dt))
-            vals = np.arange(k0, k1 + 1, stride) * dt
+            specs.append((k0, len(range(k0, k1 + 1, stride)), stride, dt))
         else:
-            vals = lo + s * np.arange(math.floor((hi - lo) / s + 1e-9) + 1)
-        axes.append(np.round(vals, 12))
-    total = math.prod(a.size for a in axes)
+            count = (hi - lo) / s + 1e-9
+            specs.append((lo, math.floor(count) + 1 if math.isfinite(count) else math.inf, s, None))
+    total = math.prod(float(spec[1]) for spec in specs)
     if total > MAX_GRID_POINTS:
+        sizes = " × ".join(f"{float(spec[1]):g}" for spec in specs)
         raise SloshshaperError(
-            f"the grid over {', '.join(names)} has {total} points (limit {MAX_GRID_POINTS}); "
-            "enumeration is for the 2-variable ZV problem — use --method ga or de"
+            f"the grid over {', '.join(names)} has {sizes} = {total:g} points (limit {MAX_GRID_POINTS}); "
+            "use coarser grid steps, or --method ga or de (enumeration is for the 2-variable ZV problem)"
         )
+    axes = []
+    for start, count, stride, dt in specs:
+        if dt is not None:
+            vals = np.arange(start, start + count * stride, stride) * dt
+        else:
+            vals = start + stride * np.arange(count)
+        axes.append(np.round(vals, 12))
     return axes
 
 
 def run_grid(
-    problem: DesignProblem, recorder: Recorder, steps: tuple[float, ...] | None = None
+    problem: DesignProblem, recorder: Recorder, steps: tuple[float, ...] | None = None,
+    *, plan: SearchPlan | None = None,
 ) -> tuple[np.ndarray, EnumerationSurface | None]:
-    """Evaluate every grid point; return the best x and (for 2 variables) the surface."""
+    """Evaluate every grid point; return the best x and (for 2 variables) the surface.
+
+    The grid's moves (and those of ``plan``'s polish and robustness sweep) are checked
+    against the budget of :mod:`.limits` before the first one.
+    """
     axes = grid_axes(problem, steps)
+    points = math.prod(a.size for a in axes)
+    plan = SearchPlan("grid") if plan is None else plan
+    plan.check(problem.n_heights, problem.n_var, float(problem.duration_s), points)
     mesh = np.meshgrid(*axes, indexing="ij")
     X = np.column_stack([m.ravel() for m in mesh])
     J = np.empty(X.shape[0])
     R = np.empty(X.shape[0])
-    for s in range(0, X.shape[0], _CHUNK):
-        ev = recorder.evaluate(X[s : s + _CHUNK])
-        J[s : s + _CHUNK] = ev.objective
-        R[s : s + _CHUNK] = ev.metrics["residual_slosh_m"][:, 0]
+    chunk = max(1, _CHUNK_MOVES // problem.n_heights)
+    for s in range(0, X.shape[0], chunk):
+        ev = recorder.evaluate(X[s : s + chunk])
+        J[s : s + chunk] = ev.objective
+        R[s : s + chunk] = ev.metrics["residual_slosh_m"][:, 0]
     i = int(np.argmin(J))
     surface = None
     if problem.variable_kinds == ("amplitude", "time"):

@@ -43,13 +43,14 @@ constraints ``g ≤ 0`` (:meth:`Objective.multi`).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Sequence, Sized
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
+from sloshshaper.design.limits import MAX_FILLS, check_count
 
 __all__ = [
     "BAND_WEIGHTS",
@@ -131,6 +132,12 @@ class Objective:
             raise SloshshaperError(f"peak scope must be 'design' or 'all', got {self.peak_scope!r}")
         if self.mode not in _MODES:
             raise SloshshaperError(f"objective mode must be one of {', '.join(_MODES)}, got {self.mode!r}")
+        for name, values in (("height factors", self.height_factors), ("weights", self.weights)):
+            if isinstance(values, Sized) and len(values) > MAX_FILLS + 1:
+                raise SloshshaperError(
+                    f"{len(values)} {name} exceed the limit of {MAX_FILLS} fills (+1 weight for the "
+                    "settling time): every fill multiplies each generation's moves"
+                )
         w = _floats("weights", self.weights)
         c = _floats("height factors", self.height_factors)
         if any(x <= 0.0 for x in c) or not c:
@@ -168,13 +175,15 @@ class Objective:
             object.__setattr__(self, "fill_range_m", (lo, hi))
         elif self.fill_range_m is not None:
             raise SloshshaperError("a fill range needs objective mode 'band'")
-        if int(self.band_points) != self.band_points or self.band_points < 2:
-            raise SloshshaperError(f"band points must be a whole number >= 2, got {self.band_points!r}")
+        band_points = check_count(
+            "band points (--band-points)", self.band_points, 2, MAX_FILLS,
+            "every fill multiplies each generation's moves and needs its own liquid modes",
+        )
         if self.peak_limit_m is not None:
             object.__setattr__(self, "peak_limit_m", check_positive("peak limit", self.peak_limit_m, "m"))
         object.__setattr__(self, "weights", w)
         object.__setattr__(self, "height_factors", c)
-        object.__setattr__(self, "band_points", int(self.band_points))
+        object.__setattr__(self, "band_points", band_points)
         object.__setattr__(self, "peak_objective", bool(self.peak_objective))
 
     # ----------------------------------------------------------- constructors

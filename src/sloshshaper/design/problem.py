@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
+from sloshshaper.design.limits import MAX_IMPULSES, check_count
 from sloshshaper.design.objectives import Objective
 from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
 
@@ -220,10 +221,9 @@ class DesignProblem:
     def __post_init__(self) -> None:
         plant = as_plant(self.rig)
         object.__setattr__(self, "plant", plant)
-        n = self.n_impulses
-        if int(n) != n or n < 2:
-            raise SloshshaperError(f"number of impulses must be a whole number >= 2, got {n!r}")
-        object.__setattr__(self, "n_impulses", int(n))
+        n = check_count("number of impulses (--impulses)", self.n_impulses, 2, MAX_IMPULSES,
+                        "the polish's pairwise amplitude exchanges grow as n²")
+        object.__setattr__(self, "n_impulses", n)
         object.__setattr__(self, "allow_negative", bool(self.allow_negative))
         fill = plant.nominal_fill_m if self.fill_m is None else self.fill_m
         lo_tank, hi_tank = plant.fill_limits_m

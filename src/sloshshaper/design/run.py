@@ -26,14 +26,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sloshshaper._errors import SloshshaperError
+from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
 from sloshshaper.design._recorder import Recorder
 from sloshshaper.design.drivers import polish as polish_fn
 from sloshshaper.design.drivers import run_de, run_ga, run_nsga2
 from sloshshaper.design.enumeration import run_grid
+from sloshshaper.design.limits import MAX_IMPULSES, SearchPlan, check_count
 from sloshshaper.design.objectives import BAND_WEIGHTS, DL_WEIGHTS, HEIGHT_FACTORS, ZVD_WEIGHTS, Objective
-from sloshshaper.design.plants import METRIC_KEYS, Plant
-from sloshshaper.design.problem import DesignProblem, Evaluation
+from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
+from sloshshaper.design.problem import MAX_DURATION_S, DesignProblem, Evaluation
 from sloshshaper.design.result import DesignResult
 
 if TYPE_CHECKING:
@@ -76,12 +77,15 @@ def build_problem(
     kp_bounds: tuple[float, float] | None = None,
     duration_s: float = 6.0,
     time_resolution_s: float | None = None,
+    plan: SearchPlan | None = None,
 ) -> DesignProblem:
     """The :class:`DesignProblem` of a family with the thesis defaults (see the module table).
 
     ``heights`` are factors ``c_i`` of the design fill (eq. 4-4); ``fill_range_m`` is an
     absolute band ``(lo, hi)`` in m; they exclude each other. ``peak_scope`` says where the
-    peak limit applies: ``"design"`` fill (default) or ``"all"`` evaluated fills.
+    peak limit applies: ``"design"`` fill (default) or ``"all"`` evaluated fills. A
+    ``plan`` is checked against the move budget (:mod:`.limits`) before the problem
+    simulates its unshaped reference.
     """
     if kind not in KINDS:
         raise SloshshaperError(f"shaper kind must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -136,6 +140,8 @@ def build_problem(
             peak_objective=peak_obj,
             peak_scope=peak_scope,
         )
+    if plan is not None:
+        _check_plan(plan, model, obj, n, fill_m, kp_bounds, duration_s)
     return DesignProblem(
         model,
         fill_m=fill_m,
@@ -148,6 +154,19 @@ def build_problem(
         duration_s=duration_s,
         time_resolution_s=time_resolution_s,
     )
+
+
+def _check_plan(
+    plan: SearchPlan, model: Rig | Plant, obj: Objective, n: int, fill_m: float | None,
+    kp_bounds: tuple[float, float] | None, duration_s: float,
+) -> None:
+    """The plan's moves within budget, counted from the objective's fills before any move."""
+    n = check_count("number of impulses (--impulses)", n, 2, MAX_IMPULSES,
+                    "the polish's pairwise amplitude exchanges grow as n²")
+    duration = check_in_range("duration", duration_s, 0.0, MAX_DURATION_S, lo_open=True, unit="s")
+    fill = as_plant(model).nominal_fill_m if fill_m is None else check_finite("design fill", fill_m)
+    n_var = 2 * (n - 1) + (kp_bounds is not None)
+    plan.check(int(obj.heights(fill).size), n_var, duration)
 
 
 def _robustness_heights(problem: DesignProblem, points: int) -> np.ndarray:
@@ -221,18 +240,24 @@ def design(
     ([0.5, 0.5], [0.0, 0.194])
     """
     t0 = time.perf_counter()
-    if problem is None:
-        problem = build_problem(model, kind, method=method, **problem_kw)
-    elif problem_kw:
-        raise SloshshaperError(
-            f"give either a problem or problem options, not both ({', '.join(problem_kw)})"
-        )
+    if kind not in KINDS:
+        raise SloshshaperError(f"shaper kind must be one of {', '.join(KINDS)}, got {kind!r}")
     method = KINDS[kind][3] if method is None else method
     if method not in METHODS:
         raise SloshshaperError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     gens = generations if generations is not None else (30 if method == "nsga2" else 20)
+    # every size within its limit, and the whole run within the move budget, before any move
+    plan = SearchPlan(method, pop_size, gens, polish, robustness_points)
+    if problem is None:
+        problem = build_problem(model, kind, method=method, plan=plan, **problem_kw)
+    elif problem_kw:
+        raise SloshshaperError(
+            f"give either a problem or problem options, not both ({', '.join(problem_kw)})"
+        )
+    elif method != "grid":
+        plan.check(problem.n_heights, problem.n_var, float(problem.duration_s))
     rec = Recorder(problem)
-    x, surface, pareto = _search(problem, rec, method, seed, pop_size, gens, grid_steps, progress)
+    x, surface, pareto = _search(problem, rec, method, seed, plan, grid_steps, progress)
     if polish:
         x = polish_fn(problem, rec, x, progress=progress)
     final = rec.evaluate(x[None, :], record=False)
@@ -253,16 +278,15 @@ def _search(
     rec: Recorder,
     method: str,
     seed: int,
-    pop_size: int,
-    generations: int,
+    plan: SearchPlan,
     grid_steps: tuple[float, ...] | None,
     progress: bool | None,
 ) -> tuple[np.ndarray, EnumerationSurface | None, ParetoFront | None]:
     """Run the optimizer ``method``: (best design vector, surface of the grid, NSGA-II front)."""
     if method == "grid":
-        x, surface = run_grid(problem, rec, grid_steps)
+        x, surface = run_grid(problem, rec, grid_steps, plan=plan)
         return x, surface, None
-    kw = dict(pop_size=pop_size, generations=generations, seed=seed, progress=progress)
+    kw = dict(pop_size=plan.pop_size, generations=plan.generations, seed=seed, progress=progress)
     if method == "ga":
         return run_ga(problem, rec, **kw), None, None
     if method == "de":

@@ -25,10 +25,21 @@ from sloshshaper.io.run_columns import (
     parse_impulses,
     parse_units,
 )
-from sloshshaper.io.run_types import UNIFORM_RTOL, Calibration, Run, resample_run
+from sloshshaper.io.run_types import (
+    MAX_GAP_RATIO,
+    MAX_RUN_SAMPLES,
+    UNIFORM_RTOL,
+    Calibration,
+    Run,
+    resample_run,
+)
 from sloshshaper.shapers.shaper import Shaper
 
-__all__ = ["read_run"]
+__all__ = ["MAX_RUN_FILE_BYTES", "read_run"]
+
+#: Largest run file read, bytes: :data:`~sloshshaper.io.run_types.MAX_RUN_SAMPLES` rows of
+#: up to 256 characters (a row of six columns is ~100); checked before the file is read.
+MAX_RUN_FILE_BYTES = 256 * MAX_RUN_SAMPLES
 
 
 def _detect_separator(header: str, lineno: int) -> str:
@@ -98,6 +109,15 @@ def read_run(
     (0.00454, -0.000261)
     """
     p = Path(path)
+    try:
+        size = p.stat().st_size if p.is_file() else 0
+    except OSError:
+        size = 0  # read_text below reports the real problem
+    if size > MAX_RUN_FILE_BYTES:
+        raise SloshshaperError(
+            f"{p}: {size} bytes, above the limit of {MAX_RUN_FILE_BYTES} for a run file "
+            f"({MAX_RUN_SAMPLES} rows of up to 256 characters)"
+        )
     try:
         text = p.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
@@ -260,6 +280,13 @@ def _calibration(meta: Mapping[str, str], calibration: Calibration | None) -> Ca
 def _read_rows(lines: list[str], hdr: _Header) -> tuple[np.ndarray, bool]:
     """The data rows below the header as an (n, columns) array, and whether commas were decimal."""
     ncol, sep, names = len(hdr.cols), hdr.sep, hdr.names
+    if len(lines) - hdr.lineno > MAX_RUN_SAMPLES:
+        n_rows = sum(1 for line in lines[hdr.lineno :] if line.strip())
+        if n_rows > MAX_RUN_SAMPLES:
+            raise SloshshaperError(
+                f"{n_rows} data rows below the header (line {hdr.lineno}), above the limit of "
+                f"{MAX_RUN_SAMPLES} samples per run; split the recording"
+            )
     decimal_comma = False
     rows: list[list[float]] = []
     blank_at: int | None = None
@@ -332,16 +359,36 @@ def _to_si(
         else:
             chans[FIELD_OF[q]] = col
     assert t is not None
-    steps = np.diff(t)
-    if np.any(steps <= 0):
-        lineno = np.arange(data.shape[0]) + hdr.lineno + 1  # blank lines only trail (checked)
-        k = int(np.argmax(steps <= 0))
-        ct = hdr.seen["t"]
-        raise SloshshaperError(
-            f"line {lineno[k + 1]}, column {ct} {hdr.names[ct - 1]!r}: time must increase, "
-            f"got {t[k + 1]:.9g} s after {t[k]:.9g} s"
-        )
+    _check_time(t, hdr)
     return t, chans
+
+
+def _check_time(t: np.ndarray, hdr: _Header) -> None:
+    """Time strictly increasing, no step over :data:`MAX_GAP_RATIO` × the median, and a
+    uniform grid of at most :data:`MAX_RUN_SAMPLES` samples; errors name the line and value."""
+    steps = np.diff(t)
+    ct = hdr.seen["t"]
+    where = f"column {ct} {hdr.names[ct - 1]!r}"
+    # data rows are consecutive lines (blank lines only trail, checked): row k is line hdr.lineno + 1 + k
+    if np.any(steps <= 0):
+        k = int(np.argmax(steps <= 0))
+        raise SloshshaperError(
+            f"line {hdr.lineno + 2 + k}, {where}: time must increase, got {t[k + 1]:.9g} s after {t[k]:.9g} s"
+        )
+    med = float(np.median(steps))
+    k = int(np.argmax(steps))
+    if steps[k] > MAX_GAP_RATIO * med:
+        raise SloshshaperError(
+            f"line {hdr.lineno + 2 + k}, {where}: time jumps from {t[k]:.9g} s to {t[k + 1]:.9g} s, "
+            f"{steps[k] / med:.3g} × the median step {med:.6g} s (at most {MAX_GAP_RATIO:g} × is "
+            "resampled); a corrupt timestamp or lost data"
+        )
+    count = float(t[-1] - t[0]) / med
+    if not count < MAX_RUN_SAMPLES:
+        raise SloshshaperError(
+            f"line {hdr.lineno + t.size}, {where}: the run spans {t[0]:.9g} to {t[-1]:.9g} s, "
+            f"{count:.6g} steps of the median {med:.6g} s, above the limit of {MAX_RUN_SAMPLES} samples"
+        )
 
 
 def _meta_float(meta: Mapping[str, str], key: str, arg: float | None) -> float | None:

@@ -19,6 +19,8 @@ from sloshshaper.shapers.shaper import Shaper
 __all__ = [
     "CART_CM_PER_COUNT",
     "LEVEL_CM_PER_COUNT",
+    "MAX_GAP_RATIO",
+    "MAX_RUN_SAMPLES",
     "UNIFORM_RTOL",
     "Calibration",
     "Run",
@@ -34,6 +36,16 @@ LEVEL_CM_PER_COUNT = 0.0087
 
 #: Relative spread of the time steps (vs the median step) above which a run is resampled.
 UNIFORM_RTOL = 1e-3
+#: Most samples of a run, as read or resampled (a resource limit, checked before the grid
+#: is allocated). It is the simulator's step limit (``sloshshaper.simulate.grid.MAX_STEPS``),
+#: so that ``compare`` and ``fit`` can simulate any run on its own grid: 2 000 000 samples
+#: are 33 minutes at 1 kHz, ~16 MB per channel. One corrupt timestamp (1e6 s at the end of
+#: a 6 s run at 1 kHz) asked for 10⁹ samples, 7.45 GiB, before this limit.
+MAX_RUN_SAMPLES = 2_000_000
+#: Largest time step, as a multiple of the median step, that resampling bridges. A longer
+#: step is a corrupt timestamp or lost data: linear interpolation across more than 100
+#: samples would invent a straight line where the slosh was never recorded.
+MAX_GAP_RATIO = 100.0
 
 
 @dataclass(frozen=True)
@@ -281,8 +293,21 @@ def resample_run(t: np.ndarray, channels: dict[str, np.ndarray], dt: float, base
     -------
     Run
         With a note saying how it was resampled.
+
+    Raises
+    ------
+    SloshshaperError
+        When the grid would hold more than :data:`MAX_RUN_SAMPLES` samples (checked
+        before it is allocated).
     """
-    n = math.floor((t[-1] - t[0]) / dt * (1 + 1e-12)) + 1
+    span = float(t[-1] - t[0])
+    count = span / dt * (1 + 1e-12)
+    if not count < MAX_RUN_SAMPLES:  # also inf / nan
+        raise SloshshaperError(
+            f"resampling {span:.6g} s of run onto a {dt:.6g} s grid needs {count:.6g} samples, above the "
+            f"limit of {MAX_RUN_SAMPLES} (a corrupt timestamp, or a step too fine for the run's length?)"
+        )
+    n = math.floor(count) + 1
     grid = t[0] + dt * np.arange(n)
     data = {k: np.interp(grid, t, v) for k, v in channels.items()}
     note = (
