@@ -546,10 +546,12 @@ def test_json_flag_prints_one_object(tmp_path, capsys):
 def test_a_failing_shared_design_fails_its_sections_plainly_and_shows_no_numbers(monkeypatch, tmp_path):
     """A shared design that raises marks the sections that need it failed (message, no numbers);
     a section that does not need it is computed, and a design nobody requested is not run."""
-    import sloshshaper.design as design_mod
+    import importlib
+
     from sloshshaper.report import ReportSettings, build_report
     from sloshshaper.rig import preset
 
+    design_mod = importlib.import_module("sloshshaper.design")
     calls = []
 
     def broken_design(*_a, **_k):

@@ -7,6 +7,8 @@ import io
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+from sloshshaper._repr import short_repr
+
 if TYPE_CHECKING:
     from sloshshaper.analysis.robustness import RobustnessCurve
     from sloshshaper.design.drivers import ParetoFront
@@ -27,7 +29,7 @@ def _robustness_columns(r: RobustnessCurve) -> dict[str, list[float]]:
     }
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class DesignResult:
     """A designed shaper, its objective broken into terms, and the reference it beat.
 
@@ -97,6 +99,19 @@ class DesignResult:
     robustness: RobustnessCurve | None = None
     plant: str = ""
     extras: dict[str, Any] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            kind=self.kind,
+            method=self.method,
+            fill_m=self.fill_m,
+            impulses=self.shaper.amplitudes.size,
+            duration_s=self.shaper.duration,
+            objective=self.objective,
+            feasible=self.feasible,
+            evaluations=self.evaluations,
+        )
 
     @property
     def residual_ratio(self) -> float:
