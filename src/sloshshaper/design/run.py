@@ -229,6 +229,13 @@ def design(
     -------
     DesignResult
 
+    Raises
+    ------
+    SloshshaperError
+        An unknown kind or method, a bad problem option, or a size beyond
+        :mod:`sloshshaper.design.limits` (population, generations, fills, impulses,
+        robustness points, or the total moves of the run) — checked before any move.
+
     Examples
     --------
     ZV on the linear model of the lab tank recovers the closed-form ZV (eq. 1-9, 1-10):
