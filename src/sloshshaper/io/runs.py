@@ -26,6 +26,10 @@ unknown columns, unknown units, missing or non-numeric or non-finite samples, a 
 field count, a blank line inside the data, time not strictly increasing. A time grid
 whose steps vary by more than 0.1 % of the median step is resampled (linear
 interpolation) onto a uniform grid with the median step, and :attr:`Run.notes` says so.
+A step longer than 100 × the median (``MAX_GAP_RATIO``: a corrupt timestamp or lost
+data), a file of more than 2 000 000 rows, or a uniform grid of more than 2 000 000
+samples (``MAX_RUN_SAMPLES``, the simulator's step limit) is refused with the line and
+the value, before anything is resampled.
 
 Sign conventions: the level is the free-surface elevation at the sensor wall, positive
 up, zero at rest; it corresponds to the simulator's ``wall_elevation`` (the wall node at
