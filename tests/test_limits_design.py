@@ -85,13 +85,13 @@ def test_design_sizes_are_refused_before_any_move(
 @pytest.mark.parametrize(
     ("kw", "match"),
     [
-        ({"pop_size": MAX_POPULATION + 1}, "population size"),
-        ({"generations": MAX_GENERATIONS + 1}, "generations"),
-        ({"fill_range_m": (0.03, 0.05), "band_points": MAX_FILLS + 1}, "band points"),
+        ({"pop_size": MAX_POPULATION + 1}, "pop_size=2001 exceeds the limit of 2 000"),
+        ({"generations": MAX_GENERATIONS + 1}, "generations=10001 exceeds"),
+        ({"fill_range_m": (0.03, 0.05), "band_points": MAX_FILLS + 1}, "band_points=1001 exceeds"),
         ({"heights": tuple(np.linspace(0.5, 1.0, MAX_FILLS + 2)), "weights": (1.0,) * (MAX_FILLS + 3)},
-         "height factors exceed the limit"),
-        ({"n_impulses": MAX_IMPULSES + 1}, "number of impulses"),
-        ({"robustness_points": MAX_FILLS + 1}, "robustness points"),
+         r"height factors \(heights\) exceed the limit"),
+        ({"n_impulses": MAX_IMPULSES + 1}, "n_impulses=21 exceeds"),
+        ({"robustness_points": MAX_FILLS + 1}, "robustness_points=1001"),
         ({"pop_size": 2000, "generations": 10_000}, "the design would simulate"),
         ({"pop_size": 2000, "generations": 10_000, "method": "de"}, "the design would simulate"),
         ({"pop_size": 2000, "generations": 10_000, "method": "nsga2"}, "the design would simulate"),
@@ -110,20 +110,19 @@ def test_drivers_and_grid_check_a_ready_problem(monkeypatch: pytest.MonkeyPatch)
     """A problem built first (its reference simulated), then handed to a driver or the grid."""
     from sloshshaper.design._recorder import Recorder
     from sloshshaper.design.drivers import polish, run_ga
-    from sloshshaper.design.enumeration import run_grid
-    from sloshshaper.design.enumeration import grid_axes
+    from sloshshaper.design.enumeration import grid_axes, run_grid
 
     prob = build_problem(LinearPlant(), "zvd")
     zv = build_problem(LinearPlant(), "zv", heights=(1.0, 0.75, 0.5), weights=(3, 2, 2, 1), method="grid")
     monkeypatch.setattr(plants.LinearPlant, "run_batch", _boom)
     rec = Recorder(prob)
-    with pytest.raises(SloshshaperError, match="population size"):
+    with pytest.raises(SloshshaperError, match="pop_size=2001"):
         run_ga(prob, rec, pop_size=MAX_POPULATION + 1)
     with pytest.raises(SloshshaperError, match="the design would simulate"):
         run_ga(prob, rec, pop_size=2000, generations=10_000)
     with pytest.raises(SloshshaperError, match="the design would simulate"):
         design(LinearPlant(), "zvd", problem=prob, pop_size=2000, generations=10_000)
-    with pytest.raises(SloshshaperError, match="polish iterations"):
+    with pytest.raises(SloshshaperError, match="max_iter=1000000000"):
         polish(prob, rec, prob.lower, max_iter=10**9)
     # a grid step so fine NumPy could not even size the axis: refused from the counts alone
     with pytest.raises(SloshshaperError, match="points"):
@@ -197,7 +196,7 @@ def test_a_long_gap_in_the_middle_is_refused(tmp_path, no_resampling: None) -> N
     t[1500:] += 5.0  # five seconds lost after row 1500
     p = tmp_path / "gap.csv"
     p.write_text(_run_text(t))
-    with pytest.raises(SloshshaperError, match=r"line 1505, column 1 't_s': time jumps from 1.499 s to 6.5 s"):
+    with pytest.raises(SloshshaperError, match=r"line 1505, column 1 't_s': time jumps from 1.499 s to 6.5"):
         read_run(p)
 
 
@@ -240,5 +239,5 @@ def test_fit_evaluation_budget_is_bounded() -> None:
 
     run = Run(t_s=[0.0, 0.01, 0.02], x_m=[0.0, 0.0, 0.0], level_m=[0.0, 0.0, 0.0], distance_m=0.6)
     for bad in (0, MAX_NFEV + 1, 10**9, 2.5):
-        with pytest.raises(SloshshaperError, match=r"max_nfev \(--max-nfev\)"):
+        with pytest.raises(SloshshaperError, match=r"max_nfev=.* must be a whole number in \[1, 2000\]"):
             fit(preset("thesis-lab"), [run], "t1", max_nfev=bad)

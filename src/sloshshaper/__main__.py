@@ -1,7 +1,6 @@
 """``python -m sloshshaper`` is the same as the ``sloshshaper`` console script."""
 
-import sys
+from sloshshaper.cli import console_main
 
-from sloshshaper.cli import main
-
-sys.exit(main())
+if __name__ == "__main__":  # importing this module (e.g. a doctest collector) must not run and exit
+    console_main()

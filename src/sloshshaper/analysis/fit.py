@@ -171,13 +171,13 @@ def parse_params(text: str | Sequence[str]) -> tuple[str, ...]:
         name = _ALIAS.get(it.lower())
         if name is None:
             raise SloshshaperError(
-                f"unknown parameter {it!r} for --params; accepted: {', '.join(PARAMETERS)}"
+                f"unknown parameter {it!r} in params; accepted: {', '.join(PARAMETERS)}"
             )
         if name in out:
-            raise SloshshaperError(f"parameter {it!r} given twice in --params")
+            raise SloshshaperError(f"parameter {it!r} given twice in params")
         out.append(name)
     if not out:
-        raise SloshshaperError("--params must name at least one parameter, e.g. t1,t2,mu")
+        raise SloshshaperError("params must name at least one parameter, e.g. t1,t2,mu")
     return tuple(out)
 
 
@@ -349,8 +349,8 @@ def fit(
     whole = isinstance(max_nfev, int | np.integer) and not isinstance(max_nfev, bool)
     if not whole or not 1 <= max_nfev <= MAX_NFEV:
         raise SloshshaperError(
-            f"max_nfev (--max-nfev) must be a whole number in [1, {MAX_NFEV}] (each evaluation simulates "
-            f"every run), got {max_nfev!r}"
+            f"max_nfev={max_nfev!r} must be a whole number in [1, {MAX_NFEV}] (each evaluation "
+            "simulates every run)"
         )
     data = _prepare(rig, runs)
     liquid_runs = [d for d in data if d.setup.has_liquid]

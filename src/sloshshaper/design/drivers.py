@@ -150,7 +150,9 @@ def polish(
     Amplitude/Kp steps start at 1/10 of their range and stop below 1e-3 of it; time
     steps start at 1/10 of the range and stop at the controller grid.
     """
-    max_iter = check_count("polish iterations", max_iter, 1, MAX_POLISH_ITERATIONS, "one batched call each")
+    max_iter = check_count(
+        "max_iter", max_iter, 1, MAX_POLISH_ITERATIONS, "polish steps, one batched call each"
+    )
     lo, hi = problem.lower, problem.upper
     names, kinds = problem.variable_names, problem.variable_kinds
     dt = problem.time_resolution_s

@@ -97,7 +97,7 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
         if kind == "time" and problem.time_resolution_s:
             dt = problem.time_resolution_s
             k0, k1 = math.ceil(lo / dt - 1e-9), math.floor(hi / dt + 1e-9)
-            stride = max(1, round(s / dt))
+            stride = max(1, round(min(s / dt, 1e15)))
             specs.append((k0, len(range(k0, k1 + 1, stride)), stride, dt))
         else:
             count = (hi - lo) / s + 1e-9
@@ -107,7 +107,8 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
         sizes = " × ".join(f"{float(spec[1]):g}" for spec in specs)
         raise SloshshaperError(
             f"the grid over {', '.join(names)} has {sizes} = {total:g} points (limit {MAX_GRID_POINTS}); "
-            "use coarser grid steps, or --method ga or de (enumeration is for the 2-variable ZV problem)"
+            "use coarser grid steps, or the 'ga' or 'de' method (enumeration is for the 2-variable ZV "
+            "problem)"
         )
     axes = []
     for start, count, stride, dt in specs:

@@ -77,11 +77,14 @@ def _fmt(n: int) -> str:
 
 
 def check_count(name: str, value: object, lo: int, hi: int, why: str) -> int:
-    """``value`` as an int in ``[lo, hi]``, else one line naming ``name``, the range and ``why``.
+    """``value`` as an int in ``[lo, hi]``, else one line ``name=value`` with the range and ``why``.
+
+    ``name`` is the parameter the caller passed (``pop_size``); each command words it as
+    its flag (``--pop``).
 
     Examples
     --------
-    >>> check_count("population size", 60, 4, MAX_POPULATION, "memory")
+    >>> check_count("pop_size", 60, 4, MAX_POPULATION, "memory")
     60
     """
     try:
@@ -89,13 +92,13 @@ def check_count(name: str, value: object, lo: int, hi: int, why: str) -> int:
     except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok or isinstance(value, bool):
-        raise SloshshaperError(f"{name} must be a whole number in [{lo}, {_fmt(hi)}], got {value!r}")
+        raise SloshshaperError(f"{name}={value!r} must be a whole number in [{lo}, {_fmt(hi)}]")
     v = int(value)  # type: ignore[call-overload]
     shown = repr(value) if isinstance(value, float) else str(v)
     if v < lo:
-        raise SloshshaperError(f"{name} must be a whole number >= {lo}, got {shown}")
+        raise SloshshaperError(f"{name}={shown} must be a whole number >= {lo}")
     if v > hi:
-        raise SloshshaperError(f"{name} {shown} exceeds the limit of {_fmt(hi)} ({why})")
+        raise SloshshaperError(f"{name}={shown} exceeds the limit of {_fmt(hi)} ({why})")
     return v
 
 
@@ -137,16 +140,16 @@ class SearchPlan:
 
     def __post_init__(self) -> None:
         pop = check_count(
-            "population size (--pop)", self.pop_size, 4, MAX_POPULATION,
-            "the GA's duplicate check holds a population × 2·population matrix",
+            "pop_size", self.pop_size, 4, MAX_POPULATION,
+            "population size: the GA's duplicate check holds a population × 2·population matrix",
         )
         gens = check_count(
-            "generations (--generations)", self.generations, 1, MAX_GENERATIONS,
+            "generations", self.generations, 1, MAX_GENERATIONS,
             "about 7 ms of optimizer bookkeeping each, before any move",
         )
         pts = check_count(
-            "robustness points", self.robustness_points, 0, MAX_FILLS,
-            "each fill needs its own liquid modes",
+            "robustness_points", self.robustness_points, 0, MAX_FILLS,
+            "fills of the robustness sweep, each with its own liquid modes",
         )
         object.__setattr__(self, "pop_size", pop)
         object.__setattr__(self, "generations", gens)
@@ -193,14 +196,14 @@ class SearchPlan:
             raise SloshshaperError(
                 f"one generation would simulate {_fmt(batch)} moves (population {self.batch(n_var)} × "
                 f"{fills}), above the limit of {_fmt(MAX_EVALUATION_MOVES)} per batch (~440 bytes "
-                "each); lower --pop or the number of fills"
+                "each); lower the population or the number of fills"
             )
         step = self._polish_candidates(n_var) * n_heights
         if self.polish and step > MAX_EVALUATION_MOVES:
             raise SloshshaperError(
                 f"one polish step would simulate {_fmt(step)} moves ({self._polish_candidates(n_var)} "
                 f"neighbours × {fills}), above the limit of {_fmt(MAX_EVALUATION_MOVES)} per batch; "
-                "drop --polish or use fewer impulses or fills"
+                "drop the polish or use fewer impulses or fills"
             )
         total = self.moves(n_heights, n_var, grid_points)
         budget = design_move_budget(duration_s)
@@ -213,5 +216,5 @@ class SearchPlan:
             raise SloshshaperError(
                 f"the design would simulate {_fmt(total)} moves ({how} × {fills}"
                 f"{', polish' if self.polish else ''}), above the limit of {_fmt(budget)} moves{scale}; "
-                "lower --pop, --generations or the number of fills"
+                "lower the population, the generations or the number of fills"
             )

@@ -132,11 +132,13 @@ class Objective:
             raise SloshshaperError(f"peak scope must be 'design' or 'all', got {self.peak_scope!r}")
         if self.mode not in _MODES:
             raise SloshshaperError(f"objective mode must be one of {', '.join(_MODES)}, got {self.mode!r}")
-        for name, values in (("height factors", self.height_factors), ("weights", self.weights)):
+        for name, param, values in (
+            ("height factors", "heights", self.height_factors), ("weights", "weights", self.weights)
+        ):
             if isinstance(values, Sized) and len(values) > MAX_FILLS + 1:
                 raise SloshshaperError(
-                    f"{len(values)} {name} exceed the limit of {MAX_FILLS} fills (+1 weight for the "
-                    "settling time): every fill multiplies each generation's moves"
+                    f"{len(values)} {name} ({param}) exceed the limit of {MAX_FILLS} fills (+1 weight "
+                    "for the settling time): every fill multiplies each generation's moves"
                 )
         w = _floats("weights", self.weights)
         c = _floats("height factors", self.height_factors)
@@ -176,8 +178,8 @@ class Objective:
         elif self.fill_range_m is not None:
             raise SloshshaperError("a fill range needs objective mode 'band'")
         band_points = check_count(
-            "band points (--band-points)", self.band_points, 2, MAX_FILLS,
-            "every fill multiplies each generation's moves and needs its own liquid modes",
+            "band_points", self.band_points, 2, MAX_FILLS,
+            "fills of the band: each multiplies every generation's moves and needs its own liquid modes",
         )
         if self.peak_limit_m is not None:
             object.__setattr__(self, "peak_limit_m", check_positive("peak limit", self.peak_limit_m, "m"))

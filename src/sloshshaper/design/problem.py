@@ -221,8 +221,8 @@ class DesignProblem:
     def __post_init__(self) -> None:
         plant = as_plant(self.rig)
         object.__setattr__(self, "plant", plant)
-        n = check_count("number of impulses (--impulses)", self.n_impulses, 2, MAX_IMPULSES,
-                        "the polish's pairwise amplitude exchanges grow as n²")
+        n = check_count("n_impulses", self.n_impulses, 2, MAX_IMPULSES,
+                        "impulses of a shaper: the polish's pairwise amplitude exchanges grow as n²")
         object.__setattr__(self, "n_impulses", n)
         object.__setattr__(self, "allow_negative", bool(self.allow_negative))
         fill = plant.nominal_fill_m if self.fill_m is None else self.fill_m
@@ -304,8 +304,8 @@ class DesignProblem:
             object.__setattr__(self, "amplitude_bounds", ab)
         elif not self.allow_negative and self.amplitude_bounds[0] < 0.0:
             raise SloshshaperError(
-                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative "
-                "(--negative) to design shapers with negative impulses"
+                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative=True "
+                "to design shapers with negative impulses"
             )
         elif self._stick_breaking and self.amplitude_bounds[1] > 1.0:
             raise SloshshaperError(

@@ -96,11 +96,11 @@ def build_problem(
     n = n_default if n_impulses is None else n_impulses
     if kind in ("zv", "zvd") and n != n_default:
         raise SloshshaperError(
-            f"a {kind.upper()} shaper has {n_default} impulses, got --impulses {n}; use 'custom' or 'dl'"
+            f"a {kind.upper()} shaper has {n_default} impulses, got n_impulses={n}; use 'custom' or 'dl'"
         )
     if heights is not None and fill_range_m is not None:
         raise SloshshaperError(
-            "give either height factors (--heights) or a fill range (--fill-range), not both"
+            "give either height factors (heights) or a fill range (fill_range_m), not both"
         )
     limit = peak_default if peak_limit_m is None else peak_limit_m
     peak_obj = kind == "dl" and method == "nsga2"
@@ -161,8 +161,8 @@ def _check_plan(
     kp_bounds: tuple[float, float] | None, duration_s: float,
 ) -> None:
     """The plan's moves within budget, counted from the objective's fills before any move."""
-    n = check_count("number of impulses (--impulses)", n, 2, MAX_IMPULSES,
-                    "the polish's pairwise amplitude exchanges grow as n²")
+    n = check_count("n_impulses", n, 2, MAX_IMPULSES,
+                    "impulses of a shaper: the polish's pairwise amplitude exchanges grow as n²")
     duration = check_in_range("duration", duration_s, 0.0, MAX_DURATION_S, lo_open=True, unit="s")
     fill = as_plant(model).nominal_fill_m if fill_m is None else check_finite("design fill", fill_m)
     n_var = 2 * (n - 1) + (kp_bounds is not None)
@@ -403,7 +403,7 @@ def _message(problem: DesignProblem, m: dict[str, np.ndarray], feasible: bool, m
                 f"could not meet the {lim * 100:.3g} cm peak-slosh limit: best peak reached "
                 f"{min(peak, min_peak_m) * 100:.3g} cm {where} (this design {peak * 100:.3g} cm, unshaped "
                 f"{scoped(problem.unshaped) * 100:.3g} cm); try more impulses "
-                f"(--impulses {problem.n_impulses + 2}), another seed, more generations or a looser limit"
+                f"(n_impulses={problem.n_impulses + 2}), another seed, more generations or a looser limit"
             )
     if np.any(m["spill"]):
         parts.append("the design spills (peak slosh above the freeboard) at some evaluated fill")

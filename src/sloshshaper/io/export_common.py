@@ -79,7 +79,7 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
     ... except SloshshaperError as exc:
     ...     for part in str(exc).split("; "):
     ...         print(part)
-    --sample-rate 1e9 Hz needs a 200 million-sample buffer for this 0.2 s shaper
+    sample_rate_hz=1e9 Hz needs a 200 million-sample buffer for this 0.2 s shaper
     the exporter's limit is 1e6 samples (use <= 4.99 MHz)
     """
     n = int(rounding.buffer_len)
@@ -87,7 +87,7 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
         fs = float(rounding.sample_rate_hz)
         dur = float(rounding.delay_s) if float(rounding.delay_s) > 0 else (n - 1) / fs
         raise SloshshaperError(
-            f"--sample-rate {_g(fs)} Hz needs a {_count(n)}-sample buffer for this {dur:.3g} s shaper; "
+            f"sample_rate_hz={_g(fs)} Hz needs a {_count(n)}-sample buffer for this {dur:.3g} s shaper; "
             f"the exporter's limit is {_g(MAX_BUFFER_SAMPLES)} samples "
             f"(use <= {_rate((MAX_BUFFER_SAMPLES - 1) / dur)})"
         )
@@ -246,7 +246,7 @@ def quantize_amplitudes(amplitudes: np.ndarray, frac_bits: int, *, signed: bool 
         i = int(np.argmax(a < 0.0))
         raise SloshshaperError(
             f"amplitude A[{i}] = {a[i]:.6g} is negative and the unsigned fixed-point format cannot "
-            "represent it; use --numeric double, float or int32-q30"
+            "represent it; use numeric='double', 'float' or 'int32-q30'"
         )
     one = 1 << frac_bits
     scaled = a * one
