@@ -27,6 +27,7 @@ from sloshshaper.cli._args import (
     parse_range,
     rig_from_args,
 )
+from sloshshaper.design.limits import MAX_FILLS, MAX_GENERATIONS, MAX_POPULATION
 from sloshshaper.design.output import check_out_dir, write_outputs
 
 __all__ = ["add_parser", "run"]
@@ -65,7 +66,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     hg.add_argument("--heights", metavar="C1,C2,..", help="fill factors c_i of eq. 4-4 (default 1,0.75,0.5)")
     hg.add_argument("--fill-range", metavar="LO:HI", help="robust over a band of fills LO..HI m")
     p.add_argument(
-        "--band-points", metavar="N", default="11", help="fills sampled in --fill-range (default 11)"
+        "--band-points", metavar="N", default="11",
+        help=f"fills sampled in --fill-range, 2..{MAX_FILLS} (default 11)",
     )
     p.add_argument("--peak-limit", metavar="M", help="peak-slosh limit, m (dl default 0.01)")
     p.add_argument(
@@ -75,8 +77,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="apply the peak limit at the design fill (default) or at every evaluated fill",
     )
     p.add_argument("--seed", metavar="N", default="0", help="random seed (default 0); same seed, same shaper")
-    p.add_argument("--pop", metavar="N", default="60", help="population size (default 60, thesis app. B)")
-    p.add_argument("--generations", metavar="N", help="generations (default 20; nsga2 30)")
+    p.add_argument("--pop", metavar="N", default="60",
+                   help=f"population size, 4..{MAX_POPULATION} (default 60, thesis app. B)")
+    p.add_argument("--generations", metavar="N",
+                   help=f"generations, 1..{MAX_GENERATIONS} (default 20; nsga2 30)")
     p.add_argument("--polish", action="store_true", help="refine the best point by a batched pattern search")
     p.add_argument("--negative", action="store_true", help="allow negative impulse amplitudes")
     p.add_argument("--amp-bounds", metavar="LO:HI", help="bounds on each free amplitude")
