@@ -122,6 +122,8 @@ def test_drivers_and_grid_check_a_ready_problem(monkeypatch: pytest.MonkeyPatch)
         run_ga(prob, rec, pop_size=2000, generations=10_000)
     with pytest.raises(SloshshaperError, match="the design would simulate"):
         design(LinearPlant(), "zvd", problem=prob, pop_size=2000, generations=10_000)
+    with pytest.raises(SloshshaperError, match="sweep over 1001 fills exceeds the limit of 1000"):
+        prob.sweep(prob.lower, np.linspace(0.03, 0.05, MAX_FILLS + 1))
     with pytest.raises(SloshshaperError, match="max_iter=1000000000"):
         polish(prob, rec, prob.lower, max_iter=10**9)
     # a grid step so fine NumPy could not even size the axis: refused from the counts alone

@@ -43,7 +43,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
-from sloshshaper.design.limits import MAX_IMPULSES, check_count
+from sloshshaper.design.limits import MAX_FILLS, MAX_IMPULSES, check_count
 from sloshshaper.design.objectives import Objective
 from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
 
@@ -548,6 +548,8 @@ class DesignProblem:
         Fig. 4-10/4-12.
         """
         h = np.asarray(heights_m, dtype=np.float64)
+        if h.size > MAX_FILLS:  # each fill needs its own liquid modes
+            raise SloshshaperError(f"sweep over {h.size} fills exceeds the limit of {MAX_FILLS} (heights_m)")
         lo, hi = self.plant.fill_limits_m
         if np.any((h <= lo) | (h >= hi)):
             raise SloshshaperError(f"sweep heights must be inside the tank, in ({lo:g}, {hi:g}) m")
