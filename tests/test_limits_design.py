@@ -122,8 +122,8 @@ def test_drivers_and_grid_check_a_ready_problem(monkeypatch: pytest.MonkeyPatch)
         run_ga(prob, rec, pop_size=2000, generations=10_000)
     with pytest.raises(SloshshaperError, match="the design would simulate"):
         design(LinearPlant(), "zvd", problem=prob, pop_size=2000, generations=10_000)
-    with pytest.raises(SloshshaperError, match="sweep over 1001 fills exceeds the limit of 1000"):
-        prob.sweep(prob.lower, np.linspace(0.03, 0.05, MAX_FILLS + 1))
+    with pytest.raises(SloshshaperError, match="sweep over 1002 fills exceeds the limit of 1001"):
+        prob.sweep(prob.lower, np.linspace(0.03, 0.05, MAX_FILLS + 2))
     with pytest.raises(SloshshaperError, match="max_iter=1000000000"):
         polish(prob, rec, prob.lower, max_iter=10**9)
     # a grid step so fine NumPy could not even size the axis: refused from the counts alone
@@ -161,6 +161,9 @@ def test_the_documented_sizes_fit_the_limits() -> None:
 def test_a_small_design_still_runs() -> None:
     r = design(LinearPlant(), "zvd", method="ga", pop_size=8, generations=3, robustness_points=3)
     assert r.evaluations > 0
+    # the largest robustness sweep accepted (the design fill joins its MAX_FILLS fills)
+    r = design(LinearPlant(), "zv", method="ga", pop_size=4, generations=1, robustness_points=MAX_FILLS)
+    assert r.robustness is not None and r.robustness.fills_m.size == MAX_FILLS + 1
 
 
 # --------------------------------------------------------------------------- recorded runs

@@ -548,8 +548,10 @@ class DesignProblem:
         Fig. 4-10/4-12.
         """
         h = np.asarray(heights_m, dtype=np.float64)
-        if h.size > MAX_FILLS:  # each fill needs its own liquid modes
-            raise SloshshaperError(f"sweep over {h.size} fills exceeds the limit of {MAX_FILLS} (heights_m)")
+        if h.size > MAX_FILLS + 1:  # each fill needs its own liquid modes; + 1 for the design fill
+            raise SloshshaperError(
+                f"sweep over {h.size} fills exceeds the limit of {MAX_FILLS + 1} (heights_m)"
+            )
         lo, hi = self.plant.fill_limits_m
         if np.any((h <= lo) | (h >= hi)):
             raise SloshshaperError(f"sweep heights must be inside the tank, in ({lo:g}, {hi:g}) m")
