@@ -141,7 +141,7 @@ def build_problem(
             peak_scope=peak_scope,
         )
     if plan is not None:
-        _check_plan(plan, model, obj, n, fill_m, kp_bounds, duration_s)
+        _check_plan(plan, model, obj, n, fill_m, kp_bounds_v_per_m, duration_s)
     return DesignProblem(
         model,
         fill_m=fill_m,
@@ -158,14 +158,14 @@ def build_problem(
 
 def _check_plan(
     plan: SearchPlan, model: Rig | Plant, obj: Objective, n: int, fill_m: float | None,
-    kp_bounds: tuple[float, float] | None, duration_s: float,
+    kp_bounds_v_per_m: tuple[float, float] | None, duration_s: float,
 ) -> None:
     """The plan's moves within budget, counted from the objective's fills before any move."""
     n = check_count("n_impulses", n, 2, MAX_IMPULSES,
                     "impulses of a shaper: the polish's pairwise amplitude exchanges grow as n²")
     duration = check_in_range("duration", duration_s, 0.0, MAX_DURATION_S, lo_open=True, unit="s")
     fill = as_plant(model).nominal_fill_m if fill_m is None else check_finite("design fill", fill_m)
-    n_var = 2 * (n - 1) + (kp_bounds is not None)
+    n_var = 2 * (n - 1) + (kp_bounds_v_per_m is not None)
     plan.check(int(obj.heights(fill).size), n_var, duration)
 
 
