@@ -76,6 +76,27 @@ def rectangular_frequencies_hz(
 ) -> np.ndarray:
     """Natural frequencies of the first ``count`` modes (all n), Hz.
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of modes (n = 1..count, odd and even), >= 1.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    (count,) ndarray
+        f_n = ω_n/(2π), Hz, ascending.
+
+    Raises
+    ------
+    SloshshaperError
+        if a size or ``gravity`` is not finite and > 0, or ``count`` is not a whole number >= 1.
+
     Examples
     --------
     Thesis table 2-1 ("Analytical" column), L = 0.1 m, h = 0.04 m:
@@ -91,7 +112,27 @@ def rectangular_frequencies_hz(
 
 
 def rectangular_wall_participation(length: float, fill: float, count: int = 5) -> np.ndarray:
-    """Γ_n for n = 1..count: 4/(nπ)·tanh(nπh/L) for odd n, 0 for even n (dimensionless)."""
+    """Γ_n for n = 1..count: 4/(nπ)·tanh(nπh/L) for odd n, 0 for even n (dimensionless).
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of modes, >= 1.
+
+    Returns
+    -------
+    (count,) ndarray
+        Γ_n, dimensionless; 0 for the even (unexcited) modes.
+
+    Raises
+    ------
+    SloshshaperError
+        if a size or ``gravity`` is not finite and > 0, or ``count`` is not a whole number >= 1.
+    """
     L = check_positive("length", length, "m")
     h = check_positive("fill", fill, "m")
     n = _mode_numbers(count)
@@ -103,7 +144,31 @@ def rectangular_wall_participation(length: float, fill: float, count: int = 5) -
 def rectangular_sloshing_masses(
     length: float, width: float, fill: float, count: int = 5, *, density: float = 1000.0
 ) -> np.ndarray:
-    """Sloshing masses m_n (thesis eq. 2-8) for n = 1..count, kg; 0 for even n."""
+    """Sloshing masses m_n (thesis eq. 2-8) for n = 1..count, kg; 0 for even n.
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of modes, >= 1.
+    density : float
+        Liquid density, kg/m³.
+
+    Returns
+    -------
+    (count,) ndarray
+        m_n, kg; 0 for the even modes.
+
+    Raises
+    ------
+    SloshshaperError
+        if a size or ``gravity`` is not finite and > 0, or ``count`` is not a whole number >= 1.
+    """
     L = check_positive("length", length, "m")
     B = check_positive("width", width, "m")
     h = check_positive("fill", fill, "m")
@@ -133,6 +198,38 @@ def rectangular_modes(
     stiffness-proportional damping ``ζ_n = ζ_K ω_n / 2`` with ``zeta_k_s = 0.0025`` s.
     The masses of modes above ``count`` are rigid (impulsive), keeping the mass balance.
     ``surface_nodes`` equally spaced surface points carry the shapes ``cos(nπx/L)``.
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of modes kept (odd and even), >= 1.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+    damping_ratio : float, optional
+        One modal damping ratio for every mode; overrides ``zeta_k_s``.
+    zeta_k_s : float or None
+        Stiffness-proportional damping constant ζ_K, s; None with no ``damping_ratio``: undamped.
+    surface_nodes : int
+        Number of equally spaced free-surface nodes, >= 2.
+
+    Returns
+    -------
+    SloshModes
+        ``model="analytic"``, ``count`` modes, the surface from x = 0 to ``length``.
+
+    Raises
+    ------
+    SloshshaperError
+        If a size, ``density`` or ``gravity`` is not finite and > 0, ``count`` is not a whole
+        number >= 1, ``surface_nodes`` is not a whole number >= 2, or the damping is out of [0, 1).
     """
     L = check_positive("length", length, "m")
     h = check_positive("fill", fill, "m")
@@ -183,6 +280,31 @@ def rectangular_spring_constants(
     which is ``m_n ω_n²`` with the masses of eq. 2-8, so each spring–mass pair oscillates
     at the sloshing frequency ω_n.
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of modes, >= 1.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    (count,) ndarray
+        k_n, N/m; 0 for the even modes.
+
+    Raises
+    ------
+    SloshshaperError
+        if a size or ``gravity`` is not finite and > 0, or ``count`` is not a whole number >= 1.
+
     Examples
     --------
     >>> from sloshshaper.liquid.analytic import rectangular_sloshing_masses as m
@@ -221,6 +343,27 @@ def rectangular_mass_heights(
 
     which may exceed h for shallow liquid.
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of modes, >= 1.
+    include_bottom : bool
+        Add the moment of the bottom pressure (Housner's overturning convention).
+
+    Returns
+    -------
+    (count,) ndarray
+        H_n above the tank bottom, m.
+
+    Raises
+    ------
+    SloshshaperError
+        if a size or ``gravity`` is not finite and > 0, or ``count`` is not a whole number >= 1.
+
     Examples
     --------
     Deep liquid: the wall-only height tends to h − L/(nπ).
@@ -250,6 +393,32 @@ class SpringMassModel:
 
     The impulsive height follows from condition 2 of thesis §2.3.1 (the centre of gravity
     is preserved): ``impulsive_mass_kg·impulsive_height_m + Σ m_n H_n = m_liquid·h/2``.
+
+    Parameters
+    ----------
+    mode_numbers : (k,) array
+        Mode numbers n of the kept (odd) modes.
+    masses_kg : (k,) array
+        Sloshing masses m_n, kg.
+    springs_n_per_m : (k,) array
+        Spring constants k_n, N/m.
+    heights_m : (k,) array
+        Heights H_n of the masses above the bottom, m.
+    frequencies_hz : (k,) array
+        Sloshing frequencies f_n, Hz.
+    impulsive_mass_kg : float
+        Rigid mass moving with the tank, kg.
+    impulsive_height_m : float
+        Height of the rigid mass above the bottom, m.
+    liquid_mass_kg : float
+        Total liquid mass, kg (> 0).
+
+    Raises
+    ------
+    SloshshaperError
+        If the five arrays differ in length, ``liquid_mass_kg`` is not finite and > 0, or
+        ``impulsive_mass_kg + sum(masses_kg)`` differs from ``liquid_mass_kg`` by more than 1e-9
+        relative.
     """
 
     mode_numbers: np.ndarray
@@ -278,7 +447,20 @@ class SpringMassModel:
             )
 
     def force(self, accel: float, displacements: np.ndarray) -> float:
-        """Liquid force on the tank along +x, N, for tank acceleration and relative displacements u_n."""
+        """Liquid force on the tank along +x, N, for tank acceleration and relative displacements u_n.
+
+        Parameters
+        ----------
+        accel : float
+            Tank acceleration along +x, m/s².
+        displacements : (k,) array
+            Displacements u_n of the sloshing masses relative to the tank, m.
+
+        Returns
+        -------
+        float
+            ``−impulsive_mass_kg·accel + springs_n_per_m @ displacements``, N.
+        """
         u = np.asarray(displacements, dtype=float)
         return float(-self.impulsive_mass_kg * accel + np.dot(self.springs_n_per_m, u))
 
@@ -298,6 +480,34 @@ def rectangular_spring_mass(
     Masses from thesis eq. 2-8, springs from eq. 2-9, heights from
     :func:`rectangular_mass_heights`; the impulsive mass is m_liquid − Σ m_n over the
     kept modes (the higher modes are rigid), its height keeps the centre of gravity.
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of excited (odd) modes kept, >= 1.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+    include_bottom : bool
+        Mass heights with the bottom-pressure moment (see :func:`rectangular_mass_heights`).
+
+    Returns
+    -------
+    SpringMassModel
+        Modes n = 1, 3, …, 2·count − 1.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``count`` is not a whole number >= 1, or a size, ``density`` or ``gravity`` is not
+        finite and > 0.
 
     Examples
     --------
@@ -332,6 +542,28 @@ def static_wall_rise(length: float, accel: float, *, gravity: float = GRAVITY) -
     The surface tilts to the plane η = a (L/2 − x)/g, so the rear wall rises by a·L/(2g)
     (hydrostatics in the accelerating frame). Positive ``accel`` is along +x.
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    accel : float
+        Steady tank acceleration along +x, m/s².
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    float
+        a·L/(2g), m (negative for a negative ``accel``).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``length`` or ``gravity`` is not finite and > 0, or ``accel`` is not finite.
+
+    Examples
+    --------
+
     >>> round(static_wall_rise(0.1, 1.0), 9)
     0.00509684
     """
@@ -363,6 +595,32 @@ def laminar_damping_ratios(
     about five times more for the lab tank's first mode. ``kinematic_viscosity`` in m²/s
     (water at 20 °C: 1.0e-6).
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of modes, >= 1.
+    kinematic_viscosity : float
+        ν, m²/s.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    (count,) ndarray
+        ζ_n, dimensionless.
+
+    Raises
+    ------
+    SloshshaperError
+        If a size, ``kinematic_viscosity`` or ``gravity`` is not finite and > 0, or ``count`` is
+        not a whole number >= 1.
+
     Examples
     --------
     >>> z = laminar_damping_ratios(0.1, 0.1, 0.04, 1)
@@ -392,6 +650,30 @@ def rectangular_velocity_field(
 
     p_n = ρ g cos(k x) cosh(k(z + h)) / cosh(k h) (wall elevation 1 m), v = ∇p/(ρ ω_n)
     on a ``grid`` = (points along x, points along z) including the boundaries.
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    fill : float
+        Liquid depth, m.
+    mode : int
+        Mode number n, 1-based (odd or even).
+    grid : (int, int)
+        Points along x and along z, boundaries included; each >= 2.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    VelocityField
+        ``nx·nz`` points, ``model="analytic"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``length``, ``fill`` or ``gravity`` is not finite and > 0, ``mode`` is not a whole
+        number >= 1, or ``grid`` has fewer than 2 × 2 points.
     """
     L = check_positive("length", length, "m")
     h = check_positive("fill", fill, "m")
@@ -434,6 +716,28 @@ def cylinder_frequencies_hz(
     ω_1n² = (g ξ_1n / R) tanh(ξ_1n h / R) (Abramson NASA SP-106; Ibrahim 2005).
     Only the m = 1 family (∝ cos θ) is excited by lateral motion, so it is the one given.
 
+    Parameters
+    ----------
+    radius : float
+        Inside radius R of the cylinder, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of m = 1 modes, >= 1.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    (count,) ndarray
+        f_1n, Hz, ascending.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``radius``, ``fill`` or ``gravity`` is not finite and > 0, or ``count`` is not a
+        whole number >= 1.
+
     Examples
     --------
     A 50 mm cup of radius 40 mm:
@@ -455,6 +759,25 @@ def cylinder_wall_participation(radius: float, fill: float, count: int = 5) -> n
     r/R = Σ 2 J1(ξ_n r/R) / ((ξ_n² − 1) J1(ξ_n)), hence
 
         Γ_n = 2 ξ_n tanh(ξ_n h/R) / (ξ_n² − 1),   Σ Γ_n/ω_n² = R/g (the static rise a·R/g).
+
+    Parameters
+    ----------
+    radius : float
+        Inside radius R of the cylinder, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of m = 1 modes, >= 1.
+
+    Returns
+    -------
+    (count,) ndarray
+        Γ_n, dimensionless.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``radius`` or ``fill`` is not finite and > 0, or ``count`` is not a whole number >= 1.
     """
     R = check_positive("radius", radius, "m")
     h = check_positive("fill", fill, "m")
@@ -470,6 +793,28 @@ def cylinder_sloshing_masses(
         m_n = m_liquid · 2 tanh(ξ_n h/R) / (ξ_n (ξ_n² − 1) h/R),   m_liquid = ρ π R² h.
 
     The first one, m_1 ≈ 0.4547 (R/h) tanh(1.8412 h/R) m_liquid, carries most of the sloshing.
+
+    Parameters
+    ----------
+    radius : float
+        Inside radius R of the cylinder, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of m = 1 modes, >= 1.
+    density : float
+        Liquid density, kg/m³.
+
+    Returns
+    -------
+    (count,) ndarray
+        m_n, kg.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``radius``, ``fill`` or ``density`` is not finite and > 0, or ``count`` is not a
+        whole number >= 1.
     """
     R = check_positive("radius", radius, "m")
     h = check_positive("fill", fill, "m")
@@ -496,6 +841,37 @@ def cylinder_modes(
     rear wall at x = 0; shapes are J1(ξ_n (R − x)/R) / J1(ξ_n). ``length`` is 2R. The
     masses of the modes beyond ``count`` are rigid (impulsive). Damping as in
     :func:`rectangular_modes`.
+
+    Parameters
+    ----------
+    radius : float
+        Inside radius R of the cylinder, m.
+    fill : float
+        Liquid depth, m.
+    count : int
+        Number of m = 1 modes kept, >= 1.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+    damping_ratio : float, optional
+        One modal damping ratio for every mode; overrides ``zeta_k_s``.
+    zeta_k_s : float or None
+        Stiffness-proportional damping constant ζ_K, s; None with no ``damping_ratio``: undamped.
+    surface_nodes : int
+        Number of equally spaced nodes on the diameter, >= 2.
+
+    Returns
+    -------
+    SloshModes
+        ``model="analytic-cylinder"``, ``length_m = 2·radius``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``radius``, ``fill``, ``density`` or ``gravity`` is not finite and > 0, ``count`` is
+        not a whole number >= 1, ``surface_nodes`` is not a whole number >= 2, or the damping
+        is out of [0, 1).
 
     Examples
     --------

@@ -77,12 +77,21 @@ def liquid_modes(
         FE only: lumped instead of consistent free-surface matrix.
     full : bool
         Return every mode (excited or not, no cut-off) instead of the simulator's set.
+    gravity : float
+        Gravitational acceleration, m/s².
 
     Returns
     -------
     SloshModes
         Truncated with :meth:`SloshModes.truncated`: masses of dropped modes are rigid, so
         ``impulsive_mass_kg + Σ sloshing_masses_kg == liquid_mass_kg`` still holds.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``model`` is not one of :data:`MODELS`, ``tank`` is neither a `Tank` nor a triple of
+        sizes in :data:`~sloshshaper.liquid.tank.TANK_SIZE_RANGE_M`, the mesh is malformed or too
+        large, or ``count``/``max_frequency_hz``/damping is invalid.
 
     Examples
     --------

@@ -83,6 +83,25 @@ def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
     At most :data:`MAX_MESH_NX` elements along the length and :data:`MAX_MESH_ELEMENTS`
     elements in all (memory and time of the sparse LU; see there).
 
+    Parameters
+    ----------
+    mesh : str or (int, int)
+        ``"NXxNY"`` (``×`` accepted) or a pair ``(nx, ny)`` of elements along the length and depth.
+
+    Returns
+    -------
+    (int, int)
+        ``(nx, ny)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``mesh`` is not of that form, a size is not a whole number >= 2, ``nx`` exceeds
+        :data:`MAX_MESH_NX` or ``nx·ny`` exceeds :data:`MAX_MESH_ELEMENTS`.
+
+    Examples
+    --------
+
     >>> parse_mesh("200x80")
     (200, 80)
     """
@@ -210,7 +229,7 @@ def _condense(
 class FEModel:
     """The condensed Q4 pressure model of one tank and fill; build it with :func:`build_fe_model`.
 
-    Attributes
+    Parameters
     ----------
     length_m, width_m, fill_m : float
         Tank length, width and liquid depth, m.
@@ -232,6 +251,9 @@ class FEModel:
         Eigenvalues ω² of (K_c, M), rad²/s², ascending; ``omega2[0]`` is the zero (volume) mode.
     vectors : (nx+1, nx+1) array
         M-orthonormal eigenvectors, one per column.
+    _factor, _k_is, _f_i : SuperLU, (ny·(nx+1), nx+1) csr_matrix, (ny·(nx+1),) array
+        Private: the LU of K_ii, the coupling K_is and the interior load f_i, kept to
+        recover the interior pressures (:meth:`nodal_pressure`).
     """
 
     length_m: float
@@ -270,13 +292,35 @@ class FEModel:
         return self.vectors[:, 1:].T @ self.load
 
     def node_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
-        """(x, z) of every mesh node, m, in node order ``j*(nx+1) + i`` (z = −fill … 0)."""
+        """(x, z) of every mesh node, m, in node order ``j*(nx+1) + i`` (z = −fill … 0).
+
+        Returns
+        -------
+        x, z : ((nx+1)·(ny+1),) ndarray
+            Node positions, m.
+        """
         xs = np.linspace(0.0, self.length_m, self.nx + 1)
         X, Z = np.meshgrid(xs, np.linspace(-self.fill_m, 0.0, self.ny + 1))
         return X.ravel(), Z.ravel()
 
     def damping_matrix(self, zeta_k_s: float = 0.0025) -> np.ndarray:
-        """C = ζ_K·K_c (thesis eq. 2-19), ζ_K in seconds."""
+        """C = ζ_K·K_c (thesis eq. 2-19), ζ_K in seconds.
+
+        Parameters
+        ----------
+        zeta_k_s : float
+            ζ_K, s (>= 0; thesis 0.0025 s).
+
+        Returns
+        -------
+        (nx+1, nx+1) ndarray
+            C, in the units of ``stiffness`` times s.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``zeta_k_s`` is not finite or is negative.
+        """
         zk = check_finite("zeta_k_s", zeta_k_s)
         if zk < 0:
             raise SloshshaperError(f"zeta_k_s must be >= 0 s, got {zk:.6g}")
@@ -287,6 +331,23 @@ class FEModel:
         """Pressure at every node, Pa, from the surface pressures and the tank acceleration.
 
         p_i = K_ii⁻¹ (f_i ẍ − K_is p_s) (the condensation, undone).
+
+        Parameters
+        ----------
+        surface_pressure : (nx+1,) array
+            Pressure p_s at the surface nodes, Pa.
+        accel : float
+            Tank acceleration along +x, m/s².
+
+        Returns
+        -------
+        ((nx+1)·(ny+1),) ndarray
+            Pressure at every node, Pa, interior nodes first, the surface nodes last.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``surface_pressure`` is not a finite 1-D array of ``nx + 1`` entries.
         """
         ps = as_float_array("surface_pressure", surface_pressure)
         if ps.size != self.nx + 1:
@@ -295,11 +356,35 @@ class FEModel:
         return np.concatenate([self._factor.solve(rhs), ps])
 
     def surface_elevation(self, surface_pressure: np.ndarray) -> np.ndarray:
-        """η = p_s/(ρg) at every surface node, m."""
+        """η = p_s/(ρg) at every surface node, m.
+
+        Parameters
+        ----------
+        surface_pressure : (nx+1,) array
+            Pressure p_s at the surface nodes, Pa.
+
+        Returns
+        -------
+        (nx+1,) ndarray
+            Elevation η, m.
+        """
         return np.asarray(surface_pressure, dtype=float) / (self.density_kg_per_m3 * self.gravity_m_per_s2)
 
     def force(self, surface_pressure: np.ndarray, accel: float) -> float:
-        """Liquid force on the tank along +x, N: −(B/ρ) b_cᵀ p_s − impulsive_mass_kg·ẍ."""
+        """Liquid force on the tank along +x, N: −(B/ρ) b_cᵀ p_s − impulsive_mass_kg·ẍ.
+
+        Parameters
+        ----------
+        surface_pressure : (nx+1,) array
+            Pressure p_s at the surface nodes, Pa.
+        accel : float
+            Tank acceleration ẍ along +x, m/s².
+
+        Returns
+        -------
+        float
+            Force, N.
+        """
         ps = np.asarray(surface_pressure, dtype=float)
         per_width = self.width_m / self.density_kg_per_m3
         return float(-per_width * (self.load @ ps) - self.impulsive_mass_kg * accel)
@@ -308,6 +393,21 @@ class FEModel:
         """Surface pressure under a steady acceleration, Pa: K_c p = b_c a with 1ᵀM p = 0 (volume kept).
 
         Solved directly (bordered system), independently of the eigen-solution.
+
+        Parameters
+        ----------
+        accel : float
+            Steady tank acceleration along +x, m/s².
+
+        Returns
+        -------
+        (nx+1,) ndarray
+            Surface pressure, Pa.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``accel`` is not finite.
         """
         a = check_finite("accel", accel)
         ns = self.nx + 1
@@ -320,7 +420,23 @@ class FEModel:
         return np.linalg.solve(A, rhs)[:ns]
 
     def velocity_field(self, mode: int = 1) -> VelocityField:
-        """Velocity ∇p/(ρω) of mode ``mode`` (1-based) at the element centres, per m of wall elevation."""
+        """Velocity ∇p/(ρω) of mode ``mode`` (1-based) at the element centres, per m of wall elevation.
+
+        Parameters
+        ----------
+        mode : int
+            Sloshing mode, 1-based in ascending frequency, in [1, nx].
+
+        Returns
+        -------
+        VelocityField
+            ``nx·ny`` element centres, ``model="fe"``.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``mode`` is not a whole number in [1, nx].
+        """
         if int(mode) != mode or not 1 <= mode <= self.nx:
             raise SloshshaperError(f"mode must be a whole number in [1, {self.nx}], got {mode!r}")
         phi = self.vectors[:, int(mode)]
@@ -346,6 +462,24 @@ class FEModel:
         Damping: ``damping_ratio`` (scalar or one per mode) if given, else ζ_n = ζ_K ω_n/2
         from ``zeta_k_s`` (s), capped at ``MAX_DAMPING_RATIO`` for the overdamped mesh-scale
         modes; ``zeta_k_s=None`` and no ratio: undamped.
+
+        Parameters
+        ----------
+        zeta_k_s : float or None
+            Stiffness-proportional damping constant ζ_K, s.
+        damping_ratio : float or (nx,) array, optional
+            Modal damping ratio(s); overrides ``zeta_k_s``.
+
+        Returns
+        -------
+        SloshModes
+            ``model="fe"``, ``nx`` modes.
+
+        Raises
+        ------
+        SloshshaperError
+            If a mode has no elevation at the wall node, ``damping_ratio`` has neither one nor
+            ``nx`` entries, or the damping is out of [0, 1).
         """
         rho_g = self.density_kg_per_m3 * self.gravity_m_per_s2
         w2 = self.omega2[1:]
@@ -414,6 +548,18 @@ def build_fe_model(
     condensation : {"auto", "trailing", "solve"}
         How K_si K_ii⁻¹ K_is is formed from the sparse LU of K_ii (both exact, see
         :func:`_condense`); "auto" picks "trailing" for large meshes.
+
+    Returns
+    -------
+    FEModel
+        The solved model (its arrays read-only).
+
+    Raises
+    ------
+    SloshshaperError
+        If a size is outside :data:`~sloshshaper.liquid.tank.TANK_SIZE_RANGE_M`, ``density`` or
+        ``gravity`` is not finite and > 0, the mesh is invalid (:func:`parse_mesh`), or the
+        condensation fails or loses the zero mode (an extreme element aspect ratio).
 
     Examples
     --------
@@ -504,6 +650,41 @@ def fe_modes(
     Repeated calls with equal arguments reuse the solved model (``functools.lru_cache``);
     damping is applied afterwards, so changing it costs nothing.
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    mesh : (nx, ny) or "NXxNY"
+        Elements along the length and along the depth (see :func:`parse_mesh`).
+    lumped : bool
+        Lump the free-surface matrix.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+    zeta_k_s : float or None
+        Stiffness-proportional damping constant ζ_K, s; None with no ``damping_ratio``: undamped.
+    damping_ratio : float or (nx,) array, optional
+        Modal damping ratio(s); overrides ``zeta_k_s``.
+
+    Returns
+    -------
+    SloshModes
+        All ``nx`` modes, ``model="fe"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If a size, ``density`` or ``gravity`` is not finite and > 0, the mesh is invalid, the
+        FE solve fails (see :func:`build_fe_model`), or the damping is out of [0, 1).
+
+    Examples
+    --------
+
     >>> m = fe_modes(0.1, 0.1, 0.04)
     >>> m.count, int(m.excited.sum())
     (20, 10)
@@ -532,7 +713,35 @@ def cached_fe_model(
     density: float = 1000.0,
     gravity: float = GRAVITY,
 ) -> FEModel:
-    """:func:`build_fe_model` through a small cache (the last 4 models), e.g. to plot after a query."""
+    """:func:`build_fe_model` through a small cache (the last 4 models), e.g. to plot after a query.
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    mesh : (nx, ny) or "NXxNY"
+        Elements along the length and along the depth (see :func:`parse_mesh`).
+    lumped : bool
+        Lump the free-surface matrix.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    FEModel
+        Shared with other callers: treat it as read-only.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`build_fe_model`.
+    """
     nx, ny = parse_mesh(mesh)
     return _cached_model(
         check_positive("length", length, "m"), check_positive("width", width, "m"),

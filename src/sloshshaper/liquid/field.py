@@ -37,6 +37,12 @@ class VelocityField:
         Liquid region, m.
     model : str
         Which model computed it (``"fe"`` or ``"analytic"``).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``x_m``, ``z_m``, ``u``, ``w`` are not finite 1-D arrays of equal length, ``mode`` is
+        not a whole number >= 1, or ``frequency_hz``, ``length_m``, ``fill_m`` is not finite and > 0.
     """
 
     x_m: np.ndarray
@@ -69,7 +75,18 @@ class VelocityField:
         return np.hypot(self.u, self.w)
 
     def plot(self, ax=None):
-        """Draw the arrows (delegates to :func:`sloshshaper.plotting.liquid.plot_velocity_field`)."""
+        """Draw the arrows (delegates to :func:`sloshshaper.plotting.liquid.plot_velocity_field`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on; a new figure when None.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
         from sloshshaper.plotting.liquid import plot_velocity_field
 
         return plot_velocity_field(self, ax=ax)

@@ -85,6 +85,15 @@ class SloshModes:
         Tank length along the motion and liquid depth, m (for reference and plots).
     gravity_m_per_s2 : float
         Gravitational acceleration used, m/s².
+
+    Raises
+    ------
+    SloshshaperError
+        If ``frequencies_hz`` are not positive and ascending, an array has another length than
+        ``frequencies_hz``, a damping ratio is outside [0, 1), a mass is negative, ``surface_x_m``
+        does not start at 0 and ascend, ``shapes`` is not (n, m) with ``shapes[:, 0] == 1``, a
+        size, ``gravity_m_per_s2`` or ``liquid_mass_kg`` is not finite and > 0, or the masses do
+        not add up to ``liquid_mass_kg`` (1e-9 relative).
     """
 
     model: str
@@ -185,12 +194,36 @@ class SloshModes:
         return float(np.sum(self.wall_participation / w2)) if self.count else 0.0
 
     def liquid_force(self, accel: float, eta: np.ndarray) -> float:
-        """Liquid force on the tank along +x, N: ``-impulsive_mass_kg * accel - force_coefficients @ eta``."""
+        """Liquid force on the tank along +x, N: ``-impulsive_mass_kg * accel - force_coefficients @ eta``.
+
+        Parameters
+        ----------
+        accel : float
+            Tank acceleration along +x, m/s².
+        eta : (n,) array
+            Wall modal coordinates η_n, m.
+
+        Returns
+        -------
+        float
+            Force, N.
+        """
         rigid = self.impulsive_mass_kg * float(accel)
         return float(-rigid - self.force_coefficients @ np.asarray(eta, float))
 
     def surface_elevation(self, eta: np.ndarray) -> np.ndarray:
-        """Elevation at every surface node, m, from the wall modal coordinates: ``shapes.T @ eta``."""
+        """Elevation at every surface node, m, from the wall modal coordinates: ``shapes.T @ eta``.
+
+        Parameters
+        ----------
+        eta : (n,) array
+            Wall modal coordinates η_n, m.
+
+        Returns
+        -------
+        (m,) ndarray
+            Elevation at ``surface_x_m``, m.
+        """
         return self.shapes.T @ np.asarray(eta, dtype=float)
 
     # ------------------------------------------------------------------ copies
@@ -211,6 +244,16 @@ class SloshModes:
             Keep only modes at or below this frequency.
         excited_only : bool
             Drop the modes lateral motion does not excite (Γ_n = 0). Default True.
+
+        Returns
+        -------
+        SloshModes
+            The kept modes, the same ``liquid_mass_kg``.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``max_frequency_hz`` is not finite and > 0 or ``count`` is not a whole number >= 1.
         """
         keep = np.ones(self.count, dtype=bool)
         if excited_only:
@@ -234,7 +277,18 @@ class SloshModes:
         )
 
     def with_damping(self, damping_ratios: np.ndarray | float) -> SloshModes:
-        """Return a copy with other modal damping ratios (scalar or one per mode)."""
+        """Return a copy with other modal damping ratios (scalar or one per mode).
+
+        Parameters
+        ----------
+        damping_ratios : float or (n,) array
+            Modal damping ratios, each in [0, 1).
+
+        Returns
+        -------
+        SloshModes
+            The same modes with the new damping (validated again).
+        """
         z = np.broadcast_to(np.asarray(damping_ratios, dtype=float), (self.count,)).copy()
         return dataclasses.replace(self, damping_ratios=z)
 
@@ -242,11 +296,28 @@ class SloshModes:
         """Return a copy damped as C = ζ_K·K (thesis eq. 2-19): :func:`stiffness_damping_ratios`.
 
         ``zeta_k_s`` is in seconds; the thesis value is 0.0025 s.
+
+        Parameters
+        ----------
+        zeta_k_s : float
+            ζ_K, s (>= 0).
+
+        Returns
+        -------
+        SloshModes
+            The same modes with ζ_n = ζ_K ω_n/2, capped at :data:`MAX_DAMPING_RATIO`.
         """
         return self.with_damping(stiffness_damping_ratios(self.omegas, zeta_k_s))
 
     def to_dict(self) -> dict:
-        """Plain-JSON description (lists, floats)."""
+        """Plain-JSON description (lists, floats).
+
+        Returns
+        -------
+        dict
+            Model name, per-mode lists (frequencies, excited, damping, Γ, masses) and the masses,
+            length and fill in SI units.
+        """
         return {
             "model": self.model,
             "frequencies_hz": self.frequencies_hz.tolist(),

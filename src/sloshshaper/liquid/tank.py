@@ -45,6 +45,12 @@ class Tank:
     density_kg_per_m3 : float
         Liquid density, kg/m³ (water: 1000).
 
+    Raises
+    ------
+    SloshshaperError
+        If a size is outside :data:`TANK_SIZE_RANGE_M`, ``density_kg_per_m3`` is not finite and
+        > 0, or ``fill_m >= wall_height_m``.
+
     Examples
     --------
     The thesis lab tank (10 × 10 × 8 cm, 4 cm of water; thesis §3.1 and table 2-1):
@@ -77,7 +83,13 @@ class Tank:
 
     @classmethod
     def lab(cls) -> Tank:
-        """The thesis lab tank: L = B = 0.1 m, walls 0.08 m, 0.04 m of water (thesis §2.3.2, §3.1)."""
+        """The thesis lab tank: L = B = 0.1 m, walls 0.08 m, 0.04 m of water (thesis §2.3.2, §3.1).
+
+        Returns
+        -------
+        Tank
+            ``Tank(0.1, 0.1, 0.08, 0.04)`` with water.
+        """
         return cls(length_m=0.1, width_m=0.1, wall_height_m=0.08, fill_m=0.04)
 
     @property
@@ -91,5 +103,16 @@ class Tank:
         return self.wall_height_m - self.fill_m
 
     def with_fill(self, fill_m: float) -> Tank:
-        """Return a copy with another liquid depth, m (validated like the original)."""
+        """Return a copy with another liquid depth, m (validated like the original).
+
+        Parameters
+        ----------
+        fill_m : float
+            New liquid depth, m; ``0 < fill_m < wall_height_m``.
+
+        Returns
+        -------
+        Tank
+            The copy.
+        """
         return dataclasses.replace(self, fill_m=fill_m)

@@ -58,6 +58,11 @@ class Motor:
     pinion_radius_m : output pinion radius r, m.
     t1, t2 : volt and back-emf tuning factors (dimensionless, > 0).
 
+    Raises
+    ------
+    SloshshaperError
+        If a constant is not finite and > 0 (the message names the field, e.g. ``motor.rm_ohm``).
+
     Examples
     --------
     >>> m = Motor(2.6, 0.00767, 3.7, 0.00635, 0.9, 1.1)
@@ -104,7 +109,18 @@ class Motor:
 
 @dataclass(frozen=True)
 class Cart:
-    """The cart (without the liquid): its mass, kg (thesis appendix A: 0.815 kg)."""
+    """The cart (without the liquid): its mass, kg (thesis appendix A: 0.815 kg).
+
+    Parameters
+    ----------
+    mass_kg : float
+        Cart mass without the liquid, kg (> 0).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``mass_kg`` is not finite and > 0.
+    """
 
     mass_kg: float
 
@@ -126,6 +142,12 @@ class Friction:
     mu_static : static limit coefficient μ_s ≥ μ; None (default) means μ_s = μ
         (appendix A gives one coefficient).
     stick_velocity_m_per_s : velocity threshold below which the cart may stick, m/s.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``mu``, ``mu_static`` or ``stick_velocity_m_per_s`` is not finite and >= 0, or
+        ``mu_static < mu``.
     """
 
     mu: float = 0.0
@@ -169,6 +191,12 @@ class Controller:
     saturation_v : saturation voltage, V (> 0; ``math.inf`` switches saturation off).
     sample_period_s : None (default, continuous controller as in the thesis's numerical
         model) or the period of a discrete controller whose voltage is held (ZOH), s.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``kp_v_per_m`` is not finite and > 0, ``saturation_v`` is not a real number > 0
+        (inf allowed), or ``sample_period_s`` is given and not finite and > 0.
     """
 
     kp_v_per_m: float
@@ -230,6 +258,14 @@ class Liquid:
         scales with the stiffness it damps); a ``damping_ratio`` stays as given.
         See :meth:`apply_to`.
 
+    Raises
+    ------
+    SloshshaperError
+        If ``zeta_k_s`` is not finite and >= 0, ``damping_ratio`` is outside [0, 1), ``model``
+        is not ``"fe"``/``"analytic"``, ``mesh`` is not two whole numbers >= 2,
+        ``max_frequency_hz`` or ``frequency_scale`` is not a finite real number > 0, or
+        ``max_modes`` is not a whole number >= 1.
+
     Examples
     --------
     >>> Liquid().frequency_scale
@@ -279,6 +315,16 @@ class Liquid:
 
         Stiffness-proportional ratios are capped at
         :data:`sloshshaper.liquid.modes.MAX_DAMPING_RATIO`, the one rule every model uses.
+
+        Parameters
+        ----------
+        modes : SloshModes
+            Modes of a liquid model.
+
+        Returns
+        -------
+        SloshModes
+            The same modes with this liquid's damping ratios.
         """
         if self.damping_ratio is not None:
             return modes.with_damping(self.damping_ratio)
@@ -295,6 +341,16 @@ class Liquid:
         m_n ω_n'²/Γ_n). This is what :meth:`sloshshaper.rig.Rig.modes` returns for
         ``frequency_scale`` ≠ 1, and what ``sloshshaper fit`` simulates while it fits,
         so a fitted rig file reproduces the fitted model exactly.
+
+        Parameters
+        ----------
+        modes : SloshModes
+            Retained modes of the liquid model as computed (``frequency_scale`` = 1).
+
+        Returns
+        -------
+        SloshModes
+            The scaled and damped modes.
 
         Examples
         --------
@@ -321,6 +377,11 @@ class Command:
     time_resolution_s : impulse times of a shaper are rounded to multiples of this
         period (the digital command generator of the thesis rig runs at 0.01 s, §4.3);
         the simulation step divides it exactly.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``distance_m`` is not finite or is 0, or ``time_resolution_s`` is not finite and > 0.
     """
 
     distance_m: float = 0.6

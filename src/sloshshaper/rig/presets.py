@@ -46,6 +46,21 @@ PRESETS: MappingProxyType[str, Rig] = MappingProxyType({"thesis-lab": _thesis_la
 def preset(name: str) -> Rig:
     """Return the built-in rig called ``name`` (see :data:`PRESETS`).
 
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PRESETS` (``"thesis-lab"``).
+
+    Returns
+    -------
+    Rig
+        The preset (immutable, shared).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``name`` is not a preset.
+
     Examples
     --------
     >>> preset("thesis-lab").controller.kp_v_per_m

@@ -59,6 +59,24 @@ def liquid_modes_for(tank: Tank, liquid: Liquid) -> SloshModes:
     ``liquid.frequency_scale`` = s ≠ 1 these retained modes of the model (s = 1, cached
     once) get their frequencies multiplied by s and are damped at the scaled frequencies
     (:meth:`~sloshshaper.rig.components.Liquid.apply_to`): ζ_n = ζ_K·s·ω_n/2.
+
+    Parameters
+    ----------
+    tank : Tank
+        The container and its fill.
+    liquid : Liquid
+        The liquid model, damping, cut-off and frequency scale.
+
+    Returns
+    -------
+    SloshModes
+        The retained modes (shared through the cache: do not mutate their arrays).
+
+    Raises
+    ------
+    SloshshaperError
+        If the cut-off keeps no excited mode, or the liquid model refuses the tank (see
+        :func:`sloshshaper.liquid.liquid_modes`).
     """
     if liquid.frequency_scale != 1.0:
         return liquid.apply_to(liquid_modes_for(tank, dataclasses.replace(liquid, frequency_scale=1.0)))
@@ -88,6 +106,30 @@ class Rig:
     Build one from a preset (:func:`sloshshaper.rig.preset`), a TOML file
     (:func:`sloshshaper.io.config.load_rig`) or by hand; derive variants with
     :meth:`with_fill`, :meth:`with_controller`, or ``dataclasses.replace``.
+
+    Parameters
+    ----------
+    motor : Motor
+        DC motor, gearbox and pinion.
+    cart : Cart
+        The cart's mass.
+    friction : Friction
+        Coulomb and static friction.
+    controller : Controller
+        Position controller and saturation.
+    tank : Tank
+        Container and fill.
+    liquid : Liquid
+        Liquid model and damping.
+    command : Command
+        Move distance and time resolution.
+    name : str
+        Label (a preset's name or ``"custom"``).
+
+    Raises
+    ------
+    SloshshaperError
+        If a component is not an instance of its class or ``name`` is not a string.
 
     Examples
     --------
@@ -147,6 +189,11 @@ class Rig:
         :meth:`model_modes` (same sloshing masses, so the mass balance holds), damped at
         the scaled frequencies (ζ_n = ζ_K·s·ω_n/2, or ``liquid.damping_ratio``).
 
+        Returns
+        -------
+        SloshModes
+            See :func:`liquid_modes_for`.
+
         Examples
         --------
         >>> from sloshshaper.rig import preset
@@ -158,32 +205,99 @@ class Rig:
         return liquid_modes_for(self.tank, self.liquid)
 
     def model_modes(self) -> SloshModes:
-        """The liquid model's retained modes as computed (``frequency_scale`` not applied; cached)."""
+        """The liquid model's retained modes as computed (``frequency_scale`` not applied; cached).
+
+        Returns
+        -------
+        SloshModes
+            The retained modes with ``frequency_scale`` = 1.
+        """
         return liquid_modes_for(self.tank, dataclasses.replace(self.liquid, frequency_scale=1.0))
 
     # ----------------------------------------------------------------- copies
     def with_fill(self, fill_m: float) -> Rig:
-        """Return a copy with another fill height, m."""
+        """Return a copy with another fill height, m.
+
+        Parameters
+        ----------
+        fill_m : float
+            New liquid depth, m; ``0 < fill_m < tank.wall_height_m``.
+
+        Returns
+        -------
+        Rig
+            The copy (its tank validated again).
+        """
         return dataclasses.replace(self, tank=self.tank.with_fill(fill_m))
 
     def with_controller(self, **changes: float | None) -> Rig:
-        """Return a copy whose controller has the given fields replaced (e.g. ``kp_v_per_m=30``)."""
+        """Return a copy whose controller has the given fields replaced (e.g. ``kp_v_per_m=30``).
+
+        Parameters
+        ----------
+        **changes : float or None
+            :class:`Controller` fields and their new values.
+
+        Returns
+        -------
+        Rig
+            The copy (unknown field names raise `SloshshaperError`).
+        """
         return dataclasses.replace(self, controller=_replace("controller", self.controller, changes))
 
     def with_friction(self, **changes: float | None) -> Rig:
-        """Return a copy whose friction has the given fields replaced (``mu=0`` switches it off)."""
+        """Return a copy whose friction has the given fields replaced (``mu=0`` switches it off).
+
+        Parameters
+        ----------
+        **changes : float or None
+            :class:`Friction` fields and their new values.
+
+        Returns
+        -------
+        Rig
+            The copy (unknown field names raise `SloshshaperError`).
+        """
         return dataclasses.replace(self, friction=_replace("friction", self.friction, changes))
 
     def with_liquid(self, **changes: object) -> Rig:
-        """Return a copy whose liquid has the given fields replaced (e.g. ``model="analytic"``)."""
+        """Return a copy whose liquid has the given fields replaced (e.g. ``model="analytic"``).
+
+        Parameters
+        ----------
+        **changes : object
+            :class:`Liquid` fields and their new values.
+
+        Returns
+        -------
+        Rig
+            The copy (unknown field names raise `SloshshaperError`).
+        """
         return dataclasses.replace(self, liquid=_replace("liquid", self.liquid, changes))
 
     def with_command(self, **changes: float) -> Rig:
-        """Return a copy whose command has the given fields replaced (e.g. ``distance_m=0.4``)."""
+        """Return a copy whose command has the given fields replaced (e.g. ``distance_m=0.4``).
+
+        Parameters
+        ----------
+        **changes : float
+            :class:`Command` fields and their new values.
+
+        Returns
+        -------
+        Rig
+            The copy (unknown field names raise `SloshshaperError`).
+        """
         return dataclasses.replace(self, command=_replace("command", self.command, changes))
 
     def linear(self) -> Rig:
-        """Return a copy with friction and saturation switched off (a linear system)."""
+        """Return a copy with friction and saturation switched off (a linear system).
+
+        Returns
+        -------
+        Rig
+            ``mu = 0``, ``mu_static = None`` and ``saturation_v = inf``.
+        """
         return self.with_friction(mu=0.0, mu_static=None).with_controller(saturation_v=float("inf"))
 
     def to_dict(self) -> dict:
@@ -192,6 +306,11 @@ class Rig:
         Keys are the field names, except that fields renamed to carry their unit keep
         their former name (:data:`FORMER_NAMES`, e.g. ``tank.fill`` for ``Tank.fill_m``), as
         the JSON outputs have always written them.
+
+        Returns
+        -------
+        dict
+            ``{"name": ..., "motor": {...}, ..., "command": {...}}``; tuples become lists.
         """
         out: dict = {"name": self.name}
         for f in dataclasses.fields(self):
