@@ -114,6 +114,26 @@ def zv_dn(freq_hz: float, zeta: float, n: int) -> Shaper:
     ``A_i ∝ C(n+1, i) Kⁱ``, ``t_i = i T_d / 2``, i = 0 … n+1 (Singer & Seering 1990;
     Singhose 2009 eq. 9): the (n+1)-fold convolution of ZV with itself, so ``V = V_ZV^{n+1}``.
 
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+    n : int
+        Number of vanishing derivatives, 0 … 20 (0 is ZV, 1 ZVD).
+
+    Returns
+    -------
+    Shaper
+        n + 2 impulses over (n + 1)·T_d/2, named ``zv``, ``zvd``, ``zvdd``, ``zvddd`` or ``zvd<n>``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``freq_hz`` or ``zeta`` is outside its range, or ``n`` is not an integer in [0, 20].
+
     Examples
     --------
     >>> s = zv_dn(1.0, 0.0, 2)
@@ -135,6 +155,19 @@ def zv(freq_hz: float, zeta: float) -> Shaper:
 
     ``A = [1, K] / (1 + K)``, ``t = [0, T_d/2]``.
 
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+
+    Returns
+    -------
+    Shaper
+        Amplitudes summing to 1, first impulse at t = 0.
+
     Examples
     --------
     >>> zv(1.0, 0.0).amplitudes.tolist()
@@ -145,6 +178,19 @@ def zv(freq_hz: float, zeta: float) -> Shaper:
 
 def zvd(freq_hz: float, zeta: float) -> Shaper:
     """Zero-vibration-derivative shaper (Singer & Seering 1990): ``A ∝ [1, 2K, K²]``, ``t = [0, T_d/2, T_d]``.
+
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+
+    Returns
+    -------
+    Shaper
+        Amplitudes summing to 1, first impulse at t = 0.
 
     Examples
     --------
@@ -157,6 +203,19 @@ def zvd(freq_hz: float, zeta: float) -> Shaper:
 def zvdd(freq_hz: float, zeta: float) -> Shaper:
     """ZVDD (Singer & Seering 1990): ``A ∝ [1, 3K, 3K², K³]``, ``t = [0, ½, 1, 3/2]·T_d``.
 
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+
+    Returns
+    -------
+    Shaper
+        Amplitudes summing to 1, first impulse at t = 0.
+
     Examples
     --------
     >>> zvdd(2.0, 0.0).times_s.tolist()
@@ -167,6 +226,19 @@ def zvdd(freq_hz: float, zeta: float) -> Shaper:
 
 def zvddd(freq_hz: float, zeta: float) -> Shaper:
     """ZVDDD = ZV-D³: ``A ∝ [1, 4K, 6K², 4K³, K⁴]``, ``t = i·T_d/2``.
+
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+
+    Returns
+    -------
+    Shaper
+        Amplitudes summing to 1, first impulse at t = 0.
 
     Examples
     --------
@@ -184,6 +256,19 @@ def mzv(freq_hz: float, zeta: float) -> Shaper:
     ``K′ = exp(−0.75ζπ/√(1 − ζ²))``. V(f, ζ) = 0 exactly at the design point (tested) and
     has a second near-zero at ≈ 5/3 f (3e-4 undamped): at 0.75 T_d it is shorter than ZVD
     (T_d) with a wider notch than ZV.
+
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+
+    Returns
+    -------
+    Shaper
+        Amplitudes summing to 1, first impulse at t = 0.
 
     Examples
     --------
@@ -222,7 +307,29 @@ class LineStyle:
 
 @dataclass(frozen=True)
 class ShaperFamily:
-    """One registry entry: how to build a family, what to say about it, how to draw it."""
+    """One registry entry: how to build a family, what to say about it, how to draw it.
+
+    Parameters
+    ----------
+    name : str
+        Registry key (``"zv"``, ``"2hump_ei"``...).
+    build : callable
+        ``build(freq_hz, zeta)`` -> `Shaper`, or ``build(freq_hz, zeta, vtol)`` when ``uses_vtol``.
+    summary : str
+        One line for listings (``sloshshaper shaper --list``).
+    uses_vtol : bool
+        Whether the family takes a vibration tolerance (the EI families).
+    negative : bool
+        Whether its amplitudes may be negative; must agree with ``shaper.NEGATIVE_FAMILIES``.
+    style : LineStyle
+        How figures draw the family (the project's one colour table, :data:`STYLES`).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``negative`` disagrees with ``NEGATIVE_FAMILIES``; calling the entry with a ``vtol``
+        for a family that takes none also raises it.
+    """
 
     name: str
     build: Callable[..., Shaper]
@@ -332,7 +439,23 @@ _ALIASES = {
 
 
 def get_family(name: str) -> ShaperFamily:
-    """Registry look-up, case-insensitive, ``-`` = ``_``; ``zvd<n>`` gives ZV-Dⁿ for any n ≥ 1."""
+    """Registry look-up, case-insensitive, ``-`` = ``_``; ``zvd<n>`` gives ZV-Dⁿ for any n ≥ 1.
+
+    Parameters
+    ----------
+    name : str
+        Family name or alias (``"ZVD"``, ``"ei2"``, ``"zvd4"``...).
+
+    Returns
+    -------
+    ShaperFamily
+        The registry entry (a new one for ``zvd<n>`` outside the registry).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``name`` is no family; the message lists the accepted names.
+    """
     key = str(name).strip().lower().replace("-", "_")
     key = _ALIASES.get(key, key)
     if key in SHAPERS:
@@ -349,6 +472,29 @@ def get_family(name: str) -> ShaperFamily:
 
 def make_shaper(name: str, freq_hz: float, zeta: float, vtol: float | None = None) -> Shaper:
     """Build the family ``name`` (see :data:`SHAPERS`) at (freq_hz, zeta).
+
+    Parameters
+    ----------
+    name : str
+        Family name or alias (see :func:`get_family`).
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+    vtol : float, optional
+        Vibration tolerance of the EI families (default :data:`DEFAULT_VTOL`); refused by the others.
+
+    Returns
+    -------
+    Shaper
+        The family's shaper at (freq_hz, zeta).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``name`` is unknown, the design mode is out of range, or ``vtol`` is given to a
+        family that takes none.
 
     Examples
     --------

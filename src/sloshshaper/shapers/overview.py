@@ -25,7 +25,7 @@ __all__ = ["ShapedStep", "ShaperOverview", "shaped_step", "shaper_overview"]
 class ShapedStep:
     """Shaped and unshaped unit step into one mode ω²/(s² + 2ζωs + ω²) (thesis Fig. 1-4).
 
-    Attributes
+    Parameters
     ----------
     t_s : (m,) ndarray
         Times, s.
@@ -112,7 +112,7 @@ def shaped_step(
 class ShaperOverview:
     """The three panels of ``sloshshaper shaper --plot`` for one shaper.
 
-    Attributes
+    Parameters
     ----------
     shaper : Shaper
     curves : tuple of SensitivityCurve

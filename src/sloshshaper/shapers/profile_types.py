@@ -73,6 +73,18 @@ class Profile:
     duration_s: float
 
     def position(self, t_s: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+        """Setpoint at the times ``t_s``, m (held at the end value after :attr:`duration_s`).
+
+        Parameters
+        ----------
+        t_s : array_like
+            Times, s.
+
+        Raises
+        ------
+        NotImplementedError
+            Here; every subclass implements it and returns an array of the shape of ``t_s``.
+        """
         raise NotImplementedError
 
     def sample(self, sample_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
@@ -80,6 +92,22 @@ class Profile:
 
         From t = 0 to the first sample at or after the end of the move, inclusive, so
         the last sample is the final position.
+
+        Parameters
+        ----------
+        sample_rate_hz : float
+            Controller sample rate fs, Hz (> 0).
+
+        Returns
+        -------
+        t_s, x_m : (n,) ndarray
+            Sample times, s, and setpoints, m.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``sample_rate_hz`` is not finite and > 0, or the move has more than
+            :data:`MAX_PROFILE_SAMPLES` samples.
         """
         fs = check_positive("sample_rate_hz", sample_rate_hz, "Hz")
         t = np.arange(_n_samples(self.duration_s, fs), dtype=np.float64) / fs
@@ -167,6 +195,12 @@ class TrapezoidProfile(_Piecewise):
     start_m : float, default 0
         Start position, m.
 
+    Raises
+    ------
+    SloshshaperError
+        If ``distance_m`` is 0 or not finite, a limit is not finite and > 0, or ``start_m`` is
+        not finite.
+
     Notes
     -----
     ``v_p = min(v_max, √(|D| a_max))``, ``T_a = v_p/a_max``,
@@ -228,6 +262,12 @@ class SCurveProfile(_Piecewise):
         Velocity (m/s), acceleration (m/s²) and jerk (m/s³) limits, all > 0.
     start_m : float, default 0
         Start position, m.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``distance_m`` is 0 or not finite, a limit is not finite and > 0, or ``start_m`` is
+        not finite.
 
     Notes
     -----
@@ -319,6 +359,12 @@ class SampledProfile(Profile):
         Setpoints, m.
     source : str, default ""
         Where the table came from (file name), for messages.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``t_s`` and ``x_m`` are not finite 1-D arrays of equal length >= 2, or the times do
+        not increase strictly.
     """
 
     t_s: np.ndarray
@@ -355,5 +401,16 @@ class SampledProfile(Profile):
         return float(self.x_m[-1] - self.x_m[0])
 
     def position(self, t_s: np.ndarray) -> np.ndarray:
-        """Setpoint at ``t_s`` (linear interpolation; held before 0 and after the end), m."""
+        """Setpoint at ``t_s`` (linear interpolation; held before 0 and after the end), m.
+
+        Parameters
+        ----------
+        t_s : array_like
+            Times, s.
+
+        Returns
+        -------
+        ndarray
+            Setpoints, m, shape of ``t_s``.
+        """
         return np.interp(np.asarray(t_s, dtype=np.float64), self.t_s, self.x_m)

@@ -116,6 +116,22 @@ def read_profile_csv(path: str | os.PathLike[str]) -> SampledProfile:
     Comma or semicolon separated; ``#`` lines and blank lines are skipped; other
     columns are ignored (so the table ``sloshshaper export --format csv --profile``
     writes reads back as the shaped move). Errors name the file, row and column.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file (UTF-8, a BOM allowed).
+
+    Returns
+    -------
+    SampledProfile
+        ``source`` is the file name.
+
+    Raises
+    ------
+    SloshshaperError
+        If the file cannot be read or is not UTF-8, a column is missing, a value is not a
+        number, or the table is not a valid :class:`SampledProfile`.
     """
     p = Path(path)
     try:
@@ -182,6 +198,16 @@ def parse_profile_spec(text: str) -> Profile:
 
     ``trapezoid:distance=0.6,v=0.5,a=2``, ``scurve:distance=0.6,v=0.5,a=2,j=20`` or
     ``csv:PATH`` (see the module docstring for the keys and units).
+
+    Parameters
+    ----------
+    text : str
+        ``KIND:key=value,...`` or ``csv:PATH``.
+
+    Returns
+    -------
+    Profile
+        A :class:`TrapezoidProfile`, :class:`SCurveProfile` or :class:`SampledProfile`.
 
     Raises
     ------
@@ -259,7 +285,7 @@ class ShapedProfile:
     Peaks are finite differences over the samples with one sample of the resting
     history ``x[0]`` before t = 0, so the start of the move counts.
 
-    Attributes
+    Parameters
     ----------
     t_s : (N,) ndarray
         Sample times, s (``k/fs``); long enough for the shaped move to finish.
@@ -294,7 +320,13 @@ class ShapedProfile:
         return self.shaped_move_time_s - self.move_time_s
 
     def to_dict(self) -> dict[str, float]:
-        """The scalar results, JSON-ready, units in the keys."""
+        """The scalar results, JSON-ready, units in the keys.
+
+        Returns
+        -------
+        dict
+            ``sample_rate_hz``, the peaks (m/s, m/s²) and the move times (s), plain floats.
+        """
         return {
             "sample_rate_hz": self.sample_rate_hz,
             "peak_velocity_m_s": self.peak_velocity_m_s,
@@ -324,6 +356,20 @@ def shape_profile(profile: Profile, shaper: Shaper, sample_rate_hz: float) -> Sh
     ------
     SloshshaperError
         From :func:`round_to_grid` when the sample rate is too low for the shaper.
+
+    Parameters
+    ----------
+    profile : Profile
+        The move to shape.
+    shaper : Shaper
+        The shaper; its impulse times are rounded to the sample grid.
+    sample_rate_hz : float
+        Controller sample rate fs, Hz.
+
+    Returns
+    -------
+    ShapedProfile
+        Both setpoints on one grid, with their peaks and move times.
 
     Examples
     --------

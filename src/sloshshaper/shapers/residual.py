@@ -92,6 +92,12 @@ def residual_vibration(shaper: Shaper, freq_hz: Any, zeta: Any = 0.0) -> np.ndar
         V ≥ 0 with the broadcast shape of ``freq_hz`` and ``zeta`` (a float for scalars).
         V = 1 at f = 0 (Σ A = 1); V = 0 where the shaper cancels the mode.
 
+    Raises
+    ------
+    SloshshaperError
+        If ``shaper`` is not a `Shaper`, ``freq_hz`` is negative or not finite, or ``zeta`` is
+        outside [0, 1).
+
     References
     ----------
     Thesis eq. 1-5; Singer & Seering (1990), eq. 7.
@@ -119,6 +125,25 @@ def residual_vibration_slope(shaper: Shaper, freq_hz: Any, zeta: Any = 0.0) -> n
     """∂V/∂f (per Hz) at fixed ζ, analytic; where V = 0 it returns 0 (V has a corner there).
 
     A ZVD-type shaper has zero slope at its design point (Singer & Seering 1990).
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    freq_hz : float or array_like
+        Undamped natural frequency of the mode, Hz (>= 0).
+    zeta : float or array_like
+        Damping ratio, in [0, 1); broadcast against ``freq_hz``.
+
+    Returns
+    -------
+    float or ndarray
+        ∂V/∂f, 1/Hz, of the broadcast shape (a float for scalars).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``freq_hz`` is negative or not finite, or ``zeta`` is outside [0, 1).
     """
     f = _check_freq_array(freq_hz)
     z = _check_zeta_array(zeta)
@@ -146,6 +171,30 @@ def insensitive_band(
     Edges are found on a scan of 1e-4 relative steps and refined with Brent's method;
     an interval that is still open at ``max_ratio · freq_hz`` is cut there. Returns
     ``(freq_hz, freq_hz)`` when V(freq_hz) > vtol.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    freq_hz : float
+        Design frequency, Hz, in :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ`.
+    zeta : float
+        Damping ratio of the mode, in [0, 1).
+    vtol : float
+        Vibration tolerance, fraction of unshaped, in (0, 1).
+    max_ratio : float
+        Upper end of the search, f / freq_hz, in (1, 1000].
+
+    Returns
+    -------
+    (float, float)
+        ``(f_lo, f_hi)``, Hz.
+
+    Raises
+    ------
+    SloshshaperError
+        If an argument is out of range, or V is not finite on the scan (impulse times × frequency
+        overflow).
     """
     f0 = check_in_range("freq_hz", freq_hz, *DESIGN_FREQ_RANGE_HZ, unit="Hz")
     z = check_in_range("zeta", zeta, 0.0, 1.0, hi_open=True)
@@ -186,6 +235,27 @@ def insensitivity(shaper: Shaper, freq_hz: float, zeta: float = 0.0, vtol: float
     (Singhose, Seering & Singer 1994). Undamped textbook values at 5 %: ZV ≈ 0.063,
     ZVD ≈ 0.287, EI ≈ 0.399 (pinned in ``tests/test_shapers_families.py``).
 
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    freq_hz : float
+        Design frequency, Hz.
+    zeta : float
+        Damping ratio of the mode, in [0, 1).
+    vtol : float
+        Vibration tolerance, fraction of unshaped, in (0, 1).
+
+    Returns
+    -------
+    float
+        I, dimensionless (0 when V(freq_hz) > vtol).
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`insensitive_band`.
+
     Examples
     --------
     >>> from sloshshaper.shapers import zvd
@@ -200,7 +270,7 @@ def insensitivity(shaper: Shaper, freq_hz: float, zeta: float = 0.0, vtol: float
 class SensitivityCurve:
     """V against frequency for one shaper designed at ``design_freq_hz`` (thesis Fig. 1-6).
 
-    Attributes
+    Parameters
     ----------
     freq_hz : (m,) ndarray
         Mode frequencies evaluated, Hz.
@@ -226,6 +296,14 @@ class SensitivityCurve:
         return self.freq_hz / self.design_freq_hz
 
     def to_dict(self) -> dict[str, Any]:
+        """Plain-JSON form.
+
+        Returns
+        -------
+        dict
+            ``label``, ``design_freq_hz`` (Hz), ``zeta``, and the lists ``freq_hz`` (Hz) and
+            ``vibration`` (fraction of unshaped).
+        """
         return {
             "label": self.label,
             "design_freq_hz": self.design_freq_hz,
@@ -235,7 +313,20 @@ class SensitivityCurve:
         }
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw this curve (see :func:`sloshshaper.plotting.shapers.plot_sensitivity`)."""
+        """Draw this curve (see :func:`sloshshaper.plotting.shapers.plot_sensitivity`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on; a new figure when None.
+        **kwargs
+            Passed to :func:`~sloshshaper.plotting.shapers.plot_sensitivity`.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
         from sloshshaper.plotting.shapers import plot_sensitivity
 
         return plot_sensitivity([self], ax=ax, **kwargs)
@@ -251,6 +342,31 @@ def sensitivity_curve(
     label: str | None = None,
 ) -> SensitivityCurve:
     """Sample V(f, ζ) for f/f_design in ``ratio_range`` (thesis Fig. 1-6 data).
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    design_freq_hz : float
+        The frequency f_design the ratios refer to, Hz (> 0).
+    zeta : float
+        Damping ratio of the mode at every f, in [0, 1).
+    ratio_range : (float, float)
+        f / f_design from ``lo >= 0`` to ``hi > lo``.
+    points : int
+        Number of frequencies, 2 … 1e7.
+    label : str, optional
+        Legend text; default the shaper's name.
+
+    Returns
+    -------
+    SensitivityCurve
+        With read-only arrays.
+
+    Raises
+    ------
+    SloshshaperError
+        If an argument is out of range or not finite.
 
     Examples
     --------
@@ -278,6 +394,27 @@ def step_response(shaper: Shaper, freq_hz: float, zeta: float, t: Any) -> np.nda
     ``y(t) = Σ_i A_i g(t − t_i)`` with g the unit step response
     ``g(τ) = 1 − e^{−ζωτ}(cos ω_dτ + ζ/√(1−ζ²) sin ω_dτ)`` for τ ≥ 0 (0 before).
     With ``Shaper([1], [0])`` it is the unshaped response (thesis Fig. 1-4).
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper (``Shaper([1], [0])`` for the unshaped step).
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz (> 0).
+    zeta : float
+        Damping ratio, in [0, 1).
+    t : float or array_like
+        Times, s (flattened).
+
+    Returns
+    -------
+    (k,) ndarray
+        Mode output per unit step, dimensionless.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``freq_hz`` is not finite and > 0, ``zeta`` is outside [0, 1), or ``t`` is not finite.
     """
     f0 = check_positive("freq_hz", freq_hz, "Hz")
     z = check_in_range("zeta", zeta, 0.0, 1.0, hi_open=True)

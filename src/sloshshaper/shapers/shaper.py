@@ -183,7 +183,18 @@ class Shaper:
         return bool(np.any(self.amplitudes < 0.0))
 
     def named(self, name: str) -> Shaper:
-        """A copy with another label."""
+        """A copy with another label.
+
+        Parameters
+        ----------
+        name : str
+            The new label.
+
+        Returns
+        -------
+        Shaper
+            Same impulses and ``allow_negative``, labelled ``name``.
+        """
         return Shaper(self.amplitudes, self.times_s, allow_negative=self.allow_negative, name=name)
 
     # ------------------------------------------------------------- operations
@@ -195,6 +206,22 @@ class Shaper:
         into one. Σ A stays 1, and the residual vibration multiplies,
         ``V_{a*b}(f, ζ) = V_a(f, ζ) · V_b(f, ζ)``, so the result suppresses every
         frequency either factor suppresses (Singer & Seering 1990; Singhose 2009 §4).
+
+        Parameters
+        ----------
+        other : Shaper
+            The shaper applied after ``self``.
+
+        Returns
+        -------
+        Shaper
+            The convolution, labelled ``"self.name*other.name"``; negative amplitudes allowed
+            when either factor allows them.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``other`` is not a `Shaper`.
 
         Examples
         --------
@@ -221,6 +248,16 @@ class Shaper:
 
         Returns an array of the shape of ``t``; it is 0 before 0 and exactly
         Σ A_i = 1 from :attr:`duration` on.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, s.
+
+        Returns
+        -------
+        ndarray
+            The shaped step at ``t``, shape of ``t``.
         """
         tt = np.asarray(t, dtype=np.float64)
         steps = tt[..., None] >= self.times_s
@@ -242,6 +279,11 @@ class Shaper:
         -------
         (m + ceil(duration · sample_rate),) ndarray
             The shaped command, long enough to reach its final value.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``sample_rate`` is not finite and > 0, or ``signal`` is not a non-empty finite 1-D array.
 
         Notes
         -----
@@ -275,6 +317,21 @@ class Shaper:
         Amplitudes are kept and impulses that land on the same sample are added, so
         Σ A = 1 holds exactly. Each time moves by ``|δ_i| ≤ period/2``.
 
+        Parameters
+        ----------
+        period : float
+            Grid period, s (> 0).
+
+        Returns
+        -------
+        Shaper
+            Impulses at multiples of ``period``, same label and ``allow_negative``.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``period`` is not finite and > 0.
+
         Notes
         -----
         Cost of the rounding. In the form V = e^{−ζωt_n}|Σ A_i e^{ωt_i(ζ + jβ)}| of
@@ -306,6 +363,11 @@ class Shaper:
 
         The key stays ``"times"`` (the shaper.json / ``shaper --json`` format) although the
         field is :attr:`times_s`.
+
+        Returns
+        -------
+        dict
+            ``{"amplitudes": [...], "times": [...]}``, times in s.
         """
         return {"amplitudes": self.amplitudes.tolist(), "times": self.times_s.tolist()}
 
@@ -318,6 +380,23 @@ class Shaper:
         ``allow_negative`` is None, negative amplitudes are accepted if the mapping
         says ``"allow_negative": true`` or names a registered family that produces
         them (``"um_zv"``...), so CLI JSON round-trips.
+
+        Parameters
+        ----------
+        d : Mapping
+            With ``"amplitudes"`` and ``"times"`` (s); optional ``"name"`` and ``"allow_negative"``.
+        allow_negative : bool, optional
+            Accept negative amplitudes; None: decided from ``d`` as described above.
+
+        Returns
+        -------
+        Shaper
+            The validated shaper.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``d`` is not a mapping, lacks a key, or its impulses are not a valid shaper.
         """
         if not isinstance(d, Mapping):
             raise SloshshaperError(f"a shaper mapping must be a dict, got {type(d).__name__}")

@@ -200,6 +200,28 @@ def ei(freq_hz: float, zeta: float, vtol: float = DEFAULT_VTOL, *, fixed_duratio
     band in two, so its :func:`~sloshshaper.shapers.insensitivity` at V_tol collapses.
     The two agree for ζ = 0 and differ by < 0.5 % of T_d in the times for ζ ≤ 0.1.
 
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+    vtol : float
+        Tolerated residual vibration V_tol at the design point, fraction of unshaped, in (0, 0.5).
+    fixed_duration : bool
+        Fix the last impulse at T_d (Singhose's curve-fit variant) instead of the zero-slope condition.
+
+    Returns
+    -------
+    Shaper
+        Three impulses, named ``"ei"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If the design mode or ``vtol`` is out of range, or the damped equations have no solution.
+
     Examples
     --------
     >>> ei(1.0, 0.0, 0.05).amplitudes.round(4).tolist()
@@ -216,6 +238,26 @@ def ei2hump(freq_hz: float, zeta: float, vtol: float = DEFAULT_VTOL) -> Shaper:
     with ∂V/∂ω = 0 at the two humps in between. Undamped closed form:
     ``X = (V²(√(1−V²) + 1))^{1/3}``, ``A_1 = A_4 = (3X² + 2X + 3V²)/(16X)``,
     ``A_2 = A_3 = ½ − A_1``, ``t = [0, ½, 1, 3/2]·T``.
+
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+    vtol : float
+        Tolerated residual vibration V_tol at the design point, fraction of unshaped, in (0, 0.5).
+
+    Returns
+    -------
+    Shaper
+        Four impulses, named ``"2hump_ei"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If the design mode or ``vtol`` is out of range, or the damped equations have no solution.
 
     Examples
     --------
@@ -235,6 +277,26 @@ def ei3hump(freq_hz: float, zeta: float, vtol: float = DEFAULT_VTOL) -> Shaper:
     ``A_1 = A_5 = (1 + 3V + 2√(2V(V+1)))/16``, ``A_2 = A_4 = (1−V)/4``,
     ``A_3 = 1 − 2(A_1 + A_2)``, ``t = [0, ½, 1, 3/2, 2]·T``.
 
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+    vtol : float
+        Tolerated residual vibration V_tol at the design point, fraction of unshaped, in (0, 0.5).
+
+    Returns
+    -------
+    Shaper
+        Five impulses, named ``"3hump_ei"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If the design mode or ``vtol`` is out of range, or the damped equations have no solution.
+
     Examples
     --------
     >>> ei3hump(1.0, 0.0, 0.05).amplitudes.round(4).tolist()
@@ -244,7 +306,30 @@ def ei3hump(freq_hz: float, zeta: float, vtol: float = DEFAULT_VTOL) -> Shaper:
 
 
 def ei_critical_frequencies(kind: str, freq_hz: float, zeta: float, vtol: float = DEFAULT_VTOL) -> np.ndarray:
-    """The solved zero and hump frequencies (Hz) of an EI-family shaper, zeros first (for tests/plots)."""
+    """The solved zero and hump frequencies (Hz) of an EI-family shaper, zeros first (for tests/plots).
+
+    Parameters
+    ----------
+    kind : str
+        ``"ei"``, ``"ei_fixed"``, ``"2hump_ei"`` or ``"3hump_ei"``.
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+    vtol : float
+        Tolerated residual vibration V_tol at the design point, fraction of unshaped, in (0, 0.5).
+
+    Returns
+    -------
+    ndarray
+        Frequencies, Hz: the zeros of V, then the humps.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``kind`` is unknown, or the design mode or ``vtol`` is out of range.
+    """
     f, z = check_design_mode(freq_hz, zeta)
     if kind not in _LAYOUTS:
         raise SloshshaperError(f"kind must be one of {sorted(_LAYOUTS)}, got {kind!r}")
@@ -279,6 +364,24 @@ def um_zv(freq_hz: float, zeta: float) -> Shaper:
     undamped ``t = [0, T/6, T/3]`` (T = 1/f), i.e. one third of a period: the fastest
     shaper here, at the price of a command that overshoots (needs the actuator headroom)
     and of high sensitivity. Built with ``allow_negative=True``.
+
+    Parameters
+    ----------
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz, in
+        :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ` = [1e-3, 1e4].
+    zeta : float
+        Damping ratio of the mode, in [0, 0.99].
+
+    Returns
+    -------
+    Shaper
+        ``A = [1, −1, 1]``, named ``"um_zv"``, ``allow_negative=True``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``freq_hz`` or ``zeta`` is outside its range, or the times cannot be solved at this ζ.
 
     Examples
     --------

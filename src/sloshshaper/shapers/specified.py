@@ -69,7 +69,7 @@ _CHECK_MARGIN = 1.0 - 1e-3
 class SIDesign:
     """Result of :func:`si_design`: the shaper and how it was found.
 
-    Attributes
+    Parameters
     ----------
     shaper : Shaper
         The SI shaper (name ``"si"``).
@@ -307,5 +307,27 @@ def si(
     *,
     dt: float | None = None,
 ) -> Shaper:
-    """The specified-insensitivity shaper for [f_lo, f_hi] Hz (see :func:`si_design`)."""
+    """The specified-insensitivity shaper for [f_lo, f_hi] Hz (see :func:`si_design`).
+
+    Parameters
+    ----------
+    f_lo, f_hi : float
+        Band of undamped mode frequencies, Hz, 0 < f_lo < f_hi.
+    zeta : float or (float, float)
+        Damping ratio, or a range (zeta_lo, zeta_hi), in [0, 1).
+    vtol : float
+        Tolerated residual vibration over the band, fraction of unshaped, in (0, 1).
+    dt : float, optional
+        Impulse time grid, s (default 1/(40 f_hi)).
+
+    Returns
+    -------
+    Shaper
+        ``si_design(...).shaper``, named ``"si"``.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`si_design`.
+    """
     return si_design(f_lo, f_hi, zeta, vtol, dt=dt).shaper

@@ -63,7 +63,7 @@ __all__ = ["GridRounding", "StreamingShaper", "round_to_grid"]
 class GridRounding:
     """Impulse times of a shaper moved to a controller's sample grid, and what that costs.
 
-    Attributes
+    Parameters
     ----------
     sample_rate_hz : float
         Controller sample rate fs, Hz.
@@ -121,7 +121,14 @@ class GridRounding:
         )
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary (plain floats and ints; units in the keys)."""
+        """JSON-ready summary (plain floats and ints; units in the keys).
+
+        Returns
+        -------
+        dict
+            Sample rate (Hz), delays (samples), rounded times and errors (s), and the design point
+            and residuals when known.
+        """
         return {
             "sample_rate_hz": self.sample_rate_hz,
             "delays_samples": [int(d) for d in self.delays_samples],
@@ -322,13 +329,34 @@ class StreamingShaper:
 
         Call it at start-up and whenever the axis is re-homed or re-enabled, with the
         current position, so the first shaped sample does not jump.
+
+        Parameters
+        ----------
+        initial : float
+            Position the history is filled with, m (the units of the setpoint).
+
+        Raises
+        ------
+        SloshshaperError
+            If ``initial`` is not finite.
         """
         v = check_finite("initial", initial)
         self._np_buf[:] = v
         self._head = 0
 
     def push(self, x: float) -> float:
-        """Feed one setpoint sample; return the shaped setpoint for this sample period."""
+        """Feed one setpoint sample; return the shaped setpoint for this sample period.
+
+        Parameters
+        ----------
+        x : float
+            Setpoint sample (any unit; the output has the same).
+
+        Returns
+        -------
+        float
+            ``Σ A_i x[k − d_i]``.
+        """
         buf = self._buf
         n = self._n
         h = self._head + 1
@@ -349,6 +377,23 @@ class StreamingShaper:
 
         ``out``, when given, must be a float64 array of the same length; it is filled
         and returned, so a caller processing fixed-size blocks allocates nothing.
+
+        Parameters
+        ----------
+        x : (k,) array_like
+            Setpoint samples.
+        out : (k,) float64 ndarray, optional
+            Output buffer, filled in place.
+
+        Returns
+        -------
+        (k,) ndarray
+            The shaped samples (``out`` when given).
+
+        Raises
+        ------
+        SloshshaperError
+            If ``x`` is not a finite 1-D array, or ``out`` is not float64 of its shape.
         """
         xs = np.ascontiguousarray(x, dtype=np.float64)
         if xs.ndim != 1:
@@ -369,6 +414,23 @@ class StreamingShaper:
 
         Returns ``len(signal) + d_max`` samples, the length :meth:`Shaper.shape` returns
         for the digitized shaper, so the output reaches its final value.
+
+        Parameters
+        ----------
+        signal : (k,) array_like
+            Setpoint samples.
+        initial : float, optional
+            Position before the first sample; default ``signal[0]``.
+
+        Returns
+        -------
+        (k + delay_samples,) ndarray
+            The shaped signal.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``signal`` is not a non-empty finite 1-D array or ``initial`` is not finite.
         """
         u = np.ascontiguousarray(signal, dtype=np.float64)
         if u.ndim != 1 or u.size == 0:
