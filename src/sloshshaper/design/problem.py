@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
+from sloshshaper.design.limits import MAX_FILLS, MAX_IMPULSES, check_count
 from sloshshaper.design.objectives import Objective
 from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
 
@@ -220,10 +221,9 @@ class DesignProblem:
     def __post_init__(self) -> None:
         plant = as_plant(self.rig)
         object.__setattr__(self, "plant", plant)
-        n = self.n_impulses
-        if int(n) != n or n < 2:
-            raise SloshshaperError(f"number of impulses must be a whole number >= 2, got {n!r}")
-        object.__setattr__(self, "n_impulses", int(n))
+        n = check_count("n_impulses", self.n_impulses, 2, MAX_IMPULSES,
+                        "impulses of a shaper: the polish's pairwise amplitude exchanges grow as n²")
+        object.__setattr__(self, "n_impulses", n)
         object.__setattr__(self, "allow_negative", bool(self.allow_negative))
         fill = plant.nominal_fill_m if self.fill_m is None else self.fill_m
         lo_tank, hi_tank = plant.fill_limits_m
@@ -548,6 +548,10 @@ class DesignProblem:
         Fig. 4-10/4-12.
         """
         h = np.asarray(heights_m, dtype=np.float64)
+        if h.size > MAX_FILLS + 1:  # each fill needs its own liquid modes; + 1 for the design fill
+            raise SloshshaperError(
+                f"sweep over {h.size} fills exceeds the limit of {MAX_FILLS + 1} (heights_m)"
+            )
         lo, hi = self.plant.fill_limits_m
         if np.any((h <= lo) | (h >= hi)):
             raise SloshshaperError(f"sweep heights must be inside the tank, in ({lo:g}, {hi:g}) m")
