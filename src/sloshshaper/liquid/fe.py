@@ -46,16 +46,15 @@ R. A. Ibrahim, *Liquid Sloshing Dynamics*, Cambridge University Press, 2005.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
+from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper.liquid.analytic import GRAVITY
-from sloshshaper.liquid.field import VelocityField
-from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes, stiffness_damping_ratios
+from sloshshaper.liquid.fe_model import FEModel
+from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes
 
 if TYPE_CHECKING:  # scipy.linalg / scipy.sparse are imported where used: ~0.2 s of start-up
     import scipy.sparse as sp
@@ -73,8 +72,6 @@ __all__ = [
 #: to < 1e-4 (tests/test_liquid_fe.py).
 MAX_MESH_ELEMENTS = 40_000
 MAX_MESH_NX = 400
-#: |Γ_n| below this fraction of the largest is a mode lateral motion does not excite (symmetric).
-_EXCITED_RTOL = 1e-8
 
 
 def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
@@ -82,6 +79,25 @@ def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
 
     At most :data:`MAX_MESH_NX` elements along the length and :data:`MAX_MESH_ELEMENTS`
     elements in all (memory and time of the sparse LU; see there).
+
+    Parameters
+    ----------
+    mesh : str or (int, int)
+        ``"NXxNY"`` (``×`` accepted) or a pair ``(nx, ny)`` of elements along the length and depth.
+
+    Returns
+    -------
+    (int, int)
+        ``(nx, ny)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``mesh`` is not of that form, a size is not a whole number >= 2, ``nx`` exceeds
+        :data:`MAX_MESH_NX` or ``nx·ny`` exceeds :data:`MAX_MESH_ELEMENTS`.
+
+    Examples
+    --------
 
     >>> parse_mesh("200x80")
     (200, 80)
@@ -206,188 +222,6 @@ def _condense(
     return factor, k_is.T @ sol[:, :m], sol[:, m]
 
 
-@dataclass(frozen=True, eq=False)
-class FEModel:
-    """The condensed Q4 pressure model of one tank and fill; build it with :func:`build_fe_model`.
-
-    Attributes
-    ----------
-    length_m, width_m, fill_m : float
-        Tank length, width and liquid depth, m.
-    density_kg_per_m3, gravity_m_per_s2 : float
-        Liquid density, kg/m³, and gravitational acceleration, m/s².
-    nx, ny : int
-        Elements along x and along the depth.
-    lumped : bool
-        Whether the surface matrix is lumped.
-    surface_x_m : (nx+1,) array
-        Surface node positions, m (node 0 on the rear wall x = 0).
-    mass, stiffness : (nx+1, nx+1) arrays
-        M = (1/g)∫NNᵀ dx (s²) and the condensed K_c of ``M p̈_s + K_c p_s = b_c ẍ`` (per unit width).
-    load : (nx+1,) array
-        b_c, kg/m², per unit tank acceleration.
-    impulsive_mass_kg : float
-        (B/ρ) f_iᵀ K_ii⁻¹ f_i, kg: the liquid moving rigidly when the surface pressure is held.
-    omega2 : (nx+1,) array
-        Eigenvalues ω² of (K_c, M), rad²/s², ascending; ``omega2[0]`` is the zero (volume) mode.
-    vectors : (nx+1, nx+1) array
-        M-orthonormal eigenvectors, one per column.
-    """
-
-    length_m: float
-    width_m: float
-    fill_m: float
-    density_kg_per_m3: float
-    gravity_m_per_s2: float
-    nx: int
-    ny: int
-    lumped: bool
-    surface_x_m: np.ndarray
-    mass: np.ndarray
-    stiffness: np.ndarray
-    load: np.ndarray
-    impulsive_mass_kg: float
-    omega2: np.ndarray
-    vectors: np.ndarray
-    _factor: spla.SuperLU = field(repr=False)
-    _k_is: sp.csr_matrix = field(repr=False)
-    _f_i: np.ndarray = field(repr=False)
-
-    # ------------------------------------------------------------- basic views
-    @property
-    def liquid_mass_kg(self) -> float:
-        """ρ·L·B·h, kg."""
-        return self.density_kg_per_m3 * self.length_m * self.width_m * self.fill_m
-
-    @property
-    def frequencies_hz(self) -> np.ndarray:
-        """Sloshing frequencies, Hz, ascending, zero mode excluded."""
-        return np.sqrt(np.maximum(self.omega2[1:], 0.0)) / (2.0 * np.pi)
-
-    @property
-    def modal_loads(self) -> np.ndarray:
-        """β_n = φ_nᵀ b_c of the sloshing modes (zero mode excluded)."""
-        return self.vectors[:, 1:].T @ self.load
-
-    def node_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
-        """(x, z) of every mesh node, m, in node order ``j*(nx+1) + i`` (z = −fill … 0)."""
-        xs = np.linspace(0.0, self.length_m, self.nx + 1)
-        X, Z = np.meshgrid(xs, np.linspace(-self.fill_m, 0.0, self.ny + 1))
-        return X.ravel(), Z.ravel()
-
-    def damping_matrix(self, zeta_k_s: float = 0.0025) -> np.ndarray:
-        """C = ζ_K·K_c (thesis eq. 2-19), ζ_K in seconds."""
-        zk = check_finite("zeta_k_s", zeta_k_s)
-        if zk < 0:
-            raise SloshshaperError(f"zeta_k_s must be >= 0 s, got {zk:.6g}")
-        return zk * self.stiffness
-
-    # ------------------------------------------------------------- fields
-    def nodal_pressure(self, surface_pressure: np.ndarray, accel: float = 0.0) -> np.ndarray:
-        """Pressure at every node, Pa, from the surface pressures and the tank acceleration.
-
-        p_i = K_ii⁻¹ (f_i ẍ − K_is p_s) (the condensation, undone).
-        """
-        ps = as_float_array("surface_pressure", surface_pressure)
-        if ps.size != self.nx + 1:
-            raise SloshshaperError(f"surface_pressure needs {self.nx + 1} entries, got {ps.size}")
-        rhs = self._f_i * float(accel) - self._k_is @ ps
-        return np.concatenate([self._factor.solve(rhs), ps])
-
-    def surface_elevation(self, surface_pressure: np.ndarray) -> np.ndarray:
-        """η = p_s/(ρg) at every surface node, m."""
-        return np.asarray(surface_pressure, dtype=float) / (self.density_kg_per_m3 * self.gravity_m_per_s2)
-
-    def force(self, surface_pressure: np.ndarray, accel: float) -> float:
-        """Liquid force on the tank along +x, N: −(B/ρ) b_cᵀ p_s − impulsive_mass_kg·ẍ."""
-        ps = np.asarray(surface_pressure, dtype=float)
-        per_width = self.width_m / self.density_kg_per_m3
-        return float(-per_width * (self.load @ ps) - self.impulsive_mass_kg * accel)
-
-    def static_surface_pressure(self, accel: float) -> np.ndarray:
-        """Surface pressure under a steady acceleration, Pa: K_c p = b_c a with 1ᵀM p = 0 (volume kept).
-
-        Solved directly (bordered system), independently of the eigen-solution.
-        """
-        a = check_finite("accel", accel)
-        ns = self.nx + 1
-        c = self.mass @ np.ones(ns)
-        A = np.zeros((ns + 1, ns + 1))
-        A[:ns, :ns] = self.stiffness
-        A[:ns, ns] = c
-        A[ns, :ns] = c
-        rhs = np.concatenate([self.load * a, [0.0]])
-        return np.linalg.solve(A, rhs)[:ns]
-
-    def velocity_field(self, mode: int = 1) -> VelocityField:
-        """Velocity ∇p/(ρω) of mode ``mode`` (1-based) at the element centres, per m of wall elevation."""
-        if int(mode) != mode or not 1 <= mode <= self.nx:
-            raise SloshshaperError(f"mode must be a whole number in [1, {self.nx}], got {mode!r}")
-        phi = self.vectors[:, int(mode)]
-        ps = phi * (self.density_kg_per_m3 * self.gravity_m_per_s2 / phi[0])  # wall elevation 1 m
-        p = self.nodal_pressure(ps).reshape(self.ny + 1, self.nx + 1)
-        dx, dz = self.length_m / self.nx, self.fill_m / self.ny
-        dpdx = ((p[:-1, 1:] - p[:-1, :-1]) + (p[1:, 1:] - p[1:, :-1])) / (2.0 * dx)
-        dpdz = ((p[1:, :-1] - p[:-1, :-1]) + (p[1:, 1:] - p[:-1, 1:])) / (2.0 * dz)
-        omega = float(np.sqrt(self.omega2[int(mode)]))
-        xc = (np.arange(self.nx) + 0.5) * dx
-        zc = -self.fill_m + (np.arange(self.ny) + 0.5) * dz
-        X, Z = np.meshgrid(xc, zc)
-        scale = 1.0 / (self.density_kg_per_m3 * omega)
-        return VelocityField(
-            x_m=X.ravel(), z_m=Z.ravel(), u=(dpdx * scale).ravel(), w=(dpdz * scale).ravel(), mode=int(mode),
-            frequency_hz=omega / (2.0 * np.pi), length_m=self.length_m, fill_m=self.fill_m, model="fe",
-        )
-
-    # ------------------------------------------------------------- modes
-    def modes(self, *, zeta_k_s: float | None = 0.0025, damping_ratio=None) -> SloshModes:
-        """All ``nx`` sloshing modes as a `SloshModes` (zero mode excluded, unexcited modes flagged Γ = 0).
-
-        Damping: ``damping_ratio`` (scalar or one per mode) if given, else ζ_n = ζ_K ω_n/2
-        from ``zeta_k_s`` (s), capped at ``MAX_DAMPING_RATIO`` for the overdamped mesh-scale
-        modes; ``zeta_k_s=None`` and no ratio: undamped.
-        """
-        rho_g = self.density_kg_per_m3 * self.gravity_m_per_s2
-        w2 = self.omega2[1:]
-        phi = self.vectors[:, 1:]
-        wall = phi[0]
-        if np.any(np.abs(wall) < 1e-12 * np.abs(phi).max(axis=0)):
-            raise SloshshaperError("a mode has no elevation at the wall node; cannot normalize its shape")
-        beta = phi.T @ self.load
-        gam = wall * beta / rho_g
-        masses = (self.width_m / self.density_kg_per_m3) * beta**2 / w2
-        unexcited = np.abs(gam) <= _EXCITED_RTOL * np.abs(gam).max()
-        folded = float(masses[unexcited].sum())  # ~1e-30 kg: symmetric modes, rounding only
-        gam[unexcited] = 0.0
-        masses[unexcited] = 0.0
-        f = np.sqrt(w2) / (2.0 * np.pi)
-        if damping_ratio is not None:
-            try:
-                zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), f.shape).copy()
-            except ValueError:
-                raise SloshshaperError(
-                    f"damping_ratio must be one number or {f.size} (one per mode), got {damping_ratio!r}"
-                ) from None
-        elif zeta_k_s is not None:
-            zeta = stiffness_damping_ratios(np.sqrt(w2), zeta_k_s)
-        else:
-            zeta = np.zeros(f.size)
-        return SloshModes(
-            model="fe",
-            frequencies_hz=f,
-            damping_ratios=zeta,
-            wall_participation=gam,
-            sloshing_masses_kg=masses,
-            impulsive_mass_kg=self.impulsive_mass_kg + folded,
-            liquid_mass_kg=self.liquid_mass_kg,
-            surface_x_m=self.surface_x_m,
-            shapes=(phi / wall).T,
-            length_m=self.length_m,
-            fill_m=self.fill_m,
-            gravity_m_per_s2=self.gravity_m_per_s2,
-        )
-
-
 def build_fe_model(
     length: float,
     width: float,
@@ -414,6 +248,18 @@ def build_fe_model(
     condensation : {"auto", "trailing", "solve"}
         How K_si K_ii⁻¹ K_is is formed from the sparse LU of K_ii (both exact, see
         :func:`_condense`); "auto" picks "trailing" for large meshes.
+
+    Returns
+    -------
+    FEModel
+        The solved model (its arrays read-only).
+
+    Raises
+    ------
+    SloshshaperError
+        If a size is outside :data:`~sloshshaper.liquid.tank.TANK_SIZE_RANGE_M`, ``density`` or
+        ``gravity`` is not finite and > 0, the mesh is invalid (:func:`parse_mesh`), or the
+        condensation fails or loses the zero mode (an extreme element aspect ratio).
 
     Examples
     --------
@@ -504,6 +350,41 @@ def fe_modes(
     Repeated calls with equal arguments reuse the solved model (``functools.lru_cache``);
     damping is applied afterwards, so changing it costs nothing.
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    mesh : (nx, ny) or "NXxNY"
+        Elements along the length and along the depth (see :func:`parse_mesh`).
+    lumped : bool
+        Lump the free-surface matrix.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+    zeta_k_s : float or None
+        Stiffness-proportional damping constant ζ_K, s; None with no ``damping_ratio``: undamped.
+    damping_ratio : float or (nx,) array, optional
+        Modal damping ratio(s); overrides ``zeta_k_s``.
+
+    Returns
+    -------
+    SloshModes
+        All ``nx`` modes, ``model="fe"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If a size, ``density`` or ``gravity`` is not finite and > 0, the mesh is invalid, the
+        FE solve fails (see :func:`build_fe_model`), or the damping is out of [0, 1).
+
+    Examples
+    --------
+
     >>> m = fe_modes(0.1, 0.1, 0.04)
     >>> m.count, int(m.excited.sum())
     (20, 10)
@@ -532,7 +413,35 @@ def cached_fe_model(
     density: float = 1000.0,
     gravity: float = GRAVITY,
 ) -> FEModel:
-    """:func:`build_fe_model` through a small cache (the last 4 models), e.g. to plot after a query."""
+    """:func:`build_fe_model` through a small cache (the last 4 models), e.g. to plot after a query.
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    mesh : (nx, ny) or "NXxNY"
+        Elements along the length and along the depth (see :func:`parse_mesh`).
+    lumped : bool
+        Lump the free-surface matrix.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    FEModel
+        Shared with other callers: treat it as read-only.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`build_fe_model`.
+    """
     nx, ny = parse_mesh(mesh)
     return _cached_model(
         check_positive("length", length, "m"), check_positive("width", width, "m"),
