@@ -207,6 +207,9 @@ def test_nonnegative_shaper_never_increases_peaks(profile, amps, gaps, fs):
     assume(sum(amps) > 0.05)
     a = np.array(amps) / np.sum(amps)
     t = np.r_[0.0, np.cumsum(gaps[: a.size - 1])]
+    # the property is about shapers the sample grid can carry: two impulses that round to one
+    # sample are refused by round_to_grid (tested in test_streaming), not a counterexample
+    assume(np.all(np.diff(np.round(t * fs)) > 0))
     sh = Shaper(a, t)
     sp = shape_profile(profile, sh, fs)
     total = float(np.sum(np.abs(sh.amplitudes)))  # 1 up to Σ-rounding (≤ 1e-9, Shaper SUM_TOL)
