@@ -298,24 +298,37 @@ class RunMetrics:
     residual_slosh_m: float
     peak_slosh_m: float
     final_position_m: float
+    settled: bool = True  # at the target (±2 %) for the last 10 % of the trace; else T_s, residual NaN
+    not_settled_reason: str | None = None
 
-    def to_dict(self) -> dict[str, float]:
-        return {k: float(v) for k, v in dataclasses.asdict(self).items()}
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON: an undefined metric (a trace that did not settle) is None, with the reason."""
+        keys = ("settling_time_s", "residual_slosh_m", "peak_slosh_m", "final_position_m")
+        d: dict[str, Any] = {k: (v if math.isfinite(v := float(getattr(self, k))) else None) for k in keys}
+        d["settled"] = bool(self.settled)
+        if not self.settled:
+            d["not_settled_reason"] = self.not_settled_reason
+        return d
 
 
 def run_metrics(t_s: np.ndarray, x_m: np.ndarray, level_m: np.ndarray, distance_m: float) -> RunMetrics:
     """Metrics of one trace with the DESIGN.md definitions (wall level only, for measurements)."""
     from sloshshaper.simulate import residual_slosh
+    from sloshshaper.simulate.metrics import not_settled_reason
 
     t = np.asarray(t_s, dtype=float)
     sel = t >= 0.0
     x = np.asarray(x_m, dtype=float)[sel]
     lv = np.asarray(level_m, dtype=float)[sel]
+    ts = settling_time(t[sel], x, distance_m)
+    why = not_settled_reason(bool(ts <= 0.9 * t[sel][-1]), float(x[-1]), distance_m, float(t[sel][-1]))
     return RunMetrics(
-        settling_time_s=settling_time(t[sel], x, distance_m),
-        residual_slosh_m=float(residual_slosh(lv, x, distance_m)),
+        settling_time_s=ts if why is None else math.nan,
+        residual_slosh_m=float(residual_slosh(lv, x, distance_m)) if why is None else math.nan,
         peak_slosh_m=float(np.max(np.abs(lv))),
         final_position_m=float(x[-1]),
+        settled=why is None,
+        not_settled_reason=why,
     )
 
 
@@ -490,7 +503,8 @@ def compare(rig: Rig, run: Run, *, prescribed: bool = True, modes: SloshModes | 
             spectra[key] = level_spectrum(run.t_s, lvl, key, m)
             # the peak is read after the cart settles: during the move the forced response
             # pulls the whole-record peak away from the natural frequency
-            t_res = min(measured.settling_time_s, float(run.t_s[-1]) - 8 * run.dt_s)
+            t_set = measured.settling_time_s if measured.settled else 0.0  # not settled: the whole record
+            t_res = min(t_set, float(run.t_s[-1]) - 8 * run.dt_s)
             peaks[key] = first_peak_hz(
                 level_spectrum(run.t_s, lvl, key, m, t_start_s=t_res), float(freqs[0]))
     return Comparison(run, setup, measured, closed, pres, spectra, freqs, peaks)

@@ -64,8 +64,10 @@ def _human(c: Any) -> str:
     if d["prescribed"] is not None:
         rows.append(("model, measured cart motion", d["prescribed"]["metrics"]))
     for name, m in rows:
-        lines.append(f"  {name:<28}{m['settling_time_s']:>9.3f}{m['residual_slosh_m'] * 1e3:>15.3f}"
-                     f"{m['peak_slosh_m'] * 1e3:>11.3f}")
+        ts, res = m["settling_time_s"], m["residual_slosh_m"]  # None: the trace did not settle
+        lines.append(f"  {name:<28}{'n/a' if ts is None else f'{ts:.3f}':>9}"
+                     f"{'n/a' if res is None else f'{res * 1e3:.3f}':>15}{m['peak_slosh_m'] * 1e3:>11.3f}")
+    lines.extend(f"  {name}: NOT settled: {m['not_settled_reason']}" for name, m in rows if not m["settled"])
     e = d["closed_loop"]["errors"]
     lines.append(f"  closed-loop error: cart rms {_mm(e['x_rms_m'])} mm, peak {_mm(e['x_peak_m'])} mm; "
                  f"level rms {_mm(e['level_rms_m'])} mm, peak {_mm(e['level_peak_m'])} mm")

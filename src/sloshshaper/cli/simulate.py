@@ -189,7 +189,7 @@ def run(args: argparse.Namespace) -> int:
         if profile is not None:
             d["profile"] = _profile_dict(args.profile, profile, res)
         print_json(d)
-        return 0
+        return 0 if res.settled else 1
     fb = rig.tank.freeboard_m
     imp = ""
     if res.impulse_times_s is not None and shaper is not None:
@@ -201,8 +201,10 @@ def run(args: argparse.Namespace) -> int:
         f"Kp {rig.controller.kp_v_per_m:g} V/m, +/-{rig.controller.saturation_v:g} V",
         f"command         {label}{imp}",
         *(_profile_lines(profile, res) if profile is not None else []),
-        f"settling time   {res.settling_time_s:.3f} s" + ("" if res.settled else "  (NOT settled)"),
-        f"residual slosh  {res.residual_slosh_m * 1e3:.2f} mm  (max |eta| at the wall after settling)",
+        f"settling time   {res.settling_time_s:.3f} s" if res.settled else
+        f"settling time   NOT settled: {res.not_settled_reason}",
+        f"residual slosh  {res.residual_slosh_m * 1e3:.2f} mm  (max |eta| at the wall after settling)"
+        if res.settled else "residual slosh  undefined (the move did not settle)",
         f"peak slosh      {res.peak_slosh_m * 1e3:.2f} mm  (freeboard {fb * 1e3:.1f} mm, margin "
         f"{res.freeboard_margin_m * 1e3:.1f} mm{', SPILLS' if res.spill else ''})",
         f"final position  {res.final_position_m:.4f} m  (error {res.final_error_m * 1e3:+.2f} mm)",
@@ -215,4 +217,4 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         lines.append(f"wrote           {args.plot}")
     print("\n".join(lines))
-    return 0
+    return 0 if res.settled else 1

@@ -54,7 +54,7 @@ def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
 def _robustness_csv(cols: dict[str, list[float]]) -> str:
     lines = ["fill_m,residual_m,unshaped_residual_m,peak_m,unshaped_peak_m"]
     rows = zip(*(cols[c] for c in _ROBUSTNESS_COLUMNS), strict=True)
-    lines += [",".join(f"{v:.6g}" for v in row) for row in rows]
+    lines += [",".join("" if v is None else f"{v:.6g}" for v in row) for row in rows]  # None: not settled
     return "\n".join(lines) + "\n"
 
 

@@ -283,8 +283,11 @@ class DesignProblem:
         for k in ref.values():
             k.setflags(write=False)
         if not np.all(ref["settled"]):
+            j = int(np.argmin(ref["settled"]))
             raise SloshshaperError(
-                f"the unshaped move does not settle within {self.duration_s:g} s; raise the duration"
+                f"the unshaped move does not settle within ±2 % of the target in {self.duration_s:g} s at "
+                f"{heights[j]:g} m (it ends at {float(ref['final_position_m'][j]):.6g} m); raise the "
+                "duration, or check that the cart can move"
             )
         if np.any(ref["residual_slosh_m"] <= 0.0):
             h0 = heights[np.argmax(ref["residual_slosh_m"] <= 0.0)]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -18,11 +19,29 @@ if TYPE_CHECKING:
 __all__ = ["DesignResult"]
 
 
-def _robustness_columns(r: RobustnessCurve) -> dict[str, list[float]]:
-    """The design's sweep as ``result.json`` columns (``robustness.csv`` has the same, fills_m as fill_m)."""
+def _num(v: Any) -> float:
+    """A metric as a float, NaN for an undefined (None) one."""
+    return math.nan if v is None else float(v)
+
+
+def _g(v: float, spec: str) -> str:
+    """``format(v, spec)``, "n/a" for a metric undefined because the move did not settle."""
+    return format(v, spec) if math.isfinite(v) else "n/a"
+
+
+def _json_num(v: float) -> float | None:
+    return v if math.isfinite(v) else None
+
+
+def _robustness_columns(r: RobustnessCurve) -> dict[str, list[float | None]]:
+    """The design's sweep as ``result.json`` columns (``robustness.csv`` has the same, fills_m as fill_m).
+
+    The residual of a fill whose move did not settle is undefined: None.
+    """
+    ok = r.settled[0].tolist()
     return {
         "fills_m": r.fills_m.tolist(),
-        "residual_m": r.residual_slosh_m[0].tolist(),
+        "residual_m": [v if s else None for v, s in zip(r.residual_slosh_m[0].tolist(), ok, strict=True)],
         "unshaped_residual_m": r.unshaped_residual_slosh_m.tolist(),
         "peak_m": r.peak_slosh_m[0].tolist(),
         "unshaped_peak_m": r.unshaped_peak_slosh_m.tolist(),
@@ -116,12 +135,12 @@ class DesignResult:
     @property
     def residual_ratio(self) -> float:
         """Residual at the design fill relative to the unshaped move."""
-        return self.metrics["residual_slosh_m"] / self.unshaped["residual_slosh_m"]
+        return _num(self.metrics["residual_slosh_m"]) / _num(self.unshaped["residual_slosh_m"])
 
     @property
     def settling_increase_s(self) -> float:
         """Settling-time increase over the unshaped move at the design fill, s."""
-        return self.metrics["settling_time_s"] - self.unshaped["settling_time_s"]
+        return _num(self.metrics["settling_time_s"]) - _num(self.unshaped["settling_time_s"])
 
     def shaper_dict(self) -> dict[str, Any]:
         """Shaper JSON (``Shaper.from_dict`` and ``simulate --shaper-file`` read it)."""
@@ -147,8 +166,8 @@ class DesignResult:
             "plant": self.plant,
             "fill_m": self.fill_m,
             "design_vector": dict(zip(self.variable_names, self.x, strict=True)),
-            "residual_ratio": self.residual_ratio,
-            "settling_increase_s": self.settling_increase_s,
+            "residual_ratio": _json_num(self.residual_ratio),
+            "settling_increase_s": _json_num(self.settling_increase_s),
             "feasible": self.feasible,
             "message": self.message,
             "peak_limit_m": self.peak_limit_m,
@@ -193,16 +212,17 @@ class DesignResult:
         """A few human-readable lines."""
         m, u = self.metrics, self.unshaped
         sh = self.shaper
-        r_mm, ru_mm = m["residual_slosh_m"] * 1e3, u["residual_slosh_m"] * 1e3
+        r_mm, ru_mm = _num(m["residual_slosh_m"]) * 1e3, _num(u["residual_slosh_m"]) * 1e3
         p_mm, pu_mm = m["peak_slosh_m"] * 1e3, u["peak_slosh_m"] * 1e3
         imp = ", ".join(f"{a:.4g} @ {t:.4g} s" for a, t in zip(sh.amplitudes, sh.times_s, strict=True))
         lines = [
             f"{self.kind.upper()} shaper by {self.method} at fill {self.fill_m * 100:.3g} cm "
             f"({self.evaluations} simulated moves, {self.elapsed_s:.2f} s)",
             f"  impulses        {imp}" + (f"   Kp {self.kp_v_per_m:.3g} V/m" if self.kp_v_per_m else ""),
-            f"  residual slosh  {r_mm:.3g} mm   (unshaped {ru_mm:.3g} mm, {100 * self.residual_ratio:.0f} %)",
-            f"  settling time   {m['settling_time_s']:.3g} s   (unshaped {u['settling_time_s']:.3g} s, "
-            f"{self.settling_increase_s:+.3g} s)",
+            f"  residual slosh  {_g(r_mm, '.3g')} mm   (unshaped {_g(ru_mm, '.3g')} mm, "
+            f"{_g(100 * self.residual_ratio, '.0f')} %)",
+            f"  settling time   {_g(_num(m['settling_time_s']), '.3g')} s   (unshaped "
+            f"{_g(_num(u['settling_time_s']), '.3g')} s, {_g(self.settling_increase_s, '+.3g')} s)",
             f"  peak slosh      {p_mm:.3g} mm   (unshaped {pu_mm:.3g} mm)",
             f"  objective       {self.objective:.4g} = "
             + " + ".join(

@@ -328,9 +328,15 @@ def _robustness(problem: DesignProblem, x: np.ndarray, shaper: Shaper, points: i
     )
 
 
-def _metrics_at(m: dict[str, np.ndarray], j: int) -> dict[str, float | bool]:
+def _metrics_at(m: dict[str, np.ndarray], j: int) -> dict[str, float | bool | str | None]:
     """One move's metrics (the ``simulate --json`` keys) from (H,) arrays at index j."""
-    return {k: bool(m[k][j]) if k == "spill" else float(m[k][j]) for k in METRIC_KEYS}
+    out: dict[str, float | bool | str | None] = {
+        k: bool(m[k][j]) if k == "spill" else float(m[k][j]) for k in METRIC_KEYS
+    }
+    if "settled" in m and not bool(m["settled"][j]):  # undefined for a move that did not settle
+        out.update(settling_time_s=None, residual_slosh_m=None, settled=False, not_settled_reason=(
+            "the cart is not at rest within ±2 % of the target by the end of the run"))
+    return out
 
 
 def _result(
@@ -409,7 +415,8 @@ def _message(problem: DesignProblem, m: dict[str, np.ndarray], feasible: bool, m
         parts.append("the design spills (peak slosh above the freeboard) at some evaluated fill")
     if not np.all(m["settled"]):
         parts.append(
-            f"the cart does not settle within the {problem.duration_s:g} s run at some evaluated fill"
+            f"the cart does not settle within ±2 % of the target by the end of the {problem.duration_s:g} s "
+            "run at some evaluated fill"
         )
     if not feasible and not parts:
         parts.append("constraints not met")

@@ -9,6 +9,11 @@
 * peak slosh: max |η| over all free-surface nodes over the whole run (the wall node's
   maxima refined like the residual's, so peak ≥ residual always);
 * final position and final error (final position − commanded distance);
+* settled: the cart ends at rest inside the ±2 % band, *and that band holds the target*
+  (|final error| ≤ 2 % of the distance): a cart that never reaches the target — it cannot
+  move, or stops short — has no settling time and no residual slosh. Those metrics are then
+  undefined (NaN in a :class:`~sloshshaper.simulate.SimResult`, null in JSON) and
+  :func:`not_settled_reason` says why;
 * freeboard margin = (wall height − fill) − peak slosh; spill when the margin is < 0.
 
 Examples
@@ -33,6 +38,8 @@ __all__ = [
     "freeboard_margin",
     "is_settled",
     "move_metrics",
+    "not_settled_reason",
+    "on_target",
     "peak_slosh",
     "residual_slosh",
     "rest_speed",
@@ -64,11 +71,68 @@ def rest_speed(stick_velocity_m_per_s: float) -> float:
     return max(float(stick_velocity_m_per_s), MIN_REST_SPEED)
 
 
+def on_target(final_position_m: float, distance_m: float) -> bool:
+    """Whether the move ends within the settling band of its target: |final − X| ≤ 2 % of |X|.
+
+    Parameters
+    ----------
+    final_position_m : float
+        Cart position at the end of the run, m.
+    distance_m : float
+        The move distance (the target), m.
+
+    Returns
+    -------
+    bool
+    """
+    return bool(abs(float(final_position_m) - float(distance_m)) <= SETTLING_BAND * abs(float(distance_m)))
+
+
+def not_settled_reason(
+    settled_at_rest: bool, final_position_m: float, distance_m: float, duration_s: float,
+    *, command_done: bool = True,
+) -> str | None:
+    """Why a run is not settled, in words (None when it is settled).
+
+    Parameters
+    ----------
+    settled_at_rest : bool
+        The rest rule of :func:`is_settled` without the target (stuck, or at rest in the
+        band around the final position for the last 10 % of the run).
+    final_position_m, distance_m : float
+        Cart position at the end of the run and the target, m.
+    duration_s : float
+        Length of the run, s.
+    command_done : bool
+        The command was complete before the end of the run.
+
+    Returns
+    -------
+    str or None
+    """
+    if not command_done:
+        return f"the command is not complete by the end of the {duration_s:.6g} s run; lengthen the run"
+    if not on_target(final_position_m, distance_m):
+        band = SETTLING_BAND * abs(distance_m)
+        return (
+            f"the cart ends at {final_position_m:.6g} m, {final_position_m - distance_m:+.6g} m from the "
+            f"target {distance_m:.6g} m, outside the ±2 % band (±{band:.6g} m): the move does not reach "
+            f"its target within the {duration_s:.6g} s run"
+        )
+    if not settled_at_rest:
+        return (
+            f"the cart is not at rest inside the ±2 % band for the last 10 % of the {duration_s:.6g} s "
+            "run; lengthen the run"
+        )
+    return None
+
+
 def is_settled(
     settling_time_s: float, duration_s: float, final_speed_m_per_s: float, rest_speed_m_per_s: float,
-    *, stuck: bool = False,
+    *, stuck: bool = False, final_position_m: float | None = None, distance_m: float | None = None,
 ) -> bool:
-    """Whether a run ends settled: stuck, or at rest and in the band for the last 10 % of the run.
+    """Whether a run ends settled: stuck, or at rest and in the band for the last 10 % of the run,
+    and (given ``distance_m``) on target (:func:`on_target`).
 
     T_s is measured against the *final rest position* (DESIGN.md "Metrics"), so a cart that is
     still moving at the end has no rest position: a move too long for the run (the cart still
@@ -86,12 +150,18 @@ def is_settled(
     rest_speed_m_per_s : float
         Speed below which the cart is at rest (:func:`rest_speed`), m/s.
     stuck : bool
-        The cart ended stuck by static friction (then it is settled).
+        The cart ended stuck by static friction (then it is at rest).
+    final_position_m, distance_m : float, optional
+        Cart position at the end of the run and the target, m: a run that does not end within
+        the band around the target is not settled, whether stuck or not.
 
     Returns
     -------
     bool
     """
+    if distance_m is not None and final_position_m is not None:
+        if not on_target(final_position_m, distance_m):
+            return False
     if stuck:
         return True
     return settling_time_s <= 0.9 * duration_s and abs(final_speed_m_per_s) <= rest_speed_m_per_s
@@ -263,7 +333,9 @@ class MoveMetrics:
     final_position_m : float
         Cart position at the end of the run, m.
     settled : bool
-        Whether the run ends settled (:func:`is_settled`).
+        Whether the run ends settled (:func:`is_settled`, target included).
+    not_settled_reason : str or None
+        Why it is not settled (:func:`not_settled_reason`); None when settled.
     """
 
     settling_time_s: float
@@ -271,6 +343,7 @@ class MoveMetrics:
     peak_slosh_m: float
     final_position_m: float
     settled: bool
+    not_settled_reason: str | None = None
 
 
 def move_metrics(
@@ -299,9 +372,12 @@ def move_metrics(
     Returns
     -------
     MoveMetrics
+        T_s and the residual as measured against the final position (finite); ``settled``
+        False with ``not_settled_reason`` when they do not describe a settled move.
     """
     ts = settling_time(t, x, distance_m)
     resid = residual_slosh(wall, x, distance_m)
     peak = peak_slosh(nodes, wall, resid)
-    settled = is_settled(ts, float(t[-1]), float(v[-1]), rest_speed_m_per_s, stuck=stuck)
-    return MoveMetrics(ts, resid, peak, float(x[-1]), settled)
+    at_rest = is_settled(ts, float(t[-1]), float(v[-1]), rest_speed_m_per_s, stuck=stuck)
+    why = not_settled_reason(at_rest, float(x[-1]), distance_m, float(t[-1]))
+    return MoveMetrics(ts, resid, peak, float(x[-1]), why is None, why)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import io
+import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -13,7 +14,7 @@ import numpy as np
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper._repr import short_repr
-from sloshshaper.simulate.metrics import MoveMetrics
+from sloshshaper.simulate.metrics import MoveMetrics, not_settled_reason
 
 __all__ = ["METRIC_NAMES", "BatchMetrics", "SimResult", "metric_value"]
 
@@ -42,8 +43,10 @@ class SimResult:
         asked, else None; ``surface_x_m`` the node positions, m.
     settling_time_s, residual_slosh_m, peak_slosh_m, final_position_m, final_error_m,
     freeboard_margin_m, spill : the metrics. ``settled`` is False when the cart was not at
-    rest inside the ±2 % band by the end of the run (then T_s and the residual refer to
-    the position at the end and should not be trusted).
+    rest inside the ±2 % band *around the target* by the end of the run (it stopped short,
+    never moved, or was still moving): the settling time and the residual slosh are then
+    undefined — NaN here, null in :meth:`to_dict` — and ``not_settled_reason`` says why
+    (None when settled).
     saturation_time_s : time the controller demanded more than the saturation voltage, s.
     mode : "closed-loop", "open-loop" or "prescribed". dt_s : the fixed step, s.
     impulse_times_s / impulse_amplitudes : the shaper as executed (times on the command
@@ -74,12 +77,20 @@ class SimResult:
     impulse_amplitudes: np.ndarray | None = None
     switching_events: int = 0
     extra: dict = field(default_factory=dict, compare=False)
+    not_settled_reason: str | None = None
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _ro(v))
+        if self.settled:
+            object.__setattr__(self, "not_settled_reason", None)
+        else:  # undefined for a move that did not settle: never a number that looks like one
+            object.__setattr__(self, "settling_time_s", math.nan)
+            object.__setattr__(self, "residual_slosh_m", math.nan)
+            if self.not_settled_reason is None:
+                object.__setattr__(self, "not_settled_reason", "the cart did not settle at the target")
 
     def __repr__(self) -> str:
         return short_repr(
@@ -154,7 +165,7 @@ class SimResult:
             spill=bool(peak >= freeboard_m), settled=metrics.settled, saturation_time_s=saturation_time_s,
             mode=mode, dt_s=dt_s, distance_m=distance_m, impulse_times_s=impulse_times_s,
             impulse_amplitudes=impulse_amplitudes, switching_events=switching_events,
-            extra={} if extra is None else extra,
+            extra={} if extra is None else extra, not_settled_reason=metrics.not_settled_reason,
         )
 
     @property
@@ -169,11 +180,13 @@ class SimResult:
         -------
         dict
             Settling time, residual and peak slosh, final position and error, freeboard
-            margin, spill, settled, saturation time, mode and step.
+            margin, spill, settled, saturation time, mode and step; for a run that did not
+            settle the settling time and the residual are None and ``not_settled_reason``
+            says why (strict JSON: no NaN).
         """
-        return {
-            "settling_time_s": float(self.settling_time_s),
-            "residual_slosh_m": float(self.residual_slosh_m),
+        d = {
+            "settling_time_s": _finite_or_none(self.settling_time_s),
+            "residual_slosh_m": _finite_or_none(self.residual_slosh_m),
             "peak_slosh_m": float(self.peak_slosh_m),
             "final_position_m": float(self.final_position_m),
             "spill": bool(self.spill),
@@ -184,6 +197,9 @@ class SimResult:
             "mode": self.mode,
             "dt_s": float(self.dt_s),
         }
+        if not self.settled:
+            d["not_settled_reason"] = self.not_settled_reason
+        return d
 
     def csv_text(self) -> str:
         """CSV with units in the header: t_s,x_m,v_m_per_s,x_cmd_m,voltage_V,wall_elevation_m.
@@ -235,13 +251,25 @@ class SimResult:
         return plot_simulation(self, path=path, **kwargs)
 
 
+def _finite_or_none(v: float) -> float | None:
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+#: BatchMetrics.not_settled_code: 0 settled, then the reasons of metrics.not_settled_reason
+SETTLED, COMMAND_INCOMPLETE, OFF_TARGET, NOT_AT_REST = 0, 1, 2, 3
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class BatchMetrics:
     """Metrics of B candidate moves, each a read-only (B,) array (SI units).
 
-    ``settled[b]`` is False when candidate b's cart was not at rest in the ±2 % band by
-    the end of the run: its ``settling_time_s`` and ``residual_slosh_m`` then refer to the
-    position at the end of the run (finite, never NaN) and should be penalised, not trusted.
+    ``settled[b]`` is False when candidate b's cart was not at rest in the ±2 % band
+    around the target by the end of the run (it stopped short, never moved, or was still
+    moving; :meth:`not_settled_reason` says which). This is the optimisers' interface, so
+    ``settling_time_s`` and ``residual_slosh_m`` stay finite (never NaN, a population must be
+    ranked): for such a candidate they are measured against its position at the end of the
+    run and are to be penalised, not trusted; :meth:`to_rows` gives them as None.
     ``saturation_time_s`` is the time the controller demanded more than the saturation
     voltage; ``exit_time_s`` when the compiled loop could stop integrating the cart
     (stuck for good; the remaining free decay is evaluated in closed form).
@@ -261,12 +289,29 @@ class BatchMetrics:
     kp_v_per_m: np.ndarray
     dt_s: float
     duration_s: float
+    not_settled_code: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        if self.not_settled_code is None:
+            band = 0.02 * np.abs(self.final_position_m - self.final_error_m)
+            off = np.abs(self.final_error_m) > band
+            code = np.where(self.settled, SETTLED, np.where(off, OFF_TARGET, NOT_AT_REST))
+            object.__setattr__(self, "not_settled_code", code.astype(np.int8))
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _ro(v))
+
+    def not_settled_reason(self, b: int) -> str | None:
+        """Why candidate ``b`` did not settle, in words (None when it settled)."""
+        code = int(self.not_settled_code[b])  # type: ignore[index]
+        if code == SETTLED:
+            return None
+        x = float(self.final_position_m[b])
+        target = x - float(self.final_error_m[b])
+        if code == NOT_AT_REST:  # on target, but not at rest in the band for the last 10 %
+            return not_settled_reason(False, target, target, self.duration_s)
+        return not_settled_reason(False, x, target, self.duration_s, command_done=code != COMMAND_INCOMPLETE)
 
     def __len__(self) -> int:
         return int(self.settling_time_s.size)
@@ -283,7 +328,7 @@ class BatchMetrics:
 
     @property
     def did_not_settle(self) -> np.ndarray:
-        """True for candidates that did not settle within the run (``~settled``)."""
+        """True for candidates that did not settle at the target within the run (``~settled``)."""
         return ~self.settled
 
     def to_rows(self) -> list[dict]:
@@ -295,10 +340,10 @@ class BatchMetrics:
             Row b holds candidate b's settling time, residual and peak slosh, final
             position and error, freeboard margin, spill, settled and saturation time.
         """
-        return [
+        rows = [
             {
-                "settling_time_s": float(self.settling_time_s[b]),
-                "residual_slosh_m": float(self.residual_slosh_m[b]),
+                "settling_time_s": float(self.settling_time_s[b]) if self.settled[b] else None,
+                "residual_slosh_m": float(self.residual_slosh_m[b]) if self.settled[b] else None,
                 "peak_slosh_m": float(self.peak_slosh_m[b]),
                 "final_position_m": float(self.final_position_m[b]),
                 "spill": bool(self.spill[b]),
@@ -309,6 +354,10 @@ class BatchMetrics:
             }
             for b in range(len(self))
         ]
+        for b, row in enumerate(rows):
+            if not row["settled"]:
+                row["not_settled_reason"] = self.not_settled_reason(b)
+        return rows
 
 
 #: the metric fields of SimResult that metric_value reads
@@ -337,8 +386,8 @@ def metric_value(res: SimResult | Mapping[str, float], name: str) -> float:
     SloshshaperError
         When ``name`` is not a metric of a SimResult.
     """
-    if isinstance(res, Mapping):
-        return float(res[name])
+    if isinstance(res, Mapping):  # a JSON-style mapping gives an undefined metric as None
+        return math.nan if res[name] is None else float(res[name])
     if name not in METRIC_NAMES:
         raise SloshshaperError(f"metric must be one of {list(METRIC_NAMES)}, got {name!r}")
     return float(getattr(res, name))

@@ -34,8 +34,8 @@ from sloshshaper.simulate.grid import (
     refuse_profile,
     shaper_arrays,
 )
-from sloshshaper.simulate.metrics import MoveMetrics
-from sloshshaper.simulate.result import BatchMetrics, SimResult
+from sloshshaper.simulate.metrics import SETTLING_BAND, MoveMetrics, not_settled_reason
+from sloshshaper.simulate.result import COMMAND_INCOMPLETE, NOT_AT_REST, OFF_TARGET, BatchMetrics, SimResult
 from sloshshaper.simulate.system import CoupledSystem
 
 if TYPE_CHECKING:
@@ -221,9 +221,12 @@ def _engine_result(
     keep_nodes: bool, *, mode: str, saturation_time_s: float | None = None,
 ) -> SimResult:
     out, x, v, c, volt, wall, nodes = run
+    # the engine's rest rule, then the target (metrics.is_settled / not_settled_reason)
+    done = inp.samples.size > 0 or not inp.idx.size or int(inp.idx.max()) <= nsteps
+    why = not_settled_reason(bool(out[4] > 0.5), float(out[3]), inp.distance_m, nsteps * h, command_done=done)
     measured = MoveMetrics(
         settling_time_s=float(out[0]), residual_slosh_m=float(out[1]), peak_slosh_m=float(out[2]),
-        final_position_m=float(out[3]), settled=bool(out[4] > 0.5),
+        final_position_m=float(out[3]), settled=why is None, not_settled_reason=why,
     )
     return SimResult.from_run(
         t_s=np.arange(nsteps + 1) * h, x_m=x, v_m_per_s=v, x_cmd_m=None if mode == "open-loop" else c,
@@ -480,10 +483,15 @@ def simulate_batch(
     _check_status(out, "simulate_batch")
     freeboard = np.array([rig.tank.wall_height_m - f for f in fills])
     peak = out[:, 2]
+    # the engine's rest rule, then the target (metrics.is_settled / not_settled_reason)
+    done = np.where(amp != 0.0, idx, 0).max(axis=1) <= nsteps
+    off = np.abs(out[:, 3] - X) > SETTLING_BAND * abs(X)
+    at_rest = out[:, 4] > 0.5
+    code = np.where(~done, COMMAND_INCOMPLETE, np.where(off, OFF_TARGET, np.where(at_rest, 0, NOT_AT_REST)))
     return BatchMetrics(
         settling_time_s=out[:, 0].copy(), residual_slosh_m=out[:, 1].copy(), peak_slosh_m=peak.copy(),
         final_position_m=out[:, 3].copy(), final_error_m=out[:, 3] - X,
-        freeboard_margin_m=freeboard - peak, spill=peak >= freeboard, settled=out[:, 4] > 0.5,
+        freeboard_margin_m=freeboard - peak, spill=peak >= freeboard, settled=code == 0,
         saturation_time_s=out[:, 5].copy(), exit_time_s=out[:, 7].copy(), fill_m=fills.copy(),
-        kp_v_per_m=kps.copy(), dt_s=h, duration_s=nsteps * h,
+        kp_v_per_m=kps.copy(), dt_s=h, duration_s=nsteps * h, not_settled_code=code.astype(np.int8),
     )

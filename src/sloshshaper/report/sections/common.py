@@ -176,6 +176,7 @@ def run_summary_row(
         unshaped=unshaped,
         shaper=shaper,
         worst_m=worst_m,
+        note="" if run.settled else "NOT settled",  # its T_s and residual are NaN: n/a in the table
     )
 
 
