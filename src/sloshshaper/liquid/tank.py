@@ -19,6 +19,9 @@ __all__ = ["TANK_SIZE_RANGE_M", "Tank", "check_tank_size"]
 #: the liquid models' validity (capillarity below mm, no rigid tank of km), and beyond it
 #: the FE matrices under/overflow (length 1e-300 gave inf/NaN, fill 1e308 a singular LU).
 TANK_SIZE_RANGE_M = (1e-4, 1e3)
+#: Accepted liquid density, kg/m³: 1 (lighter than any liquid) to 1e5 (above mercury's
+#: 13 534); beyond it the FE masses overflow (density 1e308 gave inf/NaN participations).
+DENSITY_RANGE_KG_M3 = (1.0, 1e5)
 
 
 def check_tank_size(name: str, value: float) -> float:
@@ -68,7 +71,8 @@ class Tank:
         set_(self, "width_m", check_tank_size("width_m", self.width_m))
         set_(self, "wall_height_m", check_tank_size("wall_height_m", self.wall_height_m))
         set_(self, "fill_m", check_tank_size("fill_m", self.fill_m))
-        set_(self, "density_kg_per_m3", check_positive("density_kg_per_m3", self.density_kg_per_m3, "kg/m^3"))
+        set_(self, "density_kg_per_m3", check_in_range(
+            "density_kg_per_m3", self.density_kg_per_m3, *DENSITY_RANGE_KG_M3, lo_open=True, unit="kg/m^3"))
         if self.fill_m >= self.wall_height_m:
             raise SloshshaperError(
                 f"fill_m must be below the wall height: 0 < fill_m < {self.wall_height_m:.6g} m, "

@@ -311,6 +311,11 @@ class Liquid:
         return self.damped(m)
 
 
+#: Largest accepted |move distance|, m (10 km: far beyond any rail; 1e308 overflowed the
+#: reported error to -inf mm)
+MAX_DISTANCE_M = 1e4
+
+
 @dataclass(frozen=True)
 class Command:
     """The move: distance and the controller's time resolution for impulse times.
@@ -328,8 +333,10 @@ class Command:
 
     def __post_init__(self) -> None:
         d = check_finite("command.distance_m", self.distance_m)
-        if d == 0.0:
-            raise SloshshaperError("command.distance_m must be non-zero m, got 0")
+        if d == 0.0 or abs(d) > MAX_DISTANCE_M:
+            raise SloshshaperError(
+                f"command.distance_m must be non-zero with |distance| <= {MAX_DISTANCE_M:g} m, got {d:g}"
+            )
         _set(self, "distance_m", d)
         _set(
             self,
