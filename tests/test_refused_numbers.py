@@ -54,7 +54,7 @@ def test_an_overflowing_distance_is_refused(capsys):
 
 def test_an_overflowing_density_is_refused_without_warnings(tmp_path, capsys):
     path = _rig_file(tmp_path, "density", "1e308")
-    _refused(["simulate", "--config", str(path)], capsys, "density", "[1, 100000] kg/m^3")
+    _refused(["simulate", "--config", str(path)], capsys, "density", "(0, 100000] kg/m^3")
 
 
 def test_an_overflowing_sample_rate_is_refused_without_warnings(tmp_path, capsys):
@@ -67,3 +67,16 @@ def test_an_overflowing_sample_rate_is_refused_without_warnings(tmp_path, capsys
         )
         assert "too low" not in err
     assert not list(tmp_path.glob("o*"))
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "needle"),
+    [
+        ("km_v_s_per_rad", "1e160", "C1"),  # OverflowError traceback on main
+        ("pinion_radius_m", "1e-308", "C1 or C2"),  # ZeroDivisionError traceback on main
+        ("zeta_k_s", "1e308", "[0, 1000] s"),  # RuntimeWarning (overflow) on main
+        ("frequency_scale", "1e308", "(0, 1000]"),  # RuntimeWarning on main
+    ],
+)
+def test_other_overflowing_rig_numbers_are_refused(tmp_path, capsys, key, value, needle):
+    _refused(["simulate", "--config", str(_rig_file(tmp_path, key, value))], capsys, needle)

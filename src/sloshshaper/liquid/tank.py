@@ -19,9 +19,9 @@ __all__ = ["TANK_SIZE_RANGE_M", "Tank", "check_tank_size"]
 #: the liquid models' validity (capillarity below mm, no rigid tank of km), and beyond it
 #: the FE matrices under/overflow (length 1e-300 gave inf/NaN, fill 1e308 a singular LU).
 TANK_SIZE_RANGE_M = (1e-4, 1e3)
-#: Accepted liquid density, kg/m³: 1 (lighter than any liquid) to 1e5 (above mercury's
-#: 13 534); beyond it the FE masses overflow (density 1e308 gave inf/NaN participations).
-DENSITY_RANGE_KG_M3 = (1.0, 1e5)
+#: Accepted liquid density, kg/m³: (0, 1e5] (above mercury's 13 534; a dry run uses a tiny
+#: density); beyond it the FE masses overflow (density 1e308 gave inf/NaN participations).
+DENSITY_RANGE_KG_M3 = (0.0, 1e5)
 
 
 def check_tank_size(name: str, value: float) -> float:

@@ -34,6 +34,10 @@ __all__ = ["Cart", "Command", "Controller", "Friction", "Liquid", "Motor", "Tank
 # The tank (sizes, fill, density) is the liquid package's value object, reused here.
 
 GRAVITY = 9.81  # m/s², the thesis value
+#: Accepted motor constants C1 (N/V) and C2 (N·s/m) derived from the [motor] table: 1e-12 to
+#: 1e12 (the thesis motor: C1 1.55, C2 7.7); beyond, they overflowed (Km 1e160, r 1e308)
+#: or divided by zero (r 1e-308) in tracebacks, or made the simulation run for ever.
+MOTOR_CONSTANT_RANGE = (1e-12, 1e12)
 
 
 def _set(obj: object, name: str, value: object) -> None:
@@ -79,6 +83,18 @@ class Motor:
         _set(self, "pinion_radius_m", check_positive("motor.pinion_radius_m", self.pinion_radius_m, "m"))
         _set(self, "t1", check_positive("motor.t1", self.t1))
         _set(self, "t2", check_positive("motor.t2", self.t2))
+        try:
+            derived = (("C1 = t1·Km·Kg/(Rm·r)", self.c1_n_per_v, "N/V"),
+                       ("C2 = t2·Km²·Kg²/(Rm·r²)", self.c2_n_s_per_m, "N·s/m"))
+        except (OverflowError, ZeroDivisionError):
+            derived = (("C1 or C2", math.inf, "(overflow)"),)
+        lo, hi = MOTOR_CONSTANT_RANGE
+        for what, v, unit in derived:
+            if not lo <= v <= hi:
+                raise SloshshaperError(
+                    f"the motor constants give {what} = {v:.6g} {unit}, outside [{lo:g}, {hi:g}]; check "
+                    "rm_ohm, km_v_s_per_rad, kg, pinion_radius_m, t1, t2 (thesis: C1 1.55 N/V, C2 7.7 N·s/m)"
+                )
 
     @property
     def c1_n_per_v(self) -> float:
@@ -247,7 +263,9 @@ class Liquid:
     frequency_scale: float = 1.0
 
     def __post_init__(self) -> None:
-        _set(self, "zeta_k_s", check_nonnegative("liquid.zeta_k_s", self.zeta_k_s, "s"))
+        # [0, 1e3] s: far past the point where every mode is at the 0.999 damping cap; 1e308 overflowed
+        check_nonnegative("liquid.zeta_k_s", self.zeta_k_s, "s")
+        _set(self, "zeta_k_s", check_in_range("liquid.zeta_k_s", self.zeta_k_s, 0.0, 1e3, unit="s"))
         if self.damping_ratio is not None:
             _set(
                 self,
@@ -272,7 +290,10 @@ class Liquid:
             raise SloshshaperError(
                 f"liquid.frequency_scale must be a real number > 0, got {self.frequency_scale!r}"
             )
-        _set(self, "frequency_scale", check_positive("liquid.frequency_scale", self.frequency_scale))
+        # (0, 1e3]: a fit moves it by a few % (fit bounds 0.7..1.3); 1e308 overflowed the frequencies
+        check_positive("liquid.frequency_scale", self.frequency_scale)
+        _set(self, "frequency_scale", check_in_range(
+            "liquid.frequency_scale", self.frequency_scale, 0.0, 1e3, lo_open=True))
 
     def damped(self, modes: SloshModes) -> SloshModes:
         """``modes`` with this liquid's damping: ``damping_ratio`` if set, else ζ_n = ζ_K·ω_n/2.
