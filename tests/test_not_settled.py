@@ -16,7 +16,13 @@ import pytest
 
 from sloshshaper.cli import main
 from sloshshaper.rig import preset
-from sloshshaper.simulate import simulate, simulate_batch, simulate_prescribed, simulate_voltage
+from sloshshaper.simulate import (
+    simulate,
+    simulate_batch,
+    simulate_prescribed,
+    simulate_reference,
+    simulate_voltage,
+)
 
 RIG = preset("thesis-lab")
 STUCK_EDITS = {"mass_kg": "1e9", "mu": "100.0", "kp_v_per_m": "1e-9", "saturation_v": "1e-9"}
@@ -62,6 +68,7 @@ def test_a_cart_that_cannot_move_is_not_settled_on_every_path(stuck_rig):
     assert abs(r.final_error_m + 0.6) < 1e-6
     _assert_not_settled(r)
     _assert_not_settled(simulate_voltage(stuck_rig, np.zeros(10)))
+    _assert_not_settled(simulate_reference(stuck_rig, duration_s=2.0))
     _assert_not_settled(simulate_prescribed(RIG, np.zeros(601), duration_s=6.0))
     b = simulate_batch(stuck_rig, np.array([[1.0], [1.0]]), np.array([[0.0], [0.0]]))
     assert not b.settled.any()
