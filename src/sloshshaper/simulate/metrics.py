@@ -131,8 +131,9 @@ def is_settled(
     settling_time_s: float, duration_s: float, final_speed_m_per_s: float, rest_speed_m_per_s: float,
     *, stuck: bool = False, final_position_m: float | None = None, distance_m: float | None = None,
 ) -> bool:
-    """Whether a run ends settled: stuck, or at rest and in the band for the last 10 % of the run,
-    and (given ``distance_m``) on target (:func:`on_target`).
+    """Whether a run ends settled: at rest (stuck, or in the band for the last 10 %) and on target.
+
+    On target (:func:`on_target`) is checked when ``distance_m`` and ``final_position_m`` are given.
 
     T_s is measured against the *final rest position* (DESIGN.md "Metrics"), so a cart that is
     still moving at the end has no rest position: a move too long for the run (the cart still
