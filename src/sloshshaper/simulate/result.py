@@ -303,7 +303,18 @@ class BatchMetrics:
                 object.__setattr__(self, f.name, _ro(v))
 
     def not_settled_reason(self, b: int) -> str | None:
-        """Why candidate ``b`` did not settle, in words (None when it settled)."""
+        """Why candidate ``b`` did not settle, in words (None when it settled).
+
+        Parameters
+        ----------
+        b : int
+            The candidate (row).
+
+        Returns
+        -------
+        str or None
+            :func:`sloshshaper.simulate.metrics.not_settled_reason` of its code.
+        """
         code = int(self.not_settled_code[b])  # type: ignore[index]
         if code == SETTLED:
             return None
