@@ -105,7 +105,7 @@ def test_simulate_cli_says_not_settled_and_exits_1(stuck_toml, capsys):
 def test_a_design_whose_moves_never_reach_the_target_is_infeasible(capsys):
     from sloshshaper.design import design
 
-    r = design(RIG, "zv", kp_bounds=(1e-6, 1e-5), robustness_points=0)
+    r = design(RIG, "zv", kp_bounds_v_per_m=(1e-6, 1e-5), robustness_points=0)
     assert not r.feasible
     assert r.metrics["settling_time_s"] is None and r.metrics["residual_slosh_m"] is None
     assert r.metrics["settled"] is False and r.metrics["not_settled_reason"]

@@ -1,6 +1,6 @@
 """Issue 16, defect 10: numbers whose computations overflow are refused in the user's terms.
 
-``simulate --distance 1e308`` printed "error -inf mm"; ``density = 1e308`` in a rig file and
+``simulate --distance 1e308`` printed "error -inf mm"; ``density_kg_per_m3 = 1e308`` in a rig file and
 ``export --sample-rate 1e308`` leaked NumPy RuntimeWarnings onto stderr before (or instead
 of) a one-line error. Each is now one line on stderr, exit 2, naming the accepted range,
 and nothing warns on the way.
@@ -53,7 +53,7 @@ def test_an_overflowing_distance_is_refused(capsys):
 
 
 def test_an_overflowing_density_is_refused_without_warnings(tmp_path, capsys):
-    path = _rig_file(tmp_path, "density", "1e308")
+    path = _rig_file(tmp_path, "density_kg_per_m3", "1e308")
     _refused(["simulate", "--config", str(path)], capsys, "density", "(0, 100000] kg/m^3")
 
 
