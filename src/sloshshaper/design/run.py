@@ -141,7 +141,7 @@ def build_problem(
             peak_scope=peak_scope,
         )
     if plan is not None:
-        _check_plan(plan, model, obj, n, fill_m, kp_bounds, duration_s)
+        _check_plan(plan, model, obj, n, fill_m, kp_bounds_v_per_m, duration_s)
     return DesignProblem(
         model,
         fill_m=fill_m,
