@@ -38,31 +38,41 @@ def _render(files: dict[str, str]):
     return render
 
 
-def test_directory_is_replaced_whole_without_entries(tmp_path):
-    from sloshshaper._files import write_directory
+def _names(d):
+    return sorted(p.relative_to(d).as_posix() for p in d.rglob("*"))
+
+
+def test_rerun_replaces_and_removes_only_its_own_files(tmp_path):
+    from sloshshaper._files import MANIFEST, write_directory
 
     out = tmp_path / "out"
     write_directory(out, _render({"a.txt": "1", "sub/b.txt": "2"}))
     write_directory(out, _render({"c.txt": "3"}))
-    assert sorted(p.name for p in out.iterdir()) == ["c.txt"]  # nothing left from the first run
+    assert _names(out) == [MANIFEST, "c.txt"]  # nothing of the first run's files is left
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no stage or old copy left
 
 
-def test_directory_entries_replace_only_what_the_writer_owns(tmp_path):
-    from sloshshaper._files import write_directory
+def test_files_the_writer_did_not_make_are_kept(tmp_path):
+    from sloshshaper._files import MANIFEST, write_directory
 
     out = tmp_path / "out"
-    owned = ("sub", "gone.txt", "main.txt")
-    write_directory(out, _render({"sub/x.txt": "1", "gone.txt": "g", "main.txt": "m1"}), entries=owned)
+    write_directory(out, _render({"sub/x.txt": "1", "gone.txt": "g", "main.txt": "m1"}))
     (out / "user.txt").write_text("mine")
-    write_directory(out, _render({"sub/y.txt": "2", "main.txt": "m2"}), entries=owned)
-    assert sorted(p.name for p in out.iterdir()) == ["main.txt", "sub", "user.txt"]
-    assert [p.name for p in (out / "sub").iterdir()] == ["y.txt"]
+    (out / "sub" / "user2.txt").write_text("mine too")
+    with pytest.raises(SloshshaperError, match=r"it holds files that sloshshaper did not write \(user.txt, sub/user2.txt\)"):
+        write_directory(out, _render({"sub/y.txt": "2", "main.txt": "m2"}))
+    write_directory(out, _render({"sub/y.txt": "2", "main.txt": "m2"}), force=True)
+    assert _names(out) == [MANIFEST, "main.txt", "sub", "sub/user2.txt", "sub/y.txt", "user.txt"]
     assert (out / "main.txt").read_text() == "m2" and (out / "user.txt").read_text() == "mine"
+    # a file of the name of an output that the writer did not make is never replaced, not even forced
+    (out / "new.txt").write_text("mine")
+    with pytest.raises(SloshshaperError, match=r"new.txt exists and sloshshaper did not write it"):
+        write_directory(out, _render({"new.txt": "theirs"}), force=True)
+    assert (out / "new.txt").read_text() == "mine" and (out / "main.txt").read_text() == "m2"
 
 
 def test_failing_render_leaves_the_directory_as_it_was(tmp_path):
-    from sloshshaper._files import write_directory
+    from sloshshaper._files import MANIFEST, write_directory
 
     out = tmp_path / "out"
     write_directory(out, _render({"a.txt": "1"}))
@@ -71,12 +81,16 @@ def test_failing_render_leaves_the_directory_as_it_was(tmp_path):
         (stage / "a.txt").write_text("half")
         raise OSError(28, "No space left on device")
 
-    for entries in (None, ("a.txt",)):
+    for _ in range(2):
         with pytest.raises(SloshshaperError, match=rf"cannot write {out}: No space left on device$"):
-            write_directory(out, boom, entries=entries)
+            write_directory(out, boom)
         assert (out / "a.txt").read_text() == "1"
         assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
-        assert [p.name for p in out.iterdir()] == ["a.txt"]
+        assert _names(out) == [MANIFEST, "a.txt"]
+    fresh = tmp_path / "fresh"
+    with pytest.raises(SloshshaperError):
+        write_directory(fresh, boom)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]
 
 
 def test_check_directory_names_the_reason(tmp_path):

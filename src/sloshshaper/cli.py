@@ -61,7 +61,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the process exit code (0 ok, 2 bad input)."""
+    """Run the command line; return the process exit code (0 ok, 2 bad input, 130/143 SIGINT/SIGTERM)."""
+    from sloshshaper import _signals
+
+    with _signals.handled():
+        try:
+            return _main(argv)
+        except KeyboardInterrupt as exc:  # SIGINT or SIGTERM: temporaries are gone by now
+            name = next((a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")), "")
+            print(f"sloshshaper{' ' + name if name else ''}: interrupted", file=sys.stderr)
+            return _signals.exit_code(exc)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(list(argv) if argv is not None else None)
     func = getattr(args, "func", None)

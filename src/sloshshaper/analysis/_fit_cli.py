@@ -191,13 +191,13 @@ def _human(res: Any, decays: dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from sloshshaper._files import check_figure_path, check_files, write_files
     from sloshshaper.analysis.fit import fit, free_decay, parse_params
     from sloshshaper.cli import print_json
 
     if args.plot:
-        from sloshshaper._files import check_figure_path
-
         check_figure_path(args.plot)  # a bad figure name fails before any work or output
+    check_files([args.out or None, args.plot or None])
     if args.max_nfev < 1:
         raise SloshshaperError(f"--max-nfev must be >= 1, got {args.max_nfev}")
     params = parse_params(args.params)
@@ -214,20 +214,18 @@ def run(args: argparse.Namespace) -> int:
                     decays[r.label] = free_decay(r)
                 except SloshshaperError as exc:  # one run without a usable decay does not stop the fit
                     decay_errors[r.label] = str(exc)
-    written = []
+    outputs = []
     if args.out:
-        from sloshshaper._files import write_text
-
-        write_text(args.out, res.to_toml())
-        written.append(str(args.out))
+        outputs.append((args.out, lambda p: p.write_text(res.to_toml(), encoding="utf-8")))
     if args.plot:
         from sloshshaper.analysis.compare import compare
         from sloshshaper.plotting.experiments import comparisons_plot
 
         # the tuned rig carries every fitted parameter (frequency_scale included): no modes override
         cmps = [compare(res.rig, r) for r in runs]
-        comparisons_plot(cmps, args.plot)
-        written.append(str(args.plot))
+        outputs.append((args.plot, lambda p: comparisons_plot(cmps, p)))
+    write_files(outputs)  # both or neither
+    written = [str(p) for p, _ in outputs]
     if args.json:
         out = res.to_dict()
         if args.decay:

@@ -84,7 +84,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--duration", metavar="S", default="6", help="simulated time per move, s, in (0, 600] (default 6)"
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--out", metavar="DIR", help="write shaper.json, result.json, history.csv and figures")
+    p.add_argument("--out", metavar="DIR", help="write shaper.json, result.json, history.csv and figures "
+                   "into DIR (new, empty or an earlier design output: only its own files are replaced)")
+    p.add_argument("--force", action="store_true",
+                   help="let --out DIR hold other files (kept, never replaced)")
     p.set_defaults(func=run)
     return p
 
@@ -130,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     pop = parse_int("--pop", args.pop, 4)
     gens = None if args.generations is None else parse_int("--generations", args.generations, 1)
     if args.out is not None:
-        check_out_dir(args.out)
+        check_out_dir(args.out, force=args.force)
     model = rig_from_args(args)
     result = design(
         model,
@@ -144,7 +147,7 @@ def run(args: argparse.Namespace) -> int:
         **kw,
     )
     if args.out is not None:
-        write_outputs(result, args.out)
+        write_outputs(result, args.out, force=args.force)
     if args.json:
         print_json(result.to_dict())
     else:

@@ -9,10 +9,14 @@ Layout of ``DIR``::
     pareto.csv       the NSGA-II front (nsga2 only)
     *.png            :meth:`DesignResult.plot` figures
 
-Everything is rendered into a new directory staged beside ``DIR``, which then replaces
-``DIR`` as a whole (:func:`sloshshaper._files.write_directory` with no owned entries):
-``DIR`` holds exactly the files of this run and a failure leaves the previous contents
-untouched.
+plus ``.sloshshaper-outputs.json``, the list of the files ``design`` wrote there.
+
+Everything is rendered into a staging directory first and then moved into ``DIR``
+(:func:`sloshshaper._files.write_directory`): a new ``DIR`` appears whole, an existing
+one gets this run's files and loses the ones an earlier ``design`` wrote that this run
+did not; nothing else in it is ever replaced or removed. ``DIR`` must be new, empty or
+an earlier ``design`` output (``force``: other files are allowed and kept). A failure
+or a signal leaves the previous contents untouched.
 """
 
 from __future__ import annotations
@@ -29,13 +33,20 @@ __all__ = ["check_out_dir", "write_outputs"]
 _ROBUSTNESS_COLUMNS = ("fills_m", "residual_m", "unshaped_residual_m", "peak_m", "unshaped_peak_m")
 
 
-def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
+_OWNER = "sloshshaper design"
+_NAMES = ("shaper.json", "result.json", "history.csv", "robustness.csv", "pareto.csv", "surface.png",
+          "slice.png", "convergence.png", "pareto.png", "robustness.png")
+
+
+def check_out_dir(out_dir: str | os.PathLike[str], *, force: bool = False) -> Path:
     """Fail early (before any design runs) if ``out_dir`` cannot become the output directory.
 
     Parameters
     ----------
     out_dir : path
         The ``--out`` directory.
+    force : bool
+        Allow files ``design`` did not write in it (they are kept, never replaced).
 
     Returns
     -------
@@ -45,10 +56,10 @@ def check_out_dir(out_dir: str | os.PathLike[str]) -> Path:
     Raises
     ------
     SloshshaperError
-        The parent directory is missing, ``out_dir`` exists and is not a directory, or
-        it cannot be written.
+        The parent directory is missing, ``out_dir`` exists and is not a directory,
+        holds files ``design`` did not write (without ``force``), or cannot be written.
     """
-    return check_directory(out_dir)
+    return check_directory(out_dir, owner=_OWNER, force=force, names=_NAMES)
 
 
 def _robustness_csv(cols: dict[str, list[float]]) -> str:
@@ -64,17 +75,19 @@ def _pareto_csv(result: DesignResult) -> str:
     return ",".join(cols) + "\n" + "".join(",".join(f"{row[c]:.6g}" for c in cols) + "\n" for row in rows)
 
 
-def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str]) -> Path:
+def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str], *, force: bool = False) -> Path:
     """Write shaper.json, result.json, history.csv (and pareto/robustness CSVs) and figures to ``out_dir``.
 
-    ``out_dir`` is replaced as a whole (module docstring).
+    Only files an earlier ``design`` wrote are replaced (module docstring).
 
     Parameters
     ----------
     result : DesignResult
         What :func:`sloshshaper.design.design` returned.
     out_dir : path
-        The directory to (re)create.
+        The output directory (new, empty or an earlier ``design`` output).
+    force : bool
+        Allow files ``design`` did not write in it (they are kept, never replaced).
 
     Returns
     -------
@@ -84,7 +97,8 @@ def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str]) -> Path
     Raises
     ------
     SloshshaperError
-        ``out_dir`` cannot be written (nothing is changed then).
+        ``out_dir`` cannot be written or holds files ``design`` did not write (nothing
+        is changed then).
     """
 
     def render(tmp: Path) -> None:
@@ -102,4 +116,4 @@ def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str]) -> Path
             fig.savefig(tmp / f"{name}.png", dpi=110)
             plt.close(fig)
 
-    return write_directory(out_dir, render)
+    return write_directory(out_dir, render, owner=_OWNER, force=force, last=("result.json",))

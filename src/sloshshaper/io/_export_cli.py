@@ -29,7 +29,7 @@ from typing import Any
 
 from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_positive
-from sloshshaper._files import write_text
+from sloshshaper._files import check_files, write_files
 from sloshshaper.io.export import (
     FORMATS,
     NUMERIC_FORMATS,
@@ -148,16 +148,18 @@ def run(args: argparse.Namespace) -> int:
         summary["prefix"] = prefix
         summary["numeric"] = args.numeric
 
-    # Everything is rendered before anything is written; each file is written atomically.
+    # Everything is rendered and every path checked before anything is written; the files
+    # (PATH.h and PATH.c) appear together or not at all.
+    files = [(path, text) for path, text in outputs if path is not None]
+    check_files([path for path, _ in files])
     for path, text in outputs:
         if path is None:
             if args.json:
                 summary["text"] = text
             else:
                 print(text, end="")
-        else:
-            write_text(path, text)
-            summary["files"].append(str(path))
+    write_files([(path, lambda p, text=text: p.write_text(text, encoding="utf-8")) for path, text in files])
+    summary["files"] += [str(path) for path, _ in files]
     if args.json:
         print_json(summary)
     elif summary["files"]:

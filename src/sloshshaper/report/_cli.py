@@ -33,7 +33,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "DIR/report.html (self-contained), DIR/report.json, figures, CSVs and the animation.",
     )
     add_rig_arguments(p, preset_help="built-in rig (default: thesis-lab)")
-    p.add_argument("--out", metavar="DIR", default="out", help="output directory (default: out)")
+    p.add_argument("--out", metavar="DIR", default="out", help="output directory (default: out): new, empty "
+                   "or an earlier report (only its own files are replaced)")
+    p.add_argument("--force", action="store_true",
+                   help="let --out DIR hold other files (kept, never replaced)")
     p.add_argument(
         "--quick",
         action="store_true",
@@ -74,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     sections = _sections(args.sections)
     rig, source = _load_rig(args)
-    check_writable(args.out)
+    check_writable(args.out, force=args.force)
     settings = ReportSettings.quick() if args.quick else ReportSettings.full()
 
     def say(msg: str) -> None:
@@ -87,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     data = build_report(
         rig, settings=settings, source=source, progress=say, sections=sections, command=" ".join(cmd)
     )
-    path = write_report(data, render_html(data), args.out)
+    path = write_report(data, render_html(data), args.out, force=args.force)
     failed = [s for s in data.sections if s.status == "error"]
     missing = [s for s in data.sections if s.status == "unavailable"]
     elapsed = time.perf_counter() - t0

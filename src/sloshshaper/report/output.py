@@ -9,12 +9,16 @@ Layout of ``DIR``::
     figures/*.png    every figure (also embedded)
     csv/*.csv        the data of every curve, SI units in the headers
 
+    .sloshshaper-outputs.json   the list of the files ``report`` wrote there
+
 Everything is rendered into a staging directory on the same file system first — next
 to ``DIR`` when it does not exist yet (then one atomic rename), inside it when it does
-(then each entry is renamed over the old one, ``report.html`` last). A failure removes
-the staging directory and leaves ``DIR`` as it was. :func:`check_writable` runs before
-the (long) computation so an unwritable destination fails in a second, not after a
-minute.
+(then each file is renamed over the old one, ``report.html`` last, and the files an
+earlier report wrote that this one did not are removed). Nothing ``report`` did not
+write is ever replaced or removed: ``DIR`` must be new, empty or an earlier report
+(``force``: other files are allowed and kept). A failure or a signal removes the
+staging directory and leaves ``DIR`` as it was. :func:`check_writable` runs before the
+(long) computation so an unwritable destination fails in a second, not after a minute.
 """
 
 from __future__ import annotations
@@ -29,16 +33,26 @@ from sloshshaper.report.data import ReportData
 __all__ = ["check_writable", "write_report"]
 
 
-def check_writable(out_dir: str | os.PathLike[str]) -> Path:
-    """Raise :class:`SloshshaperError` (one line) unless a report can be written to ``out_dir``."""
-    return check_directory(out_dir, what=f"the report to {Path(out_dir)}", entries=())
+_OWNER = "sloshshaper report"
+_NAMES = ("figures", "csv", "animation.gif", "rig.toml", "report.json", "report.html")
 
 
-def write_report(data: ReportData, html_text: str, out_dir: str | os.PathLike[str]) -> Path:
+def check_writable(out_dir: str | os.PathLike[str], *, force: bool = False) -> Path:
+    """Raise :class:`SloshshaperError` (one line) unless a report can be written to ``out_dir``.
+
+    ``force``: allow files ``report`` did not write in ``out_dir`` (they are kept).
+    """
+    what = f"the report to {Path(out_dir)}"
+    return check_directory(out_dir, what=what, owner=_OWNER, force=force, names=_NAMES)
+
+
+def write_report(
+    data: ReportData, html_text: str, out_dir: str | os.PathLike[str], *, force: bool = False
+) -> Path:
     """Write ``report.html``, ``report.json``, figures, CSVs and the GIF into ``out_dir``.
 
     Returns the path of ``report.html``. Atomic as described in the module docstring
-    (:func:`sloshshaper._files.write_directory`).
+    (:func:`sloshshaper._files.write_directory`); ``force`` as for :func:`check_writable`.
     """
     target = Path(out_dir)
 
@@ -64,6 +78,6 @@ def write_report(data: ReportData, html_text: str, out_dir: str | os.PathLike[st
         )
         (stage / "report.html").write_text(html_text, encoding="utf-8")
 
-    entries = ("figures", "csv", *data.attachments, "animation.gif", "report.json", "report.html")
-    write_directory(target, render, what=f"the report to {target}", entries=entries)
+    write_directory(target, render, what=f"the report to {target}", owner=_OWNER, force=force,
+                    last=("report.json", "report.html"))
     return target / "report.html"

@@ -156,12 +156,12 @@ def _profile_lines(profile: Any, res: Any) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     from sloshshaper._cliargs import rig_from_args
+    from sloshshaper._files import check_figure_path, check_files, write_files
     from sloshshaper.simulate import simulate
 
     if args.plot:
-        from sloshshaper._files import check_figure_path
-
         check_figure_path(args.plot)  # a bad figure name fails before any work or output
+    check_files([args.csv or None, args.plot or None])
     rig = rig_from_args(args, apply_fill=True)
     profile = _profile(args) if args.profile is not None else None
     if profile is not None:
@@ -174,15 +174,14 @@ def run(args: argparse.Namespace) -> int:
     if profile is not None:
         label = f"profile {args.profile}" + ("" if shaper is None else f", shaped by {label}")
     res = simulate(rig, shaper, command=profile, duration_s=duration, dt_s=dt)
-    if args.csv:
-        res.to_csv(args.csv)
-    if args.plot:
-        title = f"{rig.name}: {label}"
-        if profile is not None:  # the full label does not fit a figure title
-            how = args.shaper or ("impulses" if args.impulses is not None
-                                  else "shaper file" if args.shaper_file is not None else "")
-            title = f"{rig.name}: {args.profile}" + (f", {how}-shaped" if how else ", unshaped")
-        res.plot(args.plot, title=title)
+    title = f"{rig.name}: {label}"
+    if profile is not None:  # the full label does not fit a figure title
+        how = args.shaper or ("impulses" if args.impulses is not None
+                              else "shaper file" if args.shaper_file is not None else "")
+        title = f"{rig.name}: {args.profile}" + (f", {how}-shaped" if how else ", unshaped")
+    outputs = [(args.csv, res.to_csv)] if args.csv else []
+    outputs += [(args.plot, lambda p: res.plot(p, title=title))] if args.plot else []
+    write_files(outputs)  # both or neither
     if args.json:
         from sloshshaper.cli import print_json
 
