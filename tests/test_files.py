@@ -59,9 +59,7 @@ def test_files_the_writer_did_not_make_are_kept(tmp_path):
     write_directory(out, _render({"sub/x.txt": "1", "gone.txt": "g", "main.txt": "m1"}))
     (out / "user.txt").write_text("mine")
     (out / "sub" / "user2.txt").write_text("mine too")
-    with pytest.raises(SloshshaperError, match=r"it holds files that sloshshaper did not write \(user.txt, sub/user2.txt\)"):
-        write_directory(out, _render({"sub/y.txt": "2", "main.txt": "m2"}))
-    write_directory(out, _render({"sub/y.txt": "2", "main.txt": "m2"}), force=True)
+    write_directory(out, _render({"sub/y.txt": "2", "main.txt": "m2"}))  # an earlier output: its own
     assert _names(out) == [MANIFEST, "main.txt", "sub", "sub/user2.txt", "sub/y.txt", "user.txt"]
     assert (out / "main.txt").read_text() == "m2" and (out / "user.txt").read_text() == "mine"
     # a file of the name of an output that the writer did not make is never replaced, not even forced
@@ -69,6 +67,27 @@ def test_files_the_writer_did_not_make_are_kept(tmp_path):
     with pytest.raises(SloshshaperError, match=r"new.txt exists and sloshshaper did not write it"):
         write_directory(out, _render({"new.txt": "theirs"}), force=True)
     assert (out / "new.txt").read_text() == "mine" and (out / "main.txt").read_text() == "m2"
+
+
+def test_a_directory_that_is_not_an_earlier_output_needs_force(tmp_path):
+    from sloshshaper._files import MANIFEST, check_directory, write_directory
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "user.txt").write_text("mine")
+    (out / "sub").mkdir()
+    (out / "sub" / "user2.txt").write_text("mine too")
+    for call in (lambda **k: check_directory(out, **k), lambda **k: write_directory(out, _render({}), **k)):
+        with pytest.raises(SloshshaperError, match=r"it holds files that sloshshaper did not write "
+                           r"\(sub/, user.txt\); give a new or empty directory, or --force"):
+            call()
+    write_directory(out, _render({"sub2/y.txt": "2"}), force=True)
+    assert _names(out) == [MANIFEST, "sub", "sub/user2.txt", "sub2", "sub2/y.txt", "user.txt"]
+    with pytest.raises(SloshshaperError, match=r"sub exists and sloshshaper did not write it"):
+        check_directory(out, force=True, names=("sub",))
+    # another writer's manifest is not this one's
+    with pytest.raises(SloshshaperError, match="sloshshaper report did not write"):
+        check_directory(out, owner="sloshshaper report")
 
 
 def test_failing_render_leaves_the_directory_as_it_was(tmp_path):

@@ -19,6 +19,7 @@ from matplotlib.colors import to_hex
 from PIL import Image
 
 from sloshshaper import SloshshaperError
+from sloshshaper._files import MANIFEST
 from sloshshaper.cli import main
 from sloshshaper.report import Curve, Figure, ReportData, Section, Table, render_html, write_report
 from sloshshaper.report.html import format_value
@@ -486,7 +487,7 @@ def test_failed_write_leaves_the_old_report_in_place(tmp_path, monkeypatch):
     with pytest.raises(SloshshaperError, match="No space left"):
         write_report(_tiny_report(2.0), render_html(_tiny_report(2.0)), out)
     assert (out / "report.html").read_text() == before
-    assert sorted(p.name for p in out.iterdir()) == ["csv", "figures", "report.html", "report.json"]
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "csv", "figures", "report.html", "report.json"]
     new = tmp_path / "new"
     with pytest.raises(SloshshaperError):
         write_report(_tiny_report(2.0), render_html(_tiny_report(2.0)), new)
@@ -500,7 +501,7 @@ def test_rewrite_replaces_the_whole_report(tmp_path):
     write_report(_tiny_report(7.0), render_html(_tiny_report(7.0)), out)
     assert json.loads((out / "report.json").read_text())["sections"][0]["values"]["x"] == 7.0
     assert (out / "keep.txt").read_text() == "user file"
-    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+    assert not [p for p in out.iterdir() if p.name.startswith(".") and p.name != MANIFEST]
 
 
 # ----------------------------------------------------------------------------- animation

@@ -323,17 +323,20 @@ def _make_stage(target: Path, label: str) -> Path:
     return stage
 
 
-def _owned(target: Path, owner: str) -> tuple[set[str], set[str]]:
-    """The files and directories (relative POSIX paths) the manifest of ``target`` says ``owner`` wrote."""
+def _owned(target: Path, owner: str) -> tuple[set[str], set[str]] | None:
+    """The files and directories (relative POSIX paths) the manifest of ``target`` says ``owner`` wrote.
+
+    None when ``target`` holds no readable manifest of ``owner``.
+    """
     try:
         doc = json.loads((target / MANIFEST).read_text(encoding="utf-8"))
     except (OSError, ValueError):
-        return set(), set()
+        return None
     if not isinstance(doc, dict) or doc.get("written_by") != owner:
-        return set(), set()
+        return None
     files, dirs = doc.get("files"), doc.get("directories")
     if not (isinstance(files, list) and isinstance(dirs, list)):
-        return set(), set()
+        return None
     return {f for f in files if isinstance(f, str)}, {d for d in dirs if isinstance(d, str)}
 
 
@@ -367,12 +370,13 @@ def _check_existing(
     target: Path, label: str, owner: str, force: bool, names: Sequence[str], skip: str = ""
 ) -> tuple[set[str], set[str]]:
     """The owned files and directories of an existing ``target``; refuse foreign ones (check_directory)."""
-    files, dirs = _owned(target, owner)
+    owned = _owned(target, owner)
+    files, dirs = owned if owned is not None else (set(), set())
     try:
         foreign = _foreign(target, files, dirs, skip)
     except OSError as exc:
         raise SloshshaperError(f"cannot write {label}: {exc.strerror or exc}") from None
-    if foreign and not force:
+    if foreign and owned is None and not force:
         _refuse_foreign(target, label, owner, foreign)
     clash = [f for f in foreign if f.rstrip("/") in names]
     if clash:
@@ -393,10 +397,11 @@ def check_directory(
 ) -> Path:
     """Fail early (before a long computation) unless :func:`write_directory` can write ``out_dir``.
 
-    ``out_dir`` may be missing (its parent must exist), empty, or hold only what
-    ``owner`` wrote there before (its manifest, :data:`MANIFEST`, lists that). Any other
-    file in it is refused unless ``force``; even then an output is never written over
-    a file ``owner`` did not write. Makes and removes the staging directory the writer
+    ``out_dir`` may be missing (its parent must exist), empty, or an earlier output of
+    ``owner`` (it holds ``owner``'s manifest, :data:`MANIFEST`, the list of the files
+    ``owner`` wrote there; files someone added since are kept). Any other directory is
+    refused unless ``force``. An output is never written over a file ``owner`` did not
+    write, not even with ``force``. Makes and removes the staging directory the writer
     would make, with a probe file in it.
 
     Parameters
@@ -409,7 +414,8 @@ def check_directory(
         Who writes it (``"sloshshaper report"``); a manifest of another owner is not
         this writer's.
     force : bool
-        Write beside files ``owner`` did not write (they are kept).
+        Write into a directory that is neither empty nor an earlier output of ``owner``
+        (its files are kept).
     names : sequence of str
         The names (relative paths) the writer may create, checked against foreign files
         now (:func:`write_directory` checks the names it rendered again).
@@ -423,8 +429,9 @@ def check_directory(
     ------
     SloshshaperError
         ``cannot write WHAT: REASON`` (``WHAT`` defaults to ``out_dir``): ``out_dir``
-        exists and is not a directory, holds files ``owner`` did not write, its parent
-        is missing or a file, or it cannot be written.
+        exists and is not a directory, is neither empty nor an earlier output of
+        ``owner`` (without ``force``), holds a file of an output's name that ``owner``
+        did not write, its parent is missing or a file, or it cannot be written.
     """
     target = Path(out_dir)
     label = str(target) if what is None else what
@@ -514,7 +521,7 @@ def write_directory(
     owner : str
         Who writes it (``"sloshshaper design"``), recorded in the manifest.
     force : bool
-        Write into a directory that holds files ``owner`` did not write (they are kept).
+        As for :func:`check_directory`.
     last : sequence of str
         Relative paths moved into place last, in this order.
 

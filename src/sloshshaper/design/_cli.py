@@ -87,7 +87,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="write shaper.json, result.json, history.csv and figures "
                    "into DIR (new, empty or an earlier design output: only its own files are replaced)")
     p.add_argument("--force", action="store_true",
-                   help="let --out DIR hold other files (kept, never replaced)")
+                   help="write into a --out DIR that is neither empty nor an earlier "
+                   "output (its files are kept, never replaced)")
     p.set_defaults(func=run)
     return p
 

@@ -15,7 +15,7 @@ Everything is rendered into a staging directory first and then moved into ``DIR`
 (:func:`sloshshaper._files.write_directory`): a new ``DIR`` appears whole, an existing
 one gets this run's files and loses the ones an earlier ``design`` wrote that this run
 did not; nothing else in it is ever replaced or removed. ``DIR`` must be new, empty or
-an earlier ``design`` output (``force``: other files are allowed and kept). A failure
+an earlier ``design`` output (``force``: any directory; its files are kept). A failure
 or a signal leaves the previous contents untouched.
 """
 
@@ -46,7 +46,8 @@ def check_out_dir(out_dir: str | os.PathLike[str], *, force: bool = False) -> Pa
     out_dir : path
         The ``--out`` directory.
     force : bool
-        Allow files ``design`` did not write in it (they are kept, never replaced).
+        Allow a directory that is neither empty nor an earlier ``design`` output (its
+        files are kept, never replaced).
 
     Returns
     -------
@@ -57,7 +58,8 @@ def check_out_dir(out_dir: str | os.PathLike[str], *, force: bool = False) -> Pa
     ------
     SloshshaperError
         The parent directory is missing, ``out_dir`` exists and is not a directory,
-        holds files ``design`` did not write (without ``force``), or cannot be written.
+        is neither empty nor an earlier ``design`` output (without ``force``),
+        or cannot be written.
     """
     return check_directory(out_dir, owner=_OWNER, force=force, names=_NAMES)
 
@@ -87,7 +89,8 @@ def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str], *, forc
     out_dir : path
         The output directory (new, empty or an earlier ``design`` output).
     force : bool
-        Allow files ``design`` did not write in it (they are kept, never replaced).
+        Allow a directory that is neither empty nor an earlier ``design`` output (its
+        files are kept, never replaced).
 
     Returns
     -------
@@ -97,8 +100,8 @@ def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str], *, forc
     Raises
     ------
     SloshshaperError
-        ``out_dir`` cannot be written or holds files ``design`` did not write (nothing
-        is changed then).
+        ``out_dir`` cannot be written, or is neither empty nor an earlier ``design``
+        output (without ``force``); nothing is changed then.
     """
 
     def render(tmp: Path) -> None:

@@ -36,7 +36,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", default="out", help="output directory (default: out): new, empty "
                    "or an earlier report (only its own files are replaced)")
     p.add_argument("--force", action="store_true",
-                   help="let --out DIR hold other files (kept, never replaced)")
+                   help="write into a --out DIR that is neither empty nor an earlier "
+                   "output (its files are kept, never replaced)")
     p.add_argument(
         "--quick",
         action="store_true",

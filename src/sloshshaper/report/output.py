@@ -16,7 +16,7 @@ to ``DIR`` when it does not exist yet (then one atomic rename), inside it when i
 (then each file is renamed over the old one, ``report.html`` last, and the files an
 earlier report wrote that this one did not are removed). Nothing ``report`` did not
 write is ever replaced or removed: ``DIR`` must be new, empty or an earlier report
-(``force``: other files are allowed and kept). A failure or a signal removes the
+(``force``: any directory; its files are kept). A failure or a signal removes the
 staging directory and leaves ``DIR`` as it was. :func:`check_writable` runs before the
 (long) computation so an unwritable destination fails in a second, not after a minute.
 """
@@ -40,7 +40,8 @@ _NAMES = ("figures", "csv", "animation.gif", "rig.toml", "report.json", "report.
 def check_writable(out_dir: str | os.PathLike[str], *, force: bool = False) -> Path:
     """Raise :class:`SloshshaperError` (one line) unless a report can be written to ``out_dir``.
 
-    ``force``: allow files ``report`` did not write in ``out_dir`` (they are kept).
+    ``force``: allow a directory that is neither empty nor an earlier report (its files
+    are kept, never replaced).
     """
     what = f"the report to {Path(out_dir)}"
     return check_directory(out_dir, what=what, owner=_OWNER, force=force, names=_NAMES)
