@@ -45,6 +45,8 @@ def _names(d):
 def test_rerun_replaces_and_removes_only_its_own_files(tmp_path):
     from sloshshaper._files import MANIFEST, write_directory
 
+    assert MANIFEST == ".sloshshaper-outputs.json"  # tests/test_outputs.py, test_signals.py use the name
+
     out = tmp_path / "out"
     write_directory(out, _render({"a.txt": "1", "sub/b.txt": "2"}))
     write_directory(out, _render({"c.txt": "3"}))

@@ -17,8 +17,10 @@ from pathlib import Path
 import pytest
 
 from sloshshaper._errors import SloshshaperError
-from sloshshaper._files import MANIFEST, write_directory, write_files, write_text
+from sloshshaper._files import write_text
 from sloshshaper.cli import main
+
+MANIFEST = ".sloshshaper-outputs.json"  # sloshshaper._files.MANIFEST (test_files checks the name)
 
 
 def _one_line_error(capsys, argv, *words):
@@ -113,6 +115,8 @@ def test_rerun_replaces_its_own_files_and_force_keeps_others(tmp_path, small_des
 
 
 def test_a_new_directory_appears_whole(tmp_path):
+    from sloshshaper._files import write_directory
+
     out = tmp_path / "new"
 
     def render(stage):
@@ -199,6 +203,8 @@ def test_fit_toml_is_not_written_when_the_plot_cannot_be(tmp_path, capsys):
 
 
 def test_a_failing_render_leaves_every_earlier_output_as_it_was(tmp_path):
+    from sloshshaper._files import write_files
+
     a, b = tmp_path / "a.csv", tmp_path / "b.png"
     a.write_text("previous")
 

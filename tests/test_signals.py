@@ -1,0 +1,145 @@
+"""Issue 16, defect 5: SIGINT and SIGTERM end a command with one line, exit 130 / 143, nothing left.
+
+Each test runs the command line in a subprocess and signals it either while it computes
+(after a fixed short delay) or while it writes its outputs: there, a wrapper script makes
+one renderer sleep once its staging directory or temporary file exists, so the signal
+lands in the middle of the write every time. After the signal: the exit code, exactly
+one line on stderr ("sloshshaper CMD: interrupted", after any progress lines; no
+traceback), no temporary or
+staging path anywhere, and the previous outputs byte for byte as they were.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+MANIFEST = ".sloshshaper-outputs.json"  # sloshshaper._files.MANIFEST (test_files checks the name)
+
+# A bound on the time from the signal to the process's end, s. The contract is "within a
+# second"; measured 0.1-0.9 s on a loaded two-core machine, most of it interpreter exit.
+LATENCY_S = 3.0
+
+_WRAPPER = """
+import importlib, sys, time
+m = importlib.import_module("{module}")
+
+cls = m.{cls}
+orig = cls.{attr}
+
+def slow(*a, **k):
+    out = orig(*a, **k)
+    time.sleep(120)  # the signal comes during this sleep
+    return out
+
+setattr(cls, "{attr}", slow)
+from sloshshaper.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def _start(argv, cwd, wrap=None):
+    if wrap is None:
+        cmd = [sys.executable, "-m", "sloshshaper", *argv]
+    else:
+        module, cls, attr = wrap
+        cmd = [sys.executable, "-c", _WRAPPER.format(module=module, cls=cls, attr=attr), *argv]
+    return subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for(proc, found, timeout_s=180.0):
+    t_end = time.monotonic() + timeout_s
+    while time.monotonic() < t_end:
+        if found():
+            return
+        if proc.poll() is not None:
+            pytest.fail(f"ended before the signal (exit {proc.returncode}): {proc.communicate()[1]}")
+        time.sleep(0.02)
+    proc.kill()
+    pytest.fail("the staging path never appeared")
+
+
+def _signal(proc, signum, name):
+    t0 = time.monotonic()
+    proc.send_signal(signum)
+    _out, err = proc.communicate(timeout=60)
+    latency = time.monotonic() - t0
+    assert proc.returncode == 128 + signum, (proc.returncode, err)
+    # one line for the interruption, after whatever progress the command had printed
+    assert err.endswith(f"sloshshaper {name}: interrupted\n") and err.count("interrupted") == 1, err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    assert latency < LATENCY_S, latency
+
+
+def _tree(d: Path) -> dict[str, bytes | None]:
+    return {p.relative_to(d).as_posix(): (p.read_bytes() if p.is_file() else None) for p in d.rglob("*")}
+
+
+def _previous(out: Path, owner: str, files: dict[str, str]) -> dict[str, bytes | None]:
+    """An earlier output of ``owner`` in ``out``, with its manifest; the tree of ``out.parent``."""
+    for name, text in files.items():
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
+        (out / name).write_text(text)
+    dirs = sorted({str(Path(n).parent) for n in files} - {"."})
+    doc = {"written_by": owner, "files": sorted(files), "directories": dirs}
+    (out / MANIFEST).write_text(json.dumps(doc))
+    return _tree(out.parent)
+
+
+def _stage_in(d: Path):
+    """True once a staging path (a new dot entry) appears in ``d`` or beside it."""
+    old = {p for q in (d, d.parent) for p in q.iterdir() if p.name.startswith(".")}
+    return lambda: any(p.name.startswith(".") and p not in old for q in (d, d.parent) for p in q.iterdir())
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_report_interrupted_while_writing(tmp_path, signum):
+    out = tmp_path / "out"
+    before = _previous(out, "sloshshaper report", {"report.html": "old", "figures/a.png": "old png"})
+    proc = _start(["report", "--quick", "--sections", "1", "--out", str(out)], tmp_path,
+                  wrap=("sloshshaper.report.data", "Curve", "to_csv"))
+    _wait_for(proc, _stage_in(out))
+    _signal(proc, signum, "report")
+    assert _tree(tmp_path) == before  # the old report, no stage, no temporaries
+
+
+def test_report_interrupted_while_computing(tmp_path):
+    proc = _start(["report", "--quick", "--out", "out"], tmp_path)
+    time.sleep(4.0)
+    _signal(proc, signal.SIGINT, "report")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_design_interrupted_while_writing(tmp_path):
+    out = tmp_path / "out"
+    before = _previous(out, "sloshshaper design", {"shaper.json": "{}", "result.json": "{}"})
+    proc = _start(["design", "zvd", "--pop", "8", "--generations", "2", "--out", str(out)], tmp_path,
+                  wrap=("sloshshaper.design.result", "DesignResult", "plot"))
+    _wait_for(proc, _stage_in(out))
+    _signal(proc, signal.SIGTERM, "design")
+    assert _tree(tmp_path) == before
+    assert (out / MANIFEST).is_file()
+
+
+def test_design_new_directory_interrupted_while_computing(tmp_path):
+    proc = _start(["design", "zv", "--out", "new"], tmp_path)
+    time.sleep(4.0)
+    _signal(proc, signal.SIGTERM, "design")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_simulate_plot_interrupted_while_writing(tmp_path):
+    (tmp_path / "a.csv").write_text("old csv")
+    (tmp_path / "b.png").write_text("old png")
+    before = _tree(tmp_path)
+    proc = _start(["simulate", "--csv", "a.csv", "--plot", "b.png"], tmp_path,
+                  wrap=("sloshshaper.simulate.result", "SimResult", "plot"))
+    _wait_for(proc, lambda: any(p.name.startswith(".b.png.") for p in tmp_path.iterdir()))
+    _signal(proc, signal.SIGTERM, "simulate")
+    assert _tree(tmp_path) == before
