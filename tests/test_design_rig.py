@@ -202,15 +202,19 @@ def test_bad_input_exits_2_with_one_line(argv, match, capsys):
 
 
 def test_cli_out_dir_holds_exactly_one_run(tmp_path, capsys, monkeypatch):
-    """Re-running into --out DIR replaces it: no file of the earlier run is left, mode as mkdir."""
+    """Re-running into --out DIR replaces the earlier run's files (none is left), mode as mkdir.
+
+    A file the user added is kept (issue 16: it used to be deleted with the old run).
+    """
     out_dir = tmp_path / "run"
     quick = ["--fill", "0.04", "--generations", "2", "--json", "--out", str(out_dir)]
     assert main(["design", "zv", "--method", "nsga2", "--pop", "8", *quick]) in (0, 1)
     assert (out_dir / "pareto.csv").exists()
-    (out_dir / "notes.txt").write_text("the user's own file is part of the old run directory too")
+    (out_dir / "notes.txt").write_text("the user's own file, not the design's")
     assert main(["design", "zv", "--method", "ga", "--pop", "4", *quick]) == 0
     files = {p.name for p in out_dir.iterdir()}
-    assert "pareto.csv" not in files and "notes.txt" not in files
+    assert "pareto.csv" not in files
+    assert (out_dir / "notes.txt").read_text() == "the user's own file, not the design's"
     assert {"shaper.json", "result.json", "history.csv"} <= files
     umask = os.umask(0)
     os.umask(umask)
