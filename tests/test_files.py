@@ -125,3 +125,24 @@ def test_check_directory_names_the_reason(tmp_path):
         check_directory(blocker / "out")
     assert check_directory(tmp_path / "new") == tmp_path / "new"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]  # the probe is gone
+
+
+def test_a_crafted_manifest_cannot_remove_files_outside_the_directory(tmp_path):
+    import json
+
+    from sloshshaper._files import MANIFEST, write_directory
+
+    victim = tmp_path / "victim.txt"
+    victim.write_text("keep me")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "a.txt").write_text("keep me too")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "link").symlink_to(elsewhere)
+    doc = {"written_by": "sloshshaper", "files": ["../victim.txt", str(victim), "link/a.txt"],
+           "directories": ["link", ".."]}
+    (out / MANIFEST).write_text(json.dumps(doc))
+    write_directory(out, _render({"new.txt": "1"}), force=True)
+    assert victim.read_text() == "keep me" and (elsewhere / "a.txt").read_text() == "keep me too"
+    assert (out / "link").is_symlink() and (out / "new.txt").read_text() == "1"

@@ -288,8 +288,6 @@ def write_json(path: str | os.PathLike[str], obj: Any) -> Path:
     return write_text(path, json.dumps(obj, indent=2, allow_nan=False) + "\n")
 
 
-
-
 # ----------------------------------------------------------------------------- directories
 #: The file in a directory output that lists what sloshshaper wrote there (JSON).
 MANIFEST = ".sloshshaper-outputs.json"
@@ -337,7 +335,21 @@ def _owned(target: Path, owner: str) -> tuple[set[str], set[str]] | None:
     files, dirs = doc.get("files"), doc.get("directories")
     if not (isinstance(files, list) and isinstance(dirs, list)):
         return None
-    return {f for f in files if isinstance(f, str)}, {d for d in dirs if isinstance(d, str)}
+    return {f for f in files if _plain(f)}, {d for d in dirs if _plain(d)}
+
+
+def _plain(rel: object) -> bool:
+    """A manifest entry is a plain relative path: no ``..``, no absolute path (a crafted manifest
+    must not make a rerun remove files outside the directory)."""
+    if not isinstance(rel, str) or not rel or rel.startswith("/"):
+        return False
+    return all(part not in ("", ".", "..") for part in rel.split("/"))
+
+
+def _real_entry(target: Path, rel: str) -> bool:
+    """``target/rel`` is reached without passing through a symbolic link (so it is inside ``target``)."""
+    parts = rel.split("/")
+    return not any((target.joinpath(*parts[:i])).is_symlink() for i in range(1, len(parts)))
 
 
 def _foreign(target: Path, files: set[str], dirs: set[str], skip: str = "") -> list[str]:
@@ -482,11 +494,12 @@ def _commit_into(stage: Path, target: Path, owner: str, old: tuple[set[str], set
     for f in sorted(files, key=lambda f: (rank.get(f, -1), f)):
         os.replace(stage / f, target / f)
     for f in sorted(old_files - set(files)):
-        if (target / f).is_file() or (target / f).is_symlink():
+        if _real_entry(target, f) and ((target / f).is_file() or (target / f).is_symlink()):
             (target / f).unlink()
     for d in sorted(old_dirs - set(dirs), reverse=True):
-        with contextlib.suppress(OSError):  # kept when someone put a file in it
-            (target / d).rmdir()
+        if _real_entry(target, d) and not (target / d).is_symlink():
+            with contextlib.suppress(OSError):  # kept when someone put a file in it
+                (target / d).rmdir()
     _write_manifest(stage, target, _manifest_text(owner, files, dirs))
 
 
