@@ -143,3 +143,19 @@ def test_simulate_plot_interrupted_while_writing(tmp_path):
     _wait_for(proc, lambda: any(p.name.startswith(".b.png.") for p in tmp_path.iterdir()))
     _signal(proc, signal.SIGTERM, "simulate")
     assert _tree(tmp_path) == before
+
+
+def test_a_signal_during_the_renames_is_held_back_until_they_are_done():
+    from sloshshaper import _signals
+
+    before = signal.getsignal(signal.SIGTERM), signal.getsignal(signal.SIGINT)
+    done = []
+    with pytest.raises(_signals.Interrupted) as exc, _signals.handled():
+        with _signals.deferred():
+            signal.raise_signal(signal.SIGTERM)
+            done.append("the block ran to its end")
+        done.append("not reached")
+    assert done == ["the block ran to its end"]
+    assert exc.value.signum == signal.SIGTERM and _signals.exit_code(exc.value) == 143
+    assert (signal.getsignal(signal.SIGTERM), signal.getsignal(signal.SIGINT)) == before
+    assert _signals.exit_code(KeyboardInterrupt()) == 130

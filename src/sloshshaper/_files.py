@@ -312,13 +312,23 @@ def _make_stage(target: Path, label: str) -> Path:
     from sloshshaper._signals import deferred
 
     parent = _stage_parent(target, label)
+    made: list[Path] = []
     try:
-        with deferred():
-            stage = Path(tempfile.mkdtemp(prefix=_STAGE, dir=parent))
-            os.chmod(stage, 0o777 & ~_umask())  # mkdtemp makes it private; outputs get mkdir's mode
+        with deferred():  # a signal held back here is raised at its end: the stage is removed below
+            made.append(Path(tempfile.mkdtemp(prefix=_STAGE, dir=parent)))
+            os.chmod(made[0], 0o777 & ~_umask())  # mkdtemp makes it private; outputs get mkdir's mode
     except OSError as exc:
+        _remove(made)
         raise SloshshaperError(f"cannot write {label}: {exc.strerror or exc}") from None
-    return stage
+    except BaseException:
+        _remove(made)
+        raise
+    return made[0]
+
+
+def _remove(stages: list[Path]) -> None:
+    for stage in stages:
+        shutil.rmtree(stage, ignore_errors=True)
 
 
 def _owned(target: Path, owner: str) -> tuple[set[str], set[str]] | None:
