@@ -1,4 +1,4 @@
-"""The shared command-line value parsers and rig options (sloshshaper._cliargs)."""
+"""The shared command-line value parsers and rig options (sloshshaper.cli._args)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from sloshshaper._cliargs import (
+from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli import main
+from sloshshaper.cli._args import (
     add_rig_arguments,
     parse_float,
     parse_floats,
@@ -17,8 +19,6 @@ from sloshshaper._cliargs import (
     parse_range,
     rig_from_args,
 )
-from sloshshaper._errors import SloshshaperError
-from sloshshaper.cli import main
 
 
 @given(st.floats(allow_nan=False, allow_infinity=False))
@@ -88,9 +88,9 @@ def test_rig_arguments_default_preset_and_fill():
     rig = rig_from_args(_parse([]))
     assert rig.name == rig_from_args(_parse(["--preset", "thesis-lab"])).name
     args = _parse(["--fill", "0.04"], fill_help="depth")
-    assert rig_from_args(args, apply_fill=True).tank.fill == pytest.approx(0.04)
+    assert rig_from_args(args, apply_fill=True).tank.fill_m == pytest.approx(0.04)
     # a command whose --fill means something else leaves the rig's depth alone
-    assert rig_from_args(args).tank.fill == pytest.approx(rig.tank.fill)
+    assert rig_from_args(args).tank.fill_m == pytest.approx(rig.tank.fill_m)
     with pytest.raises(SloshshaperError, match="--fill must be a number"):
         rig_from_args(_parse(["--fill", "x"], fill_help="depth"), apply_fill=True)
     with pytest.raises(SystemExit):
@@ -103,7 +103,7 @@ def test_config_round_trip(tmp_path):
     rig = rig_from_args(_parse([]))
     f = tmp_path / "rig.toml"
     f.write_text(rig_to_toml(rig.with_fill(0.045)), encoding="utf-8")
-    assert rig_from_args(_parse(["--config", str(f)])).tank.fill == pytest.approx(0.045)
+    assert rig_from_args(_parse(["--config", str(f)])).tank.fill_m == pytest.approx(0.045)
 
 
 @pytest.mark.parametrize(

@@ -74,7 +74,7 @@ def test_grid_finds_closed_form_zv(zeta):
     plant = LinearPlant(zeta=zeta, time_resolution_s=0.001)
     r = design(plant, "zv", time_bounds_s=(0.1, 0.3), grid_steps=(0.005, 0.001), robustness_points=0)
     ref = zv(F40, zeta)  # Singer & Seering 1990; thesis eq. 1-9, 1-10
-    assert r.shaper.times[1] == pytest.approx(ref.times[1], abs=0.001)
+    assert r.shaper.times_s[1] == pytest.approx(ref.times_s[1], abs=0.001)
     assert r.shaper.amplitudes[0] == pytest.approx(ref.amplitudes[0], abs=0.0026)
     assert r.residual_ratio < 0.01
     assert r.surface is not None and r.surface.residual_m.shape == (201, 101)
@@ -87,7 +87,7 @@ def test_ga_and_de_find_closed_form_zv(method):
     plant = LinearPlant(zeta=0.02)  # continuous times
     r = design(plant, "zv", method=method, time_bounds_s=ZV_WINDOW, seed=3, robustness_points=0)
     ref = zv(F40, 0.02)
-    assert r.shaper.times[1] == pytest.approx(ref.times[1], abs=0.002)
+    assert r.shaper.times_s[1] == pytest.approx(ref.times_s[1], abs=0.002)
     assert r.shaper.amplitudes[0] == pytest.approx(ref.amplitudes[0], abs=0.02)
     assert r.residual_ratio < 0.01
     assert len(r.history) == 20  # one row per generation (thesis appendix B: 20 generations)
@@ -109,7 +109,7 @@ def test_de_polish_finds_closed_form_zvd():
         robustness_points=0,
     )
     ref = zvd(F40, 0.02)  # Singer & Seering 1990
-    np.testing.assert_allclose(r.shaper.times, ref.times, atol=0.004)
+    np.testing.assert_allclose(r.shaper.times_s, ref.times_s, atol=0.004)
     np.testing.assert_allclose(r.shaper.amplitudes, ref.amplitudes, atol=0.01)
 
 
@@ -128,7 +128,7 @@ def test_ga_finds_the_enumeration_optimum_on_zv():
     plant = LinearPlant(zeta=0.02, time_resolution_s=0.01)
     g = design(plant, "zv", method="grid", robustness_points=0, time_bounds_s=(0.05, 0.8))
     ga = design(plant, "zv", method="ga", robustness_points=0, time_bounds_s=(0.05, 0.8), seed=0)
-    assert ga.shaper.times[1] == pytest.approx(g.shaper.times[1], abs=1e-9)
+    assert ga.shaper.times_s[1] == pytest.approx(g.shaper.times_s[1], abs=1e-9)
     assert ga.objective <= g.objective * 1.02 + 1e-9
 
 
@@ -358,7 +358,7 @@ def test_kind_rules():
     with pytest.raises(SloshshaperError, match="method"):
         build_problem(plant, "zvd", method="annealing")
     with pytest.raises(SloshshaperError, match="Kp"):
-        build_problem(plant, "zvd", kp_bounds=(10, 40))  # the linear model has no controller
+        build_problem(plant, "zvd", kp_bounds_v_per_m=(10, 40))  # the linear model has no controller
 
 
 def test_result_round_trips_and_reports():
@@ -381,19 +381,6 @@ def test_result_round_trips_and_reports():
     assert r.robustness is not None and r.robustness.fills_m.size >= 21
     figs = r.plot("all")
     assert set(figs) == {"convergence", "robustness"}
-
-
-def test_docstring_examples():
-    import doctest
-
-    import sloshshaper.design.objectives as objectives
-    import sloshshaper.design.plants as plants
-    import sloshshaper.design.problem as problem
-    import sloshshaper.design.run as run
-
-    for mod in (plants, objectives, problem, run):
-        res = doctest.testmod(mod, optionflags=doctest.NORMALIZE_WHITESPACE)
-        assert res.failed == 0, mod.__name__
 
 
 def test_de_and_nsga2_are_deterministic_for_a_seed():

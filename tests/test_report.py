@@ -410,7 +410,7 @@ def test_invalid_config_is_one_line_exit_2(tmp_path, capsys):
 
 
 def test_a_config_file_runs_and_a_changed_rig_shows_no_thesis_columns(tmp_path):
-    text = re.sub(r"(\[tank\][^\[]*?\nfill\s*=\s*)0\.04", r"\g<1>0.035", _lab_toml(), count=1, flags=re.S)
+    text = re.sub(r"(\[tank\][^\[]*?\nfill_m\s*=\s*)0\.04", r"\g<1>0.035", _lab_toml(), count=1, flags=re.S)
     assert "0.035" in text
     cfg = tmp_path / "rig.toml"
     cfg.write_text(text)
@@ -515,19 +515,19 @@ def test_free_surface_animation_follows_the_simulation():
     zv = Shaper([0.4, 0.6], [0.0, 0.52])  # thesis appendix C
     anim = free_surface_animation(rig, {"unshaped": None, "ZV": zv}, duration_s=2.0, fps=10)
     assert anim.names == ("unshaped", "ZV")
-    assert anim.t.size == 21 and anim.elevation.shape == (2, 21, anim.surface_x.size)
-    np.testing.assert_allclose(anim.surface_x, rig.modes().surface_x)
+    assert anim.t_s.size == 21 and anim.elevation_m.shape == (2, 21, anim.surface_x_m.size)
+    np.testing.assert_allclose(anim.surface_x_m, rig.modes().surface_x_m)
     one = simulate(rig, zv, duration_s=2.0, keep_nodes=True)
     # the wall node of the frames is the simulated wall elevation at the frame times
     np.testing.assert_allclose(
-        anim.elevation[1, :, 0], np.interp(anim.t, one.t, one.wall_elevation), atol=1e-12
+        anim.elevation_m[1, :, 0], np.interp(anim.t_s, one.t_s, one.wall_elevation_m), atol=1e-12
     )
-    np.testing.assert_allclose(anim.cart_x[1], np.interp(anim.t, one.t, one.x), atol=1e-12)
-    assert np.all(anim.elevation[:, 0] == 0.0)  # the liquid starts at rest
+    np.testing.assert_allclose(anim.cart_x_m[1], np.interp(anim.t_s, one.t_s, one.x_m), atol=1e-12)
+    assert np.all(anim.elevation_m[:, 0] == 0.0)  # the liquid starts at rest
     assert anim.peak_slosh_m[1] == pytest.approx(one.peak_slosh_m)
     gif = anim.to_gif()
     with Image.open(io.BytesIO(gif)) as im:
-        assert im.format == "GIF" and im.n_frames == anim.t.size
+        assert im.format == "GIF" and im.n_frames == anim.t_s.size
     for kwargs, match in (({"fps": 0.5}, "fps"), ({"duration_s": -1.0}, "duration_s")):
         with pytest.raises(SloshshaperError, match=match):
             free_surface_animation(rig, {"unshaped": None}, **kwargs)
@@ -544,31 +544,38 @@ def test_json_flag_prints_one_object(tmp_path, capsys):
     assert {d["section"] for d in obj["not_available"]} == set(range(2, 9)) and obj["failed"] == []
 
 
-def test_a_missing_capability_is_said_plainly_and_shows_no_numbers(monkeypatch, tmp_path):
+def test_a_failing_shared_design_fails_its_sections_plainly_and_shows_no_numbers(monkeypatch, tmp_path):
+    """A shared design that raises marks the sections that need it failed (message, no numbers);
+    a section that does not need it is computed, and a design nobody requested is not run."""
     import importlib
 
-    import sloshshaper.report.builder as builder
     from sloshshaper.report import ReportSettings, build_report
     from sloshshaper.rig import preset
 
-    real = importlib.import_module
+    design_mod = importlib.import_module("sloshshaper.design")
+    calls = []
 
-    def no_design(name, *a, **k):
-        if name.startswith("sloshshaper.design"):
-            raise ImportError(f"No module named {name!r}")
-        return real(name, *a, **k)
+    def broken_design(*_a, **_k):
+        calls.append(_a)
+        raise SloshshaperError("the designer is broken in this test")
 
-    monkeypatch.setattr(builder.importlib, "import_module", no_design)
+    monkeypatch.setattr(design_mod, "design", broken_design)
     data = build_report(preset("thesis-lab"), settings=ReportSettings.quick(), sections=(1, 3))
     s1, s3 = data.section(1), data.section(3)
     assert s1.status == "ok"
-    assert s3.status == "unavailable" and "sloshshaper.design is not available yet" in s3.notes[0]
+    assert s3.status == "error" and s3.notes == ("SloshshaperError: the designer is broken in this test",)
     assert not s3.values and not s3.figures and not s3.tables and not s3.paragraphs
+    assert all(data.section(n).status == "unavailable" for n in (2, 4, 5, 6, 7, 8))
+    assert len(calls) == 1  # the ZV enumeration, tried once for every section that needs it
     page = render_html(data)
-    assert "not available yet" in page
+    assert "failed" in page and "the designer is broken in this test" in page
     out = write_report(data, page, tmp_path / "out")
     parser = _Text()
     parser.feed(out.read_text(encoding="utf-8"))
     doc = data.to_dict()
     for pointer, text in parser.values:
         assert _matches(html.unescape(text), _resolve(doc, pointer))
+    # only section 1 requested: no design is needed, so the designer is never called
+    calls.clear()
+    only_1 = build_report(preset("thesis-lab"), settings=ReportSettings.quick(), sections=(1,))
+    assert only_1.section(1).status == "ok" and calls == []

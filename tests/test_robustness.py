@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import sloshshaper.simulate as simulate_pkg
 from sloshshaper import SloshshaperError
 from sloshshaper.analysis.robustness import RobustnessCurve, fill_frequency_curve, robustness
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz, rectangular_modes
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
 from sloshshaper.simulate.result import BatchMetrics
+
+# the subpackage (``sloshshaper.simulate`` as an attribute is the function ss.simulate)
+simulate_pkg = importlib.import_module("sloshshaper.simulate")
 
 L = 0.1  # lab tank length, m (thesis table 2-1)
 
@@ -75,9 +79,9 @@ def test_plumbing_maps_every_shaper_and_fill(fake_batch):
     assert curve.names == ("ZVD", "unshaped", "ZV")
     np.testing.assert_allclose(curve.normalized_fill, [0.5, 0.75, 1.0])  # sorted, unique
     for name, sh in (("ZV", zv), ("ZVD", zvd)):
-        want = [_fake_residual(sh.amplitudes, sh.times, h) for h in curve.fills_m]
+        want = [_fake_residual(sh.amplitudes, sh.times_s, h) for h in curve.fills_m]
         np.testing.assert_allclose(curve.residual(name), want, rtol=1e-12)
-        np.testing.assert_allclose(curve.settling_time_s[curve.index(name)], 1.0 + sh.times[-1])
+        np.testing.assert_allclose(curve.settling_time_s[curve.index(name)], 1.0 + sh.times_s[-1])
     np.testing.assert_allclose(curve.residual("unshaped"), curve.unshaped_residual_slosh_m)
     np.testing.assert_allclose(curve.percent_of_unshaped("unshaped"), 100.0)
     # one batched call per impulse count, moves at one fill contiguous (grouped by their modes)
@@ -123,7 +127,7 @@ def test_any_mix_of_shapers_lands_in_its_own_row(data, fills):
     finally:
         mp.undo()
     for name, sh in shapers.items():
-        want = [_fake_residual(sh.amplitudes, sh.times, h) for h in curve.fills_m]
+        want = [_fake_residual(sh.amplitudes, sh.times_s, h) for h in curve.fills_m]
         np.testing.assert_allclose(curve.residual(name), want, rtol=1e-12)
         unshaped = [_fake_residual(np.array([1.0]), np.array([0.0]), h) for h in curve.fills_m]
         np.testing.assert_allclose(curve.percent_of_unshaped(name), 100 * np.array(want) / unshaped)

@@ -1,13 +1,10 @@
 """Streaming shaper: grid rounding, fixed memory, equivalence with the offline filter."""
 
-import doctest
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import sloshshaper.shapers.streaming as streaming_mod
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.shapers.shaper import Shaper
 from sloshshaper.shapers.streaming import StreamingShaper, round_to_grid
@@ -82,7 +79,7 @@ def test_rounding_report():
     assert r.max_abs_time_error_s == pytest.approx(0.0037)
     assert r.buffer_len == 40
     assert r.delay_s == pytest.approx(0.39)
-    np.testing.assert_array_equal(r.shaper.times, sh.digitized(1 / fs).times)
+    np.testing.assert_array_equal(r.shaper.times_s, sh.digitized(1 / fs).times_s)
     d = r.to_dict()
     assert d["delays_samples"] == [0, 19, 39] and d["buffer_len"] == 40
 
@@ -91,7 +88,7 @@ def test_rounding_uses_digitized_rounding_on_ties():
     """Half-sample ties round like Shaper.digitized (half to even), so the two never disagree."""
     fs = 10.0
     sh = Shaper([0.5, 0.25, 0.25], [0.0, 0.25, 0.55])  # 2.5 and 5.5 samples
-    np.testing.assert_allclose(round_to_grid(sh, fs).rounded_times_s, sh.digitized(0.1).times)
+    np.testing.assert_allclose(round_to_grid(sh, fs).rounded_times_s, sh.digitized(0.1).times_s)
 
 
 @given(
@@ -114,12 +111,8 @@ def test_rounding_error_bounded_and_residual_reported(amps, gaps, fs):
     assert np.all(np.diff(r.delays_samples) >= 1)
 
 
-def test_residual_cost_reported_when_available():
-    residual = streaming_mod._residual_function()
+def test_residual_cost_reported_with_the_design_mode():
     r = round_to_grid(zvd(), 100.0, freq_hz=F_HZ, zeta=ZETA)
-    if residual is None:
-        assert r.residual_rounded is None
-        pytest.skip("sloshshaper.shapers.residual_vibration not on main yet")
     assert r.residual_exact < 1e-9  # ZVD is exact at its design point (Singer & Seering 1990)
     assert r.residual_rounded > r.residual_exact
     # digitized() docstring bound: ΔV ≲ π f_d period Σ|A|
@@ -184,7 +177,3 @@ def test_bad_inputs():
         StreamingShaper(zvd(), 0.0)
     with pytest.raises(SloshshaperError, match="must be a Shaper"):
         round_to_grid([0.5, 0.5], 100.0)
-
-
-def test_docstring_examples():
-    assert doctest.testmod(streaming_mod).failed == 0

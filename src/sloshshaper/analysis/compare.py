@@ -46,6 +46,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._repr import short_repr
 from sloshshaper.io.runs import Run
 
 if TYPE_CHECKING:
@@ -105,7 +106,7 @@ def without_liquid(rig: Rig) -> Rig:
     narrowest stand-in: the liquid then weighs ~4e-10 kg, adds nothing to the cart mass,
     the friction normal force or the sloshing force; its modes are never compared.
     """
-    return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density=NO_LIQUID_DENSITY))
+    return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density_kg_per_m3=NO_LIQUID_DENSITY))
 
 
 #: A recorded command with at most this many distinct levels is read as a staircase.
@@ -151,7 +152,7 @@ def run_setup(rig: Rig, run: Run) -> RunSetup:
     if run.t_s[0] > run.dt_s * (1 + 1e-9) or run.t_s[-1] <= 0.0:
         raise SloshshaperError(
             f"{name}: spans {run.t_s[0]:.6g}..{run.t_s[-1]:.6g} s, but the model starts the move at "
-            "t = 0 s; shift the time axis to the move start (--move-start S)"
+            "t = 0 s; shift the time axis to the move start (Run.shifted(move_start_s))"
         )
     open_loop = run.voltage_v is not None and run.x_cmd_m is None and run.shaper is None
     if run.distance_m is not None:
@@ -165,18 +166,18 @@ def run_setup(rig: Rig, run: Run) -> RunSetup:
     else:
         raise SloshshaperError(
             f"{run.source or 'run'}: no move distance: declare '# distance_m: ...' in the file, "
-            "record the command column, or pass --distance"
+            "record the command column, or pass distance_m to read_run"
         )
     x0 = float(np.interp(0.0, run.t_s, run.x_m))
     if abs(x0) > 0.02 * abs(dist):
         raise SloshshaperError(
             f"{name}: the cart is at {x0:.6g} m when the move starts, the model at 0 m; "
-            "zero the encoder trace at the start (--zero-start) or check the units"
+            "zero the encoder trace at the start (Run.zeroed()) or check the units"
         )
     r = rig.with_command(distance_m=dist)
     has_liquid = True
     if run.fill_m is None:
-        notes.append(f"fill {r.tank.fill:.6g} m from the rig (the run declares none)")
+        notes.append(f"fill {r.tank.fill_m:.6g} m from the rig (the run declares none)")
     elif run.fill_m == 0.0:
         has_liquid = False
         r = without_liquid(r)
@@ -195,7 +196,7 @@ def run_setup(rig: Rig, run: Run) -> RunSetup:
         if stairs is not None:
             shaper = stairs
             notes.append("command: the steps of the recorded command column, read as the shaper "
-                         + ", ".join(f"{a:.4g}@{t:.4g}" for a, t in zip(stairs.amplitudes, stairs.times,
+                         + ", ".join(f"{a:.4g}@{t:.4g}" for a, t in zip(stairs.amplitudes, stairs.times_s,
                                                                         strict=True)))
         else:
             command = np.asarray(run.x_cmd_m, dtype=float)
@@ -266,11 +267,11 @@ def model_on_run(
             res = simulate(rig, command=cmd, duration_s=duration, dt_s=h, modes=m)
     else:
         res = simulate(rig, duration_s=duration, dt_s=h, modes=m)
-    t = np.asarray(res.t)
-    x = np.interp(run.t_s, t, np.asarray(res.x), left=0.0)
+    t = np.asarray(res.t_s)
+    x = np.interp(run.t_s, t, np.asarray(res.x_m), left=0.0)
     if mode == "prescribed":
         x = np.asarray(run.x_m, dtype=float)
-    lvl = np.interp(run.t_s, t, np.asarray(res.wall_elevation), left=0.0)
+    lvl = np.interp(run.t_s, t, np.asarray(res.wall_elevation_m), left=0.0)
     return x, lvl, res
 
 
@@ -369,7 +370,7 @@ def first_peak_hz(spec: Spectrum, near_hz: float, rel_band: float = 0.3) -> floa
 
 # ---------------------------------------------------------------------------- comparison
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Comparison:
     """Model vs measurement for one run (see the module docstring)."""
 
@@ -381,6 +382,16 @@ class Comparison:
     spectra: dict = field(default_factory=dict)
     mode_frequencies_hz: np.ndarray = field(default_factory=lambda: np.zeros(0))
     first_peak_hz: dict = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            run=self.run.label,
+            samples=self.run.t_s.size,
+            distance_m=self.setup.distance_m,
+            has_liquid=self.has_liquid,
+            prescribed=self.prescribed is not None,
+        )
 
     @property
     def has_liquid(self) -> bool:
@@ -451,8 +462,8 @@ def compare(rig: Rig, run: Run, *, prescribed: bool = True, modes: SloshModes | 
     measured = run_metrics(run.t_s, run.x_m, run.level_m, dist)
     x_cl, l_cl, res = model_on_run(setup, run, modes=m)
     cmd = None
-    if res.x_cmd is not None:
-        cmd = np.interp(run.t_s, np.asarray(res.t), np.asarray(res.x_cmd), left=0.0)
+    if res.x_cmd_m is not None:
+        cmd = np.interp(run.t_s, np.asarray(res.t_s), np.asarray(res.x_cmd_m), left=0.0)
     closed = ModelTrace(
         "closed-loop", x_cl, l_cl, cmd, run_metrics(run.t_s, x_cl, l_cl, dist),
         _errors(run, x_cl, l_cl if setup.has_liquid else None),

@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from sloshshaper._repr import short_repr
+
 if TYPE_CHECKING:
     from sloshshaper.liquid.modes import SloshModes
     from sloshshaper.rig import Rig
@@ -41,7 +43,7 @@ class Estimate:
         }
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class FitResult:
     """Outcome of :func:`fit`: the tuned rig, estimates, costs and conditioning.
 
@@ -65,6 +67,17 @@ class FitResult:
     rms_after: dict = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     njev: int = 0
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            params=self.params,
+            runs=len(self.runs),
+            cost_before=self.cost_before,
+            cost_after=self.cost_after,
+            success=self.success,
+            nfev=self.nfev,
+        )
 
     @property
     def model_evaluations(self) -> int:

@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
+from sloshshaper._repr import short_repr
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 from sloshshaper.shapers import Shaper
 
@@ -75,7 +76,7 @@ def first_excited_hz(modes: SloshModes) -> float:
 def _design_fill(rig: Rig) -> tuple[float, float]:
     """(fill height, tank length) of the rig, m, read from its modes."""
     modes = rig.modes()
-    return float(modes.fill_height), float(modes.length)
+    return float(modes.fill_m), float(modes.length_m)
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,7 +155,7 @@ def fill_frequency_curve(
     return FillFrequencyCurve(h_d, c, fills, analytic, model, name)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class RobustnessCurve:
     """Simulated metrics of several shapers over a range of fill heights.
 
@@ -223,6 +224,16 @@ class RobustnessCurve:
         ok = ok.reshape(s, f)
         ok.setflags(write=False)
         object.__setattr__(self, "settled", ok)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            names=self.names,
+            design_fill_m=self.design_fill_m,
+            fills=self.fills_m.size,
+            fills_m=(float(self.fills_m[0]), float(self.fills_m[-1])) if self.fills_m.size else (),
+            duration_s=self.duration_s,
+        )
 
     # ------------------------------------------------------------------ views
     @property
@@ -423,7 +434,7 @@ def robustness(
     for k, idx in by_k.items():
         # fill-major order: all moves at one fill are contiguous (one modal model each)
         amps = np.array([runs[r].amplitudes for _ in fills for r in idx], dtype=float).reshape(-1, k)
-        times = np.array([runs[r].times for _ in fills for r in idx], dtype=float).reshape(-1, k)
+        times = np.array([runs[r].times_s for _ in fills for r in idx], dtype=float).reshape(-1, k)
         fill_col = np.repeat(fills, len(idx))
         batch = simulate_batch(rig, amps, times, fills_m=fill_col, duration_s=duration)
         shape = (n_fill, len(idx))

@@ -284,10 +284,10 @@ def residual_spectrum(
     and ``settling_time_s``); the segment is ``T_s ≤ t ≤ T_f``.
     """
     ts = check_positive("settling_time_s", float(result.settling_time_s), "s")
-    t = np.asarray(result.t, dtype=float)
+    t = np.asarray(result.t_s, dtype=float)
     return amplitude_spectrum(
         t,
-        np.asarray(result.wall_elevation, dtype=float),
+        np.asarray(result.wall_elevation_m, dtype=float),
         t_start_s=ts,
         window=window,
         pad_factor=pad_factor,
@@ -313,8 +313,8 @@ def response_spectrum(
     would weight the move itself (the first second) almost to zero.
     """
     return amplitude_spectrum(
-        np.asarray(result.t, dtype=float),
-        np.asarray(result.wall_elevation, dtype=float),
+        np.asarray(result.t_s, dtype=float),
+        np.asarray(result.wall_elevation_m, dtype=float),
         window=window,
         pad_factor=pad_factor,
         label=label,

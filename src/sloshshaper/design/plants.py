@@ -236,7 +236,7 @@ class RigPlant:
     The coupled, saturated, frictional model of thesis §2.2/§2.4 (DESIGN.md "Rig").
     Every call is one ``simulate_batch`` call over the whole batch (metrics only).
     The impulse-time grid is the rig's ``command.time_resolution_s``, the fills lie
-    below ``tank.wall_height``, the nominal fill and gain are the rig's.
+    below ``tank.wall_height_m``, the nominal fill and gain are the rig's.
     """
 
     rig: Rig
@@ -254,12 +254,12 @@ class RigPlant:
     @property
     def fill_limits_m(self) -> tuple[float, float]:
         """Open interval of valid fills, m: (0, wall height)."""
-        return (0.0, float(self.rig.tank.wall_height))
+        return (0.0, float(self.rig.tank.wall_height_m))
 
     @property
     def nominal_fill_m(self) -> float:
         """The rig's fill, m."""
-        return float(self.rig.tank.fill)
+        return float(self.rig.tank.fill_m)
 
     @property
     def nominal_kp(self) -> float | None:
@@ -272,7 +272,7 @@ class RigPlant:
 
         h = np.asarray(fills_m, dtype=np.float64)
         model = np.array([first_excited_hz(self.rig.with_fill(float(x)).modes()) for x in h.tolist()])
-        length = float(self.rig.tank.length)
+        length = float(self.rig.tank.length_m)
         analytic = np.array([rectangular_frequencies_hz(length, float(x), 1)[0] for x in h.tolist()])
         return model.reshape(h.shape), analytic.reshape(h.shape)
 

@@ -111,10 +111,10 @@ class Evaluation:
         Multi-objective values and hard constraints (feasible when G ≤ 0).
     metrics : dict
         ``simulate --json`` keys (and ``settled``) → (P, H) arrays, one column per height.
-    amplitudes, times : (P, n) ndarray
-        Decoded shapers (times on the grid, ascending).
-    kp : (P,) ndarray or None
-        Controller gains when Kp is designed.
+    amplitudes, times_s : (P, n) ndarray
+        Decoded shapers (impulse times on the grid, ascending, s).
+    kp_v_per_m : (P,) ndarray or None
+        Controller gains, V/m, when Kp is designed.
     moves : int
         Simulated moves of this call (P·H).
     """
@@ -126,8 +126,8 @@ class Evaluation:
     G: np.ndarray
     metrics: dict[str, np.ndarray]
     amplitudes: np.ndarray
-    times: np.ndarray
-    kp: np.ndarray | None
+    times_s: np.ndarray
+    kp_v_per_m: np.ndarray | None
     moves: int
 
     def to_dict(self) -> dict[str, np.ndarray]:
@@ -138,10 +138,10 @@ class Evaluation:
             "F": self.F,
             "G": self.G,
             "amplitudes": self.amplitudes,
-            "times": self.times,
+            "times": self.times_s,
         }
-        if self.kp is not None:
-            out["kp_v_per_m"] = self.kp
+        if self.kp_v_per_m is not None:
+            out["kp_v_per_m"] = self.kp_v_per_m
         out.update(self.metrics)
         out.update({f"term_{k}": v for k, (_w, v) in self.terms.items()})
         return out
@@ -177,7 +177,7 @@ class DesignProblem:
         Bounds on each free impulse time, s. Default ``(0.2, T_s,u)`` for ZV (thesis §4.3,
         ``T_s,u`` the unshaped settling time), ``(grid, 1.5 T_s,u)`` otherwise (the thesis's
         ZVD and DL of appendix C end before 1.3 s, about 1.2 T_s,u of its model).
-    kp_bounds : (float, float), optional
+    kp_bounds_v_per_m : (float, float), optional
         Make the controller gain Kp (V/m) a design variable within these bounds
         (thesis chapter 5, future work). The unshaped reference keeps the rig's Kp.
     duration_s : float, default 6.0
@@ -210,7 +210,7 @@ class DesignProblem:
     allow_negative: bool = False
     amplitude_bounds: tuple[float, float] | None = None
     time_bounds_s: tuple[float, float] | None = None
-    kp_bounds: tuple[float, float] | None = None
+    kp_bounds_v_per_m: tuple[float, float] | None = None
     duration_s: float = 6.0
     time_resolution_s: float | None = None
     plant: Plant = field(init=False, repr=False)
@@ -267,15 +267,15 @@ class DesignProblem:
             if tb[0] < 0.0:
                 raise SloshshaperError(f"time bounds must be >= 0 s, got low {tb[0]:g} s")
             object.__setattr__(self, "time_bounds_s", tb)
-        if self.kp_bounds is not None:
-            kb = _bounds("Kp bounds", self.kp_bounds, "V/m")
+        if self.kp_bounds_v_per_m is not None:
+            kb = _bounds("Kp bounds", self.kp_bounds_v_per_m, "V/m")
             if kb[0] <= 0.0:
                 raise SloshshaperError(f"Kp bounds must be > 0 V/m, got low {kb[0]:g}")
             if plant.nominal_kp is None:
                 raise SloshshaperError(
                     f"the {plant.label} has no controller gain, so Kp cannot be a design variable"
                 )
-            object.__setattr__(self, "kp_bounds", kb)
+            object.__setattr__(self, "kp_bounds_v_per_m", kb)
         # unshaped reference at every height, once
         H = heights.size
         ref = plant.run_batch(np.ones((H, 1)), np.zeros((H, 1)), np.array(heights), None, self.duration_s)
@@ -304,8 +304,8 @@ class DesignProblem:
             object.__setattr__(self, "amplitude_bounds", ab)
         elif not self.allow_negative and self.amplitude_bounds[0] < 0.0:
             raise SloshshaperError(
-                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative "
-                "(--negative) to design shapers with negative impulses"
+                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative=True "
+                "to design shapers with negative impulses"
             )
         elif self._stick_breaking and self.amplitude_bounds[1] > 1.0:
             raise SloshshaperError(
@@ -333,7 +333,7 @@ class DesignProblem:
     @property
     def n_var(self) -> int:
         """Number of design variables."""
-        return 2 * (self.n_impulses - 1) + (self.kp_bounds is not None)
+        return 2 * (self.n_impulses - 1) + (self.kp_bounds_v_per_m is not None)
 
     @property
     def variable_names(self) -> tuple[str, ...]:
@@ -343,7 +343,7 @@ class DesignProblem:
         n = self.n_impulses
         amp = [f"f{i}" if (self._stick_breaking and i > 1) else f"A{i}" for i in range(1, n)]
         names = amp + [f"t{i}" for i in range(2, n + 1)]
-        if self.kp_bounds is not None:
+        if self.kp_bounds_v_per_m is not None:
             names.append("Kp")
         return tuple(names)
 
@@ -351,7 +351,7 @@ class DesignProblem:
     def variable_kinds(self) -> tuple[str, ...]:
         """``"amplitude"``, ``"time"`` or ``"gain"`` for each design variable."""
         m = self.n_impulses - 1
-        return ("amplitude",) * m + ("time",) * m + (("gain",) if self.kp_bounds is not None else ())
+        return ("amplitude",) * m + ("time",) * m + (("gain",) if self.kp_bounds_v_per_m is not None else ())
 
     @property
     def lower(self) -> np.ndarray:
@@ -366,8 +366,8 @@ class DesignProblem:
     def _bound(self, i: int) -> np.ndarray:
         n = self.n_impulses - 1
         b = [self.amplitude_bounds[i]] * n + [self.time_bounds_s[i]] * n  # type: ignore[index]
-        if self.kp_bounds is not None:
-            b.append(self.kp_bounds[i])
+        if self.kp_bounds_v_per_m is not None:
+            b.append(self.kp_bounds_v_per_m[i])
         return np.array(b, dtype=np.float64)
 
     @property
@@ -406,7 +406,7 @@ class DesignProblem:
         # t_1 = 0 must stay first: the zero column sorts first (times >= 0, stable sort)
         times = np.take_along_axis(times, order, axis=1)
         amps = np.take_along_axis(amps, order, axis=1)
-        kp = X[:, -1].copy() if self.kp_bounds is not None else None
+        kp = X[:, -1].copy() if self.kp_bounds_v_per_m is not None else None
         return amps, times, kp
 
     def encode(
@@ -463,9 +463,9 @@ class DesignProblem:
             )
         if t[0] != 0.0:
             raise SloshshaperError(f"the first impulse time must be 0 s, got {t[0]:g} s")
-        if (kp_v_per_m is None) != (self.kp_bounds is None):
+        if (kp_v_per_m is None) != (self.kp_bounds_v_per_m is None):
             raise SloshshaperError(
-                "give kp_v_per_m exactly when Kp is a design variable (kp_bounds set)"
+                "give kp_v_per_m exactly when Kp is a design variable (kp_bounds_v_per_m set)"
             )
         if self._stick_breaking:
             left = 1.0 - np.concatenate([[0.0], np.cumsum(a[: n - 2])])
@@ -536,8 +536,8 @@ class DesignProblem:
             G=G,
             metrics=metrics,
             amplitudes=amps,
-            times=times,
-            kp=kp,
+            times_s=times,
+            kp_v_per_m=kp,
             moves=int(amps.shape[0] * self.heights_m.size),
         )
 

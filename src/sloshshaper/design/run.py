@@ -73,7 +73,7 @@ def build_problem(
     allow_negative: bool = False,
     amplitude_bounds: tuple[float, float] | None = None,
     time_bounds_s: tuple[float, float] | None = None,
-    kp_bounds: tuple[float, float] | None = None,
+    kp_bounds_v_per_m: tuple[float, float] | None = None,
     duration_s: float = 6.0,
     time_resolution_s: float | None = None,
 ) -> DesignProblem:
@@ -92,11 +92,11 @@ def build_problem(
     n = n_default if n_impulses is None else n_impulses
     if kind in ("zv", "zvd") and n != n_default:
         raise SloshshaperError(
-            f"a {kind.upper()} shaper has {n_default} impulses, got --impulses {n}; use 'custom' or 'dl'"
+            f"a {kind.upper()} shaper has {n_default} impulses, got n_impulses={n}; use 'custom' or 'dl'"
         )
     if heights is not None and fill_range_m is not None:
         raise SloshshaperError(
-            "give either height factors (--heights) or a fill range (--fill-range), not both"
+            "give either height factors (heights) or a fill range (fill_range_m), not both"
         )
     limit = peak_default if peak_limit_m is None else peak_limit_m
     peak_obj = kind == "dl" and method == "nsga2"
@@ -144,7 +144,7 @@ def build_problem(
         allow_negative=allow_negative,
         amplitude_bounds=amplitude_bounds,
         time_bounds_s=time_bounds_s,
-        kp_bounds=kp_bounds,
+        kp_bounds_v_per_m=kp_bounds_v_per_m,
         duration_s=duration_s,
         time_resolution_s=time_resolution_s,
     )
@@ -204,7 +204,7 @@ def design(
         Fills of the robustness sweep after the design (0 to skip).
     **problem_kw
         Passed to :func:`build_problem`: ``fill_m``, ``n_impulses``, ``weights``,
-        ``heights``, ``fill_range_m``, ``peak_limit_m``, bounds, ``kp_bounds`` ...
+        ``heights``, ``fill_range_m``, ``peak_limit_m``, bounds, ``kp_bounds_v_per_m`` ...
 
     Returns
     -------
@@ -217,7 +217,7 @@ def design(
     >>> from sloshshaper.design import LinearPlant
     >>> r = design(LinearPlant(zeta=0.0, time_resolution_s=0.001), "zv", time_bounds_s=(0.05, 0.4),
     ...            grid_steps=(0.005, 0.001), robustness_points=0)
-    >>> r.shaper.amplitudes.round(2).tolist(), r.shaper.times.round(3).tolist()
+    >>> r.shaper.amplitudes.round(2).tolist(), r.shaper.times_s.round(3).tolist()
     ([0.5, 0.5], [0.0, 0.194])
     """
     t0 = time.perf_counter()
@@ -333,7 +333,7 @@ def _result(
         fill_m=float(problem.fill_m),  # type: ignore[arg-type]
         x=tuple(float(v) for v in x),
         variable_names=problem.variable_names,
-        kp_v_per_m=None if final.kp is None else float(final.kp[0]),
+        kp_v_per_m=None if final.kp_v_per_m is None else float(final.kp_v_per_m[0]),
         objective=float(final.objective[0]),
         terms=terms,
         feasible=feasible,
@@ -372,7 +372,7 @@ def _message(problem: DesignProblem, m: dict[str, np.ndarray], feasible: bool, m
                 f"could not meet the {lim * 100:.3g} cm peak-slosh limit: best peak reached "
                 f"{min(peak, min_peak_m) * 100:.3g} cm {where} (this design {peak * 100:.3g} cm, unshaped "
                 f"{scoped(problem.unshaped) * 100:.3g} cm); try more impulses "
-                f"(--impulses {problem.n_impulses + 2}), another seed, more generations or a looser limit"
+                f"(n_impulses={problem.n_impulses + 2}), another seed, more generations or a looser limit"
             )
     if np.any(m["spill"]):
         parts.append("the design spills (peak slosh above the freeboard) at some evaluated fill")

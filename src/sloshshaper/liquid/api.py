@@ -28,7 +28,7 @@ MODELS = ("fe", "analytic")
 def tank_dimensions(tank: Tank | Sequence[float]) -> tuple[float, float, float, float]:
     """``(length, width, fill, density)`` from a :class:`Tank` or a ``(length, width, fill)`` triple, m."""
     if isinstance(tank, Tank):
-        return tank.length, tank.width, tank.fill, tank.density
+        return tank.length_m, tank.width_m, tank.fill_m, tank.density_kg_per_m3
     try:
         length, width, fill = tank
     except (TypeError, ValueError):
@@ -82,7 +82,7 @@ def liquid_modes(
     -------
     SloshModes
         Truncated with :meth:`SloshModes.truncated`: masses of dropped modes are rigid, so
-        ``impulsive_mass + Σ sloshing_masses == liquid_mass`` still holds.
+        ``impulsive_mass_kg + Σ sloshing_masses_kg == liquid_mass_kg`` still holds.
 
     Examples
     --------

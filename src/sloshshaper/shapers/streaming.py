@@ -47,24 +47,16 @@ References
 from __future__ import annotations
 
 import array
+import functools
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
+from sloshshaper.shapers.residual import residual_vibration
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = ["GridRounding", "StreamingShaper", "round_to_grid"]
-
-
-def _residual_function():
-    """`sloshshaper.shapers.residual_vibration` if that module exists yet, else None."""
-    try:
-        from sloshshaper import shapers
-    except ImportError:  # pragma: no cover
-        return None
-    return getattr(shapers, "residual_vibration", None)
 
 
 @dataclass(frozen=True, eq=False)
@@ -184,7 +176,7 @@ def round_to_grid(
         raise SloshshaperError(f"shaper must be a Shaper, got {type(shaper).__name__}")
     fs = check_positive("sample_rate_hz", sample_rate_hz, "Hz")
     period = 1.0 / fs
-    t = shaper.times
+    t = shaper.times_s
     spacing = np.diff(t)
     # A spacing that is exactly one period may come out of float arithmetic a hair short.
     if spacing.size and float(spacing.min()) * fs < 1.0 - 1e-9:
@@ -211,15 +203,13 @@ def round_to_grid(
     if freq_hz is not None and zeta is not None:
         freq_hz = check_positive("freq_hz", freq_hz, "Hz")
         zeta = check_finite("zeta", zeta)
-        residual = _residual_function()
-        if residual is not None:
-            rounded_shaper = Shaper(shaper.amplitudes, rounded, allow_negative=shaper.has_negative)
-            r_exact = float(np.asarray(residual(shaper, freq_hz, zeta)))
-            r_rounded = float(np.asarray(residual(rounded_shaper, freq_hz, zeta)))
+        rounded_shaper = Shaper(shaper.amplitudes, rounded, allow_negative=shaper.has_negative)
+        r_exact = float(np.asarray(residual_vibration(shaper, freq_hz, zeta)))
+        r_rounded = float(np.asarray(residual_vibration(rounded_shaper, freq_hz, zeta)))
     return GridRounding(
         sample_rate_hz=fs,
         amplitudes=shaper.amplitudes,
-        times_s=shaper.times,
+        times_s=shaper.times_s,
         delays_samples=delays,
         rounded_times_s=rounded,
         time_errors_s=errors,
@@ -230,8 +220,15 @@ def round_to_grid(
     )
 
 
-@njit(cache=True)
-def _stream_block(buf, head, amps, delays, x, out):  # pragma: no cover - compiled
+@functools.cache
+def _stream_block():
+    """The compiled :func:`_stream_block_py`; numba is imported on first use, not at import (start-up)."""
+    from numba import njit
+
+    return njit(cache=True)(_stream_block_py)
+
+
+def _stream_block_py(buf, head, amps, delays, x, out):  # pragma: no cover - compiled
     """Push ``x`` sample by sample through the ring buffer; returns the new head index."""
     n = buf.size
     m = amps.size
@@ -364,7 +361,7 @@ class StreamingShaper:
             raise SloshshaperError(
                 f"out must be a float64 array of shape {xs.shape}, got {out.dtype} {out.shape}"
             )
-        self._head = int(_stream_block(self._np_buf, self._head, self._amps, self._delays, xs, out))
+        self._head = int(_stream_block()(self._np_buf, self._head, self._amps, self._delays, xs, out))
         return out
 
     def run(self, signal: np.ndarray, *, initial: float | None = None) -> np.ndarray:

@@ -248,10 +248,10 @@ def shaper_arrays(shaper: Shaper) -> tuple[np.ndarray, np.ndarray]:
     """
     try:
         a = as_float_array("shaper.amplitudes", shaper.amplitudes)
-        t = as_float_array("shaper.times", shaper.times)
+        t = as_float_array("shaper.times_s", shaper.times_s)
     except AttributeError:
         raise SloshshaperError(
-            f"shaper must have .amplitudes and .times (a sloshshaper.shapers.Shaper), got {shaper!r}"
+            f"shaper must have .amplitudes and .times_s (a sloshshaper.shapers.Shaper), got {shaper!r}"
         ) from None
     if a.size != t.size or a.size == 0:
         raise SloshshaperError(f"shaper has {a.size} amplitudes and {t.size} times; they must match, > 0")

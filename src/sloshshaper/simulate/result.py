@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._repr import short_repr
 from sloshshaper.simulate.metrics import MoveMetrics
 
 __all__ = ["METRIC_NAMES", "BatchMetrics", "SimResult", "metric_value"]
@@ -25,20 +26,20 @@ def _ro(a: np.ndarray | None) -> np.ndarray | None:
     return a
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class SimResult:
     """One simulated move: time series and metrics (SI units; DESIGN.md "Metrics").
 
     Attributes
     ----------
-    t : (N,) s, the fixed grid t_k = k·dt.
-    x, v : cart (tank) position, m, and velocity, m/s.
-    x_cmd : position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
+    t_s : (N,) s, the fixed grid t_k = k·dt.
+    x_m, v_m_per_s : cart (tank) position, m, and velocity, m/s.
+    x_cmd_m : position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
         None in open loop, whose command is the voltage).
-    voltage : motor voltage actually applied, V (after saturation; None in prescribed mode).
-    wall_elevation : η at the wall node x = 0 (the rear wall for a move towards +x), m.
-    node_elevation : (N, nodes) elevation of every surface node, m, when ``keep_nodes`` was
-        asked, else None; ``surface_x`` the node positions, m.
+    voltage_v : motor voltage actually applied, V (after saturation; None in prescribed mode).
+    wall_elevation_m : η at the wall node x = 0 (the rear wall for a move towards +x), m.
+    node_elevation_m : (N, nodes) elevation of every surface node, m, when ``keep_nodes`` was
+        asked, else None; ``surface_x_m`` the node positions, m.
     settling_time_s, residual_slosh_m, peak_slosh_m, final_position_m, final_error_m,
     freeboard_margin_m, spill : the metrics. ``settled`` is False when the cart was not at
     rest inside the ±2 % band by the end of the run (then T_s and the residual refer to
@@ -49,14 +50,14 @@ class SimResult:
     resolution grid), or None for a sampled command.
     """
 
-    t: np.ndarray
-    x: np.ndarray
-    v: np.ndarray
-    x_cmd: np.ndarray | None
-    voltage: np.ndarray | None
-    wall_elevation: np.ndarray
-    node_elevation: np.ndarray | None
-    surface_x: np.ndarray
+    t_s: np.ndarray
+    x_m: np.ndarray
+    v_m_per_s: np.ndarray
+    x_cmd_m: np.ndarray | None
+    voltage_v: np.ndarray | None
+    wall_elevation_m: np.ndarray
+    node_elevation_m: np.ndarray | None
+    surface_x_m: np.ndarray
     settling_time_s: float
     residual_slosh_m: float
     peak_slosh_m: float
@@ -80,18 +81,32 @@ class SimResult:
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _ro(v))
 
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            mode=self.mode,
+            steps=self.t_s.size,
+            dt_s=self.dt_s,
+            distance_m=self.distance_m,
+            settling_time_s=self.settling_time_s,
+            residual_slosh_m=self.residual_slosh_m,
+            peak_slosh_m=self.peak_slosh_m,
+            settled=self.settled,
+            spill=self.spill,
+        )
+
     @classmethod
     def from_run(
         cls,
         *,
-        t: np.ndarray,
-        x: np.ndarray,
-        v: np.ndarray,
-        x_cmd: np.ndarray | None,
-        voltage: np.ndarray | None,
-        wall_elevation: np.ndarray,
-        node_elevation: np.ndarray | None,
-        surface_x: np.ndarray,
+        t_s: np.ndarray,
+        x_m: np.ndarray,
+        v_m_per_s: np.ndarray,
+        x_cmd_m: np.ndarray | None,
+        voltage_v: np.ndarray | None,
+        wall_elevation_m: np.ndarray,
+        node_elevation_m: np.ndarray | None,
+        surface_x_m: np.ndarray,
         metrics: MoveMetrics,
         distance_m: float,
         freeboard_m: float,
@@ -112,7 +127,7 @@ class SimResult:
 
         Parameters
         ----------
-        t, x, v, x_cmd, voltage, wall_elevation, node_elevation, surface_x :
+        t_s, x_m, v_m_per_s, x_cmd_m, voltage_v, wall_elevation_m, node_elevation_m, surface_x_m :
             The series (see the class docstring).
         metrics : MoveMetrics
             Settling time, residual and peak slosh, final position, settled.
@@ -131,8 +146,8 @@ class SimResult:
         """
         peak = metrics.peak_slosh_m
         return cls(
-            t=t, x=x, v=v, x_cmd=x_cmd, voltage=voltage, wall_elevation=wall_elevation,
-            node_elevation=node_elevation, surface_x=surface_x,
+            t_s=t_s, x_m=x_m, v_m_per_s=v_m_per_s, x_cmd_m=x_cmd_m, voltage_v=voltage_v,
+            wall_elevation_m=wall_elevation_m, node_elevation_m=node_elevation_m, surface_x_m=surface_x_m,
             settling_time_s=metrics.settling_time_s, residual_slosh_m=metrics.residual_slosh_m,
             peak_slosh_m=peak, final_position_m=metrics.final_position_m,
             final_error_m=metrics.final_position_m - distance_m, freeboard_margin_m=freeboard_m - peak,
@@ -145,7 +160,7 @@ class SimResult:
     @property
     def saturation_fraction(self) -> float:
         """Fraction of the run spent demanding more than the saturation voltage."""
-        return float(self.saturation_time_s / self.t[-1]) if self.t[-1] > 0 else 0.0
+        return float(self.saturation_time_s / self.t_s[-1]) if self.t_s[-1] > 0 else 0.0
 
     def to_dict(self) -> dict:
         """The metrics as plain JSON types: the ``simulate --json`` keys (no time series).
@@ -181,12 +196,12 @@ class SimResult:
         str
             The header line and one line per grid point.
         """
-        cols = [("t_s", self.t), ("x_m", self.x), ("v_m_per_s", self.v)]
-        if self.x_cmd is not None:
-            cols.append(("x_cmd_m", self.x_cmd))
-        if self.voltage is not None:
-            cols.append(("voltage_V", self.voltage))
-        cols.append(("wall_elevation_m", self.wall_elevation))
+        cols = [("t_s", self.t_s), ("x_m", self.x_m), ("v_m_per_s", self.v_m_per_s)]
+        if self.x_cmd_m is not None:
+            cols.append(("x_cmd_m", self.x_cmd_m))
+        if self.voltage_v is not None:
+            cols.append(("voltage_V", self.voltage_v))
+        cols.append(("wall_elevation_m", self.wall_elevation_m))
         buf = io.StringIO()
         buf.write(",".join(c for c, _ in cols) + "\n")
         data = np.column_stack([a for _, a in cols])
@@ -220,7 +235,7 @@ class SimResult:
         return plot_simulation(self, path=path, **kwargs)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class BatchMetrics:
     """Metrics of B candidate moves, each a read-only (B,) array (SI units).
 
@@ -255,6 +270,16 @@ class BatchMetrics:
 
     def __len__(self) -> int:
         return int(self.settling_time_s.size)
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            candidates=len(self),
+            settled=int(np.count_nonzero(self.settled)),
+            dt_s=self.dt_s,
+            duration_s=self.duration_s,
+            best_residual_slosh_m=float(np.min(self.residual_slosh_m)) if len(self) else None,
+        )
 
     @property
     def did_not_settle(self) -> np.ndarray:

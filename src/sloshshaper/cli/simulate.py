@@ -22,15 +22,14 @@ import json
 from pathlib import Path
 from typing import Any
 
-from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_positive
+from sloshshaper.cli._args import parse_float
 
 __all__ = ["add_parser", "parse_impulses", "run"]
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from sloshshaper._cliargs import add_rig_arguments
-    from sloshshaper.rig._cli import RIG_HELP
+    from sloshshaper.cli._args import RIG_HELP, add_rig_arguments
 
     p = subparsers.add_parser(
         "simulate",
@@ -155,8 +154,8 @@ def _profile_lines(profile: Any, res: Any) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sloshshaper._cliargs import rig_from_args
     from sloshshaper._files import check_figure_path, check_files, write_files
+    from sloshshaper.cli._args import rig_from_args
     from sloshshaper.simulate import simulate
 
     if args.plot:
@@ -190,14 +189,14 @@ def run(args: argparse.Namespace) -> int:
             d["profile"] = _profile_dict(args.profile, profile, res)
         print_json(d)
         return 0
-    fb = rig.tank.freeboard
+    fb = rig.tank.freeboard_m
     imp = ""
     if res.impulse_times_s is not None and shaper is not None:
         imp = "  (executed: " + ", ".join(
             f"{a:.4g}@{t:.4g}" for a, t in zip(res.impulse_amplitudes, res.impulse_times_s, strict=True)
         ) + " s)"
     lines = [
-        f"rig             {rig.name}: fill {rig.tank.fill:g} m, move {rig.command.distance_m:g} m, "
+        f"rig             {rig.name}: fill {rig.tank.fill_m:g} m, move {rig.command.distance_m:g} m, "
         f"Kp {rig.controller.kp_v_per_m:g} V/m, +/-{rig.controller.saturation_v:g} V",
         f"command         {label}{imp}",
         *(_profile_lines(profile, res) if profile is not None else []),
@@ -207,7 +206,7 @@ def run(args: argparse.Namespace) -> int:
         f"{res.freeboard_margin_m * 1e3:.1f} mm{', SPILLS' if res.spill else ''})",
         f"final position  {res.final_position_m:.4f} m  (error {res.final_error_m * 1e3:+.2f} mm)",
         f"saturation      {res.saturation_time_s:.2f} s at the voltage limit",
-        f"step            {res.dt_s * 1e3:g} ms, {res.t.size - 1} steps, "
+        f"step            {res.dt_s * 1e3:g} ms, {res.t_s.size - 1} steps, "
         f"{res.switching_events} switching events",
     ]
     if args.csv:
