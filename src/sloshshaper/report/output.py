@@ -40,8 +40,23 @@ _NAMES = ("figures", "csv", "animation.gif", "rig.toml", "report.json", "report.
 def check_writable(out_dir: str | os.PathLike[str], *, force: bool = False) -> Path:
     """Raise :class:`SloshshaperError` (one line) unless a report can be written to ``out_dir``.
 
-    ``force``: allow a directory that is neither empty nor an earlier report (its files
-    are kept, never replaced).
+    Parameters
+    ----------
+    out_dir : path
+        The ``--out`` directory: new (its parent must exist), empty or an earlier report.
+    force : bool
+        Allow a directory that is neither empty nor an earlier report (its files are
+        kept, never replaced).
+
+    Returns
+    -------
+    Path
+        ``out_dir``.
+
+    Raises
+    ------
+    SloshshaperError
+        ``cannot write the report to DIR: REASON``.
     """
     what = f"the report to {Path(out_dir)}"
     return check_directory(out_dir, what=what, owner=_OWNER, force=force, names=_NAMES)
@@ -52,8 +67,30 @@ def write_report(
 ) -> Path:
     """Write ``report.html``, ``report.json``, figures, CSVs and the GIF into ``out_dir``.
 
-    Returns the path of ``report.html``. Atomic as described in the module docstring
-    (:func:`sloshshaper._files.write_directory`); ``force`` as for :func:`check_writable`.
+    All or nothing, and never over a file ``report`` did not write (module docstring,
+    :func:`sloshshaper._files.write_directory`).
+
+    Parameters
+    ----------
+    data : ReportData
+        What :func:`~sloshshaper.report.build_report` returned.
+    html_text : str
+        :func:`~sloshshaper.report.render_html` of ``data``.
+    out_dir : path
+        As for :func:`check_writable`.
+    force : bool
+        As for :func:`check_writable`.
+
+    Returns
+    -------
+    Path
+        ``out_dir/report.html``.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`check_writable`, or ``cannot write the report to DIR: REASON`` for a
+        file-system error (nothing is changed then).
     """
     target = Path(out_dir)
 
