@@ -116,8 +116,20 @@ def _no_command(parser: argparse.ArgumentParser) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the process exit code (0 ok, 2 bad input)."""
+    """Run the command line; return the process exit code (0 ok, 2 bad input, 130/143 SIGINT/SIGTERM)."""
+    from sloshshaper import _signals
+
     argv = list(argv) if argv is not None else sys.argv[1:]
+    with _signals.handled():
+        try:
+            return _main(argv)
+        except KeyboardInterrupt as exc:  # SIGINT or SIGTERM: temporaries are gone by now
+            name = _command_of(argv)
+            print(f"sloshshaper{' ' + name if name else ''}: interrupted", file=sys.stderr)
+            return _signals.exit_code(exc)
+
+
+def _main(argv: list[str]) -> int:
     parser = build_parser(_command_of(argv))
     args = parser.parse_args(argv)
     func = getattr(args, "func", None)
