@@ -189,7 +189,26 @@ def rig_from_toml(text: str, source: str = "") -> Rig:
 
 
 def load_rig(path: str | os.PathLike[str]) -> Rig:
-    """Read a TOML rig file; errors name the file, the table and the key."""
+    """Read a TOML rig file; errors name the file, the table and the key.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML rig file (UTF-8), in the layout :func:`rig_to_toml` writes.
+
+    Returns
+    -------
+    Rig
+        The validated rig the file describes.
+
+    Raises
+    ------
+    SloshshaperError
+        If the file does not exist or cannot be read, is not valid TOML, has an unknown or
+        missing table or key, uses a former key name (the message names the new one), or
+        holds a value of the wrong type or one the rig's components reject; the message
+        names the file, the table and the key.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -262,7 +281,26 @@ def rig_to_toml(rig: Rig) -> str:
 
 
 def save_rig(path: str | os.PathLike[str], rig: Rig) -> Path:
-    """Write :func:`rig_to_toml` to ``path`` atomically."""
+    """Write :func:`rig_to_toml` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file to write (replaced if it exists; its directory must exist).
+    rig : Rig
+        The rig to save; :func:`load_rig` reads the file back to an equal rig.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is an existing directory, or its directory does not exist or cannot be
+        written (nothing is left behind).
+    """
     from sloshshaper._files import write_text
 
     return write_text(path, rig_to_toml(rig))

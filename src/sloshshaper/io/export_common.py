@@ -160,7 +160,21 @@ def numeric_format(name: str) -> NumericFormat:
 # ----------------------------------------------------------------------------- shaper files
 @dataclass(frozen=True)
 class ShaperFile:
-    """A shaper read from JSON, with the design point when the file states it."""
+    """A shaper read from JSON, with the design point when the file states it.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The impulse sequence the file holds.
+    name : str
+        The shaper's name from the file (``"zvd"``, ...), ``""`` when the file has none.
+    freq_hz : float or None
+        Design frequency, Hz, when the file states it.
+    zeta : float or None
+        Design damping ratio (dimensionless), when the file states it.
+    source : str
+        The path the shaper was read from, for messages and generated comments.
+    """
 
     shaper: Shaper
     name: str
@@ -184,11 +198,22 @@ def load_shaper_file(path: str | os.PathLike[str]) -> ShaperFile:
     Accepts an object with ``amplitudes`` and ``times`` at the top level or under a
     ``"shaper"`` key; ``name``, ``freq_hz`` and ``zeta`` are kept when present.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The shaper JSON file (UTF-8).
+
+    Returns
+    -------
+    ShaperFile
+        The validated shaper, its name and design point, and ``source=str(path)``.
+
     Raises
     ------
     SloshshaperError
         One line naming the file: unreadable, not JSON (with line and column), not an
-        object, missing keys, or an invalid shaper.
+        object, missing keys, amplitudes or times that are not lists of numbers, a
+        ``freq_hz`` or ``zeta`` that is not a finite number, or an invalid shaper.
     """
     p = Path(path)
     try:
@@ -270,6 +295,22 @@ class ExportReference:
     the generated code's rounding and saturation. Tests compare the compiled C output
     with it sample by sample; :meth:`quantization_bound` is the documented error bound
     of a fixed-point format against the exact filter.
+
+    Parameters
+    ----------
+    rounding : GridRounding
+        The shaper on the controller's sample grid (:func:`round_to_grid`); the ring
+        buffer holds ``rounding.buffer_len`` samples. The filter starts at rest at 0.
+    numeric : str
+        The numeric format, a key of :data:`NUMERIC_FORMATS`: ``"double"`` (default),
+        ``"float"``, ``"int32-q30"`` or ``"uint16-q16"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``numeric`` is not a known format, the ring buffer would exceed
+        :data:`MAX_BUFFER_SAMPLES` (:func:`check_buffer`), or an amplitude is negative and
+        the format is unsigned (``"uint16-q16"``).
     """
 
     def __init__(self, rounding: GridRounding, numeric: str = "double") -> None:
@@ -288,7 +329,20 @@ class ExportReference:
         self.reset(0)
 
     def quantization_bound(self, max_abs_input: float) -> float:
-        """``1/2 LSB + max|x| Σ|q_i/2^F − A_i|`` for fixed point, 0 for floating point."""
+        """``1/2 LSB + max|x| Σ|q_i/2^F − A_i|`` for fixed point, 0 for floating point.
+
+        Parameters
+        ----------
+        max_abs_input : float
+            Largest magnitude ``max|x|`` of the input samples, in the samples' own unit
+            (the caller's integer unit for fixed point).
+
+        Returns
+        -------
+        float
+            Bound on ``|y − y_exact|`` per output sample, in output LSBs (the samples'
+            unit); 0.0 for ``"double"`` and ``"float"``.
+        """
         fmt = self.numeric
         if not fmt.is_fixed:
             return 0.0
@@ -297,6 +351,20 @@ class ExportReference:
         return 0.5 + max_abs_input * err
 
     def reset(self, initial: float | int) -> None:
+        """Put the filter at rest at ``initial``: every sample of the history equals it.
+
+        Parameters
+        ----------
+        initial : float or int
+            The held input, in the samples' unit (an integer in the format's range for
+            fixed point).
+
+        Raises
+        ------
+        SloshshaperError
+            For a fixed-point format, if ``initial`` is not an integer in the sample range
+            (``[-2^31, 2^31 - 1]`` for int32-q30, ``[0, 65535]`` for uint16-q16).
+        """
         v = self._convert(initial)
         self.history = [v] * self.n
         self.head = 0
@@ -314,6 +382,25 @@ class ExportReference:
         return xi
 
     def push(self, x: float | int) -> Any:
+        """Feed one input sample and return the shaped output sample, as the generated code does.
+
+        Parameters
+        ----------
+        x : float or int
+            The next input sample (an integer in the format's range for fixed point).
+
+        Returns
+        -------
+        float, numpy.float32 or int
+            ``Σ c_i x[k − d_i]`` in the format's arithmetic: a float for ``"double"``, a
+            ``numpy.float32`` for ``"float"``, a rounded (and for int32-q30 saturated)
+            integer for the fixed-point formats.
+
+        Raises
+        ------
+        SloshshaperError
+            For a fixed-point format, if ``x`` is not an integer in the sample range.
+        """
         h = self.head + 1
         if h == self.n:
             h = 0

@@ -46,10 +46,32 @@ def export_st(
     ``numeric`` is ``"double"`` (LREAL) or ``"float"`` (REAL). The block is called once
     per task cycle at ``sample_rate_hz``; see the module docstring for its interface.
 
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper to export; its impulse times are rounded to the sample grid.
+    sample_rate_hz : float
+        The rate of the PLC task that calls the block, Hz (cycle time ``1/sample_rate_hz``).
+    name : str, optional
+        Identifier the block is named after (``FB_NAME``); default from the shaper name,
+        e.g. ``zvd_shaper``.
+    numeric : str, default "double"
+        ``"double"`` (LREAL) or ``"float"`` (REAL); the fixed-point formats of
+        :data:`NUMERIC_FORMATS` are not available in Structured Text.
+    loaded : ShaperFile, optional
+        Where the shaper came from, for the comments and the residual report.
+
+    Returns
+    -------
+    str
+        The Structured Text source of the FUNCTION_BLOCK, newline-terminated.
+
     Raises
     ------
     SloshshaperError
-        Sample rate too low for the shaper, a fixed-point format, a bad name.
+        Sample rate too low for the shaper, a ring buffer above
+        :data:`MAX_BUFFER_SAMPLES`, an unknown or fixed-point format, a name that is
+        not an identifier.
     """
     fmt = numeric_format(numeric)
     if fmt.st_type is None:

@@ -25,7 +25,26 @@ def export_json(
     rounding: GridRounding | None = None,
     shaped: ShapedProfile | None = None,
 ) -> dict[str, Any]:
-    """The export object: the shaper, its grid rounding and shaped-profile figures when given."""
+    """The export object: the shaper, its grid rounding and shaped-profile figures when given.
+
+    Parameters
+    ----------
+    loaded : ShaperFile
+        The shaper with its name and design point (``freq_hz``, ``zeta``; None when unknown).
+    rounding : GridRounding, optional
+        The shaper on a controller's sample grid; adds a ``"rounding"`` entry
+        (:meth:`GridRounding.to_dict`).
+    shaped : ShapedProfile, optional
+        A profile shaped at that rate; adds a ``"profile"`` entry
+        (:meth:`ShapedProfile.to_dict`).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``name``, ``freq_hz`` (Hz), ``zeta``, ``amplitudes``, ``times`` (s),
+        ``duration_s``, ``allow_negative``, ``generator``, plus ``rounding`` and ``profile``
+        when given.
+    """
     s = loaded.shaper
     out: dict[str, Any] = {
         "name": loaded.name,
@@ -45,7 +64,21 @@ def export_json(
 
 
 def export_csv_impulses(shaper: Shaper, rounding: GridRounding | None = None) -> str:
-    """``index,amplitude,time_s`` (+ ``delay_samples,rounded_time_s,time_error_s``), one impulse a row."""
+    """``index,amplitude,time_s`` (+ ``delay_samples,rounded_time_s,time_error_s``), one impulse a row.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The impulses to list.
+    rounding : GridRounding, optional
+        The same shaper on a sample grid; adds its delays (samples), rounded times (s) and
+        time errors (s) as three more columns.
+
+    Returns
+    -------
+    str
+        CSV text with a header row, ``\\n`` line endings, floats written with ``repr``.
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     head = ["index", "amplitude", "time_s"]
@@ -62,7 +95,19 @@ def export_csv_impulses(shaper: Shaper, rounding: GridRounding | None = None) ->
 
 
 def export_csv_profile(shaped: ShapedProfile) -> str:
-    """``time_s,setpoint_m,unshaped_setpoint_m`` at the sample rate; ``setpoint_m`` is the shaped command."""
+    """``time_s,setpoint_m,unshaped_setpoint_m`` at the sample rate; ``setpoint_m`` is the shaped command.
+
+    Parameters
+    ----------
+    shaped : ShapedProfile
+        The profile and its shaped version on one sample grid.
+
+    Returns
+    -------
+    str
+        CSV text with a header row and one row per sample (time in s, setpoints in m),
+        ``\\n`` line endings, floats written with ``repr``.
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["time_s", "setpoint_m", "unshaped_setpoint_m"])

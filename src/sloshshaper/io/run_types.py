@@ -49,6 +49,11 @@ class Calibration:
         Water-level encoder, default 0.0087 cm/count (thesis table A-1). Negative
         flips the sign (a sensor arm mounted the other way round).
 
+    Raises
+    ------
+    SloshshaperError
+        If a constant is not a finite real number or is zero.
+
     Examples
     --------
     >>> Calibration().cart_m_per_count
@@ -118,6 +123,15 @@ class Run:
         What the reader did beyond parsing (unit conversions, resampling, decimal comma).
     comments : tuple of str
         Free-text comment lines of the file, verbatim.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``t_s`` has fewer than 2 samples, is not strictly increasing or not uniformly
+        spaced (steps within 0.1 % of the median); a channel is not 1-dimensional, has a
+        length other than ``t_s``'s or a non-finite sample; ``shaper`` is not a
+        :class:`Shaper`; ``distance_m`` is zero or not finite; ``fill_m`` is negative or
+        not finite.
 
     Examples
     --------
@@ -211,7 +225,15 @@ class Run:
         return Path(self.source).stem if self.source else "run"
 
     def metadata(self) -> dict:
-        """Plain-JSON description of everything but the samples."""
+        """Plain-JSON description of everything but the samples.
+
+        Returns
+        -------
+        dict
+            ``source``, ``samples`` (count), ``dt_s``, ``duration_s`` (s), ``distance_m``,
+            ``fill_m`` (m or None), ``shaper`` (:meth:`Shaper.to_dict` or None),
+            ``has_command`` (bool) and ``notes`` (list of str).
+        """
         return {
             "source": self.source,
             "samples": int(self.t_s.size),
@@ -226,7 +248,23 @@ class Run:
 
     # ------------------------------------------------------------------ copies
     def resampled(self, dt_s: float) -> Run:
-        """Return a copy linearly interpolated onto a uniform grid of step ``dt_s``."""
+        """Return a copy linearly interpolated onto a uniform grid of step ``dt_s``.
+
+        Parameters
+        ----------
+        dt_s : float
+            The new sample period, s; the grid is ``t_s[0] + k dt_s`` up to the last sample.
+
+        Returns
+        -------
+        Run
+            Every channel interpolated, the metadata kept, a note saying how it was resampled.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``dt_s`` is not finite and > 0, or so long that the grid has fewer than 2 samples.
+        """
         return resample_run(self.t_s, self._channels(), check_positive("dt_s", dt_s, "s"), self)
 
     def shifted(self, move_start_s: float) -> Run:
@@ -234,6 +272,21 @@ class Run:
 
         For loggers that stamp absolute or free-running times: the simulator starts the
         command at t = 0, so give the time of the command step in the file's time base.
+
+        Parameters
+        ----------
+        move_start_s : float
+            Time of the move's start in the run's current time base, s.
+
+        Returns
+        -------
+        Run
+            The same samples with ``t_s − move_start_s``, and a note saying so.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``move_start_s`` is not a finite real number.
         """
         t0 = check_finite("move_start_s", move_start_s)
         return _copy(self, t_s=self.t_s - t0,
@@ -245,6 +298,16 @@ class Run:
         Encoders count from where they were reset; the model starts at x = 0 with a
         level surface. The values at t = 0 (interpolated) are subtracted from the cart
         position, the command and the level, and the note says by how much.
+
+        Returns
+        -------
+        Run
+            The copy, with a note giving the cart (m) and level (m) offsets subtracted.
+
+        Raises
+        ------
+        SloshshaperError
+            If t = 0 is outside the run's time span.
         """
         if not self.t_s[0] <= 0.0 <= self.t_s[-1]:
             raise SloshshaperError(
@@ -320,6 +383,29 @@ def format_run(run: Run, *, counts: bool = False, separator: str = ",",
     (rounded) with the calibration lines, as a lab PC records them; otherwise SI values
     with unit suffixes (``t_s, x_m, level_m, x_cmd_m``).
 
+    Parameters
+    ----------
+    run : Run
+        The run to write.
+    counts : bool
+        Write cart, command and level as encoder counts with ``calibration``'s
+        constants (default False: SI values, m).
+    separator : str
+        Column separator: ``","`` (default), ``";"`` or a tab.
+    calibration : Calibration, optional
+        Encoder constants for ``counts=True`` (default the thesis values, table A-1).
+
+    Returns
+    -------
+    str
+        The CSV text: ``# key: value`` metadata and comment lines, a header row, one row
+        per sample, newline-terminated.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``separator`` is not ``","``, ``";"`` or a tab.
+
     Examples
     --------
     >>> r = Run(t_s=[0.0, 0.01], x_m=[0.0, 4.54e-4], level_m=[0.0, 8.7e-5], distance_m=0.6)
@@ -367,7 +453,28 @@ def format_run(run: Run, *, counts: bool = False, separator: str = ",",
 
 
 def write_run(path: str | os.PathLike[str], run: Run, **kwargs: object) -> Path:
-    """Write :func:`format_run` of ``run`` to ``path`` atomically."""
+    """Write :func:`format_run` of ``run`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file to write (replaced if it exists; its directory must exist).
+    run : Run
+        The run to write.
+    **kwargs
+        ``counts``, ``separator`` and ``calibration``, passed to :func:`format_run`.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``separator`` is not accepted, or ``path`` is a directory or its directory does
+        not exist or cannot be written.
+    """
     from sloshshaper._files import write_text
 
     return write_text(path, format_run(run, **kwargs))  # type: ignore[arg-type]

@@ -48,7 +48,27 @@ def jsonable(v: Any) -> Any:
 
 @dataclass(frozen=True)
 class Figure:
-    """One embedded PNG: ``key`` names the file (``figures/<key>.png``)."""
+    """One embedded PNG: ``key`` names the file (``figures/<key>.png``).
+
+    Parameters
+    ----------
+    key : str
+        File stem, lower-case ``[a-z0-9_-]`` (starting with a letter or digit), unique in
+        the report.
+    caption : str
+        Caption text in the report markup (``{value}`` placeholders of its section,
+        ``[[Fig. 4-9]]`` references; see the module docstring).
+    png : bytes
+        The PNG file's bytes.
+    wide : bool
+        Show the figure across the page width (default False: in the figure grid).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``key`` is not lower-case ``[a-z0-9_-]`` or ``png`` does not start with the PNG
+        signature.
+    """
 
     key: str
     caption: str
@@ -64,7 +84,28 @@ class Figure:
 
 @dataclass(frozen=True)
 class Table:
-    """A table: ``rows`` hold text (str) or numbers; ``formats`` one format spec per column."""
+    """A table: ``rows`` hold text (str) or numbers; ``formats`` one format spec per column.
+
+    Parameters
+    ----------
+    key : str
+        Name of the table in ``report.json``.
+    caption : str
+        Caption text in the report markup (see the module docstring).
+    columns : tuple of str
+        Column headers, units in the header (``"peak slosh, mm"``); may hold placeholders.
+    rows : tuple of tuple
+        One tuple per row, one cell per column: str or a number (numpy scalars become
+        Python numbers, NaN and inf become None, as in ``report.json``).
+    formats : tuple of str
+        One Python format spec per column (``".3g"``; ``""`` for text).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``formats`` or a row does not have one entry per column, or a cell cannot be
+        stored in JSON.
+    """
 
     key: str
     caption: str
@@ -81,7 +122,24 @@ class Table:
 
 @dataclass(frozen=True)
 class Curve:
-    """Data of one plotted curve set, written to ``csv/<key>.csv`` (SI units in the header)."""
+    """Data of one plotted curve set, written to ``csv/<key>.csv`` (SI units in the header).
+
+    Parameters
+    ----------
+    key : str
+        File stem, lower-case ``[a-z0-9_-]`` (starting with a letter or digit).
+    header : tuple of str
+        Column names, each with its SI unit suffix (``"fill_m"``, ``"peak_slosh_m"``).
+    rows : tuple of tuple of float
+        One tuple of ``len(header)`` values per row; None or a non-finite value is an
+        empty cell.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``key`` is not lower-case ``[a-z0-9_-]`` or a row's length differs from the
+        header's.
+    """
 
     key: str
     header: tuple[str, ...]
@@ -94,6 +152,14 @@ class Curve:
             raise SloshshaperError(f"curve {self.key!r}: every row needs {len(self.header)} values")
 
     def to_csv(self) -> str:
+        """The CSV file: the header line, then one line per row.
+
+        Returns
+        -------
+        str
+            Comma-separated, values as ``%.9g``, None and non-finite values as empty
+            cells, newline-terminated.
+        """
         lines = [",".join(self.header)]
         for r in self.rows:
             lines.append(
@@ -112,6 +178,43 @@ class Section:
     ``status`` is ``"ok"``, ``"unavailable"`` (not computed in this run: the section
     was left out; ``notes`` say so — never numbers made up in its place) or ``"error"``
     (it, or a shared design it needs, raised; ``notes`` hold the message).
+
+    Parameters
+    ----------
+    number : int
+        Section number, as shown (1, 2, ...).
+    key : str
+        Short name of the section (``"zv"``, ``"dl"``, ...).
+    title : str
+        Heading text (may hold ``[[...]]`` references).
+    status : str
+        ``"ok"`` (default), ``"unavailable"`` or ``"error"``.
+    paragraphs : tuple of str
+        Body text in the report markup; every ``{key}`` must be in ``values``.
+    values : mapping of str to JSON-able
+        Every number the text shows, by key, stored in ``report.json`` at
+        ``/sections/i/values/key`` (numpy values become Python ones, NaN and inf None).
+    figures : tuple of Figure
+        The section's figures, in order.
+    tables : tuple of Table
+        The section's tables, in order.
+    curves : tuple of Curve
+        Data of the plotted curves, written as CSV files.
+    notes : tuple of str
+        Why the section is unavailable or failed, or remarks on how it was computed.
+    elapsed_s : float
+        Wall time the section took, s.
+    gif : bytes or None
+        The free-surface animation (a GIF file's bytes), when the section has one.
+    gif_caption : str
+        Caption of the animation, in the report markup.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``status`` is not one of the three, a value cannot be stored in JSON, ``gif``
+        is not a GIF, or a paragraph, caption or column header refers to a ``{key}`` that
+        is not in ``values``.
     """
 
     number: int
@@ -147,7 +250,39 @@ class Section:
 
 @dataclass(frozen=True)
 class ReportData:
-    """Everything the report shows: metadata, settings, summary table and the sections."""
+    """Everything the report shows: metadata, settings, summary table and the sections.
+
+    Parameters
+    ----------
+    title : str
+        The page title.
+    meta : mapping of str to JSON-able
+        Header data: ``rig``, ``source``, ``mode``, ``created_utc``, ``version``,
+        ``command``, ...
+    settings : mapping of str to JSON-able
+        :meth:`ReportSettings.to_dict` of the run, shown as a table.
+    summary : Table or None
+        The summary table at the top, when there is one.
+    sections : tuple of Section
+        The numbered sections, in order.
+    elapsed_s : float
+        Wall time of the whole report, s.
+    summary_figures : tuple of Figure
+        Figures shown with the summary.
+    highlights : tuple of str
+        Key findings in the report markup; every ``{key}`` must be in ``highlight_values``.
+    highlight_values : mapping of str to JSON-able
+        The numbers the highlights show.
+    attachments : mapping of str to str
+        Further text files written beside ``report.html``, file name to content
+        (``{"rig.toml": ...}``).
+
+    Raises
+    ------
+    SloshshaperError
+        If a metadata, setting or highlight value cannot be stored in JSON, or a highlight
+        refers to a ``{key}`` that is not in ``highlight_values``.
+    """
 
     title: str
     meta: Mapping[str, Any]
@@ -173,13 +308,38 @@ class ReportData:
                     )
 
     def section(self, number: int) -> Section:
+        """The section numbered ``number``.
+
+        Parameters
+        ----------
+        number : int
+            The section number as shown (1, 2, ...).
+
+        Returns
+        -------
+        Section
+
+        Raises
+        ------
+        SloshshaperError
+            If the report has no section of that number.
+        """
         for s in self.sections:
             if s.number == number:
                 return s
         raise SloshshaperError(f"no section {number}")
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``report.json`` content: every number the HTML shows, at the pointer it cites."""
+        """The ``report.json`` content: every number the HTML shows, at the pointer it cites.
+
+        Returns
+        -------
+        dict
+            Plain JSON: ``title``, ``meta``, ``settings``, ``elapsed_s``, ``highlights``,
+            ``highlight_values``, ``summary``, ``attachments`` (file names),
+            ``summary_figures`` and ``sections`` (each with its values, tables, and the
+            files of its figures, curves and animation).
+        """
 
         def table(t: Table) -> dict[str, Any]:
             return {

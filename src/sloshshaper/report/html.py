@@ -173,7 +173,19 @@ def _section(s: Section, i: int) -> str:
 
 
 def render_html(data: ReportData) -> str:
-    """The whole report page as a string (UTF-8 HTML5, no external resources)."""
+    """The whole report page as a string (UTF-8 HTML5, no external resources).
+
+    Parameters
+    ----------
+    data : ReportData
+        The report, from :func:`~sloshshaper.report.build_report`.
+
+    Returns
+    -------
+    str
+        The HTML page: figures and the animation embedded as base64 data URIs, every
+        number wrapped in a span citing its JSON pointer in ``report.json``.
+    """
     meta = data.meta
     toc = "".join(
         f'<li><a href="#s{s.number}">{_refs(html.escape(s.title))}</a>'

@@ -30,7 +30,28 @@ __all__ = ["check_writable", "write_report"]
 
 
 def check_writable(out_dir: str | os.PathLike[str]) -> Path:
-    """Raise :class:`SloshshaperError` (one line) unless a report can be written to ``out_dir``."""
+    """Raise :class:`SloshshaperError` (one line) unless a report can be written to ``out_dir``.
+
+    Makes and removes the staging directory :func:`write_report` would make; nothing else
+    is written.
+
+    Parameters
+    ----------
+    out_dir : str or os.PathLike
+        The report directory (it may exist: the report's own entries are replaced, other
+        files kept).
+
+    Returns
+    -------
+    pathlib.Path
+        ``out_dir``.
+
+    Raises
+    ------
+    SloshshaperError
+        ``cannot write the report to DIR: REASON``: ``out_dir`` exists and is not a
+        directory, its parent is missing or a file, or it cannot be written.
+    """
     return check_directory(out_dir, what=f"the report to {Path(out_dir)}", entries=())
 
 
@@ -39,6 +60,27 @@ def write_report(data: ReportData, html_text: str, out_dir: str | os.PathLike[st
 
     Returns the path of ``report.html``. Atomic as described in the module docstring
     (:func:`sloshshaper._files.write_directory`).
+
+    Parameters
+    ----------
+    data : ReportData
+        The report, from :func:`~sloshshaper.report.build_report`.
+    html_text : str
+        The page, from :func:`~sloshshaper.report.render_html` of ``data``.
+    out_dir : str or os.PathLike
+        The report directory; the report's own entries in an existing one are replaced,
+        other files kept.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out_dir / "report.html"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``out_dir`` exists and is not a directory, its parent is missing or a file, or
+        it cannot be written; ``out_dir`` is then left as it was.
     """
     target = Path(out_dir)
 

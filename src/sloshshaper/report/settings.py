@@ -11,7 +11,47 @@ __all__ = ["ReportSettings"]
 
 @dataclass(frozen=True)
 class ReportSettings:
-    """How much work the report does; ``quick()`` for tests, ``full()`` for ``make demo``."""
+    """How much work the report does; ``quick()`` for tests, ``full()`` for ``make demo``.
+
+    Parameters
+    ----------
+    mode : str
+        Name of the preset shown in the report header (``"full"``, ``"quick"``).
+    duration_s : float
+        Simulated time of every move, s.
+    zv_amplitude_step : float
+        Amplitude step of the ZV grid search (dimensionless; thesis §4.3: 0.015).
+    zv_time_step_s : float
+        Time step of the ZV grid search, s (thesis §4.3: 0.01 s).
+    ga_population, ga_generations : int
+        Population size and generation count of the genetic-algorithm designs (ZVD,
+        deflection-limited; thesis appendix B: 60 × 20).
+    nsga2_population, nsga2_generations : int
+        Population size and generation count of the NSGA-II Pareto design.
+    fill_step : float
+        Step of the robustness sweeps, as a multiple of the design fill (dimensionless).
+    frequency_curve_max, frequency_curve_step : float
+        Largest fill and step of the first-frequency-versus-fill curve, as multiples of
+        the design fill (the curve starts at 0.5; dimensionless).
+    pareto_band_points : int
+        Fills sampled in the band ``[0.5 h, h]`` of the Pareto design (≥ 2).
+    animation_fps : float
+        Frame rate of the free-surface animation, frames/s.
+    animation_duration_s : float
+        Simulated time the animation shows, s.
+    seed : int
+        Random seed of the stochastic designs (default 0), so a report is reproducible.
+    dl_peak_limit_m : float
+        Peak-slosh limit of the deflection-limited and Pareto designs, m (default 0.015).
+    zvd_design_factor : float
+        The ZVD section designs at this multiple of the rig's fill (default 1.25; the
+        rig's fill when that would reach 95 % of the wall height).
+    robust_fill_max : float
+        Largest fill of the robustness sweeps, as a multiple of the design fill (default
+        3.0; capped at 95 % of the wall height).
+    figure_dpi : int
+        Resolution of the PNG figures, dots per inch (default 90).
+    """
 
     mode: str
     duration_s: float
@@ -35,7 +75,13 @@ class ReportSettings:
 
     @classmethod
     def full(cls) -> ReportSettings:
-        """Thesis settings: ZV grid 0.015 × 0.01 s (§4.3), GA 60 × 20 (appendix B)."""
+        """Thesis settings: ZV grid 0.015 × 0.01 s (§4.3), GA 60 × 20 (appendix B).
+
+        Returns
+        -------
+        ReportSettings
+            ``mode="full"``: the settings of ``sloshshaper report`` and ``make demo``.
+        """
         return cls(
             mode="full",
             duration_s=6.0,
@@ -55,7 +101,13 @@ class ReportSettings:
 
     @classmethod
     def quick(cls) -> ReportSettings:
-        """Coarse settings for tests and a first look (the report says which were used)."""
+        """Coarse settings for tests and a first look (the report says which were used).
+
+        Returns
+        -------
+        ReportSettings
+            ``mode="quick"``: the settings of ``sloshshaper report --quick``.
+        """
         return cls(
             mode="quick",
             duration_s=5.0,
@@ -75,4 +127,11 @@ class ReportSettings:
         )
 
     def to_dict(self) -> dict[str, Any]:
+        """The settings as a plain dict, as ``report.json`` stores them under ``/settings``.
+
+        Returns
+        -------
+        dict
+            Field name to value, for every field.
+        """
         return dataclasses.asdict(self)
