@@ -87,6 +87,28 @@ def spectra_plot(
     """Amplitude spectra overlaid, analytic mode frequencies marked (thesis Figs. 3-8, 4-8).
 
     Returns the figure.
+
+    Parameters
+    ----------
+    spectra : sequence of Spectrum
+        The spectra to overlay (:func:`~sloshshaper.analysis.residual_spectrum`, ...), each
+        drawn in the colour of its label; their mode frequencies are marked once each
+        (dotted, fainter for a mode lateral motion does not excite).
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    max_freq_hz : float
+        Upper end of the frequency axis, Hz (default 10).
+    title : str, optional
+        Axes title; default names the window and the FFT length of the first spectrum.
+    unit_scale : float
+        Factor from the spectra's unit to the plotted one (default 1000: m to mm).
+    unit : str
+        The plotted unit, for the y label (default ``"mm"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding ``ax``.
     """
     fig, ax = new_axes(ax)
     marked: set[float] = set()
@@ -142,6 +164,34 @@ def robustness_plot(
     or the first natural frequency against normalized fill (``kind="frequency"``, Fig. 4-9).
 
     ``band`` shades the fill range the robust designs aim at (thesis: 0.5–1.0 of the design).
+
+    Parameters
+    ----------
+    curve : RobustnessCurve
+        From :func:`~sloshshaper.analysis.robustness`.
+    kind : {"absolute", "percent", "frequency"}
+        Residual slosh in mm (with the unshaped move when no shown shaper is the unshaped
+        one), residual as % of the unshaped move, or the first slosh frequency in Hz (liquid
+        model and eq. 2-7).
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    names : sequence of str, optional
+        The shapers of ``curve`` to draw (default all of ``curve.names``).
+    title : str, optional
+        Axes title; default one per ``kind``.
+    band : (float, float) or None
+        Normalized fill range to shade (default ``(0.5, 1.0)``); None shades nothing. Not
+        drawn for ``kind="frequency"``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding ``ax``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``kind`` is not one of the three.
     """
     if kind not in ("absolute", "percent", "frequency"):
         from sloshshaper._errors import SloshshaperError
@@ -190,7 +240,23 @@ def robustness_plot(
 
 
 def fill_frequency_plot(curve: Any, ax: Any = None, *, title: str | None = None) -> Any:
-    """First slosh frequency vs normalized fill: analytic law and the rig's model (Fig. 4-9)."""
+    """First slosh frequency vs normalized fill: analytic law and the rig's model (Fig. 4-9).
+
+    Parameters
+    ----------
+    curve : FillFrequencyCurve
+        From :func:`~sloshshaper.analysis.robustness.fill_frequency_curve`; model points
+        are drawn only where the fill fits the tank (``model_hz`` finite).
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title (default ``"First slosh frequency vs fill"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding ``ax``.
+    """
     fig, ax = new_axes(ax)
     ax.plot(curve.normalized_fill, curve.analytic_hz, "-", color="tab:red", label="analytic, eq. 2-7")
     ok = np.isfinite(curve.model_hz)

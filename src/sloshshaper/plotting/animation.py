@@ -20,7 +20,26 @@ __all__ = ["animation_gif"]
 
 
 def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
-    """Render a :class:`~sloshshaper.analysis.animation.SloshAnimation` to GIF bytes."""
+    """Render a :class:`~sloshshaper.analysis.animation.SloshAnimation` to GIF bytes.
+
+    One column per move: the tank to true scale with its free surface (top) and the cart
+    on its track with the command marked (bottom), one frame per ``anim.t_s`` sample.
+
+    Parameters
+    ----------
+    anim : SloshAnimation
+        The frames (:func:`~sloshshaper.analysis.free_surface_animation`).
+    dpi : int
+        Meant as the resolution of the frames, dots per inch (default 72); currently not
+        used: the frames are drawn at matplotlib's ``figure.dpi``.
+    colors : int
+        Size of the GIF palette, taken from the first frame (default 64, at most 256).
+
+    Returns
+    -------
+    bytes
+        An animated GIF that loops, ``1000 / anim.fps`` ms per frame.
+    """
     from matplotlib.patches import Polygon, Rectangle
     from PIL import Image
 

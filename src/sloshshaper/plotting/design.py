@@ -21,7 +21,22 @@ __all__ = [
 ]
 
 def plot_residual_surface(surface, ax=None, *, title: str | None = None):
-    """3-D residual slosh (mm) over t_2 (s) and A_1 from a grid enumeration (thesis Fig. 4-4)."""
+    """3-D residual slosh (mm) over t_2 (s) and A_1 from a grid enumeration (thesis Fig. 4-4).
+
+    Parameters
+    ----------
+    surface : EnumerationSurface
+        The grid enumeration of a ZV design (``DesignResult.surface``); its optimum is marked.
+    ax : matplotlib 3-D Axes, optional
+        Draw into this axes (made with ``projection="3d"``); default a new figure.
+    title : str, optional
+        Axes title; default ``"ZV enumeration: residual slosh vs shaper parameters"``.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes drawn into (its figure is ``ax.figure``).
+    """
     if ax is None:
         fig = new_figure(figsize=(7.5, 5.5))
         ax = fig.add_subplot(projection="3d")
@@ -47,7 +62,22 @@ def plot_residual_surface(surface, ax=None, *, title: str | None = None):
 
 
 def plot_residual_slice(surface, ax=None, *, title: str | None = None):
-    """Residual slosh vs t_2 at the optimum's A_1 (thesis Fig. 4-5), unshaped level dashed."""
+    """Residual slosh vs t_2 at the optimum's A_1 (thesis Fig. 4-5), unshaped level dashed.
+
+    Parameters
+    ----------
+    surface : EnumerationSurface
+        The grid enumeration of a ZV design (``DesignResult.surface``).
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title; default ``"ZV enumeration: slice through the optimum"``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 4))
     t, r = surface.slice_at_best()
@@ -71,7 +101,28 @@ def plot_residual_slice(surface, ax=None, *, title: str | None = None):
 
 
 def plot_convergence(history, ax=None, *, title: str | None = None, color: str = "tab:orange"):
-    """Best-so-far, population best and mean objective per generation (thesis appendix B figure)."""
+    """Best-so-far, population best and mean objective per generation (thesis appendix B figure).
+
+    The objective axis is logarithmic when the mean spans more than 30 times the best.
+
+    Parameters
+    ----------
+    history : sequence of dict
+        One dict per generation with ``generation``, ``best_objective``,
+        ``population_best`` and ``population_mean`` (``DesignResult.history``).
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title (default ``"Convergence history"``).
+    color : str
+        Matplotlib colour of the best-so-far and population-best lines (default
+        ``"tab:orange"``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 4))
     gen = np.array([h["generation"] for h in history])
@@ -95,6 +146,24 @@ def plot_pareto(front, axes=None, *, title: str | None = None, chosen=None):
     """Pareto front: residual vs settling-time increase (colour: worst residual), and peak vs it.
 
     ``chosen`` is an optional (settling_increase_s, residual_m, peak_m) of the picked design.
+
+    Parameters
+    ----------
+    front : ParetoFront
+        The front of a multi-objective design (``DesignResult.pareto``); its objectives
+        must include ``settling_increase_s`` and ``residual_slosh_m``.
+    axes : pair of matplotlib Axes, optional
+        Draw into these two axes; default a new figure with two side by side.
+    title : str, optional
+        Figure title (default ``"NSGA-II Pareto front"``).
+    chosen : (float, float, float), optional
+        Settling-time increase (s), residual slosh (m) and peak slosh (m) of the design
+        picked from the front, marked with a star.
+
+    Returns
+    -------
+    pair of matplotlib Axes
+        The axes drawn into (residual vs move time, peak vs move time).
     """
     if axes is None:
         fig, axes = new_subplots(1, 2, figsize=(11, 4.2))
@@ -144,6 +213,26 @@ def plot_robustness(
     """Residual slosh vs fill / design fill, shaped and unshaped (thesis Fig. 4-10, 4-12).
 
     ``robustness`` is a :class:`~sloshshaper.analysis.RobustnessCurve`; its first shaper is drawn.
+
+    Parameters
+    ----------
+    robustness : RobustnessCurve
+        The curve; ``residual_slosh_m[0]`` is drawn against ``fills_m / design_fill_m``.
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title; default names the design fill in cm.
+    label : str
+        Legend label of the shaped curve (default ``"shaped"``).
+    color : str
+        Matplotlib colour of the shaped curve (default ``"tab:orange"``).
+    unshaped : bool
+        Also draw the unshaped move's residual, dashed (default True).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
     """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 4))
@@ -167,7 +256,28 @@ def plot_robustness(
 
 
 def plot_design(result, which: str = "all"):
-    """Figures of a :class:`~sloshshaper.design.DesignResult`: dict name → Figure, or one Figure."""
+    """Figures of a :class:`~sloshshaper.design.DesignResult`: dict name → Figure, or one Figure.
+
+    Parameters
+    ----------
+    result : DesignResult
+        The design whose figures are drawn: ``"surface"`` and ``"slice"`` (grid
+        enumeration), ``"convergence"`` (GA, DE, NSGA-II with a history), ``"pareto"``
+        (multi-objective) and ``"robustness"`` (when computed) — those the result has.
+    which : str
+        ``"all"`` (default) or the name of one of those figures.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure, or matplotlib.figure.Figure
+        Every available figure by name for ``which="all"``, else the one asked for.
+
+    Raises
+    ------
+    ValueError
+        If ``which`` names a figure this result does not have (the message lists the
+        available ones).
+    """
     color = shaper_style(result.kind)["color"]
     label = f"{result.kind.upper()} ({result.method})"
     makers = {}

@@ -88,13 +88,55 @@ def comparison_plot(cmp: Any, path: str | os.PathLike[str] | None = None, *,
     """Cart position, water level and spectra of one run, model vs measured.
 
     Returns the figure; with ``path`` it is also saved (PNG/SVG/PDF by suffix).
+
+    Parameters
+    ----------
+    cmp : Comparison
+        A measured run and the model's runs of it (:func:`~sloshshaper.analysis.compare`).
+    path : str or os.PathLike, optional
+        Also save the figure here, atomically, at 110 dpi in the format its suffix names.
+    max_freq_hz : float
+        Upper end of the spectrum's frequency axis, Hz (default 8).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One row of three panels (see :func:`comparisons_plot`).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` has no or an unknown figure suffix, or cannot be written.
     """
     return comparisons_plot([cmp], path, max_freq_hz=max_freq_hz)
 
 
 def comparisons_plot(cmps: Sequence[Any], path: str | os.PathLike[str] | None = None, *,
                      max_freq_hz: float = 8.0) -> Any:
-    """One row of three panels (position, level, spectrum) per comparison."""
+    """One row of three panels (position, level, spectrum) per comparison.
+
+    Parameters
+    ----------
+    cmps : sequence of Comparison
+        The comparisons, one row each (at least one).
+    path : str or os.PathLike, optional
+        Also save the figure here, atomically, at 110 dpi in the format its suffix names;
+        the saved figure is then released (drawing into it afterwards is not supported).
+    max_freq_hz : float
+        Upper end of the spectra's frequency axis, Hz (default 8).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Cart position (m), water level at the wall (cm) and water-level spectrum (mm) of
+        each run: measured, closed-loop model, and the model driven by the measured cart
+        motion when there is one.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` has no or an unknown figure suffix, or cannot be written.
+    """
     n = len(cmps)
     fig, axes = new_subplots(n, 3, figsize=(15, 3.8 * n), layout="constrained", squeeze=False)
     for row, cmp in zip(axes, cmps, strict=True):

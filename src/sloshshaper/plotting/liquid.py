@@ -20,7 +20,22 @@ _MAX_ARROWS = (22, 9)  # along x, along z
 
 
 def plot_mode_shapes(modes, ax=None, count: int = 6):
-    """Surface elevation shapes (wall node = 1) of the first ``count`` modes; excited ones solid."""
+    """Surface elevation shapes (wall node = 1) of the first ``count`` modes; excited ones solid.
+
+    Parameters
+    ----------
+    modes : SloshModes
+        The modes of the liquid model (:meth:`Rig.modes`, ...); unexcited modes are dashed.
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    count : int
+        How many modes to draw, from the first (default 6; fewer when the model has fewer).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 3))
     x_mm = modes.surface_x_m * 1e3
@@ -53,7 +68,23 @@ def _thin(field) -> tuple[np.ndarray, ...]:
 
 
 def plot_velocity_field(field, ax=None):
-    """Arrows of the modal velocity over the liquid region, coloured by speed (thesis Fig. 2-5)."""
+    """Arrows of the modal velocity over the liquid region, coloured by speed (thesis Fig. 2-5).
+
+    A gridded field is thinned to at most 22 × 9 arrows (keeping the walls, the bottom and
+    the surface); speeds are normalized by the largest.
+
+    Parameters
+    ----------
+    field : VelocityField
+        The velocity field of one mode (:class:`~sloshshaper.liquid.VelocityField`).
+    ax : matplotlib Axes, optional
+        Draw into this axes (a colour bar is added beside it); default a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 3))
     x, z, u, w = _thin(field)
@@ -78,7 +109,20 @@ def plot_velocity_field(field, ax=None):
 
 
 def modes_figure(modes, fields: Sequence = ()):
-    """Figure: the mode shapes on top, one velocity-field panel per entry of ``fields`` below."""
+    """Figure: the mode shapes on top, one velocity-field panel per entry of ``fields`` below.
+
+    Parameters
+    ----------
+    modes : SloshModes
+        The modes whose shapes are drawn (:func:`plot_mode_shapes`).
+    fields : sequence of VelocityField
+        Velocity fields to draw below, one panel each (default none).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, ``1 + len(fields)`` panels high.
+    """
     rows = 1 + len(fields)
     fig, axes = new_subplots(rows, 1, figsize=(8, 3.2 + 3.9 * len(fields)), squeeze=False)
     plot_mode_shapes(modes, ax=axes[0, 0])
@@ -89,7 +133,29 @@ def modes_figure(modes, fields: Sequence = ()):
 
 
 def save_modes_figure(path: str | os.PathLike[str], modes, fields: Sequence = (), dpi: int = 120):
-    """Write :func:`modes_figure` to ``path`` atomically (PNG, or any format matplotlib infers)."""
+    """Write :func:`modes_figure` to ``path`` atomically (PNG, or any format matplotlib infers).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The figure file; its suffix gives the format.
+    modes : SloshModes
+        The modes whose shapes are drawn.
+    fields : sequence of VelocityField
+        Velocity fields to draw below the shapes (default none).
+    dpi : int
+        Resolution, dots per inch (default 120).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is a directory or its directory does not exist or cannot be written.
+    """
     fig = modes_figure(modes, fields)
     try:
         return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))

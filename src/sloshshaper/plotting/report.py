@@ -25,7 +25,20 @@ __all__ = [
 
 
 def figure_png(fig: Any, *, dpi: int = 90) -> bytes:
-    """PNG bytes of a matplotlib figure (the figure is closed afterwards)."""
+    """PNG bytes of a matplotlib figure (the figure is closed afterwards).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to encode; released after (see :func:`~sloshshaper.plotting.figure.release`).
+    dpi : int
+        Resolution, dots per inch (default 90).
+
+    Returns
+    -------
+    bytes
+        The PNG file's bytes.
+    """
     buf = io.BytesIO()
     try:
         fig.savefig(buf, format="png", dpi=dpi)
@@ -43,7 +56,28 @@ def moves_figure(
     t_max_s: float | None = None,
 ) -> Any:
     """Cart position and command, wall elevation and motor voltage of several moves
-    (thesis Figs. 3-6, 4-1, 4-3, 4-6, 4-7, 4-19 in one layout). Returns the figure."""
+    (thesis Figs. 3-6, 4-1, 4-3, 4-6, 4-7, 4-19 in one layout). Returns the figure.
+
+    Parameters
+    ----------
+    results : mapping of str to SimResult
+        The moves by legend label (the label picks the colour, :func:`shaper_style`);
+        each settling time is marked with a dotted vertical.
+    title : str
+        Title of the top panel.
+    peak_limit_m : float, optional
+        Peak-slosh limit, m, drawn as ± dashed lines on the elevation panel.
+    show_voltage : bool
+        Add the motor-voltage panel (default True); else two panels.
+    t_max_s : float, optional
+        Upper end of the time axis, s (default the data's range).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two or three panels sharing the time axis: position (m), wall elevation (mm),
+        voltage (V).
+    """
     rows = 3 if show_voltage else 2
     fig, axes = new_subplots(rows, 1, figsize=(8.0, 2.3 * rows + 0.6), sharex=True, layout="constrained")
     ax_x, ax_eta = axes[0], axes[1]
@@ -102,7 +136,27 @@ def sensitivity_beside_robustness_figure(
 ) -> Any:
     """Left: residual vibration V(f/f_d) of closed-form shapers (thesis Fig. 1-6, linear theory).
     Right: simulated residual slosh of the same and the optimized shapers vs normalized fill,
-    with the linear prediction ``V(f_1(h)/f_d)`` dashed beside the simulated points."""
+    with the linear prediction ``V(f_1(h)/f_d)`` dashed beside the simulated points.
+
+    Parameters
+    ----------
+    sensitivity : sequence of SensitivityCurve
+        Residual vibration curves of the closed-form shapers
+        (:func:`~sloshshaper.shapers.sensitivity_curve`), drawn in % of unshaped.
+    curve : RobustnessCurve
+        Simulated residual slosh of the shapers over the fills; its unshaped entries are
+        the 100 % reference and are not drawn.
+    predicted : mapping of str to (F,) ndarray, optional
+        Linear prediction of V, fraction of unshaped, at each fill of ``curve``, by shaper
+        name; drawn dotted beside that shaper's simulated points.
+    title : str
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels side by side.
+    """
     fig, (a1, a2) = new_subplots(1, 2, figsize=(12.0, 5.4), layout="constrained")
     for c in sensitivity:
         a1.plot(
@@ -158,7 +212,22 @@ def sensitivity_beside_robustness_figure(
 
 
 def summary_figure(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers at the design fill") -> Any:
-    """Bars: residual slosh, peak slosh and settling time per move (the one-glance comparison)."""
+    """Bars: residual slosh, peak slosh and settling time per move (the one-glance comparison).
+
+    Parameters
+    ----------
+    rows : sequence of mapping
+        One mapping per move with ``name``, ``residual_mm`` and ``peak_mm`` (mm) and
+        ``settling_time_s`` (s), as ``SummaryRow.to_dict`` gives; a None value leaves
+        its bar out.
+    title : str
+        Figure title (default ``"Shapers at the design fill"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three horizontal bar charts side by side, one bar per row, values labelled.
+    """
     names = [r["name"] for r in rows]
     colors = [shaper_style(n)["color"] for n in names]
     fig, axes = new_subplots(1, 3, figsize=(12.0, 3.6), layout="constrained")
@@ -183,7 +252,23 @@ def summary_figure(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers a
 
 
 def history_figure(history: Sequence[Mapping[str, float]], *, title: str, key: str = "best") -> Any:
-    """Convergence history of an optimizer: best objective per generation (thesis appendix B)."""
+    """Convergence history of an optimizer: best objective per generation (thesis appendix B).
+
+    Parameters
+    ----------
+    history : sequence of mapping of str to float
+        One mapping per generation: ``generation`` (default its index), the objective
+        under ``key`` and optionally ``mean``; a missing value is a gap in the line.
+    title : str
+        Axes title.
+    key : str
+        The entry drawn as the best objective (default ``"best"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The objective (dimensionless, eq. 4-4) against the generation.
+    """
     fig, ax = new_subplots(figsize=(6.4, 3.6), layout="constrained")
     gens = [h.get("generation", i) for i, h in enumerate(history)]
     for k, st in ((key, "-o"), ("mean", "--")):

@@ -40,11 +40,22 @@ def plot_sensitivity(
     Parameters
     ----------
     curves : sequence of SensitivityCurve
+        The curves (:func:`~sloshshaper.shapers.sensitivity_curve`), each labelled with its
+        shaper's duration in ms; the first gives the axis range and the default title.
     ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
     vtol : float or None
-        Draw the tolerance as a dashed horizontal line.
+        Draw the tolerance as a dashed horizontal line (fraction of unshaped, default
+        0.05); None draws none.
     band_ratio : (lo, hi), optional
         Shade a design band (in f/f_design).
+    title : str, optional
+        Axes title; default names the design frequency and damping ratio of the first curve.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (V in % of unshaped against f/f_design).
     """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 4))
@@ -73,7 +84,24 @@ def plot_sensitivity(
 
 
 def plot_impulses(shapers: Sequence[Any], ax: Any = None, *, title: str | None = None) -> Any:
-    """Stem plot of impulse amplitudes against time, one colour per shaper (slightly offset)."""
+    """Stem plot of impulse amplitudes against time, one colour per shaper (slightly offset).
+
+    Parameters
+    ----------
+    shapers : sequence of Shaper
+        The shapers to draw, each in the colour of its name; the stems of each are
+        shifted by a small fraction of the longest duration so coinciding impulses stay
+        visible.
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title (default ``"Impulse sequences (Σ A_i = 1)"``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (amplitude against time in ms).
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 3))
     span = max((s.duration for s in shapers), default=1.0) or 1.0
@@ -145,7 +173,22 @@ def shaper_figure(overview: ShaperOverview) -> Any:
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str], *, dpi: int = 120) -> None:
-    """Write ``fig`` atomically (format from the suffix) and release it."""
+    """Write ``fig`` atomically (format from the suffix) and release it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to write; released afterwards, even when writing fails.
+    path : str or os.PathLike
+        The figure file; its suffix gives the format.
+    dpi : int
+        Resolution, dots per inch (default 120).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is a directory or its directory does not exist or cannot be written.
+    """
     try:
         atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
     finally:

@@ -33,6 +33,31 @@ def plot_simulations(
 
     Vertical dotted lines mark each run's settling time; the residual-slosh band is
     shaded from T_s on. Returns the figure (also written to ``path`` when given).
+
+    Parameters
+    ----------
+    results : sequence of SimResult
+        The runs to overlay (the command is not drawn for a prescribed-motion run).
+    labels : sequence of str, optional
+        Legend label of each run (default ``"run 1"``, ``"run 2"``, ...).
+    colours : sequence of str, optional
+        Matplotlib colour of each run (default the registry colours of unshaped, ZV, ZVD,
+        DL, EI and ZVDD, in turn).
+    path : str or os.PathLike, optional
+        Also write the figure here, atomically, at 120 dpi in the format its suffix names;
+        the figure is then released.
+    title : str, optional
+        Title of the top panel (default ``"Cart position, command and wall elevation"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The two panels.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` has no or an unknown figure suffix, or cannot be written.
     """
     n = len(results)
     labels = list(labels) if labels is not None else [f"run {i + 1}" for i in range(n)]
@@ -76,5 +101,29 @@ def plot_simulation(
     label: str = "simulated",
     colour: str = "tab:blue",
 ) -> Any:
-    """One run: cart position and command (top), wall elevation with settling time (bottom)."""
+    """One run: cart position and command (top), wall elevation with settling time (bottom).
+
+    Parameters
+    ----------
+    result : SimResult
+        The run to draw.
+    path : str or os.PathLike, optional
+        Also write the figure here (see :func:`plot_simulations`).
+    title : str, optional
+        Title of the top panel.
+    label : str
+        Legend label (default ``"simulated"``).
+    colour : str
+        Matplotlib colour (default ``"tab:blue"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The two panels of :func:`plot_simulations`.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` has no or an unknown figure suffix, or cannot be written.
+    """
     return plot_simulations([result], [label], [colour], path=path, title=title)
