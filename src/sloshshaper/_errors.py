@@ -35,7 +35,25 @@ def _fmt(value: object) -> str:
 
 
 def check_finite(name: str, value: float) -> float:
-    """Return ``value`` as float, or raise if it is not a finite real number."""
+    """Return ``value`` as float, or raise if it is not a finite real number.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    value : float
+        The value to check (anything ``float()`` accepts).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``value`` is not a real number or is NaN or infinite.
+    """
     try:
         v = float(value)
     except (TypeError, ValueError):
@@ -46,7 +64,36 @@ def check_finite(name: str, value: float) -> float:
 
 
 def check_positive(name: str, value: float, unit: str = "") -> float:
-    """Return ``value`` as float, or raise unless it is finite and > 0."""
+    """Return ``value`` as float, or raise unless it is finite and > 0.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    value : float
+        The value to check.
+    unit : str
+        Its unit, for the message (``"s"``, ``"Hz"``; default none).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``value`` is not a finite real number or is <= 0.
+
+    Examples
+    --------
+    >>> check_positive("dt_s", 0.01, "s")
+    0.01
+    >>> check_positive("dt_s", 0, "s")
+    Traceback (most recent call last):
+    ...
+    sloshshaper._errors.SloshshaperError: dt_s must be > 0 s, got 0
+    """
     v = check_finite(name, value)
     if v <= 0.0:
         raise SloshshaperError(f"{name} must be > 0{(' ' + unit) if unit else ''}, got {_fmt(v)}")
@@ -54,7 +101,27 @@ def check_positive(name: str, value: float, unit: str = "") -> float:
 
 
 def check_nonnegative(name: str, value: float, unit: str = "") -> float:
-    """Return ``value`` as float, or raise unless it is finite and >= 0."""
+    """Return ``value`` as float, or raise unless it is finite and >= 0.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    value : float
+        The value to check.
+    unit : str
+        Its unit, for the message (``"m"``; default none).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``value`` is not a finite real number or is < 0.
+    """
     v = check_finite(name, value)
     if v < 0.0:
         raise SloshshaperError(f"{name} must be >= 0{(' ' + unit) if unit else ''}, got {_fmt(v)}")
@@ -75,6 +142,29 @@ def check_in_range(
 
     ``lo_open`` / ``hi_open`` make the bounds strict; the message prints the interval
     in the usual bracket notation, e.g. ``zeta must be in [0, 1), got 1``.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    value : float
+        The value to check.
+    lo, hi : float
+        The bounds of the interval.
+    lo_open, hi_open : bool
+        Exclude the lower / upper bound (default False: closed).
+    unit : str
+        The unit of the bounds, for the message (default none).
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``value`` is not a finite real number or lies outside the interval.
     """
     v = check_finite(name, value)
     bad = (v <= lo if lo_open else v < lo) or (v >= hi if hi_open else v > hi)
@@ -89,7 +179,28 @@ def check_in_range(
 
 
 def as_float_array(name: str, values: Sequence[float] | np.ndarray, ndim: int = 1) -> np.ndarray:
-    """Return a read-only float64 copy of ``values``; raise on wrong rank or non-finite entries."""
+    """Return a read-only float64 copy of ``values``; raise on wrong rank or non-finite entries.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    values : array_like
+        The numbers.
+    ndim : int
+        The required number of dimensions (default 1).
+
+    Returns
+    -------
+    ndarray of float64
+        A copy with ``writeable=False``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``values`` is not an array of real numbers, has another number of dimensions,
+        or holds NaN or infinity.
+    """
     try:
         arr = np.array(values, dtype=np.float64)
     except (TypeError, ValueError):

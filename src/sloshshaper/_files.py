@@ -30,6 +30,16 @@ def missing_directory(parent: str | os.PathLike[str]) -> str:
     ``"/dev/null is not a directory"`` when ``parent`` or one of its ancestors exists as
     something other than a directory, else ``"directory PARENT does not exist"``.
 
+    Parameters
+    ----------
+    parent : str or os.PathLike
+        The directory a file was to be written into.
+
+    Returns
+    -------
+    str
+        The reason, to put after ``"cannot write PATH: "``.
+
     Examples
     --------
     >>> missing_directory("/dev/null")
@@ -50,6 +60,25 @@ def atomic_write(path: str | os.PathLike[str], render: Callable[[Path], None]) -
     Raises :class:`SloshshaperError` naming the path when it is an existing directory
     (``cannot write DIR: it is a directory``), or its directory does not exist or cannot
     be written.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (replaced if it exists).
+    render : callable
+        ``render(tmp_path)`` writes the whole file to ``tmp_path``, a new file in the same
+        directory with the same suffix; whatever it raises propagates, and the temporary
+        file is removed.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``, now holding what ``render`` wrote (mode ``0o666 & ~umask``).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is a directory, or its directory does not exist or cannot be written.
     """
     target = Path(path)
     if target.is_dir():
@@ -84,6 +113,22 @@ def check_figure_path(path: str | os.PathLike[str]) -> str:
     this before any computation or other output, so a bad ``--plot`` name costs one line
     (exit 2) and leaves nothing written.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The figure file that will be written.
+
+    Returns
+    -------
+    str
+        The format, e.g. ``"png"``, to pass to ``savefig(format=...)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` has no suffix or one matplotlib cannot write (the message lists the
+        accepted ones).
+
     Examples
     --------
     >>> check_figure_path("out/fig.PDF")
@@ -105,17 +150,76 @@ def check_figure_path(path: str | os.PathLike[str]) -> str:
 
 
 def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically."""
+    """Write ``data`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (replaced if it exists).
+    data : bytes
+        The file's content.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`atomic_write`.
+    """
     return atomic_write(path, lambda p: p.write_bytes(data))
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:
-    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    """Write ``text`` (UTF-8) to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (replaced if it exists).
+    text : str
+        The file's content.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`atomic_write`.
+    """
     return atomic_write(path, lambda p: p.write_text(text, encoding="utf-8"))
 
 
 def write_json(path: str | os.PathLike[str], obj: Any) -> Path:
-    """Write ``obj`` as indented JSON to ``path`` atomically."""
+    """Write ``obj`` as indented JSON to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (replaced if it exists).
+    obj : object
+        JSON-serializable data (no NaN or infinity), written with a 2-space indent and a
+        final newline.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`atomic_write`.
+    ValueError
+        If ``obj`` holds NaN or infinity (``json.dumps(allow_nan=False)``).
+    TypeError
+        If ``obj`` holds something JSON cannot represent.
+    """
     return write_text(path, json.dumps(obj, indent=2, allow_nan=False) + "\n")
 
 

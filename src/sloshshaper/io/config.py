@@ -136,7 +136,29 @@ def _check_value(source: str, section: str, key: str, value: Any) -> Any:
 
 
 def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
-    """Build a :class:`Rig` from the parsed TOML tables (see the module docstring)."""
+    """Build a :class:`Rig` from the parsed TOML tables (see the module docstring).
+
+    Parameters
+    ----------
+    data : dict
+        ``{"name": str, "motor": {...}, "cart": {...}, ...}``: one table per entry of
+        :data:`SECTIONS`, one key per field (SI units, the unit in the key); ``name``
+        defaults to ``"custom"``.
+    source : str
+        Where the data came from (a file name), prefixed to every message; default none.
+
+    Returns
+    -------
+    Rig
+        The validated rig.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``data`` is not a table of tables, a table or key is unknown or missing, a key
+        has a former name (the message names the new one), a value has the wrong type, or
+        a component rejects its values; the message names the table and the key.
+    """
     if not isinstance(data, dict):
         raise SloshshaperError(f"{_where(source)}a rig must be a table of tables, got {type(data).__name__}")
     unknown = sorted(set(data) - set(SECTIONS) - {"name"})
@@ -180,7 +202,25 @@ def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
 
 
 def rig_from_toml(text: str, source: str = "") -> Rig:
-    """Parse TOML text into a :class:`Rig`."""
+    """Parse TOML text into a :class:`Rig`.
+
+    Parameters
+    ----------
+    text : str
+        A rig file's content (see the module docstring).
+    source : str
+        Where the text came from (a file name), prefixed to every message; default none.
+
+    Returns
+    -------
+    Rig
+        The validated rig.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``text`` is not valid TOML, or for any reason :func:`rig_from_dict` gives.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -225,6 +265,19 @@ def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
     ``json_safe`` gives what ``rig show --json`` prints: infinities as the string "inf",
     and the keys JSON outputs have always used, i.e. the former names of the fields that
     were renamed to carry their unit (:data:`~sloshshaper.rig.rig.FORMER_NAMES`).
+
+    Parameters
+    ----------
+    rig : Rig
+        The rig to describe.
+    json_safe : bool
+        Give the JSON form described above (default False: the TOML form, which
+        :func:`rig_from_dict` reads back to an equal rig).
+
+    Returns
+    -------
+    dict
+        ``{"name": ..., "motor": {...}, ...}``, tuples as lists.
     """
     out: dict[str, Any] = {"name": rig.name}
     for section in SECTIONS:
@@ -261,7 +314,19 @@ def _toml_value(v: Any) -> str:
 
 
 def rig_to_toml(rig: Rig) -> str:
-    """The rig as a commented TOML file that :func:`load_rig` reads back to an equal rig."""
+    """The rig as a commented TOML file that :func:`load_rig` reads back to an equal rig.
+
+    Parameters
+    ----------
+    rig : Rig
+        The rig to write.
+
+    Returns
+    -------
+    str
+        The file: a header comment, then one table per component with every key and its
+        unit as a comment; an unset optional key is a commented-out line.
+    """
     lines = [
         f"# sloshshaper rig file: {rig.name} (SI units; see DESIGN.md \"Rig\" and thesis appendix A)",
         f"name = {_toml_value(rig.name)}",

@@ -71,6 +71,21 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
     ``T``; the message names the largest sample rate that fits,
     ``fs <= (MAX_BUFFER_SAMPLES - 1) / T`` (rounded down).
 
+    Parameters
+    ----------
+    rounding : GridRounding
+        The shaper on the controller's sample grid.
+
+    Returns
+    -------
+    GridRounding
+        ``rounding`` itself, when its buffer fits.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``rounding.buffer_len`` exceeds :data:`MAX_BUFFER_SAMPLES`.
+
     Examples
     --------
     >>> from sloshshaper.shapers import Shaper
@@ -100,6 +115,23 @@ class NumericFormat:
 
     ``frac_bits`` is None for floating point; ``signed`` False means negative
     amplitudes cannot be represented.
+
+    Parameters
+    ----------
+    name : str
+        The format's name (``"double"``, ``"int32-q30"``, ...), the key in
+        :data:`NUMERIC_FORMATS`.
+    c_sample, c_coef, c_acc : str
+        C types of the samples, the amplitudes and the accumulator.
+    frac_bits : int or None
+        Fraction bits F of the fixed-point amplitudes (``q = A 2^F``); None for floating point.
+    signed : bool
+        Whether negative amplitudes can be represented.
+    st_type : str or None
+        The IEC 61131-3 type (``"LREAL"``, ``"REAL"``); None when Structured Text has no
+        export for the format.
+    description : str
+        One line for help texts.
     """
 
     name: str
@@ -260,6 +292,25 @@ def quantize_amplitudes(amplitudes: np.ndarray, frac_bits: int, *, signed: bool 
 
     Each ``|q_i − A_i 2^F| < 1``. Raises for a negative amplitude when ``signed`` is
     False.
+
+    Parameters
+    ----------
+    amplitudes : (n,) array_like
+        Impulse amplitudes A_i (sum 1).
+    frac_bits : int
+        Fraction bits F.
+    signed : bool
+        Whether negative amplitudes are allowed (default True).
+
+    Returns
+    -------
+    (n,) ndarray of int64
+        The integer amplitudes q_i, summing to ``2^F``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``signed`` is False and an amplitude is negative (the message names it).
 
     Examples
     --------
@@ -427,7 +478,21 @@ _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 def default_prefix(name: str) -> str:
-    """A C identifier from a shaper name: ``"zvd"`` → ``"zvd_shaper"``."""
+    """A C identifier from a shaper name: ``"zvd"`` → ``"zvd_shaper"``.
+
+    Other characters become ``_``; an empty name, or one starting with a digit, gets a
+    ``slosh`` prefix.
+
+    Parameters
+    ----------
+    name : str
+        The shaper's name (may be empty).
+
+    Returns
+    -------
+    str
+        A lower-case identifier ending in ``_shaper``.
+    """
     base = re.sub(r"[^A-Za-z0-9_]", "_", name or "").strip("_").lower()
     if not base or base[0].isdigit():
         base = "slosh" + (f"_{base}" if base else "")

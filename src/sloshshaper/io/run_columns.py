@@ -77,6 +77,24 @@ def parse_units(text: str, *, where: str = "units") -> dict[str, str]:
 
     Quantity names may be any column alias (``time``, ``water_level``...); units are checked.
 
+    Parameters
+    ----------
+    text : str
+        ``quantity=unit`` pairs separated by ``,`` or ``;``.
+    where : str
+        What the text is, for messages (default ``"units"``).
+
+    Returns
+    -------
+    dict of str to str
+        Canonical quantity (``t``, ``x``, ``level``, ``x_cmd``, ``v``, ``voltage``) to
+        normalized unit.
+
+    Raises
+    ------
+    SloshshaperError
+        If a pair has no ``=``, or names an unknown quantity or a unit not accepted for it.
+
     Examples
     --------
     >>> parse_units("t=ms, x=counts")
@@ -103,6 +121,22 @@ def parse_units(text: str, *, where: str = "units") -> dict[str, str]:
 
 def parse_impulses(text: str) -> Shaper:
     """Parse ``"0.4@0, 0.6@0.52"`` (amplitude@time_s pairs) into a :class:`Shaper`.
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated ``amplitude@time`` pairs, times in s.
+
+    Returns
+    -------
+    Shaper
+        The impulses (negative amplitudes allowed when one is given).
+
+    Raises
+    ------
+    SloshshaperError
+        If a part is not ``amplitude@time`` with numbers, there is no pair, or the
+        impulses are not a valid shaper.
 
     Examples
     --------

@@ -30,7 +30,24 @@ KEY = re.compile(r"^[a-z0-9][a-z0-9_\-]*$")
 
 
 def jsonable(v: Any) -> Any:
-    """Plain-JSON copy: numpy scalars/arrays to Python, NaN/inf to None, tuples to lists."""
+    """Plain-JSON copy: numpy scalars/arrays to Python, NaN/inf to None, tuples to lists.
+
+    Parameters
+    ----------
+    v : object
+        A value: mapping, list, tuple, numpy array or scalar, bool, int, float, str or None,
+        nested.
+
+    Returns
+    -------
+    object
+        The same data as dict (str keys), list, bool, int, float, str or None.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``v`` holds anything else (the message names its type).
+    """
     if isinstance(v, Mapping):
         return {str(k): jsonable(x) for k, x in v.items()}
     if isinstance(v, list | tuple):

@@ -66,7 +66,21 @@ def _num_text(v: float, spec: str) -> str:
 
 
 def format_value(v: Any, spec: str | None = None) -> str:
-    """How a stored value is shown: numbers with ``spec`` (default ``.4g``), None as ``n/a``."""
+    """How a stored value is shown: numbers with ``spec`` (default ``.4g``), None as ``n/a``.
+
+    Parameters
+    ----------
+    v : object
+        A value of ``report.json``: None, bool, int, float or str (anything else via ``str``).
+    spec : str, optional
+        Python format spec for a number (default ``.4g`` for a float, ``str`` for an int).
+
+    Returns
+    -------
+    str
+        ``"n/a"`` for None and non-finite floats, ``"yes"``/``"no"`` for booleans, the
+        formatted number, or ``str(v)``.
+    """
     if v is None:
         return "n/a"
     if isinstance(v, bool):
