@@ -52,7 +52,7 @@ NAME_DL = "DL (GA)"
 class SummaryRow:
     """One move in the report's summary table (millimetres and seconds, as shown).
 
-    Attributes
+    Parameters
     ----------
     name : str
         The move's name.
@@ -81,7 +81,13 @@ class SummaryRow:
     note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        """The row as the summary figure reads it."""
+        """The row as the summary figure reads it.
+
+        Returns
+        -------
+        dict
+            Field name to value, for every field (mm and s, as shown).
+        """
         return {
             "name": self.name,
             "impulses": self.impulses,
@@ -183,7 +189,7 @@ def run_summary_row(
 class Prose:
     """The worded section: what :class:`~sloshshaper.report.data.Section` shows.
 
-    Attributes
+    Parameters
     ----------
     paragraphs : tuple of str
         Texts with ``{key:spec}`` placeholders into ``values`` and ``[[ref]]`` marks.
@@ -226,16 +232,50 @@ class ProseWriter:
         self._gif_caption = ""
 
     def p(self, text: str, **values: Any) -> None:
-        """A paragraph; ``{key:spec}`` in ``text`` refers to ``values``."""
+        """A paragraph; ``{key:spec}`` in ``text`` refers to ``values``.
+
+        Parameters
+        ----------
+        text : str
+            The paragraph in the report markup (``{key:spec}`` placeholders, ``[[ref]]``
+            marks).
+        **values
+            Values the text (or a later one) refers to, added to the section's values.
+        """
         self._values.update(values)
         self._paragraphs.append(text)
 
     def v(self, **values: Any) -> None:
-        """Values the texts refer to."""
+        """Values the texts refer to.
+
+        Parameters
+        ----------
+        **values
+            Added to the section's values (stored in ``report.json``).
+        """
         self._values.update(values)
 
     def fig(self, key: str, figure: Any, caption: str, *, wide: bool = False, **values: Any) -> None:
-        """Embed the matplotlib Figure ``figure`` as a PNG (the figure is closed)."""
+        """Embed the matplotlib Figure ``figure`` as a PNG (the figure is closed).
+
+        Parameters
+        ----------
+        key : str
+            File stem of ``figures/<key>.png``, lower-case ``[a-z0-9_-]``.
+        figure : matplotlib.figure.Figure
+            The figure, encoded at the writer's ``figure_dpi`` and released.
+        caption : str
+            Caption in the report markup.
+        wide : bool
+            Show the figure across the page width (default False).
+        **values
+            Values the caption refers to, added to the section's values.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``key`` is not lower-case ``[a-z0-9_-]``.
+        """
         import sloshshaper.plotting.report as plotting_report
 
         self._values.update(values)
@@ -250,19 +290,69 @@ class ProseWriter:
         rows: Sequence[tuple[Any, ...]],
         formats: tuple[str, ...],
     ) -> None:
-        """A table; ``formats`` has one format spec per column."""
+        """A table; ``formats`` has one format spec per column.
+
+        Parameters
+        ----------
+        key : str
+            Name of the table in ``report.json``.
+        caption : str
+            Caption in the report markup.
+        columns : tuple of str
+            Column headers (units in the header).
+        rows : sequence of tuple
+            One tuple per row, one cell (str or number) per column.
+        formats : tuple of str
+            One Python format spec per column.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``formats`` or a row does not have one entry per column.
+        """
         self._tables.append(Table(key, caption, columns, tuple(rows), formats))
 
     def curve(self, key: str, header: Sequence[str], rows: Any) -> None:
-        """Data of a plotted curve set, written to ``csv/<key>.csv``."""
+        """Data of a plotted curve set, written to ``csv/<key>.csv``.
+
+        Parameters
+        ----------
+        key : str
+            File stem, lower-case ``[a-z0-9_-]``.
+        header : sequence of str
+            Column names with their SI unit suffix.
+        rows : iterable of sequences of float
+            One row of ``len(header)`` values each (a 2-D array works).
+
+        Raises
+        ------
+        SloshshaperError
+            If ``key`` is not lower-case ``[a-z0-9_-]`` or a row's length differs from
+            the header's.
+        """
         self._curves.append(Curve(key, tuple(header), tuple(tuple(float(v) for v in r) for r in rows)))
 
     def animation(self, gif: bytes, caption: str) -> None:
-        """The section's animated GIF."""
+        """The section's animated GIF.
+
+        Parameters
+        ----------
+        gif : bytes
+            The GIF file's bytes.
+        caption : str
+            Its caption, in the report markup.
+        """
         self._gif, self._gif_caption = gif, caption
 
     def done(self) -> Prose:
-        """The frozen prose."""
+        """The frozen prose.
+
+        Returns
+        -------
+        Prose
+            Everything written so far: paragraphs, values, figures, tables, curves and the
+            animation.
+        """
         return Prose(
             paragraphs=tuple(self._paragraphs),
             values=dict(self._values),
@@ -278,7 +368,7 @@ class ProseWriter:
 class SectionSpec:
     """A numbered section: its needs among the shared designs, its compute and its prose step.
 
-    Attributes
+    Parameters
     ----------
     number : int
         1 to 8, the order of the thesis.

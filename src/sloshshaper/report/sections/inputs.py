@@ -138,7 +138,7 @@ def zv_grid_design(
 class DeflectionLimitedDesign:
     """The DL design shown (thesis §4.5) and, when three impulses missed the limit, both tries.
 
-    Attributes
+    Parameters
     ----------
     result : DesignResult
         The design shown.
@@ -193,7 +193,7 @@ class SharedDesigns:
     (``failures`` then holds the message under its name in :data:`SHARED_NAMES`); the
     properties return the value or raise :class:`~sloshshaper.SloshshaperError` saying why not.
 
-    Attributes
+    Parameters
     ----------
     first_mode : tuple of float or None
         Frequency (Hz) and damping ratio of the first excited mode at the rig's fill.
@@ -314,7 +314,7 @@ def compute_shared(
 class SectionInput:
     """Everything a section reads: the rig, the settings and the shared designs.
 
-    Attributes
+    Parameters
     ----------
     rig : Rig
         The rig of the report.
@@ -345,7 +345,22 @@ class SectionInput:
         return 0.95 * float(self.rig.tank.wall_height_m)
 
     def normalized_fills(self, design_fill_m: float, lo: float = 0.5) -> np.ndarray:
-        """Fills of a robustness sweep as multiples of ``design_fill_m`` (always with 1.0)."""
+        """Fills of a robustness sweep as multiples of ``design_fill_m`` (always with 1.0).
+
+        Parameters
+        ----------
+        design_fill_m : float
+            The fill the shaper was designed at, m.
+        lo : float
+            Smallest multiple (default 0.5).
+
+        Returns
+        -------
+        (k,) ndarray
+            Sorted, unique multiples from ``lo`` in steps of ``settings.fill_step`` up to
+            ``settings.robust_fill_max`` or :attr:`max_fill_m` / ``design_fill_m``,
+            whichever is smaller, rounded to 6 decimals, 1.0 included.
+        """
         hi = min(self.settings.robust_fill_max, self.max_fill_m / design_fill_m)
         c = np.arange(lo, hi + 1e-9, self.settings.fill_step)
         return np.unique(np.round(np.r_[c, 1.0], 6))
@@ -353,13 +368,54 @@ class SectionInput:
     def simulate(
         self, shaper: Shaper | None, *, rig: Rig | None = None, keep_nodes: bool = False
     ) -> SimResult:
-        """One move of the rig (or of ``rig``) with ``shaper`` (None: unshaped)."""
+        """One move of the rig (or of ``rig``) with ``shaper`` (None: unshaped).
+
+        Parameters
+        ----------
+        shaper : Shaper or None
+            The shaper (None: the unshaped step).
+        rig : Rig, optional
+            Simulate this rig instead of the report's (e.g. at another fill).
+        keep_nodes : bool
+            Keep the elevation of every surface node (default False).
+
+        Returns
+        -------
+        SimResult
+            The closed-loop move over ``settings.duration_s`` (:func:`simulate_move`).
+        """
         return simulate_move(self.rig if rig is None else rig, self.settings, shaper, keep_nodes=keep_nodes)
 
     def design(self, key: str, kind: str, **kw: Any) -> DesignResult:
-        """A design only this section uses (see :func:`run_design`)."""
+        """A design only this section uses (see :func:`run_design`).
+
+        Parameters
+        ----------
+        key : str
+            The design's name in the progress line.
+        kind : str
+            Shaper family (``"zv"``, ``"zvd"``, ``"dl"``).
+        **kw
+            Passed to :func:`~sloshshaper.design.design` (method, population, fill, …).
+
+        Returns
+        -------
+        DesignResult
+            The design, with the report's seed and duration.
+        """
         return run_design(self.rig, self.settings, self.progress, key, kind, **kw)
 
     def zv_design(self, fill_m: float | None = None) -> DesignResult:
-        """The ZV shaper by enumeration at ``fill_m`` (a design only this section uses)."""
+        """The ZV shaper by enumeration at ``fill_m`` (a design only this section uses).
+
+        Parameters
+        ----------
+        fill_m : float, optional
+            Design fill, m; default the rig's.
+
+        Returns
+        -------
+        DesignResult
+            The grid design (:func:`zv_grid_design`), with its residual surface.
+        """
         return zv_grid_design(self.rig, self.settings, self.progress, fill_m)

@@ -24,7 +24,7 @@ PER_ROW = 3  # three parameter/value pairs per table row keep the rig table shor
 class RigValues:
     """The rig's parameters, the FE and analytic frequencies and the modes the simulator keeps.
 
-    Attributes
+    Parameters
     ----------
     rig_rows : tuple of tuple
         The rig table: three parameter/value pairs per row.

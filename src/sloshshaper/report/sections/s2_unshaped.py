@@ -36,7 +36,7 @@ __all__ = ["SECTION", "UnshapedValues", "compute", "prose"]
 class UnshapedValues:
     """The unshaped move, the linear ZV shaper and its move, and the whole-response spectrum.
 
-    Attributes
+    Parameters
     ----------
     f1_hz, zeta1 : float
         First mode, Hz, and its damping ratio.

@@ -38,7 +38,7 @@ __all__ = ["SECTION", "ZVValues", "compute", "prose"]
 class ZVValues:
     """The enumerated ZV design, its move, residual spectra, frequency vs fill and robustness.
 
-    Attributes
+    Parameters
     ----------
     design : DesignResult
         The shared ZV enumeration (with its residual surface).

@@ -43,7 +43,7 @@ __all__ = ["SECTION", "ZVDValues", "compute", "prose"]
 class ZVDValues:
     """The GA ZVD and the ZV at its design fill, their fill sweep, table 4-1 and the moves there.
 
-    Attributes
+    Parameters
     ----------
     design_fill_m : float
         The design fill, m (above the rig's).

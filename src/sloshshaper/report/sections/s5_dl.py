@@ -33,7 +33,7 @@ __all__ = ["SECTION", "DLValues", "compute", "prose"]
 class DLValues:
     """The DL design (shared), its move against the unshaped one and whether it met the limit.
 
-    Attributes
+    Parameters
     ----------
     design : DeflectionLimitedDesign
         The shared DL design.

@@ -21,7 +21,7 @@ __all__ = ["SECTION", "ParetoValues", "compute", "prose"]
 class ParetoValues:
     """The NSGA-II design and its front.
 
-    Attributes
+    Parameters
     ----------
     design : DesignResult
         The NSGA-II design (the member with the lowest weighted objective).
@@ -36,7 +36,14 @@ class ParetoValues:
     summary: tuple[SummaryRow, ...] = ()
 
     def fastest_feasible_s(self) -> float | None:
-        """Smallest settling-time increase on a feasible, non-empty front (None otherwise), s."""
+        """Smallest settling-time increase on a feasible, non-empty front (None otherwise), s.
+
+        Returns
+        -------
+        float or None
+            ``min F[:, "settling_increase_s"]`` of the front, s; None when the front is
+            empty or infeasible.
+        """
         front = self.front
         if not (front.feasible and len(front)):
             return None

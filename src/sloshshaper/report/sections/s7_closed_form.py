@@ -36,7 +36,7 @@ FAMILIES = {
 class ClosedFormValues:
     """Closed-form shapers, their sensitivity curves, the fill sweep and the linear prediction.
 
-    Attributes
+    Parameters
     ----------
     f1_hz, zeta1 : float
         The design point: first mode, Hz, and its damping ratio.

@@ -26,7 +26,7 @@ __all__ = ["SECTION", "AnimationValues", "compute", "prose"]
 class AnimationValues:
     """The animation and its GIF.
 
-    Attributes
+    Parameters
     ----------
     names : tuple of str
         The moves side by side.

@@ -20,7 +20,7 @@ __all__ = ["HeadFacts", "highlights", "summary_table_and_figures"]
 class HeadFacts:
     """What the highlights need beyond the summary rows (None when its section did not run).
 
-    Attributes
+    Parameters
     ----------
     fill_m, max_fill_m : float
         The rig's fill and the largest fill the sweeps use, m.
