@@ -119,8 +119,7 @@ class NumericFormat:
     Parameters
     ----------
     name : str
-        The format's name (``"double"``, ``"int32-q30"``, ...), the key in
-        :data:`NUMERIC_FORMATS`.
+        ``"double"``, ``"int32-q30"``, ... (its key in :data:`NUMERIC_FORMATS`).
     c_sample, c_coef, c_acc : str
         C types of the samples, the amplitudes and the accumulator.
     frac_bits : int or None
@@ -128,8 +127,7 @@ class NumericFormat:
     signed : bool
         Whether negative amplitudes can be represented.
     st_type : str or None
-        The IEC 61131-3 type (``"LREAL"``, ``"REAL"``); None when Structured Text has no
-        export for the format.
+        The IEC 61131-3 type (``"LREAL"``, ``"REAL"``); None: no Structured Text export.
     description : str
         One line for help texts.
     """
@@ -200,10 +198,8 @@ class ShaperFile:
         The impulse sequence the file holds.
     name : str
         The shaper's name from the file (``"zvd"``, ...), ``""`` when the file has none.
-    freq_hz : float or None
-        Design frequency, Hz, when the file states it.
-    zeta : float or None
-        Design damping ratio (dimensionless), when the file states it.
+    freq_hz, zeta : float or None
+        Design frequency (Hz) and damping ratio (dimensionless), when the file states them.
     source : str
         The path the shaper was read from, for messages and generated comments.
     """
@@ -350,18 +346,15 @@ class ExportReference:
     Parameters
     ----------
     rounding : GridRounding
-        The shaper on the controller's sample grid (:func:`round_to_grid`); the ring
-        buffer holds ``rounding.buffer_len`` samples. The filter starts at rest at 0.
+        The shaper on the sample grid (:func:`round_to_grid`); the filter starts at rest at 0.
     numeric : str
-        The numeric format, a key of :data:`NUMERIC_FORMATS`: ``"double"`` (default),
-        ``"float"``, ``"int32-q30"`` or ``"uint16-q16"``.
+        A key of :data:`NUMERIC_FORMATS` (default ``"double"``).
 
     Raises
     ------
     SloshshaperError
-        If ``numeric`` is not a known format, the ring buffer would exceed
-        :data:`MAX_BUFFER_SAMPLES` (:func:`check_buffer`), or an amplitude is negative and
-        the format is unsigned (``"uint16-q16"``).
+        If ``numeric`` is unknown, the buffer exceeds :data:`MAX_BUFFER_SAMPLES`, or an
+        amplitude is negative and the format unsigned (``"uint16-q16"``).
     """
 
     def __init__(self, rounding: GridRounding, numeric: str = "double") -> None:
@@ -385,14 +378,12 @@ class ExportReference:
         Parameters
         ----------
         max_abs_input : float
-            Largest magnitude ``max|x|`` of the input samples, in the samples' own unit
-            (the caller's integer unit for fixed point).
+            Largest ``|x|`` of the input samples, in their unit.
 
         Returns
         -------
         float
-            Bound on ``|y − y_exact|`` per output sample, in output LSBs (the samples'
-            unit); 0.0 for ``"double"`` and ``"float"``.
+            Bound on ``|y − y_exact|`` per output sample, in output LSBs; 0.0 for floating point.
         """
         fmt = self.numeric
         if not fmt.is_fixed:
@@ -407,14 +398,12 @@ class ExportReference:
         Parameters
         ----------
         initial : float or int
-            The held input, in the samples' unit (an integer in the format's range for
-            fixed point).
+            The held input (fixed point: an integer in the format's sample range).
 
         Raises
         ------
         SloshshaperError
-            For a fixed-point format, if ``initial`` is not an integer in the sample range
-            (``[-2^31, 2^31 - 1]`` for int32-q30, ``[0, 65535]`` for uint16-q16).
+            For fixed point, if ``initial`` is not an integer in the sample range.
         """
         v = self._convert(initial)
         self.history = [v] * self.n
@@ -443,9 +432,8 @@ class ExportReference:
         Returns
         -------
         float, numpy.float32 or int
-            ``Σ c_i x[k − d_i]`` in the format's arithmetic: a float for ``"double"``, a
-            ``numpy.float32`` for ``"float"``, a rounded (and for int32-q30 saturated)
-            integer for the fixed-point formats.
+            ``Σ c_i x[k − d_i]`` in the format's arithmetic: float (double), numpy.float32
+            (float), or a rounded integer, saturated for int32-q30 (fixed point).
 
         Raises
         ------
@@ -480,9 +468,6 @@ _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 def default_prefix(name: str) -> str:
     """A C identifier from a shaper name: ``"zvd"`` → ``"zvd_shaper"``.
 
-    Other characters become ``_``; an empty name, or one starting with a digit, gets a
-    ``slosh`` prefix.
-
     Parameters
     ----------
     name : str
@@ -491,7 +476,8 @@ def default_prefix(name: str) -> str:
     Returns
     -------
     str
-        A lower-case identifier ending in ``_shaper``.
+        Lower case, ending in ``_shaper``; other characters become ``_``, and an empty
+        name or one starting with a digit gets a ``slosh`` prefix.
     """
     base = re.sub(r"[^A-Za-z0-9_]", "_", name or "").strip("_").lower()
     if not base or base[0].isdigit():

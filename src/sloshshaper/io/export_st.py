@@ -43,21 +43,15 @@ def export_st(
 ) -> str:
     """Render an IEC 61131-3 Structured Text FUNCTION_BLOCK of the streaming shaper.
 
-    ``numeric`` is ``"double"`` (LREAL) or ``"float"`` (REAL). The block is called once
-    per task cycle at ``sample_rate_hz``; see the module docstring for its interface.
-
     Parameters
     ----------
     shaper : Shaper
-        The shaper to export; its impulse times are rounded to the sample grid.
     sample_rate_hz : float
-        The rate of the PLC task that calls the block, Hz (cycle time ``1/sample_rate_hz``).
+        The block is called once per task cycle at this rate, Hz (interface: module docstring).
     name : str, optional
-        Identifier the block is named after (``FB_NAME``); default from the shaper name,
-        e.g. ``zvd_shaper``.
+        The block is ``FB_<name>`` (default from the shaper name, e.g. ``zvd_shaper``).
     numeric : str, default "double"
-        ``"double"`` (LREAL) or ``"float"`` (REAL); the fixed-point formats of
-        :data:`NUMERIC_FORMATS` are not available in Structured Text.
+        ``"double"`` (LREAL) or ``"float"`` (REAL); fixed-point formats have no ST export.
     loaded : ShaperFile, optional
         Where the shaper came from, for the comments and the residual report.
 
@@ -69,9 +63,8 @@ def export_st(
     Raises
     ------
     SloshshaperError
-        Sample rate too low for the shaper, a ring buffer above
-        :data:`MAX_BUFFER_SAMPLES`, an unknown or fixed-point format, a name that is
-        not an identifier.
+        Sample rate too low for the shaper or a buffer above :data:`MAX_BUFFER_SAMPLES`, an
+        unknown or fixed-point format, a name that is not an identifier.
     """
     fmt = numeric_format(numeric)
     if fmt.st_type is None:
