@@ -43,13 +43,28 @@ def export_st(
 ) -> str:
     """Render an IEC 61131-3 Structured Text FUNCTION_BLOCK of the streaming shaper.
 
-    ``numeric`` is ``"double"`` (LREAL) or ``"float"`` (REAL). The block is called once
-    per task cycle at ``sample_rate_hz``; see the module docstring for its interface.
+    Parameters
+    ----------
+    shaper : Shaper
+    sample_rate_hz : float
+        The block is called once per task cycle at this rate, Hz (interface: module docstring).
+    name : str, optional
+        The block is ``FB_<name>`` (default from the shaper name, e.g. ``zvd_shaper``).
+    numeric : str, default "double"
+        ``"double"`` (LREAL) or ``"float"`` (REAL); fixed-point formats have no ST export.
+    loaded : ShaperFile, optional
+        Where the shaper came from, for the comments and the residual report.
+
+    Returns
+    -------
+    str
+        The Structured Text source of the FUNCTION_BLOCK, newline-terminated.
 
     Raises
     ------
     SloshshaperError
-        Sample rate too low for the shaper, a fixed-point format, a bad name.
+        Sample rate too low for the shaper or a buffer above :data:`MAX_BUFFER_SAMPLES`, an
+        unknown or fixed-point format, a name that is not an identifier.
     """
     fmt = numeric_format(numeric)
     if fmt.st_type is None:
