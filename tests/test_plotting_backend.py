@@ -15,7 +15,7 @@ from pathlib import Path
 import matplotlib
 matplotlib.use("svg")
 
-from sloshshaper.plotting.report import figure_png, summary_figure
+from sloshshaper.plotting.report import figure_png, summary_plot
 from sloshshaper.plotting.shapers import save_figure
 from sloshshaper.rig import preset
 from sloshshaper.shapers import sensitivity_curve, shaper_overview, zv, zvd
@@ -30,7 +30,7 @@ save_figure(shaper_overview(shaper, 2.5, 0.02).plot(), out / "overview.svg")
 res = simulate(rig, zv(2.5, 0.02), duration_s=3.0)
 res.plot(out / "move.png")
 rows = [{"name": "ZV", "residual_mm": 1.0, "peak_mm": 2.0, "settling_time_s": 3.0}]
-assert figure_png(summary_figure(rows)).startswith(b"\x89PNG")
+assert figure_png(summary_plot(rows)).startswith(b"\x89PNG")
 print("pyplot imported:", "matplotlib.pyplot" in sys.modules)
 print(matplotlib.get_backend())
 """

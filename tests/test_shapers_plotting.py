@@ -17,11 +17,11 @@ def plt():
 
 
 def test_sensitivity_plot_has_one_labelled_line_per_shaper(plt):
-    from sloshshaper.plotting.shapers import plot_sensitivity
+    from sloshshaper.plotting.shapers import sensitivity_plot
     from sloshshaper.shapers import SHAPERS
 
     curves = [sensitivity_curve(s, 2.5, 0.02) for s in (zv(2.5, 0.02), zvd(2.5, 0.02), ei(2.5, 0.02))]
-    ax = plot_sensitivity(curves, vtol=0.05)
+    ax = sensitivity_plot(curves, vtol=0.05)
     labels = [line.get_label() for line in ax.get_lines()]
     assert sum(lab.startswith(("zv ", "zvd ", "ei ")) for lab in labels) == 3
     colours = {line.get_label().split()[0]: line.get_color() for line in ax.get_lines()}
@@ -31,21 +31,21 @@ def test_sensitivity_plot_has_one_labelled_line_per_shaper(plt):
 
 
 def test_impulse_and_step_plots(plt):
-    from sloshshaper.plotting.shapers import plot_impulses, plot_step_response
+    from sloshshaper.plotting.shapers import impulses_plot, step_response_plot
 
-    ax = plot_impulses([zv(2.0, 0.0), mzv(2.0, 0.0)])
+    ax = impulses_plot([zv(2.0, 0.0), mzv(2.0, 0.0)])
     assert "[ms]" in ax.get_xlabel() and ax.get_legend() is not None
-    ax = plot_step_response(shaped_step(zvd(2.0, 0.05), 2.0, 0.05))
+    ax = step_response_plot(shaped_step(zvd(2.0, 0.05), 2.0, 0.05))
     labels = {ln.get_label() for ln in ax.get_lines()}
     assert {"unshaped response", "zvd response", "shaped command"} <= labels
     assert "[s]" in ax.get_xlabel()
 
 
 def test_shaper_figure_saved_atomically(tmp_path, plt):
-    from sloshshaper.plotting.shapers import save_figure, shaper_figure
+    from sloshshaper.plotting.shapers import save_figure, shaper_plot
 
     s = si(2.2, 2.9, 0.02, 0.05)
-    fig = shaper_figure(shaper_overview(s, 2.55, 0.02, band_hz=(2.2, 2.9)))
+    fig = shaper_plot(shaper_overview(s, 2.55, 0.02, band_hz=(2.2, 2.9)))
     assert len(fig.axes) == 3
     out = tmp_path / "si.svg"
     save_figure(fig, out)

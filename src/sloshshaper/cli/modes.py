@@ -72,9 +72,9 @@ def run(args: argparse.Namespace) -> int:
         raise SloshshaperError(f"count must be in [1, {modes.count}] for this model and mesh, got {count}")
     shown = modes.truncated(count, excited_only=False)
     if args.plot:
-        from sloshshaper.plotting.liquid import save_modes_figure
+        from sloshshaper.plotting.liquid import save_modes_plot
 
-        save_modes_figure(args.plot, shown, _velocity_fields(args, mesh, min(3, modes.count)))
+        save_modes_plot(args.plot, shown, _velocity_fields(args, mesh, min(3, modes.count)))
     if args.json:
         print_json({
             "model": shown.model,

@@ -262,9 +262,9 @@ class ParetoFront:
         return rows
 
     def plot(self, **kw):
-        from sloshshaper.plotting.design import plot_pareto
+        from sloshshaper.plotting.design import pareto_plot
 
-        return plot_pareto(self, **kw)
+        return pareto_plot(self, **kw)
 
 
 def run_nsga2(

@@ -72,9 +72,9 @@ class EnumerationSurface:
         return self.times_s, self.residual_m[:, self.best[1]]
 
     def plot(self, kind: str = "surface", **kw):
-        from sloshshaper.plotting.design import plot_residual_slice, plot_residual_surface
+        from sloshshaper.plotting.design import residual_slice_plot, residual_surface_plot
 
-        return plot_residual_surface(self, **kw) if kind == "surface" else plot_residual_slice(self, **kw)
+        return residual_surface_plot(self, **kw) if kind == "surface" else residual_slice_plot(self, **kw)
 
 
 def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) -> list[np.ndarray]:

@@ -239,6 +239,6 @@ class DesignResult:
         ``which``: ``"all"`` (dict name → Figure), ``"surface"``, ``"slice"``,
         ``"convergence"``, ``"pareto"``, ``"robustness"``.
         """
-        from sloshshaper.plotting.design import plot_design
+        from sloshshaper.plotting.design import design_plot
 
-        return plot_design(self, which=which, **kw)
+        return design_plot(self, which=which, **kw)

@@ -75,7 +75,7 @@ class VelocityField:
         return np.hypot(self.u, self.w)
 
     def plot(self, ax=None):
-        """Draw the arrows (delegates to :func:`sloshshaper.plotting.liquid.plot_velocity_field`).
+        """Draw the arrows (delegates to :func:`sloshshaper.plotting.liquid.velocity_field_plot`).
 
         Parameters
         ----------
@@ -87,6 +87,6 @@ class VelocityField:
         matplotlib.axes.Axes
             The axes drawn on.
         """
-        from sloshshaper.plotting.liquid import plot_velocity_field
+        from sloshshaper.plotting.liquid import velocity_field_plot
 
-        return plot_velocity_field(self, ax=ax)
+        return velocity_field_plot(self, ax=ax)

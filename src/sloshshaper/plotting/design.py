@@ -8,19 +8,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from sloshshaper.plotting.analysis import shaper_style
+from sloshshaper._errors import SloshshaperError
+from sloshshaper.plotting.analysis import robustness_plot, shaper_style
 from sloshshaper.plotting.figure import new_figure, new_subplots
 
 __all__ = [
-    "plot_convergence",
-    "plot_design",
-    "plot_pareto",
-    "plot_residual_slice",
-    "plot_residual_surface",
-    "plot_robustness",
+    "convergence_plot",
+    "design_plot",
+    "pareto_plot",
+    "residual_slice_plot",
+    "residual_surface_plot",
 ]
 
-def plot_residual_surface(surface, ax=None, *, title: str | None = None):
+
+def residual_surface_plot(surface, ax=None, *, title: str | None = None):
     """3-D residual slosh (mm) over t_2 (s) and A_1 from a grid enumeration (thesis Fig. 4-4).
 
     Parameters
@@ -61,7 +62,7 @@ def plot_residual_surface(surface, ax=None, *, title: str | None = None):
     return ax
 
 
-def plot_residual_slice(surface, ax=None, *, title: str | None = None):
+def residual_slice_plot(surface, ax=None, *, title: str | None = None):
     """Residual slosh vs t_2 at the optimum's A_1 (thesis Fig. 4-5), unshaped level dashed.
 
     Parameters
@@ -100,7 +101,7 @@ def plot_residual_slice(surface, ax=None, *, title: str | None = None):
     return ax
 
 
-def plot_convergence(history, ax=None, *, title: str | None = None, color: str = "tab:orange"):
+def convergence_plot(history, ax=None, *, title: str | None = None, color: str = "tab:orange"):
     """Best-so-far, population best and mean objective per generation (thesis appendix B figure).
 
     The objective axis is logarithmic when the mean spans more than 30 times the best.
@@ -142,7 +143,7 @@ def plot_convergence(history, ax=None, *, title: str | None = None, color: str =
     return ax
 
 
-def plot_pareto(front, axes=None, *, title: str | None = None, chosen=None):
+def pareto_plot(front, axes=None, *, title: str | None = None, chosen=None):
     """Pareto front: residual vs settling-time increase (colour: worst residual), and peak vs it.
 
     ``chosen`` is an optional (settling_increase_s, residual_m, peak_m) of the picked design.
@@ -201,61 +202,7 @@ def plot_pareto(front, axes=None, *, title: str | None = None, chosen=None):
     return axes
 
 
-def plot_robustness(
-    robustness,
-    ax=None,
-    *,
-    title: str | None = None,
-    label: str = "shaped",
-    color: str = "tab:orange",
-    unshaped: bool = True,
-):
-    """Residual slosh vs fill / design fill, shaped and unshaped (thesis Fig. 4-10, 4-12).
-
-    ``robustness`` is a :class:`~sloshshaper.analysis.RobustnessCurve`; its first shaper is drawn.
-
-    Parameters
-    ----------
-    robustness : RobustnessCurve
-        The curve; ``residual_slosh_m[0]`` is drawn against ``fills_m / design_fill_m``.
-    ax : matplotlib Axes, optional
-        Draw into this axes; default a new figure.
-    title : str, optional
-        Axes title; default names the design fill in cm.
-    label : str
-        Legend label of the shaped curve (default ``"shaped"``).
-    color : str
-        Matplotlib colour of the shaped curve (default ``"tab:orange"``).
-    unshaped : bool
-        Also draw the unshaped move's residual, dashed (default True).
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-        The axes drawn into.
-    """
-    if ax is None:
-        _, ax = new_subplots(figsize=(7, 4))
-    x = robustness.fills_m / robustness.design_fill_m
-    ax.plot(x, robustness.residual_slosh_m[0] * 1e3, "-o", ms=3, color=color, label=label)
-    if unshaped:
-        ax.plot(
-            x,
-            robustness.unshaped_residual_slosh_m * 1e3,
-            "--",
-            color=shaper_style("unshaped")["color"],
-            label="unshaped",
-        )
-    ax.axvline(1.0, color="k", lw=0.5)
-    ax.set_xlabel("fill / design fill [-]")
-    ax.set_ylabel("residual slosh [mm]")
-    ax.set_title(title or f"Robustness to fill (design fill {robustness.design_fill_m * 100:.3g} cm)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize="small")
-    return ax
-
-
-def plot_design(result, which: str = "all"):
+def design_plot(result, which: str = "all"):
     """Figures of a :class:`~sloshshaper.design.DesignResult`: dict name → Figure, or one Figure.
 
     Parameters
@@ -274,7 +221,7 @@ def plot_design(result, which: str = "all"):
 
     Raises
     ------
-    ValueError
+    SloshshaperError
         If ``which`` names a figure this result does not have (the message lists the
         available ones).
     """
@@ -282,11 +229,11 @@ def plot_design(result, which: str = "all"):
     label = f"{result.kind.upper()} ({result.method})"
     makers = {}
     if result.surface is not None:
-        makers["surface"] = lambda: plot_residual_surface(result.surface).figure
-        makers["slice"] = lambda: plot_residual_slice(result.surface).figure
+        makers["surface"] = lambda: residual_surface_plot(result.surface).figure
+        makers["slice"] = lambda: residual_slice_plot(result.surface).figure
     if result.method in ("ga", "de", "nsga2") and result.history:
         makers["convergence"] = lambda: (
-            plot_convergence(result.history, color=color, title=f"{label} convergence").figure
+            convergence_plot(result.history, color=color, title=f"{label} convergence").figure
         )
     if result.pareto is not None:
         chosen = (
@@ -294,11 +241,15 @@ def plot_design(result, which: str = "all"):
             result.metrics["residual_slosh_m"],
             max(m["peak_slosh_m"] for m in result.metrics_by_height),
         )
-        makers["pareto"] = lambda: plot_pareto(result.pareto, chosen=chosen)[0].figure
+        makers["pareto"] = lambda: pareto_plot(result.pareto, chosen=chosen)[0].figure
     if result.robustness is not None:
-        makers["robustness"] = lambda: plot_robustness(result.robustness, label=label, color=color).figure
+        fill_cm = result.robustness.design_fill_m * 100
+        makers["robustness"] = lambda: robustness_plot(
+            result.robustness, "absolute", title=f"{label}: robustness to fill (design fill {fill_cm:.3g} cm)"
+        ).figure
     if which == "all":
         return {name: make() for name, make in makers.items()}
     if which not in makers:
-        raise ValueError(f"no {which!r} figure for this result; available: {', '.join(makers) or 'none'}")
+        available = ", ".join(makers) or "none"
+        raise SloshshaperError(f"no {which!r} figure for this result; available: {available}")
     return makers[which]()

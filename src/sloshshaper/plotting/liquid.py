@@ -14,12 +14,12 @@ import numpy as np
 from sloshshaper._files import atomic_write
 from sloshshaper.plotting.figure import new_subplots, release
 
-__all__ = ["modes_figure", "plot_mode_shapes", "plot_velocity_field", "save_modes_figure"]
+__all__ = ["mode_shapes_plot", "modes_plot", "save_modes_plot", "velocity_field_plot"]
 
 _MAX_ARROWS = (22, 9)  # along x, along z
 
 
-def plot_mode_shapes(modes, ax=None, count: int = 6):
+def mode_shapes_plot(modes, ax=None, count: int = 6):
     """Surface elevation shapes (wall node = 1) of the first ``count`` modes; excited ones solid.
 
     Parameters
@@ -67,7 +67,7 @@ def _thin(field) -> tuple[np.ndarray, ...]:
     return tuple(np.asarray(a)[order].reshape(shape)[np.ix_(iz, ix)].ravel() for a in arrays)
 
 
-def plot_velocity_field(field, ax=None):
+def velocity_field_plot(field, ax=None):
     """Arrows of the modal velocity over the liquid region, coloured by speed (thesis Fig. 2-5).
 
     A gridded field is thinned to at most 22 × 9 arrows (keeping the walls, the bottom and
@@ -108,13 +108,13 @@ def plot_velocity_field(field, ax=None):
     return ax
 
 
-def modes_figure(modes, fields: Sequence = ()):
+def modes_plot(modes, fields: Sequence = ()):
     """Figure: the mode shapes on top, one velocity-field panel per entry of ``fields`` below.
 
     Parameters
     ----------
     modes : SloshModes
-        The modes whose shapes are drawn (:func:`plot_mode_shapes`).
+        The modes whose shapes are drawn (:func:`mode_shapes_plot`).
     fields : sequence of VelocityField
         Velocity fields to draw below, one panel each (default none).
 
@@ -125,15 +125,15 @@ def modes_figure(modes, fields: Sequence = ()):
     """
     rows = 1 + len(fields)
     fig, axes = new_subplots(rows, 1, figsize=(8, 3.2 + 3.9 * len(fields)), squeeze=False)
-    plot_mode_shapes(modes, ax=axes[0, 0])
+    mode_shapes_plot(modes, ax=axes[0, 0])
     for ax, fld in zip(axes[1:, 0], fields, strict=True):
-        plot_velocity_field(fld, ax=ax)
+        velocity_field_plot(fld, ax=ax)
     fig.tight_layout()
     return fig
 
 
-def save_modes_figure(path: str | os.PathLike[str], modes, fields: Sequence = (), dpi: int = 120):
-    """Write :func:`modes_figure` to ``path`` atomically (PNG, or any format matplotlib infers).
+def save_modes_plot(path: str | os.PathLike[str], modes, fields: Sequence = (), dpi: int = 120):
+    """Write :func:`modes_plot` to ``path`` atomically (PNG, or any format matplotlib infers).
 
     Parameters
     ----------
@@ -156,7 +156,7 @@ def save_modes_figure(path: str | os.PathLike[str], modes, fields: Sequence = ()
     SloshshaperError
         If ``path`` is a directory or its directory does not exist or cannot be written.
     """
-    fig = modes_figure(modes, fields)
+    fig = modes_plot(modes, fields)
     try:
         return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
     finally:

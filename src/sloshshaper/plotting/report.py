@@ -17,10 +17,10 @@ from sloshshaper.plotting.figure import new_subplots, release
 
 __all__ = [
     "figure_png",
-    "history_figure",
-    "moves_figure",
-    "sensitivity_beside_robustness_figure",
-    "summary_figure",
+    "history_plot",
+    "moves_plot",
+    "sensitivity_beside_robustness_plot",
+    "summary_plot",
 ]
 
 
@@ -47,7 +47,7 @@ def figure_png(fig: Any, *, dpi: int = 90) -> bytes:
     return buf.getvalue()
 
 
-def moves_figure(
+def moves_plot(
     results: Mapping[str, Any],
     *,
     title: str,
@@ -127,7 +127,7 @@ def moves_figure(
     return fig
 
 
-def sensitivity_beside_robustness_figure(
+def sensitivity_beside_robustness_plot(
     sensitivity: Sequence[Any],
     curve: Any,
     *,
@@ -211,7 +211,7 @@ def sensitivity_beside_robustness_figure(
     return fig
 
 
-def summary_figure(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers at the design fill") -> Any:
+def summary_plot(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers at the design fill") -> Any:
     """Bars: residual slosh, peak slosh and settling time per move (the one-glance comparison).
 
     Parameters
@@ -251,7 +251,7 @@ def summary_figure(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers a
     return fig
 
 
-def history_figure(history: Sequence[Mapping[str, float]], *, title: str, key: str = "best") -> Any:
+def history_plot(history: Sequence[Mapping[str, float]], *, title: str, key: str = "best") -> Any:
     """Convergence history of an optimizer: best objective per generation (thesis appendix B).
 
     Parameters

@@ -20,14 +20,14 @@ if TYPE_CHECKING:
     from sloshshaper.shapers.overview import ShapedStep, ShaperOverview
 
 __all__ = [
-    "plot_impulses",
-    "plot_sensitivity",
-    "plot_step_response",
+    "impulses_plot",
     "save_figure",
-    "shaper_figure",
+    "sensitivity_plot",
+    "shaper_plot",
+    "step_response_plot",
 ]
 
-def plot_sensitivity(
+def sensitivity_plot(
     curves: Sequence[Any],
     ax: Any = None,
     *,
@@ -83,7 +83,7 @@ def plot_sensitivity(
     return ax
 
 
-def plot_impulses(shapers: Sequence[Any], ax: Any = None, *, title: str | None = None) -> Any:
+def impulses_plot(shapers: Sequence[Any], ax: Any = None, *, title: str | None = None) -> Any:
     """Stem plot of impulse amplitudes against time, one colour per shaper (slightly offset).
 
     Parameters
@@ -122,7 +122,7 @@ def plot_impulses(shapers: Sequence[Any], ax: Any = None, *, title: str | None =
     return ax
 
 
-def plot_step_response(step: ShapedStep, ax: Any = None) -> Any:
+def step_response_plot(step: ShapedStep, ax: Any = None) -> Any:
     """Shaped vs unshaped unit step into the mode ω²/(s² + 2ζωs + ω²) (thesis Fig. 1-4).
 
     Parameters
@@ -150,7 +150,7 @@ def plot_step_response(step: ShapedStep, ax: Any = None) -> Any:
     return ax
 
 
-def shaper_figure(overview: ShaperOverview) -> Any:
+def shaper_plot(overview: ShaperOverview) -> Any:
     """Three panels for one shaper: sensitivity (with reference families), impulses, step response.
 
     Parameters
@@ -164,10 +164,10 @@ def shaper_figure(overview: ShaperOverview) -> Any:
     """
     shaper = overview.shaper
     fig, axes = new_subplots(3, 1, figsize=(8, 10), gridspec_kw={"height_ratios": [1.6, 1, 1]})
-    plot_sensitivity(list(overview.curves), axes[0], vtol=overview.vtol, band_ratio=overview.band_ratio)
+    sensitivity_plot(list(overview.curves), axes[0], vtol=overview.vtol, band_ratio=overview.band_ratio)
     title = f"{shaper.name or 'shaper'}: {len(shaper)} impulses, duration {shaper.duration:.4f} s"
-    plot_impulses([shaper], axes[1], title=title)
-    plot_step_response(overview.step, axes[2])
+    impulses_plot([shaper], axes[1], title=title)
+    step_response_plot(overview.step, axes[2])
     fig.tight_layout()
     return fig
 

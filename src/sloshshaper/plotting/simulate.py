@@ -15,13 +15,13 @@ from sloshshaper._files import atomic_write, check_figure_path
 from sloshshaper.plotting.figure import new_subplots, release
 from sloshshaper.shapers.families import STYLES
 
-__all__ = ["plot_simulation", "plot_simulations"]
+__all__ = ["simulation_plot", "simulations_plot"]
 
 #: Colours of runs given without colours, in order: the registry styles of these kinds.
 _DEFAULT_KINDS = ("unshaped", "zv", "zvd", "dl", "ei", "zvdd")
 
 
-def plot_simulations(
+def simulations_plot(
     results: Sequence[Any],
     labels: Sequence[str] | None = None,
     colours: Sequence[str] | None = None,
@@ -93,7 +93,7 @@ def plot_simulations(
     return fig
 
 
-def plot_simulation(
+def simulation_plot(
     result: Any,
     *,
     path: str | os.PathLike[str] | None = None,
@@ -108,7 +108,7 @@ def plot_simulation(
     result : SimResult
         The run to draw.
     path : str or os.PathLike, optional
-        Also write the figure here (see :func:`plot_simulations`).
+        Also write the figure here (see :func:`simulations_plot`).
     title : str, optional
         Title of the top panel.
     label : str
@@ -119,11 +119,11 @@ def plot_simulation(
     Returns
     -------
     matplotlib.figure.Figure
-        The two panels of :func:`plot_simulations`.
+        The two panels of :func:`simulations_plot`.
 
     Raises
     ------
     SloshshaperError
         If ``path`` has no or an unknown figure suffix, or cannot be written.
     """
-    return plot_simulations([result], [label], [colour], path=path, title=title)
+    return simulations_plot([result], [label], [colour], path=path, title=title)

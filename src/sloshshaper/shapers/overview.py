@@ -47,7 +47,7 @@ class ShapedStep:
     shaper: Shaper = field(repr=False)
 
     def plot(self, ax: Any = None) -> Any:
-        """Draw it (see :func:`sloshshaper.plotting.shapers.plot_step_response`).
+        """Draw it (see :func:`sloshshaper.plotting.shapers.step_response_plot`).
 
         Parameters
         ----------
@@ -57,9 +57,9 @@ class ShapedStep:
         -------
         matplotlib Axes
         """
-        from sloshshaper.plotting.shapers import plot_step_response
+        from sloshshaper.plotting.shapers import step_response_plot
 
-        return plot_step_response(self, ax)
+        return step_response_plot(self, ax)
 
 
 def shaped_step(
@@ -131,15 +131,15 @@ class ShaperOverview:
     band_ratio: tuple[float, float] | None
 
     def plot(self) -> Any:
-        """Draw it (see :func:`sloshshaper.plotting.shapers.shaper_figure`).
+        """Draw it (see :func:`sloshshaper.plotting.shapers.shaper_plot`).
 
         Returns
         -------
         matplotlib.figure.Figure
         """
-        from sloshshaper.plotting.shapers import shaper_figure
+        from sloshshaper.plotting.shapers import shaper_plot
 
-        return shaper_figure(self)
+        return shaper_plot(self)
 
 
 def shaper_overview(

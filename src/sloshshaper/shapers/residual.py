@@ -313,23 +313,23 @@ class SensitivityCurve:
         }
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw this curve (see :func:`sloshshaper.plotting.shapers.plot_sensitivity`).
+        """Draw this curve (see :func:`sloshshaper.plotting.shapers.sensitivity_plot`).
 
         Parameters
         ----------
         ax : matplotlib.axes.Axes, optional
             Axes to draw on; a new figure when None.
         **kwargs
-            Passed to :func:`~sloshshaper.plotting.shapers.plot_sensitivity`.
+            Passed to :func:`~sloshshaper.plotting.shapers.sensitivity_plot`.
 
         Returns
         -------
         matplotlib.axes.Axes
             The axes drawn on.
         """
-        from sloshshaper.plotting.shapers import plot_sensitivity
+        from sloshshaper.plotting.shapers import sensitivity_plot
 
-        return plot_sensitivity([self], ax=ax, **kwargs)
+        return sensitivity_plot([self], ax=ax, **kwargs)
 
 
 def sensitivity_curve(

@@ -244,11 +244,11 @@ class SimResult:
     def plot(self, path: str | os.PathLike[str] | None = None, **kwargs):
         """Cart position, command and wall elevation (thesis Fig. 3-6 / 4-6 style).
 
-        Delegates to :func:`sloshshaper.plotting.simulate.plot_simulation`.
+        Delegates to :func:`sloshshaper.plotting.simulate.simulation_plot`.
         """
-        from sloshshaper.plotting.simulate import plot_simulation
+        from sloshshaper.plotting.simulate import simulation_plot
 
-        return plot_simulation(self, path=path, **kwargs)
+        return simulation_plot(self, path=path, **kwargs)
 
 
 def _finite_or_none(v: float) -> float | None:

@@ -158,7 +158,7 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.liquid import modes_figure
+    from sloshshaper.plotting.liquid import modes_plot
 
     rig = inp.rig
     s = ProseWriter(inp.settings.figure_dpi)
@@ -221,7 +221,7 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
     )
     s.fig(
         "fig-2-5-velocity-fields",
-        modes_figure(v.fe, list(v.fields)),
+        modes_plot(v.fe, list(v.fields)),
         "Free-surface mode shapes and the liquid velocity field of the first three modes "
         "(thesis [[Fig. 2-5]]); the arrows are tangent to the walls and the bottom, as the boundary "
         "conditions require. Only the odd modes are excited by lateral motion.",

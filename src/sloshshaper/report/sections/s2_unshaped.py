@@ -182,7 +182,7 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
     from sloshshaper.plotting.analysis import spectra_plot
-    from sloshshaper.plotting.report import moves_figure
+    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     un, lr, lin = v.unshaped, v.linear_run, v.linear
@@ -216,7 +216,7 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
     _why_it_fails(v, inp, s)
     s.fig(
         "fig-4-1-4-3-linear-zv",
-        moves_figure({NAME_UNSHAPED: un, NAME_LINEAR: lr}, title="Unshaped move and the linear ZV shaper"),
+        moves_plot({NAME_UNSHAPED: un, NAME_LINEAR: lr}, title="Unshaped move and the linear ZV shaper"),
         "Cart position and command (top), wall elevation (middle) and motor voltage (bottom) of the "
         "unshaped move and the linear ZV shaper (thesis [[Figs. 4-1]] and [[4-3]]): the saturated motor "
         "cannot follow the shaped command, so the slosh is the same.",

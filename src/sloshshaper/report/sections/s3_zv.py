@@ -177,7 +177,7 @@ def _design_paragraphs(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def _surface_and_move(v: ZVValues, s: ProseWriter) -> None:
-    from sloshshaper.plotting.report import moves_figure
+    from sloshshaper.plotting.report import moves_plot
 
     surf = v.design.surface
     s.fig(
@@ -199,7 +199,7 @@ def _surface_and_move(v: ZVValues, s: ProseWriter) -> None:
     moves = {NAME_UNSHAPED: v.unshaped, NAME_ZV: v.run}
     s.fig(
         "fig-4-6-4-7-zv-move",
-        moves_figure(moves, title="ZV shaper by enumeration vs unshaped"),
+        moves_plot(moves, title="ZV shaper by enumeration vs unshaped"),
         "Time response with the enumerated ZV shaper against the unshaped move (thesis [[Figs. 4-6]], "
         "[[4-7]]): the residual slosh drops, the settling time grows.",
     )

@@ -141,7 +141,7 @@ def compute(inp: SectionInput) -> ZVDValues:
 
 
 def _design_paragraphs(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
-    from sloshshaper.plotting.design import plot_convergence
+    from sloshshaper.plotting.design import convergence_plot
 
     st, r, zvd, zv5 = inp.settings, v.design, v.shaper, v.zv_shaper
     s.p(
@@ -180,7 +180,7 @@ def _design_paragraphs(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
         zv_t2=float(zv5.times_s[1]),
     )
     terms_table(s, "zvd-terms", "Objective of the ZVD design broken into its terms ([[eq. 4-4]])", r)
-    conv_ax = plot_convergence(r.history, title="ZVD by GA: convergence")
+    conv_ax = convergence_plot(r.history, title="ZVD by GA: convergence")
     conv_ax.set_xlabel("generation [-]")  # a count: dimensionless, said so like every other axis here
     s.fig(
         "appendix-b-ga-convergence",
@@ -282,7 +282,7 @@ def prose(v: ZVDValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.report import moves_figure
+    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     _design_paragraphs(v, inp, s)
@@ -291,7 +291,7 @@ def prose(v: ZVDValues, inp: SectionInput) -> Prose:
     h5 = v.design_fill_m
     s.fig(
         "fig-4-18-moves-design-fill",
-        moves_figure(v.moves, title=f"Moves at the design fill ({h5 * 100:.3g} cm)", show_voltage=False),
+        moves_plot(v.moves, title=f"Moves at the design fill ({h5 * 100:.3g} cm)", show_voltage=False),
         "Unshaped, ZV and ZVD moves at the design fill (thesis [[Fig. 4-18]]).",
     )
     s.curve("moves_zvd_design_fill", *series_rows(v.moves))

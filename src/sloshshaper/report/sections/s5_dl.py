@@ -152,7 +152,7 @@ def prose(v: DLValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.report import moves_figure
+    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     _paragraphs(v, inp, s)
@@ -178,7 +178,7 @@ def prose(v: DLValues, inp: SectionInput) -> Prose:
     moves = {NAME_UNSHAPED: v.unshaped, NAME_DL: v.run}
     s.fig(
         "fig-4-19-dl-move",
-        moves_figure(moves, title="Deflection-limited shaper", peak_limit_m=inp.settings.dl_peak_limit_m),
+        moves_plot(moves, title="Deflection-limited shaper", peak_limit_m=inp.settings.dl_peak_limit_m),
         "The DL move against the unshaped one with the peak limit dashed (thesis [[Fig. 4-19]]); the wall "
         "node is drawn, the limit applies to every surface node.",
     )

@@ -189,7 +189,7 @@ def summary_table_and_figures(
     )
     import sloshshaper.plotting.report as plotting_report
 
-    fig = plotting_report.summary_figure(
+    fig = plotting_report.summary_plot(
         [r.to_dict() for r in rows], title=f"Moves at {fill_m * 100:.3g} cm fill"
     )
     return table, (
