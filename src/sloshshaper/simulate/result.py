@@ -30,24 +30,58 @@ def _ro(a: np.ndarray | None) -> np.ndarray | None:
 class SimResult:
     """One simulated move: time series and metrics (SI units; DESIGN.md "Metrics").
 
-    Attributes
+    Built by every simulator through :meth:`from_run`; the arrays are stored read-only copies.
+
+    Parameters
     ----------
-    t_s : (N,) s, the fixed grid t_k = k·dt.
-    x_m, v_m_per_s : cart (tank) position, m, and velocity, m/s.
-    x_cmd_m : position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
+    t_s : (N,) ndarray
+        The fixed grid t_k = k·dt, s.
+    x_m, v_m_per_s : (N,) ndarray
+        Cart (tank) position, m, and velocity, m/s.
+    x_cmd_m : (N,) ndarray or None
+        Position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
         None in open loop, whose command is the voltage).
-    voltage_v : motor voltage actually applied, V (after saturation; None in prescribed mode).
-    wall_elevation_m : η at the wall node x = 0 (the rear wall for a move towards +x), m.
-    node_elevation_m : (N, nodes) elevation of every surface node, m, when ``keep_nodes`` was
-        asked, else None; ``surface_x_m`` the node positions, m.
-    settling_time_s, residual_slosh_m, peak_slosh_m, final_position_m, final_error_m,
-    freeboard_margin_m, spill : the metrics. ``settled`` is False when the cart was not at
-    rest inside the ±2 % band by the end of the run (then T_s and the residual refer to
-    the position at the end and should not be trusted).
-    saturation_time_s : time the controller demanded more than the saturation voltage, s.
-    mode : "closed-loop", "open-loop" or "prescribed". dt_s : the fixed step, s.
-    impulse_times_s / impulse_amplitudes : the shaper as executed (times on the command
-    resolution grid), or None for a sampled command.
+    voltage_v : (N,) ndarray or None
+        Motor voltage actually applied, V (after saturation; None in prescribed mode).
+    wall_elevation_m : (N,) ndarray
+        η at the wall node x = 0 (the rear wall for a move towards +x), m.
+    node_elevation_m : (N, nodes) ndarray or None
+        Elevation of every surface node, m, when ``keep_nodes`` was asked, else None.
+    surface_x_m : (nodes,) ndarray
+        The surface node positions, m.
+    settling_time_s : float
+        Settling time T_s of the cart into the ±2 % band, s.
+    residual_slosh_m : float
+        max |η| at the wall node for T_s ≤ t ≤ T_f, m.
+    peak_slosh_m : float
+        max |η| over all free-surface nodes over the whole run, m.
+    final_position_m : float
+        Cart position at the end of the run, m.
+    final_error_m : float
+        ``final_position_m − distance_m``, m.
+    freeboard_margin_m : float
+        Freeboard (wall height − fill) minus ``peak_slosh_m``, m; ≤ 0 when it spills.
+    spill : bool
+        True when ``peak_slosh_m`` reached the freeboard.
+    settled : bool
+        False when the cart was not at rest inside the ±2 % band by the end of the run (then
+        T_s and the residual refer to the position at the end and should not be trusted).
+    saturation_time_s : float
+        Time the controller demanded more than the saturation voltage, s.
+    mode : str
+        ``"closed-loop"``, ``"open-loop"`` or ``"prescribed"``.
+    dt_s : float
+        The fixed step, s.
+    distance_m : float
+        The move distance, m.
+    impulse_times_s, impulse_amplitudes : (K,) ndarray or None, optional
+        The shaper as executed (times on the command resolution grid, s; amplitudes
+        dimensionless), or None for a sampled command.
+    switching_events : int, optional
+        Number of regime switches (friction stick/slip, saturation) the integrator located
+        during the run (0 when the path counts none).
+    extra : dict, optional
+        Path-specific details (the shaped profile, solver tolerances...); not compared.
     """
 
     t_s: np.ndarray
@@ -229,6 +263,18 @@ class SimResult:
         """Cart position, command and wall elevation (thesis Fig. 3-6 / 4-6 style).
 
         Delegates to :func:`sloshshaper.plotting.simulate.plot_simulation`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Save the figure there; None only returns it.
+        **kwargs
+            Passed on to :func:`~sloshshaper.plotting.simulate.plot_simulation`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            What :func:`~sloshshaper.plotting.simulate.plot_simulation` returns.
         """
         from sloshshaper.plotting.simulate import plot_simulation
 
@@ -245,6 +291,31 @@ class BatchMetrics:
     ``saturation_time_s`` is the time the controller demanded more than the saturation
     voltage; ``exit_time_s`` when the compiled loop could stop integrating the cart
     (stuck for good; the remaining free decay is evaluated in closed form).
+
+    Parameters
+    ----------
+    settling_time_s : (B,) ndarray
+        Settling time of each candidate, s.
+    residual_slosh_m, peak_slosh_m : (B,) ndarray
+        max |η| at the wall node after settling, and over all surface nodes over the run, m.
+    final_position_m, final_error_m : (B,) ndarray
+        Cart position at the end of the run and its error from the move distance, m.
+    freeboard_margin_m : (B,) ndarray
+        Freeboard minus peak slosh, m (≤ 0 when it spills).
+    spill, settled : (B,) bool ndarray
+        Whether the peak reached the freeboard; whether the cart settled within the run.
+    saturation_time_s : (B,) ndarray
+        Time the controller demanded more than the saturation voltage, s.
+    exit_time_s : (B,) ndarray
+        Time the compiled loop stopped integrating the cart, s.
+    fill_m : (B,) ndarray
+        Fill height of each candidate, m.
+    kp_v_per_m : (B,) ndarray
+        Controller gain of each candidate, V/m.
+    dt_s : float
+        The fixed step shared by the batch, s.
+    duration_s : float
+        The run length, s.
     """
 
     settling_time_s: np.ndarray

@@ -424,6 +424,14 @@ def simulate_batch(
     BatchMetrics
         No time series are kept, so memory grows only with B (100 000 candidates fit easily).
 
+    Raises
+    ------
+    SloshshaperError
+        If ``amplitudes`` and ``times`` are not one (B, K) shape or B is 0, if ``fills_m`` or
+        ``kp`` is not of shape (B,) or a gain is ≤ 0 V/m, if a fill is not valid for the tank,
+        on a bad step or run length, or when the integration of a candidate fails (non-finite
+        state or too many events; a smaller ``dt_s`` may help).
+
     Examples
     --------
     >>> import numpy as np
