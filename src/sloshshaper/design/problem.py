@@ -99,7 +99,7 @@ def _amplitudes(x_free: np.ndarray, stick_breaking: bool) -> np.ndarray:
 class Evaluation:
     """Everything :meth:`DesignProblem.evaluate` learnt about a population of P candidates.
 
-    Attributes
+    Parameters
     ----------
     objective : (P,) ndarray
         Scalar objective (penalties included).
@@ -131,7 +131,14 @@ class Evaluation:
     moves: int
 
     def to_dict(self) -> dict[str, np.ndarray]:
-        """Flat dict of arrays: objective, feasible, F, G, each metric (P, H), each term (P,)."""
+        """Flat dict of arrays: objective, feasible, F, G, each metric (P, H), each term (P,).
+
+        Returns
+        -------
+        dict of str to ndarray
+            ``objective``, ``feasible``, ``F``, ``G``, ``amplitudes``, ``times``, ``kp_v_per_m``
+            (when designed), every metric by its key and every term as ``term_<name>``.
+        """
         out: dict[str, np.ndarray] = {
             "objective": self.objective,
             "feasible": self.feasible,
@@ -388,6 +395,26 @@ class DesignProblem:
 
         Amplitudes by the module docstring's rule (stick-breaking for ``n ≥ 3`` without
         negatives), times rounded to the controller grid, impulses sorted by time.
+
+        Parameters
+        ----------
+        X : (P, n_var) or (n_var,) array_like
+            Design vectors (one vector is a population of one); entries outside the bounds
+            are clipped onto them.
+
+        Returns
+        -------
+        amplitudes : (P, n) ndarray
+            Impulse amplitudes, each row Σ = 1.
+        times : (P, n) ndarray
+            Impulse times, s, on the controller grid, ascending, the first 0.
+        kp : (P,) ndarray or None
+            Controller gains, V/m, when Kp is designed.
+
+        Raises
+        ------
+        SloshshaperError
+            If the vectors do not have ``n_var`` entries.
         """
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         if X.shape[1] != self.n_var:
@@ -486,7 +513,19 @@ class DesignProblem:
         return np.clip(x, self.lower, self.upper)
 
     def shaper(self, x: np.ndarray):
-        """The :class:`~sloshshaper.shapers.Shaper` of one design vector (coincident impulses merged)."""
+        """The :class:`~sloshshaper.shapers.Shaper` of one design vector (coincident impulses merged).
+
+        Parameters
+        ----------
+        x : (n_var,) array_like
+            The design vector (decoded by :meth:`decode`).
+
+        Returns
+        -------
+        Shaper
+            Impulses closer than half the time resolution merged, zero amplitudes dropped,
+            the last amplitude set so Σ A = 1; ``allow_negative`` when an amplitude is < 0.
+        """
         from sloshshaper.shapers import Shaper
 
         a, t, _ = self.decode(np.asarray(x, dtype=np.float64)[None, :])
@@ -509,7 +548,22 @@ class DesignProblem:
     def simulate(
         self, amplitudes: np.ndarray, times: np.ndarray, kp: np.ndarray | None, heights_m: np.ndarray
     ) -> dict[str, np.ndarray]:
-        """Every shaper (P, n) at every height (H,) in one plant call → (P, H) metric arrays."""
+        """Every shaper (P, n) at every height (H,) in one plant call → (P, H) metric arrays.
+
+        Parameters
+        ----------
+        amplitudes, times : (P, n) ndarray
+            The decoded shapers (times in s).
+        kp : (P,) ndarray or None
+            Controller gain of each shaper, V/m (None: the plant's).
+        heights_m : (H,) ndarray
+            Fill heights to simulate every shaper at, m.
+
+        Returns
+        -------
+        dict of str to (P, H) ndarray
+            Every metric of :data:`~sloshshaper.design.plants.METRIC_KEYS` and ``settled``.
+        """
         P = amplitudes.shape[0]
         H = heights_m.size
         A = np.repeat(amplitudes, H, axis=0)
@@ -523,6 +577,17 @@ class DesignProblem:
         """Objective, terms, constraints and metrics of a whole population ``X (P, n_var)``.
 
         One plant call simulates all P candidates at all H heights (P·H moves).
+
+        Parameters
+        ----------
+        X : (P, n_var) array_like
+            The population of design vectors.
+
+        Returns
+        -------
+        Evaluation
+            Objective, terms, feasibility, multi-objective values and constraints, metrics
+            and decoded shapers of the P candidates.
         """
         amps, times, kp = self.decode(X)
         metrics = self.simulate(amps, times, kp, np.asarray(self.heights_m))
@@ -544,8 +609,24 @@ class DesignProblem:
     def sweep(self, x: np.ndarray, heights_m: np.ndarray) -> tuple[dict, dict]:
         """Metrics of the design ``x`` and of the unshaped move at each of ``heights_m`` (one call).
 
-        Returns ``(shaped, unshaped)``, dicts of (H,) arrays — the robustness curve of thesis
-        Fig. 4-10/4-12.
+        Parameters
+        ----------
+        x : (n_var,) array_like
+            The design vector.
+        heights_m : (H,) array_like
+            Fill heights, m, each strictly inside the plant's fill limits.
+
+        Returns
+        -------
+        shaped, unshaped : dict of str to (H,) ndarray
+            The metrics of the design and of the unshaped move at each height — the
+            robustness curve of thesis Fig. 4-10/4-12.
+
+        Raises
+        ------
+        SloshshaperError
+            If a height is not inside the tank (``plant.fill_limits_m``), or ``x`` does not
+            have ``n_var`` entries.
         """
         h = np.asarray(heights_m, dtype=np.float64)
         lo, hi = self.plant.fill_limits_m

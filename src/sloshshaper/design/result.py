@@ -33,7 +33,9 @@ def _robustness_columns(r: RobustnessCurve) -> dict[str, list[float]]:
 class DesignResult:
     """A designed shaper, its objective broken into terms, and the reference it beat.
 
-    Attributes
+    Built by :func:`sloshshaper.design.design`; the fields are its constructor.
+
+    Parameters
     ----------
     shaper : Shaper
         The design (times on the controller grid).
@@ -43,6 +45,8 @@ class DesignResult:
         Design fill, m.
     x : tuple of float
         Design vector, named by ``variable_names``.
+    variable_names : tuple of str
+        The name of each design variable (amplitudes, times in s, ``kp_v_per_m``).
     kp_v_per_m : float or None
         Designed controller gain (when Kp was a variable).
     objective : float
@@ -71,6 +75,16 @@ class DesignResult:
     robustness : RobustnessCurve or None
         Dense sweep over fills after the design: one row, the design (named
         ``"<kind>-designed"``), beside the unshaped move at each fill (thesis Fig. 4-12).
+    peak_limit_m : float or None, optional
+        The peak-slosh limit the design was held to, m (None: no limit).
+    seed : int or None, optional
+        Random seed of a stochastic method (None for ``grid``).
+    elapsed_s : float, optional
+        Wall-clock time the design took, s.
+    plant : str, optional
+        Label of the plant the design simulated on.
+    extras : dict, optional
+        Further keys merged into :meth:`to_dict` (empty by default).
     """
 
     shaper: Shaper
@@ -124,7 +138,14 @@ class DesignResult:
         return self.metrics["settling_time_s"] - self.unshaped["settling_time_s"]
 
     def shaper_dict(self) -> dict[str, Any]:
-        """Shaper JSON (``Shaper.from_dict`` and ``simulate --shaper-file`` read it)."""
+        """Shaper JSON (``Shaper.from_dict`` and ``simulate --shaper-file`` read it).
+
+        Returns
+        -------
+        dict
+            The shaper's ``to_dict`` keys plus ``name`` (``"<kind>-designed"``),
+            ``allow_negative``, ``design_fill_m`` and, when Kp was designed, ``kp_v_per_m``.
+        """
         d: dict[str, Any] = {"name": f"{self.kind}-designed"}
         d.update(self.shaper.to_dict())
         d["allow_negative"] = bool(self.shaper.allow_negative)
@@ -134,7 +155,14 @@ class DesignResult:
         return d
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``design --json`` object: shaper, objective, terms, metrics, unshaped, evaluations, ..."""
+        """The ``design --json`` object: shaper, objective, terms, metrics, unshaped, evaluations, ...
+
+        Returns
+        -------
+        dict
+            Plain JSON types; ``pareto`` and ``robustness`` only when the result has them,
+            then ``extras`` merged in.
+        """
         d: dict[str, Any] = {
             "shaper": self.shaper.to_dict(),
             "objective": self.objective,
@@ -173,7 +201,14 @@ class DesignResult:
         return d
 
     def history_csv(self) -> str:
-        """Convergence history as CSV text (one row per evaluated population)."""
+        """Convergence history as CSV text (one row per evaluated population).
+
+        Returns
+        -------
+        str
+            Header ``generation,moves,best_objective,population_best,population_mean,
+            feasible_fraction`` and one line per row of ``history``.
+        """
         buf = io.StringIO()
         cols = [
             "generation",
@@ -190,7 +225,14 @@ class DesignResult:
         return buf.getvalue()
 
     def summary(self) -> str:
-        """A few human-readable lines."""
+        """A few human-readable lines.
+
+        Returns
+        -------
+        str
+            Impulses, residual and peak slosh (mm) and settling time against the unshaped
+            move, the objective by term, and the constraint message if any.
+        """
         m, u = self.metrics, self.unshaped
         sh = self.shaper
         r_mm, ru_mm = m["residual_slosh_m"] * 1e3, u["residual_slosh_m"] * 1e3
@@ -216,8 +258,19 @@ class DesignResult:
     def plot(self, which: str = "all", **kw):
         """Figures of this result (delegates to :mod:`sloshshaper.plotting.design`).
 
-        ``which``: ``"all"`` (dict name → Figure), ``"surface"``, ``"slice"``,
-        ``"convergence"``, ``"pareto"``, ``"robustness"``.
+        Parameters
+        ----------
+        which : str, optional
+            ``"all"`` (dict name → Figure), ``"surface"``, ``"slice"``,
+            ``"convergence"``, ``"pareto"``, ``"robustness"``.
+        **kw
+            Passed on to :func:`~sloshshaper.plotting.design.plot_design` (which takes no
+            further options today).
+
+        Returns
+        -------
+        dict of str to matplotlib.figure.Figure, or matplotlib.figure.Figure
+            Every figure this result has for ``"all"``, else the one asked for.
         """
         from sloshshaper.plotting.design import plot_design
 
