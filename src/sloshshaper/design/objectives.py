@@ -109,6 +109,14 @@ class Objective:
         Where the peak limit (and the peak objective) applies: the design fill only, or
         every evaluated fill. Spill is checked at every evaluated fill either way.
 
+    Raises
+    ------
+    SloshshaperError
+        An unknown mode or peak scope; weights that are not finite, of the wrong count for
+        the mode, negative or all 0; height factors that are not > 0 and distinct; a band
+        without a fill range (or a fill range outside the band mode), a fill range not
+        > 0 m or with low ≥ high; fewer than 2 band points; a peak limit not > 0 m.
+
     Examples
     --------
     >>> Objective.zvd().weights
@@ -180,17 +188,54 @@ class Objective:
     # ----------------------------------------------------------- constructors
     @classmethod
     def residual(cls, *, peak_limit_m: float | None = None) -> Objective:
-        """Thesis eq. 4-1: residual slosh at the design fill (the ZV index of §4.3)."""
+        """Thesis eq. 4-1: residual slosh at the design fill (the ZV index of §4.3).
+
+        Parameters
+        ----------
+        peak_limit_m : float, optional
+            Peak-slosh limit, m (> 0); None for no limit.
+
+        Returns
+        -------
+        Objective
+            Mode ``"residual"``.
+        """
         return cls(mode="residual", weights=(1.0,), height_factors=(1.0,), peak_limit_m=peak_limit_m)
 
     @classmethod
     def zvd(cls, **kw) -> Objective:
-        """Thesis eq. 4-4 with k = (3, 2, 2, 1), c = (1, 0.75, 0.5) (§4.4.2)."""
+        """Thesis eq. 4-4 with k = (3, 2, 2, 1), c = (1, 0.75, 0.5) (§4.4.2).
+
+        Parameters
+        ----------
+        **kw
+            Further :class:`Objective` fields (``peak_limit_m``, ``peak_objective``,
+            ``peak_scope``).
+
+        Returns
+        -------
+        Objective
+            Mode ``"weighted"`` with the ZVD weights and height factors.
+        """
         return cls(mode="weighted", weights=ZVD_WEIGHTS, height_factors=HEIGHT_FACTORS, **kw)
 
     @classmethod
     def dl(cls, peak_limit_m: float = 0.01, **kw) -> Objective:
-        """Thesis §4.5: eq. 4-4 with k = (3, 1, 1, 0.5) and a peak-slosh limit (default 1 cm)."""
+        """Thesis §4.5: eq. 4-4 with k = (3, 1, 1, 0.5) and a peak-slosh limit (default 1 cm).
+
+        Parameters
+        ----------
+        peak_limit_m : float, default 0.01
+            Peak-slosh limit, m (> 0).
+        **kw
+            Further :class:`Objective` fields (``peak_objective``,
+            ``peak_scope``).
+
+        Returns
+        -------
+        Objective
+            Mode ``"weighted"`` with the DL weights, height factors and peak limit.
+        """
         return cls(
             mode="weighted",
             weights=DL_WEIGHTS,
@@ -207,6 +252,24 @@ class Objective:
         """Fill-range robustness: design height, worst and mean over ``[lo_m, hi_m]``, settling.
 
         Default weights :data:`BAND_WEIGHTS` = (3, 2, 1, 1).
+
+        Parameters
+        ----------
+        lo_m, hi_m : float
+            The fill band, m; 0 < ``lo_m`` < ``hi_m``.
+        weights : sequence of float, default BAND_WEIGHTS
+            4 weights: design height, worst over the band, mean over the band, settling-time
+            increase.
+        band_points : int, default 11
+            Heights sampled in the band (≥ 2).
+        **kw
+            Further :class:`Objective` fields (``peak_limit_m``, ``peak_objective``,
+            ``peak_scope``).
+
+        Returns
+        -------
+        Objective
+            Mode ``"band"``.
         """
         return cls(
             mode="band", weights=tuple(weights), fill_range_m=(lo_m, hi_m), band_points=band_points, **kw
@@ -214,7 +277,19 @@ class Objective:
 
     # ---------------------------------------------------------------- heights
     def heights(self, fill_m: float) -> np.ndarray:
-        """Fills to simulate, m; index 0 is always the design fill."""
+        """Fills to simulate, m; index 0 is always the design fill.
+
+        Parameters
+        ----------
+        fill_m : float
+            The design fill, m.
+
+        Returns
+        -------
+        (H,) ndarray
+            The design fill, then c_i · fill for each factor ≠ 1 (weighted), or the band's
+            sampled fills other than the design fill (band), m; rounded to 1e-12 m.
+        """
         h = float(fill_m)
         if self.mode == "residual":
             extra: list[float] = []
@@ -241,12 +316,29 @@ class Objective:
         return np.flatnonzero((heights >= lo - 1e-12) & (heights <= hi + 1e-12))
 
     def scoped_peak(self, metrics: dict[str, np.ndarray]) -> np.ndarray:
-        """Peak slosh (P,) the limit applies to: design fill (column 0) or max over fills, m."""
+        """Peak slosh (P,) the limit applies to: design fill (column 0) or max over fills, m.
+
+        Parameters
+        ----------
+        metrics : dict of str to (P, H) ndarray
+            Candidate metrics; ``peak_slosh_m`` is read, m.
+
+        Returns
+        -------
+        (P,) ndarray
+            Peak slosh at the design fill (``peak_scope="design"``) or the max over fills, m.
+        """
         peaks = np.asarray(metrics["peak_slosh_m"], dtype=np.float64)
         return peaks[:, 0] if self.peak_scope == "design" else np.max(peaks, axis=1)
 
     def penalty_scale(self) -> float:
-        """``s`` of the module docstring."""
+        """``s`` of the module docstring.
+
+        Returns
+        -------
+        float
+            1 for the residual mode, else 10 · Σ weights.
+        """
         return 1.0 if self.mode == "residual" else 10.0 * float(sum(self.weights))
 
     # ------------------------------------------------------------- constraints
@@ -256,6 +348,16 @@ class Objective:
         ``peak_excess_m`` = peak − limit at the design fill (``peak_scope="design"``) or
         the max over heights (``"all"``), −inf without a limit; ``spill`` and
         ``unsettled`` are 1.0 when any height spills / never settles.
+
+        Parameters
+        ----------
+        metrics : dict of str to (P, H) ndarray
+            Candidate metrics: ``peak_slosh_m`` (m), ``spill`` and ``settled``.
+
+        Returns
+        -------
+        dict of str to (P,) ndarray
+            ``peak_excess_m`` (m), ``spill`` and ``unsettled`` (0.0 or 1.0).
         """
         peak = self.scoped_peak(metrics)
         if self.peak_limit_m is None:
@@ -274,8 +376,24 @@ class Objective:
     ) -> tuple[np.ndarray, dict[str, tuple[float, np.ndarray]], np.ndarray]:
         """Objective of P candidates from their (P, H) metrics and the (H,) unshaped reference.
 
-        Returns ``(J (P,), terms, feasible (P,))`` where ``terms`` maps each term's name
-        to ``(weight, value (P,))``; ``J = Σ weight · value`` exactly.
+        Parameters
+        ----------
+        metrics : dict of str to (P, H) ndarray
+            Candidate metrics at every height (``residual_slosh_m`` m, ``settling_time_s``
+            s, ``peak_slosh_m`` m, ``spill``, ``settled``).
+        unshaped : dict of str to (H,) ndarray
+            The unshaped reference at the same heights.
+        heights_m : (H,) ndarray
+            The heights, m (:meth:`heights`; the band mode selects its band from them).
+
+        Returns
+        -------
+        J : (P,) ndarray
+            The objective, ``J = Σ weight · value`` exactly (penalties included).
+        terms : dict of str to (float, (P,) ndarray)
+            Each term's name → ``(weight, value)``, ``constraint_penalty`` last.
+        feasible : (P,) bool ndarray
+            Peak limit met, no spill and settled at every height.
         """
         r = np.asarray(metrics["residual_slosh_m"], dtype=np.float64)
         ts = np.asarray(metrics["settling_time_s"], dtype=np.float64)
@@ -313,7 +431,18 @@ class Objective:
 
     # ------------------------------------------------------------------- multi
     def multi_names(self, n_heights: int) -> tuple[str, ...]:
-        """Names (with units) of the multi-objective mode's objectives."""
+        """Names (with units) of the multi-objective mode's objectives.
+
+        Parameters
+        ----------
+        n_heights : int
+            Heights evaluated (more than one adds ``worst_residual_m``).
+
+        Returns
+        -------
+        tuple of str
+            The names of the columns of F from :meth:`multi`, in order.
+        """
         names = ["residual_slosh_m", "settling_increase_s"]
         if n_heights > 1:
             names.append("worst_residual_m")
@@ -330,6 +459,20 @@ class Objective:
         the worst residual over every evaluated fill (m, when more than one), and the
         peak slosh (m, with ``peak_objective``). G: peak − limit (m; −1 without a
         limit), spill, unsettled.
+
+        Parameters
+        ----------
+        metrics : dict of str to (P, H) ndarray
+            Candidate metrics at every height.
+        unshaped : dict of str to (H,) ndarray
+            The unshaped reference (its settling time at the design fill is read, s).
+
+        Returns
+        -------
+        F : (P, m) ndarray
+            The objectives, named by :meth:`multi_names`.
+        G : (P, 3) ndarray
+            The constraints (spill and unsettled as ±0.5).
         """
         r = np.asarray(metrics["residual_slosh_m"], dtype=np.float64)
         ts = np.asarray(metrics["settling_time_s"], dtype=np.float64)

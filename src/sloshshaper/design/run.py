@@ -82,6 +82,48 @@ def build_problem(
     ``heights`` are factors ``c_i`` of the design fill (eq. 4-4); ``fill_range_m`` is an
     absolute band ``(lo, hi)`` in m; they exclude each other. ``peak_scope`` says where the
     peak limit applies: ``"design"`` fill (default) or ``"all"`` evaluated fills.
+
+    Parameters
+    ----------
+    model : Rig or Plant
+        What every candidate is simulated on.
+    kind : {"zv", "zvd", "dl", "custom"}, default "zv"
+        Shaper family; sets the impulses, weights, peak limit and method by default
+        (:data:`KINDS`).
+    fill_m : float, optional
+        Design fill, m; default the model's fill.
+    method : {"grid", "ga", "de", "nsga2"}, optional
+        Optimizer; default per family. ``"nsga2"`` makes the DL peak slosh an objective.
+    n_impulses : int, optional
+        Impulses of the shaper; default per family (ZV 2 and ZVD 3 are fixed).
+    weights : sequence of float, optional
+        Objective weights k_i (eq. 4-4; 4 weights with ``fill_range_m``); default the
+        family's, :data:`~sloshshaper.design.objectives.BAND_WEIGHTS` for a band.
+    heights : sequence of float, optional
+        Height factors c_i of the design fill (eq. 4-4); default (1, 0.75, 0.5).
+    fill_range_m : (float, float), optional
+        Absolute fill band ``(lo, hi)``, m, for the band objective.
+    band_points : int, default 11
+        Heights sampled in the band (≥ 2).
+    peak_limit_m : float, optional
+        Peak-slosh limit, m (> 0); default the family's (0.01 m for DL, else none).
+    peak_scope : {"design", "all"}, default "design"
+        Where the peak limit applies.
+    allow_negative, amplitude_bounds, time_bounds_s, kp_bounds_v_per_m, duration_s, time_resolution_s :
+        As in :class:`DesignProblem` (amplitude bounds dimensionless, times in s, Kp in
+        V/m, durations in s).
+
+    Returns
+    -------
+    DesignProblem
+        The problem with the family's objective (eq. 4-1, eq. 4-4 or the fill band).
+
+    Raises
+    ------
+    SloshshaperError
+        An unknown kind or method, a ZV/ZVD with another number of impulses, both
+        ``heights`` and ``fill_range_m``, or anything :class:`Objective` and
+        :class:`DesignProblem` refuse (bad weights, bounds, fills, duration).
     """
     if kind not in KINDS:
         raise SloshshaperError(f"shaper kind must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -209,6 +251,14 @@ def design(
     Returns
     -------
     DesignResult
+        The designed shaper, its objective by term, its metrics beside the unshaped move,
+        the history and, when asked, surface, Pareto front and robustness sweep.
+
+    Raises
+    ------
+    SloshshaperError
+        Both ``problem`` and ``problem_kw``, an unknown method, or anything
+        :func:`build_problem` refuses.
 
     Examples
     --------
