@@ -86,7 +86,34 @@ def run_ga(
     seed: int = 0,
     progress: bool | None = None,
 ) -> np.ndarray:
-    """Real-coded GA (thesis appendix B sizes); returns the best design vector found."""
+    """Real-coded GA (thesis appendix B sizes); returns the best design vector found.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        What is designed (bounds, objective, plant).
+    recorder : Recorder
+        Evaluates the populations through ``problem``, counts the moves and keeps the
+        history and the best point.
+    pop_size : int, default 60
+        Population size (≥ 4).
+    generations : int, default 20
+        Generations (≥ 1).
+    seed : int, default 0
+        Random seed; the same seed gives the same result.
+    progress : bool, optional
+        Progress bar on stderr; default only when stderr is a terminal.
+
+    Returns
+    -------
+    (n_var,) ndarray
+        The best design vector the recorder saw.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``pop_size`` is not a whole number ≥ 4 or ``generations`` not a whole number ≥ 1.
+    """
     from pymoo.algorithms.soo.nonconvex.ga import GA
 
     pop_size, generations = _check_sizes(pop_size, generations)
@@ -105,7 +132,34 @@ def run_de(
     seed: int = 0,
     progress: bool | None = None,
 ) -> np.ndarray:
-    """scipy differential evolution, vectorized: one call per generation of ≈ ``pop_size``."""
+    """scipy differential evolution, vectorized: one call per generation of ≈ ``pop_size``.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        What is designed (bounds, objective, plant).
+    recorder : Recorder
+        Evaluates the populations through ``problem``, counts the moves and keeps the
+        history and the best point.
+    pop_size : int, default 60
+        Population size (≥ 4); scipy's ``popsize`` is ``ceil(pop_size / n_var)``.
+    generations : int, default 20
+        Generations (≥ 1).
+    seed : int, default 0
+        Random seed; the same seed gives the same result.
+    progress : bool, optional
+        Progress bar on stderr; default only when stderr is a terminal.
+
+    Returns
+    -------
+    (n_var,) ndarray
+        The best design vector the recorder saw.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``pop_size`` is not a whole number ≥ 4 or ``generations`` not a whole number ≥ 1.
+    """
     from scipy.optimize import differential_evolution
 
     pop_size, generations = _check_sizes(pop_size, generations)
@@ -150,6 +204,24 @@ def polish(
 
     Amplitude/Kp steps start at 1/10 of their range and stop below 1e-3 of it; time
     steps start at 1/10 of the range and stop at the controller grid.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        What is designed (bounds, variable kinds, controller grid).
+    recorder : Recorder
+        Evaluates the neighbours through ``problem`` and counts the moves.
+    x0 : (n_var,) ndarray
+        The starting design vector (clipped onto the bounds).
+    max_iter : int, default 40
+        Most iterations (one batched evaluation each).
+    progress : bool, optional
+        Progress bar on stderr; default only when stderr is a terminal.
+
+    Returns
+    -------
+    (n_var,) ndarray
+        The polished design vector, never worse than ``x0`` in objective.
     """
     lo, hi = problem.lower, problem.upper
     names, kinds = problem.variable_names, problem.variable_kinds
@@ -193,7 +265,7 @@ def polish(
 class ParetoFront:
     """Non-dominated feasible designs of a multi-objective run.
 
-    Attributes
+    Parameters
     ----------
     names : tuple of str
         Objective names with units (``residual_slosh_m``, ``settling_increase_s``, ...).
@@ -206,6 +278,8 @@ class ParetoFront:
     feasible : bool
         False when no evaluated design met the constraints (then the front holds the
         least-violating designs).
+    peak_limit_m : float or None
+        The peak-slosh limit of the run, m (None: no limit).
     """
 
     def __init__(
@@ -234,8 +308,15 @@ class ParetoFront:
     ) -> tuple[np.ndarray, np.ndarray]:
         """The two-objective trade-off inside the front: members not dominated in (x, y) alone.
 
-        Returns ``(x values, y values)`` sorted by x; y then falls as x grows (e.g. the
-        peak slosh a longer move buys).
+        Parameters
+        ----------
+        x, y : str, default "settling_increase_s", "peak_slosh_m"
+            Two of :attr:`names` or ``"peak_slosh_m"``.
+
+        Returns
+        -------
+        x_values, y_values : ndarray
+            Sorted by x; y then falls as x grows (e.g. the peak slosh a longer move buys).
         """
         cols = {n: self.F[:, i] for i, n in enumerate(self.names)}
         cols["peak_slosh_m"] = self.peak_slosh_m
@@ -250,7 +331,19 @@ class ParetoFront:
         return xs[k], ys[k]
 
     def to_rows(self, variable_names: Sequence[str]) -> list[dict[str, float]]:
-        """One row per member: its design vector (named), objectives and peak slosh."""
+        """One row per member: its design vector (named), objectives and peak slosh.
+
+        Parameters
+        ----------
+        variable_names : sequence of str
+            The name of each design-vector entry (``DesignProblem.variable_names``).
+
+        Returns
+        -------
+        list of dict
+            Per member, the variables by name, the objectives by :attr:`names` and
+            ``peak_slosh_m`` (m), as floats.
+        """
         rows = []
         for x, f, p in zip(self.X, self.F, self.peak_slosh_m, strict=True):
             row = {n: float(v) for n, v in zip(variable_names, x, strict=True)}
@@ -260,6 +353,19 @@ class ParetoFront:
         return rows
 
     def plot(self, **kw):
+        """The front: residual vs settling-time increase, and peak vs it.
+
+        Parameters
+        ----------
+        **kw
+            Passed on to :func:`~sloshshaper.plotting.design.plot_pareto` (``axes``,
+            ``title``, ``chosen``).
+
+        Returns
+        -------
+        ndarray of matplotlib.axes.Axes
+            The two axes drawn on.
+        """
         from sloshshaper.plotting.design import plot_pareto
 
         return plot_pareto(self, **kw)
@@ -274,7 +380,36 @@ def run_nsga2(
     seed: int = 0,
     progress: bool | None = None,
 ) -> ParetoFront:
-    """NSGA-II with the peak limit, spill and settling as hard constraints; returns the front."""
+    """NSGA-II with the peak limit, spill and settling as hard constraints; returns the front.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        What is designed (bounds, objective, plant).
+    recorder : Recorder
+        Evaluates the populations through ``problem``, counts the moves and keeps the
+        history and the best point.
+    pop_size : int, default 60
+        Population size (≥ 4).
+    generations : int, default 30
+        Generations (≥ 1).
+    seed : int, default 0
+        Random seed; the same seed gives the same result.
+    progress : bool, optional
+        Progress bar on stderr; default only when stderr is a terminal.
+
+    Returns
+    -------
+    ParetoFront
+        The non-dominated feasible designs of every evaluated population, duplicates
+        dropped, sorted by settling-time increase (the 10 least-violating when none is
+        feasible).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``pop_size`` is not a whole number ≥ 4 or ``generations`` not a whole number ≥ 1.
+    """
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 

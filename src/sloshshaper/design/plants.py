@@ -121,6 +121,14 @@ class LinearPlant:
         Impulse-time grid of the controller, s; 0 means continuous times.
     fill_m : float, default 0.04
         Nominal fill, m.
+    label : str, default "linear second-order model"
+        Name of the plant in reports and results.
+
+    Raises
+    ------
+    SloshshaperError
+        If a length, height, amplitude or move time is not > 0, ``zeta`` is not in [0, 1),
+        ``time_resolution_s`` is < 0, or ``fill_m`` is not in (0, wall_height_m).
 
     Examples
     --------
@@ -164,13 +172,35 @@ class LinearPlant:
         return None
 
     def frequency_hz(self, fill_m: float | np.ndarray) -> np.ndarray | float:
-        """First natural frequency at fill ``fill_m`` (analytic, thesis eq. 2-7), Hz."""
+        """First natural frequency at fill ``fill_m`` (analytic, thesis eq. 2-7), Hz.
+
+        Parameters
+        ----------
+        fill_m : float or ndarray
+            Fill height(s), m.
+
+        Returns
+        -------
+        float or ndarray
+            The frequency, Hz: a float for a scalar fill, else an array of the fills' shape.
+        """
         h = np.asarray(fill_m, dtype=np.float64)
         f = np.array([rectangular_frequencies_hz(self.tank_length_m, x, 1)[0] for x in h.ravel().tolist()])
         return float(f[0]) if h.ndim == 0 else f.reshape(h.shape)
 
     def frequencies_hz(self, fills_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(model, analytic) first-mode frequencies at each fill, Hz: both eq. 2-7 here."""
+        """(model, analytic) first-mode frequencies at each fill, Hz: both eq. 2-7 here.
+
+        Parameters
+        ----------
+        fills_m : (H,) array_like
+            Fill heights, m.
+
+        Returns
+        -------
+        model, analytic : (H,) ndarray
+            The first-mode frequency at each fill, Hz (equal arrays for this plant).
+        """
         f = np.asarray(self.frequency_hz(np.atleast_1d(np.asarray(fills_m, dtype=np.float64))))
         return f, f.copy()
 
@@ -182,7 +212,29 @@ class LinearPlant:
         kp: np.ndarray | None,
         duration_s: float,
     ) -> dict[str, np.ndarray]:
-        """Metrics of B moves at once (see the class docstring); ``kp`` must be None."""
+        """Metrics of B moves at once (see the class docstring); ``kp`` must be None.
+
+        Parameters
+        ----------
+        amplitudes, times : (B, K) ndarray
+            Row b is move b's impulse train (times in s).
+        fills_m : (B,) ndarray
+            Fill of each move, m.
+        kp : (B,) ndarray or None
+            Controller gain of each move, V/m — must be None: this plant has no controller.
+        duration_s : float
+            Simulated time of every move, s (unused: the metrics are closed-form).
+
+        Returns
+        -------
+        dict of str to (B,) ndarray
+            The metrics under :data:`METRIC_KEYS` (m, s; ``spill`` bool) plus ``settled``.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``kp`` is given, or the arrays are not (B, K), (B, K) and (B,).
+        """
         if kp is not None:
             raise SloshshaperError("the linear plant has no controller gain; Kp cannot be a design variable")
         a = np.asarray(amplitudes, dtype=np.float64)
@@ -237,6 +289,18 @@ class RigPlant:
     Every call is one ``simulate_batch`` call over the whole batch (metrics only).
     The impulse-time grid is the rig's ``command.time_resolution_s``, the fills lie
     below ``tank.wall_height_m``, the nominal fill and gain are the rig's.
+
+    Parameters
+    ----------
+    rig : Rig
+        The set-up simulated.
+    label : str, default "coupled rig model"
+        Name of the plant in reports and results.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``rig`` is not a :class:`~sloshshaper.rig.Rig`.
     """
 
     rig: Rig
@@ -267,7 +331,18 @@ class RigPlant:
         return float(self.rig.controller.kp_v_per_m)
 
     def frequencies_hz(self, fills_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(first excited mode of the rig's liquid model, analytic eq. 2-7) at each fill, Hz."""
+        """(first excited mode of the rig's liquid model, analytic eq. 2-7) at each fill, Hz.
+
+        Parameters
+        ----------
+        fills_m : (H,) array_like
+            Fill heights, m.
+
+        Returns
+        -------
+        model, analytic : (H,) ndarray
+            First excited mode of the rig's liquid model and the analytic first mode, Hz.
+        """
         from sloshshaper.analysis.robustness import first_excited_hz
 
         h = np.asarray(fills_m, dtype=np.float64)
@@ -284,6 +359,30 @@ class RigPlant:
         kp: np.ndarray | None,
         duration_s: float,
     ) -> dict[str, np.ndarray]:
+        """Metrics of B moves in one :func:`~sloshshaper.simulate.simulate_batch` call.
+
+        Parameters
+        ----------
+        amplitudes, times : (B, K) ndarray
+            Row b is move b's impulse train (times in s).
+        fills_m : (B,) ndarray
+            Fill of each move, m.
+        kp : (B,) ndarray or None
+            Controller gain of each move, V/m (None: the rig's).
+        duration_s : float
+            Simulated time of every move, s.
+
+        Returns
+        -------
+        dict of str to (B,) ndarray
+            The metrics under :data:`METRIC_KEYS` (m, s; ``spill`` bool) plus ``settled``.
+
+        Raises
+        ------
+        SloshshaperError
+            Whatever :func:`~sloshshaper.simulate.simulate_batch` refuses (shapes, gains
+            ≤ 0, fills outside the tank, a failed integration).
+        """
         from sloshshaper.simulate import simulate_batch
 
         res = simulate_batch(
