@@ -33,7 +33,7 @@ _CHUNK = 50_000
 class EnumerationSurface:
     """Residual surface of a two-variable enumeration (thesis Fig. 4-4, 4-5).
 
-    Attributes
+    Parameters
     ----------
     amplitudes : (n_a,) ndarray
         Values of A_1 on the grid.
@@ -65,10 +65,33 @@ class EnumerationSurface:
         return float(self.times_s[self.best[0]])
 
     def slice_at_best(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(t_2 values, residual_m)`` at the optimum's A_1 (thesis Fig. 4-5)."""
+        """``(t_2 values, residual_m)`` at the optimum's A_1 (thesis Fig. 4-5).
+
+        Returns
+        -------
+        times_s : (n_t,) ndarray
+            The t_2 grid, s.
+        residual_m : (n_t,) ndarray
+            Residual slosh along it at the best A_1, m.
+        """
         return self.times_s, self.residual_m[:, self.best[1]]
 
     def plot(self, kind: str = "surface", **kw):
+        """The residual surface (thesis Fig. 4-4) or its slice through the optimum (Fig. 4-5).
+
+        Parameters
+        ----------
+        kind : {"surface", "slice"}, default "surface"
+            Which figure; anything but ``"surface"`` draws the slice.
+        **kw
+            Passed on to :func:`~sloshshaper.plotting.design.plot_residual_surface` or
+            :func:`~sloshshaper.plotting.design.plot_residual_slice` (``ax``, ``title``).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on (3-D for the surface).
+        """
         from sloshshaper.plotting.design import plot_residual_slice, plot_residual_surface
 
         return plot_residual_surface(self, **kw) if kind == "surface" else plot_residual_slice(self, **kw)
@@ -79,6 +102,25 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
 
     Default steps: 0.015 for amplitudes (thesis §4.3), the controller grid (or 0.01 s)
     for times, 1 V/m for Kp.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        Its bounds, variable kinds and controller grid span the grid.
+    steps : tuple of float, optional
+        One step per design variable (amplitudes dimensionless, times s, Kp V/m); a time
+        step is rounded to a whole number of controller-grid steps.
+
+    Returns
+    -------
+    list of ndarray
+        The grid values of each variable, in the order of ``problem.variable_names``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``steps`` does not have one value per variable, a step is not > 0, or the grid
+        has more than :data:`MAX_GRID_POINTS` points.
     """
     names, kinds = problem.variable_names, problem.variable_kinds
     if steps is None:
@@ -110,7 +152,24 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
 def run_grid(
     problem: DesignProblem, recorder: Recorder, steps: tuple[float, ...] | None = None
 ) -> tuple[np.ndarray, EnumerationSurface | None]:
-    """Evaluate every grid point; return the best x and (for 2 variables) the surface."""
+    """Evaluate every grid point; return the best x and (for 2 variables) the surface.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        What is designed.
+    recorder : Recorder
+        Evaluates the grid (in chunks of 50 000 points) and counts the moves.
+    steps : tuple of float, optional
+        Grid steps, as :func:`grid_axes`.
+
+    Returns
+    -------
+    x : (n_var,) ndarray
+        The grid point of least objective.
+    surface : EnumerationSurface or None
+        The residual and objective surface when the variables are (A_1, t_2), else None.
+    """
     axes = grid_axes(problem, steps)
     mesh = np.meshgrid(*axes, indexing="ij")
     X = np.column_stack([m.ravel() for m in mesh])
