@@ -108,13 +108,34 @@ class FillFrequencyCurve:
     model: str = ""
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw it (:func:`sloshshaper.plotting.analysis.fill_frequency_plot`)."""
+        """Draw it (:func:`sloshshaper.plotting.analysis.fill_frequency_plot`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Draw into it; default a new figure.
+        **kwargs
+            Passed on to :func:`~sloshshaper.plotting.analysis.fill_frequency_plot` (``title``).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on.
+        """
         from sloshshaper.plotting.analysis import fill_frequency_plot
 
         return fill_frequency_plot(self, ax=ax, **kwargs)
 
     def to_rows(self) -> tuple[list[str], list[list[float]]]:
-        """CSV header and rows (SI units)."""
+        """CSV header and rows (SI units).
+
+        Returns
+        -------
+        header : list of str
+            ``normalized_fill, fill_m, analytic_hz, model_hz``.
+        rows : list of list of float
+            One row per fill.
+        """
         header = ["normalized_fill", "fill_m", "analytic_hz", "model_hz"]
         rows = [
             [float(a), float(b), float(c), float(d)]
@@ -132,6 +153,28 @@ def fill_frequency_curve(
 
     The model is evaluated only where ``h ≤ max_fill_m`` (default: where
     ``rig.with_fill(h)`` accepts the fill); elsewhere ``model_hz`` is NaN.
+
+    Parameters
+    ----------
+    rig : Rig
+        Its fill is the design fill h_d, its tank length and liquid model give the curves.
+    normalized_fills : (F,) array_like
+        The factors c = h / h_d, each > 0.
+    max_fill_m : float, optional
+        Highest fill the liquid model is evaluated at, m; then a fill the rig refuses
+        below it is an error instead of a NaN.
+
+    Returns
+    -------
+    FillFrequencyCurve
+        The analytic and model first-mode frequencies at each fill, Hz.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``normalized_fills`` is empty or has a value ≤ 0 or not finite; with
+        ``max_fill_m``, if the rig refuses a fill up to it; if the liquid model excites no
+        mode at a fill.
     """
     c = as_float_array("normalized_fills", normalized_fills)
     if c.size == 0 or np.any(c <= 0):
@@ -182,6 +225,13 @@ class RobustnessCurve:
     settled : (S, F) bool array, optional
         False where the cart had not settled within ``duration_s`` (its metrics then refer
         to the end of the run); default all True.
+
+    Raises
+    ------
+    SloshshaperError
+        If the names are not unique or do not match the shapers one to one, a per-fill
+        array does not have one entry per fill, a metric array does not reshape to (S, F),
+        a value is not finite, or ``design_fill_m`` is not > 0.
     """
 
     names: tuple[str, ...]
@@ -242,22 +292,78 @@ class RobustnessCurve:
         return self.fills_m / self.design_fill_m
 
     def index(self, name: str) -> int:
-        """Row of shaper ``name``."""
+        """Row of shaper ``name``.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        int
+            Its row in the (S, F) metric arrays.
+
+        Raises
+        ------
+        SloshshaperError
+            If no shaper has that name.
+        """
         try:
             return self.names.index(name)
         except ValueError:
             raise SloshshaperError(f"no shaper named {name!r}; have {', '.join(self.names)}") from None
 
     def residual(self, name: str) -> np.ndarray:
-        """Residual slosh of shaper ``name`` at each fill, m."""
+        """Residual slosh of shaper ``name`` at each fill, m.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        (F,) ndarray
+            Its residual slosh at each of ``fills_m``, m.
+        """
         return self.residual_slosh_m[self.index(name)]
 
     def percent_of_unshaped(self, name: str) -> np.ndarray:
-        """Residual slosh of ``name`` as % of the unshaped residual at the same fill (Fig. 4-11)."""
+        """Residual slosh of ``name`` as % of the unshaped residual at the same fill (Fig. 4-11).
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        (F,) ndarray
+            100 · residual / unshaped residual at each fill, %.
+        """
         return 100.0 * self.residual(name) / self.unshaped_residual_slosh_m
 
     def worst_residual_m(self, name: str, lo: float = 0.5, hi: float = 1.0) -> float:
-        """Largest residual of ``name`` over the normalized fills in ``[lo, hi]``, m."""
+        """Largest residual of ``name`` over the normalized fills in ``[lo, hi]``, m.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+        lo, hi : float, default 0.5, 1.0
+            The band of normalized fills h / h_d (inclusive).
+
+        Returns
+        -------
+        float
+            The largest residual slosh at a simulated fill in the band, m.
+
+        Raises
+        ------
+        SloshshaperError
+            If no simulated fill lies in the band, or no shaper has that name.
+        """
         c = self.normalized_fill
         sel = (c >= lo - 1e-9) & (c <= hi + 1e-9)
         if not np.any(sel):
@@ -268,7 +374,17 @@ class RobustnessCurve:
 
     # --------------------------------------------------------------- exchange
     def to_rows(self) -> tuple[list[str], list[list[float]]]:
-        """CSV header and rows: one row per fill, columns per shaper (SI units)."""
+        """CSV header and rows: one row per fill, columns per shaper (SI units).
+
+        Returns
+        -------
+        header : list of str
+            Fill and frequency columns, the unshaped residual, then per shaper
+            ``<name>_residual_slosh_m``, ``_percent_of_unshaped``, ``_settling_time_s``,
+            ``_peak_slosh_m`` and ``_settled``.
+        rows : list of list of float
+            One row per fill (``settled`` as 1.0/0.0).
+        """
         header = [
             "normalized_fill",
             "fill_m",
@@ -305,7 +421,13 @@ class RobustnessCurve:
         return header, rows
 
     def to_csv(self) -> str:
-        """The :meth:`to_rows` as CSV text."""
+        """The :meth:`to_rows` as CSV text.
+
+        Returns
+        -------
+        str
+            The header line and one line per fill, values to 9 significant digits.
+        """
         header, rows = self.to_rows()
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
@@ -314,7 +436,14 @@ class RobustnessCurve:
         return buf.getvalue()
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-JSON description."""
+        """Plain-JSON description.
+
+        Returns
+        -------
+        dict
+            Design fill, fills, normalized fills and frequencies, duration, the unshaped
+            metrics and, per shaper name, the shaper and its metrics at each fill.
+        """
         return {
             "design_fill_m": self.design_fill_m,
             "fills_m": self.fills_m.tolist(),
@@ -342,7 +471,23 @@ class RobustnessCurve:
 
     def plot(self, kind: str = "absolute", ax: Any = None, **kwargs: Any) -> Any:
         """Draw ``kind`` = ``"absolute"`` (Figs. 4-10, 4-12), ``"percent"`` (Fig. 4-11) or
-        ``"frequency"`` (Fig. 4-9) with :mod:`sloshshaper.plotting.analysis`."""
+        ``"frequency"`` (Fig. 4-9) with :mod:`sloshshaper.plotting.analysis`.
+
+        Parameters
+        ----------
+        kind : {"absolute", "percent", "frequency"}, default "absolute"
+            Which figure.
+        ax : matplotlib.axes.Axes, optional
+            Draw into it; default a new figure.
+        **kwargs
+            Passed on to :func:`~sloshshaper.plotting.analysis.robustness_plot` (``names``,
+            ``title``, ``band``).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on.
+        """
         from sloshshaper.plotting.analysis import robustness_plot
 
         return robustness_plot(self, kind=kind, ax=ax, **kwargs)
