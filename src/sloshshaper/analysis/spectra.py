@@ -88,7 +88,12 @@ class Spectrum:
     mode_frequencies_hz : (k,) array
         Analytic mode frequencies to mark on plots, Hz (may be empty).
     mode_excited : (k,) bool array
-        Which of those modes lateral motion excites.
+        Which of those modes lateral motion excites (all, when its length differs).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``freq_hz`` and ``amplitude`` differ in length or a value is not finite.
     """
 
     freq_hz: np.ndarray
@@ -123,7 +128,27 @@ class Spectrum:
         return self.sample_rate_hz / self.n_samples
 
     def peak(self, lo_hz: float = 0.0, hi_hz: float | None = None) -> tuple[float, float]:
-        """Frequency (Hz) and amplitude of the largest value in ``[lo_hz, hi_hz]``."""
+        """Frequency (Hz) and amplitude of the largest value in ``[lo_hz, hi_hz]``.
+
+        Parameters
+        ----------
+        lo_hz : float, default 0.0
+            Lower end of the band, Hz.
+        hi_hz : float, optional
+            Upper end of the band, Hz; default the Nyquist frequency.
+
+        Returns
+        -------
+        freq_hz : float
+            Frequency of the largest bin, Hz.
+        amplitude : float
+            Its amplitude, in the units of the signal.
+
+        Raises
+        ------
+        SloshshaperError
+            If no bin lies in the band.
+        """
         hi = self.freq_hz[-1] if hi_hz is None else hi_hz
         sel = (self.freq_hz >= lo_hz) & (self.freq_hz <= hi)
         if not np.any(sel):
@@ -135,12 +160,32 @@ class Spectrum:
         return float(self.freq_hz[j]), float(self.amplitude[j])
 
     def amplitude_near(self, freq_hz: float, half_width_hz: float | None = None) -> float:
-        """Largest amplitude within ``freq_hz ± half_width_hz`` (default one resolution bin)."""
+        """Largest amplitude within ``freq_hz ± half_width_hz`` (default one resolution bin).
+
+        Parameters
+        ----------
+        freq_hz : float
+            Centre of the band, Hz.
+        half_width_hz : float, optional
+            Half-width of the band, Hz; default :attr:`resolution_hz`.
+
+        Returns
+        -------
+        float
+            The largest amplitude in the band, in the units of the signal.
+        """
         hw = self.resolution_hz if half_width_hz is None else float(half_width_hz)
         return self.peak(max(0.0, freq_hz - hw), freq_hz + hw)[1]
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-JSON description (the settings; the curve itself goes to CSV)."""
+        """Plain-JSON description (the settings; the curve itself goes to CSV).
+
+        Returns
+        -------
+        dict
+            Label, segment (s), sample rate and resolution (Hz), sample and FFT counts,
+            window and detrending.
+        """
         return {
             "label": self.label,
             "t_start_s": self.t_start_s,
@@ -154,7 +199,21 @@ class Spectrum:
         }
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw this spectrum (see :func:`sloshshaper.plotting.analysis.spectra_plot`)."""
+        """Draw this spectrum (see :func:`sloshshaper.plotting.analysis.spectra_plot`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Draw into it; default a new figure.
+        **kwargs
+            Passed on to :func:`~sloshshaper.plotting.analysis.spectra_plot`
+            (``max_freq_hz``, ``title``, ``unit_scale``, ``unit``, ...).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on.
+        """
         from sloshshaper.plotting.analysis import spectra_plot
 
         return spectra_plot([self], ax=ax, **kwargs)
@@ -201,6 +260,14 @@ def amplitude_spectrum(
     Returns
     -------
     Spectrum
+        Frequencies from 0 to Nyquist and the amplitude in the signal's unit.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``t`` and ``signal`` differ in length or are not finite, an unknown window or
+        detrend, ``pad_factor`` not a whole number ≥ 1, ``t`` not uniformly spaced and
+        ascending, or fewer than 8 samples in the record or the segment.
 
     Examples
     --------
@@ -280,8 +347,32 @@ def residual_spectrum(
 ) -> Spectrum:
     """Spectrum of the wall elevation after the cart settles (thesis Fig. 4-8).
 
-    ``result`` is a :class:`sloshshaper.simulate.SimResult` (``t``, ``wall_elevation``
+    ``result`` is a :class:`sloshshaper.simulate.SimResult` (``t_s``, ``wall_elevation_m``
     and ``settling_time_s``); the segment is ``T_s ≤ t ≤ T_f``.
+
+    Parameters
+    ----------
+    result : SimResult
+        The simulated move (``t_s``, ``wall_elevation_m``, ``settling_time_s``).
+    label : str, optional
+        Legend label.
+    mode_frequencies_hz, mode_excited : (k,) array, optional
+        Mode frequencies (Hz) to mark on plots, and which lateral motion excites.
+    window : {"hann", "boxcar"}, default "hann"
+        Taper applied before the transform.
+    pad_factor : int, default 8
+        Zero-pad to ``pad_factor · N`` rounded up to a power of two (≥ 1).
+
+    Returns
+    -------
+    Spectrum
+        The amplitude spectrum, m, of the wall elevation for T_s ≤ t ≤ T_f.
+
+    Raises
+    ------
+    SloshshaperError
+        If the settling time is not > 0, or the segment after it is too short
+        (:func:`amplitude_spectrum`).
     """
     ts = check_positive("settling_time_s", float(result.settling_time_s), "s")
     t = np.asarray(result.t_s, dtype=float)
@@ -311,6 +402,29 @@ def response_spectrum(
     The default window here is ``"boxcar"``: the record starts with the liquid at rest and
     ends with the slosh decayed, so it has no end discontinuity to taper, and a Hann window
     would weight the move itself (the first second) almost to zero.
+
+    Parameters
+    ----------
+    result : SimResult
+        The simulated move (``t_s``, ``wall_elevation_m``).
+    label : str, optional
+        Legend label.
+    mode_frequencies_hz, mode_excited : (k,) array, optional
+        Mode frequencies (Hz) to mark on plots, and which lateral motion excites.
+    window : {"hann", "boxcar"}, default "boxcar"
+        Taper applied before the transform.
+    pad_factor : int, default 8
+        Zero-pad to ``pad_factor · N`` rounded up to a power of two (≥ 1).
+
+    Returns
+    -------
+    Spectrum
+        The amplitude spectrum, m, of the whole wall-elevation record.
+
+    Raises
+    ------
+    SloshshaperError
+        What :func:`amplitude_spectrum` refuses (a bad window or pad factor).
     """
     return amplitude_spectrum(
         np.asarray(result.t_s, dtype=float),
