@@ -53,7 +53,13 @@ class SloshAnimation:
     distance_m : float
         Commanded move distance, m.
     settling_time_s, peak_slosh_m, residual_slosh_m : (S,) arrays
-        Metrics of each move (DESIGN.md "Metrics").
+        Metrics of each move (DESIGN.md "Metrics"): s, m, m.
+
+    Raises
+    ------
+    SloshshaperError
+        If an array is not finite, the cart or command arrays do not reshape to (S, T), or
+        ``elevation_m`` is not of shape (S, T, m).
     """
 
     names: tuple[str, ...]
@@ -95,13 +101,32 @@ class SloshAnimation:
         return float(1.0 / np.mean(np.diff(self.t_s))) if self.t_s.size > 1 else 1.0
 
     def to_gif(self, *, dpi: int = 72) -> bytes:
-        """The animation as GIF bytes (:func:`sloshshaper.plotting.animation.animation_gif`)."""
+        """The animation as GIF bytes (:func:`sloshshaper.plotting.animation.animation_gif`).
+
+        Parameters
+        ----------
+        dpi : int, default 72
+            Resolution of the frames, dots per inch.
+
+        Returns
+        -------
+        bytes
+            The GIF file's contents, one frame per entry of ``t_s``.
+        """
         from sloshshaper.plotting.animation import animation_gif
 
         return animation_gif(self, dpi=dpi)
 
     def save_gif(self, path: str | os.PathLike[str], *, dpi: int = 72) -> None:
-        """Write :meth:`to_gif` to ``path`` atomically."""
+        """Write :meth:`to_gif` to ``path`` atomically.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The GIF file.
+        dpi : int, default 72
+            Resolution of the frames, dots per inch.
+        """
         from sloshshaper._files import write_bytes
 
         write_bytes(path, self.to_gif(dpi=dpi))
@@ -128,6 +153,17 @@ def free_surface_animation(
         Length of the animation (and of each simulation), s.
     fps : float
         Frames per second (1..60).
+
+    Returns
+    -------
+    SloshAnimation
+        The moves resampled onto frames 0, 1/fps, … up to ``duration_s``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``shapers`` is not a non-empty mapping, ``duration_s`` or ``fps`` is not > 0,
+        ``fps`` is outside [1, 60], or a simulation kept no surface nodes.
     """
     from sloshshaper.simulate import simulate
 

@@ -372,7 +372,31 @@ def first_peak_hz(spec: Spectrum, near_hz: float, rel_band: float = 0.3) -> floa
 
 @dataclass(frozen=True, eq=False, repr=False)
 class Comparison:
-    """Model vs measurement for one run (see the module docstring)."""
+    """Model vs measurement for one run (see the module docstring).
+
+    Built by :func:`compare`; the fields are its constructor.
+
+    Parameters
+    ----------
+    run : Run
+        The recorded run.
+    setup : RunSetup
+        How the run was simulated: the rig variant, the command and what was assumed.
+    measured : RunMetrics
+        Settling time (s), residual and peak slosh (m) and final position (m) of the run.
+    closed_loop : ModelTrace
+        The closed-loop model on the run's grid, its metrics and its errors against the run.
+    prescribed : ModelTrace or None
+        The liquid model driven by the measured cart trace (None when skipped or without
+        liquid).
+    spectra : dict of str to Spectrum, optional
+        Water-level spectra of the whole record by ``"measured"``, ``"closed-loop"``,
+        ``"prescribed"`` (empty without liquid).
+    mode_frequencies_hz : (k,) ndarray, optional
+        The model's mode frequencies at the run's fill, Hz (empty without liquid).
+    first_peak_hz : dict of str to float, optional
+        The first-mode peak of each spectrum after the measured cart settles, Hz.
+    """
 
     run: Run
     setup: RunSetup
@@ -398,7 +422,15 @@ class Comparison:
         return self.setup.has_liquid
 
     def to_dict(self) -> dict:
-        """Plain-JSON summary (no time series)."""
+        """Plain-JSON summary (no time series).
+
+        Returns
+        -------
+        dict
+            Run metadata, setup notes, distance (m), has_liquid, the measured metrics, both
+            models' metrics and errors (``prescribed`` None when absent), the mode
+            frequencies and first-mode peaks, Hz.
+        """
         out: dict[str, Any] = {
             "run": self.run.metadata(),
             "setup_notes": list(self.setup.notes),
@@ -415,7 +447,21 @@ class Comparison:
         return out
 
     def plot(self, path: Any = None, **kwargs: Any) -> Any:
-        """Overlay and spectra figure (:func:`sloshshaper.plotting.experiments.comparison_plot`)."""
+        """Overlay and spectra figure (:func:`sloshshaper.plotting.experiments.comparison_plot`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Also save the figure there (PNG/SVG/PDF by suffix).
+        **kwargs
+            Passed on to :func:`~sloshshaper.plotting.experiments.comparison_plot`
+            (``max_freq_hz``).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            Cart position, water level and spectra, model vs measured.
+        """
         from sloshshaper.plotting.experiments import comparison_plot
 
         return comparison_plot(self, path, **kwargs)

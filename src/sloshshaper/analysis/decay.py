@@ -63,7 +63,13 @@ class FreeDecay:
     rms_residual_m: float
 
     def to_dict(self) -> dict[str, float | int]:
-        """Plain-JSON description."""
+        """Plain-JSON description.
+
+        Returns
+        -------
+        dict
+            Every field by name; non-finite floats (e.g. a NaN log-decrement ζ) as None.
+        """
         return {k: _jsonable(getattr(self, k)) for k in self.__dataclass_fields__}
 
 
@@ -139,10 +145,18 @@ def free_decay(
     frequency_guess_hz : float, optional
         Start value of the first-mode frequency; default the FFT peak.
 
+    Returns
+    -------
+    FreeDecay
+        Frequency, damping ratio, ζ_K and their standard errors for the first mode, the
+        log-decrement cross-check and the fit residual.
+
     Raises
     ------
     SloshshaperError
-        No rest, a segment shorter than three periods, or a fit that does not converge.
+        No rest, ``n_modes`` not 1 or 2, a non-finite start or margin, a frequency guess
+        not > 0, fewer than 16 samples or three periods in the segment, or a fit that does
+        not converge.
 
     Examples
     --------

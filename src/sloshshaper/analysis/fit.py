@@ -511,6 +511,28 @@ def fit_motor(rig: Rig, runs: Sequence[Run], params: Sequence[str] | str = ("t1"
 
     Runs must declare ``fill_m = 0`` (``# fill_m: 0``); the fit then uses the cart channel
     with a negligible liquid mass (:func:`sloshshaper.analysis.compare.without_liquid`).
+
+    Parameters
+    ----------
+    rig : Rig
+        The start model; everything not fitted stays as it is.
+    runs : sequence of Run
+        Runs without liquid (``fill_m = 0``).
+    params : names, default ("t1", "t2", "mu", "static")
+        From :data:`PARAMETERS`: the motor time constants and the friction coefficients.
+    **kwargs
+        Passed on to :func:`fit` (``weights``, ``start``, ``max_nfev``); ``channels`` is
+        always ``"x"``.
+
+    Returns
+    -------
+    FitResult
+        The tuned rig, estimates and conditioning of the cart-only fit.
+
+    Raises
+    ------
+    SloshshaperError
+        If a run has liquid, or anything :func:`fit` refuses.
     """
     runs = list(runs)
     wet = [r.label for r in runs if r.has_liquid]

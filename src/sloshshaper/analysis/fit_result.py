@@ -49,6 +49,38 @@ class FitResult:
 
     ``rig`` holds every fitted parameter (``freq_scale`` as ``rig.liquid.frequency_scale``):
     simulating it — or the file :meth:`to_toml` writes — reproduces the fitted model.
+
+    Parameters
+    ----------
+    rig : Rig
+        The tuned rig (named ``"<start>-fitted"``).
+    start_rig : Rig
+        The rig the fit started from.
+    estimates : dict of str to Estimate
+        Each fitted parameter by name, in physical units.
+    cost_before, cost_after : float
+        Half the sum of squared weighted residuals at the start and at the solution.
+    correlation : (p, p) ndarray
+        Correlation matrix of the estimates (NaN rows for a parameter without information).
+    condition_number : float
+        Condition number of the column-normalised Jacobian (inf when not identifiable).
+    n_residuals : int
+        Residuals in the least-squares problem.
+    nfev : int
+        Residual evaluations of the optimiser.
+    success : bool
+        Whether the optimiser reported convergence.
+    message : str
+        The optimiser's message.
+    runs : tuple of str
+        Labels of the runs fitted.
+    rms_before, rms_after : dict, optional
+        Per run label, ``x_rms_m`` (and ``level_rms_m`` for a run with liquid), m, at the
+        start and after the fit.
+    notes : tuple of str, optional
+        The runs' set-up notes, then the estimates on a bound or not identifiable.
+    njev : int, optional
+        Jacobian evaluations (each one finite-difference step per parameter).
     """
 
     rig: Rig
@@ -94,16 +126,41 @@ class FitResult:
         return float(self.rig.liquid.frequency_scale)
 
     def modes_for(self, rig: Rig | None = None) -> SloshModes:
-        """The fitted model's modes for ``rig`` (default the tuned rig): ``rig.modes()``."""
+        """The fitted model's modes for ``rig`` (default the tuned rig): ``rig.modes()``.
+
+        Parameters
+        ----------
+        rig : Rig, optional
+            Whose modes; default :attr:`rig`.
+
+        Returns
+        -------
+        SloshModes
+            Its liquid model's modes at its fill.
+        """
         return (self.rig if rig is None else rig).modes()
 
     def first_frequency_hz(self) -> float:
-        """First excited slosh frequency of the fitted model at the tuned rig's fill, Hz."""
+        """First excited slosh frequency of the fitted model at the tuned rig's fill, Hz.
+
+        Returns
+        -------
+        float
+            The frequency of the first mode lateral motion excites, Hz.
+        """
         m = self.modes_for()
         return float(np.asarray(m.frequencies_hz)[np.asarray(m.excited)][0])
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``sloshshaper fit --json`` object."""
+        """The ``sloshshaper fit --json`` object.
+
+        Returns
+        -------
+        dict
+            Estimates, costs, RMS errors, first frequency, conditioning and correlation,
+            evaluation counts, success, message, runs and notes, as plain JSON (non-finite
+            values as None).
+        """
         return {
             "estimates": {k: e.to_dict() for k, e in self.estimates.items()},
             "cost_before": self.cost_before,
@@ -132,6 +189,11 @@ class FitResult:
         Every fitted parameter is a key of the file (``freq_scale`` is ``[liquid]
         frequency_scale``), written at full precision, so ``simulate --config`` and
         ``design --config`` on it use the fitted model.
+
+        Returns
+        -------
+        str
+            The TOML text: comment lines with the runs and estimates, then the rig.
         """
         from sloshshaper.io.config import rig_to_toml
 
