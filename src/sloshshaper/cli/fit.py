@@ -131,7 +131,9 @@ def _human(res: Any, decays: dict[str, Any]) -> str:
 
 
 #: library terms of the fit errors (run files, --params), as the flags of this command
-FLAG_WORDS = {**RUN_FLAG_WORDS, " in params": " in --params", "params must": "--params must"}
+FLAG_WORDS = {
+    **RUN_FLAG_WORDS, " in params": " in --params", "params must": "--params must", "max_nfev=": "--max-nfev",
+}
 
 
 def run(args: argparse.Namespace) -> int:
