@@ -148,15 +148,13 @@ def free_decay(
     Returns
     -------
     FreeDecay
-        Frequency, damping ratio, ζ_K and their standard errors for the first mode, the
-        log-decrement cross-check and the fit residual.
+        First-mode frequency, damping, ζ_K, their errors, the log-decrement cross-check.
 
     Raises
     ------
     SloshshaperError
-        No rest, ``n_modes`` not 1 or 2, a non-finite start or margin, a frequency guess
-        not > 0, fewer than 16 samples or three periods in the segment, or a fit that does
-        not converge.
+        No rest, ``n_modes`` not 1 or 2, a non-finite start or margin, a guess not > 0,
+        under 16 samples or 3 periods in the segment, or a fit that does not converge.
 
     Examples
     --------

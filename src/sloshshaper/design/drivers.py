@@ -111,7 +111,8 @@ def run_ga(
     Raises
     ------
     SloshshaperError
-        If ``pop_size`` is not a whole number ≥ 4 or ``generations`` not a whole number ≥ 1.
+        If ``pop_size`` or ``generations`` is not a whole number within :mod:`.limits`, or
+        the run's total moves exceed the budget.
     """
     from pymoo.algorithms.soo.nonconvex.ga import GA
 
@@ -157,7 +158,8 @@ def run_de(
     Raises
     ------
     SloshshaperError
-        If ``pop_size`` is not a whole number ≥ 4 or ``generations`` not a whole number ≥ 1.
+        If ``pop_size`` or ``generations`` is not a whole number within :mod:`.limits`, or
+        the run's total moves exceed the budget.
     """
     from scipy.optimize import differential_evolution
 
@@ -221,6 +223,11 @@ def polish(
     -------
     (n_var,) ndarray
         The polished design vector, never worse than ``x0`` in objective.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``max_iter`` is not a whole number in [1, :data:`~.limits.MAX_POLISH_ITERATIONS`].
     """
     max_iter = check_count(
         "max_iter", max_iter, 1, MAX_POLISH_ITERATIONS, "polish steps, one batched call each"
@@ -410,7 +417,8 @@ def run_nsga2(
     Raises
     ------
     SloshshaperError
-        If ``pop_size`` is not a whole number ≥ 4 or ``generations`` not a whole number ≥ 1.
+        If ``pop_size`` or ``generations`` is not a whole number within :mod:`.limits`, or
+        the run's total moves exceed the budget.
     """
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting

@@ -182,18 +182,18 @@ def run_grid(
     plan : SearchPlan, optional
         The run's sizes (polish, robustness sweep); default a bare grid plan.
 
-    Raises
-    ------
-    SloshshaperError
-        What :func:`grid_axes` refuses, or a total of moves beyond the budget of
-        :mod:`.limits`.
-
     Returns
     -------
     x : (n_var,) ndarray
         The grid point of least objective.
     surface : EnumerationSurface or None
         The residual and objective surface when the variables are (A_1, t_2), else None.
+
+    Raises
+    ------
+    SloshshaperError
+        What :func:`grid_axes` refuses, or a total of moves beyond the budget of
+        :mod:`.limits`.
     """
     axes = grid_axes(problem, steps)
     points = math.prod(a.size for a in axes)

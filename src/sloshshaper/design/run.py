@@ -82,33 +82,22 @@ def build_problem(
     """The :class:`DesignProblem` of a family with the thesis defaults (see the module table).
 
     ``heights`` are factors ``c_i`` of the design fill (eq. 4-4); ``fill_range_m`` is an
-    absolute band ``(lo, hi)`` in m; they exclude each other. ``peak_scope`` says where the
-    peak limit applies: ``"design"`` fill (default) or ``"all"`` evaluated fills. A
-    ``plan`` is checked against the move budget (:mod:`.limits`) before the problem
-    simulates its unshaped reference.
+    absolute band ``(lo, hi)`` in m; they exclude each other.
 
     Parameters
     ----------
-    model : Rig or Plant
-        What every candidate is simulated on.
-    kind : {"zv", "zvd", "dl", "custom"}, default "zv"
-        Shaper family: its impulses, weights, peak limit and method (:data:`KINDS`).
-    fill_m : float, optional
-        Design fill, m; default the model's fill.
-    method : {"grid", "ga", "de", "nsga2"}, optional
-        Optimizer; default per family (``"nsga2"`` makes the DL peak an objective).
-    n_impulses : int, optional
-        Impulses of the shaper; default per family (fixed for ZV and ZVD).
-    weights, heights : sequence of float, optional
-        Weights k_i and height factors c_i of eq. 4-4 (4 weights for a band); defaults
-        the family's, (1, 0.75, 0.5) and :data:`~.objectives.BAND_WEIGHTS`.
-    fill_range_m, band_points, peak_limit_m, peak_scope :
-        The band (m), its sampled heights, the peak limit (m; DL 0.01) and its scope, as
-        in :class:`Objective`.
+    model, fill_m : Rig or Plant, float or None
+        What every candidate is simulated on; the design fill, m (default the model's).
+    kind, method, n_impulses : str, str or None, int or None
+        Family (:data:`KINDS`: its impulses, weights, peak limit, method), optimizer
+        (``"nsga2"`` makes the DL peak an objective), impulses (fixed for ZV, ZVD).
+    weights, heights, fill_range_m, band_points, peak_limit_m, peak_scope :
+        Weights k_i, factors c_i (default 1, 0.75, 0.5), fill band (m) and its points, peak
+        limit (m; DL 0.01) and its scope (``"design"``/``"all"`` fills): :class:`Objective`.
     allow_negative, amplitude_bounds, time_bounds_s, kp_bounds_v_per_m, duration_s, time_resolution_s :
         As in :class:`DesignProblem` (times and durations s, Kp V/m).
     plan : SearchPlan, optional
-        The optimizer's sizes, checked against the move budget first.
+        Checked against the move budget (:mod:`.limits`) before the unshaped reference.
 
     Returns
     -------
@@ -118,9 +107,8 @@ def build_problem(
     Raises
     ------
     SloshshaperError
-        An unknown kind or method, a ZV/ZVD with another number of impulses, both
-        ``heights`` and ``fill_range_m``, a plan over budget, or what :class:`Objective`
-        and :class:`DesignProblem` refuse.
+        A bad kind, method or impulse count, both ``heights`` and ``fill_range_m``, a plan
+        over budget, or what :class:`Objective` / :class:`DesignProblem` refuse.
     """
     if kind not in KINDS:
         raise SloshshaperError(f"shaper kind must be one of {', '.join(KINDS)}, got {kind!r}")
