@@ -115,7 +115,7 @@ class FillFrequencyCurve:
         ax : matplotlib.axes.Axes, optional
             Draw into it; default a new figure.
         **kwargs
-            Passed on to :func:`~sloshshaper.plotting.analysis.fill_frequency_plot` (``title``).
+            To :func:`~sloshshaper.plotting.analysis.fill_frequency_plot` (``title``).
 
         Returns
         -------
@@ -131,10 +131,8 @@ class FillFrequencyCurve:
 
         Returns
         -------
-        header : list of str
-            ``normalized_fill, fill_m, analytic_hz, model_hz``.
-        rows : list of list of float
-            One row per fill.
+        header, rows : list of str, list of list of float
+            ``normalized_fill, fill_m, analytic_hz, model_hz``, and one row per fill.
         """
         header = ["normalized_fill", "fill_m", "analytic_hz", "model_hz"]
         rows = [
@@ -161,20 +159,18 @@ def fill_frequency_curve(
     normalized_fills : (F,) array_like
         The factors c = h / h_d, each > 0.
     max_fill_m : float, optional
-        Highest fill the liquid model is evaluated at, m; then a fill the rig refuses
-        below it is an error instead of a NaN.
+        Highest fill the liquid model is evaluated at, m (a refused fill below it raises).
 
     Returns
     -------
     FillFrequencyCurve
-        The analytic and model first-mode frequencies at each fill, Hz.
+        Analytic and model first-mode frequencies at each fill, Hz.
 
     Raises
     ------
     SloshshaperError
-        If ``normalized_fills`` is empty or has a value ≤ 0 or not finite; with
-        ``max_fill_m``, if the rig refuses a fill up to it; if the liquid model excites no
-        mode at a fill.
+        If ``normalized_fills`` is empty, ≤ 0 or not finite; with ``max_fill_m``, if the rig
+        refuses a fill up to it; if the liquid model excites no mode at a fill.
     """
     c = as_float_array("normalized_fills", normalized_fills)
     if c.size == 0 or np.any(c <= 0):
@@ -229,9 +225,8 @@ class RobustnessCurve:
     Raises
     ------
     SloshshaperError
-        If the names are not unique or do not match the shapers one to one, a per-fill
-        array does not have one entry per fill, a metric array does not reshape to (S, F),
-        a value is not finite, or ``design_fill_m`` is not > 0.
+        If the names are not unique or do not match the shapers, an array does not have
+        one entry per fill (or (S, F)), a value is not finite, or design_fill_m is ≤ 0.
     """
 
     names: tuple[str, ...]
@@ -324,8 +319,7 @@ class RobustnessCurve:
 
         Returns
         -------
-        (F,) ndarray
-            Its residual slosh at each of ``fills_m``, m.
+        (F,) ndarray of m
         """
         return self.residual_slosh_m[self.index(name)]
 
@@ -339,8 +333,7 @@ class RobustnessCurve:
 
         Returns
         -------
-        (F,) ndarray
-            100 · residual / unshaped residual at each fill, %.
+        (F,) ndarray of %
         """
         return 100.0 * self.residual(name) / self.unshaped_residual_slosh_m
 
@@ -356,8 +349,7 @@ class RobustnessCurve:
 
         Returns
         -------
-        float
-            The largest residual slosh at a simulated fill in the band, m.
+        float, m
 
         Raises
         ------
@@ -378,12 +370,10 @@ class RobustnessCurve:
 
         Returns
         -------
-        header : list of str
-            Fill and frequency columns, the unshaped residual, then per shaper
-            ``<name>_residual_slosh_m``, ``_percent_of_unshaped``, ``_settling_time_s``,
-            ``_peak_slosh_m`` and ``_settled``.
-        rows : list of list of float
-            One row per fill (``settled`` as 1.0/0.0).
+        header, rows : list of str, list of list of float
+            Fill and frequency columns, the unshaped residual, then per shaper ``<name>_``
+            ``residual_slosh_m``, ``percent_of_unshaped``, ``settling_time_s``,
+            ``peak_slosh_m``, ``settled`` (1.0/0.0); one row per fill.
         """
         header = [
             "normalized_fill",
@@ -441,8 +431,7 @@ class RobustnessCurve:
         Returns
         -------
         dict
-            Design fill, fills, normalized fills and frequencies, duration, the unshaped
-            metrics and, per shaper name, the shaper and its metrics at each fill.
+            Fills, frequencies, duration, the unshaped metrics and each shaper's metrics.
         """
         return {
             "design_fill_m": self.design_fill_m,
@@ -480,8 +469,7 @@ class RobustnessCurve:
         ax : matplotlib.axes.Axes, optional
             Draw into it; default a new figure.
         **kwargs
-            Passed on to :func:`~sloshshaper.plotting.analysis.robustness_plot` (``names``,
-            ``title``, ``band``).
+            To :func:`~sloshshaper.plotting.analysis.robustness_plot` (names, title, band).
 
         Returns
         -------
