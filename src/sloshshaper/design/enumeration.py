@@ -36,7 +36,7 @@ _CHUNK_MOVES = 50_000
 class EnumerationSurface:
     """Residual surface of a two-variable enumeration (thesis Fig. 4-4, 4-5).
 
-    Attributes
+    Parameters
     ----------
     amplitudes : (n_a,) ndarray
         Values of A_1 on the grid.
@@ -68,10 +68,33 @@ class EnumerationSurface:
         return float(self.times_s[self.best[0]])
 
     def slice_at_best(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(t_2 values, residual_m)`` at the optimum's A_1 (thesis Fig. 4-5)."""
+        """``(t_2 values, residual_m)`` at the optimum's A_1 (thesis Fig. 4-5).
+
+        Returns
+        -------
+        times_s : (n_t,) ndarray
+            The t_2 grid, s.
+        residual_m : (n_t,) ndarray
+            Residual slosh along it at the best A_1, m.
+        """
         return self.times_s, self.residual_m[:, self.best[1]]
 
     def plot(self, kind: str = "surface", **kw):
+        """The residual surface (thesis Fig. 4-4) or its slice through the optimum (Fig. 4-5).
+
+        Parameters
+        ----------
+        kind : {"surface", "slice"}, default "surface"
+            Which figure; anything but ``"surface"`` draws the slice.
+        **kw
+            Passed on to :func:`~sloshshaper.plotting.design.residual_surface_plot` or
+            :func:`~sloshshaper.plotting.design.residual_slice_plot` (``ax``, ``title``).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on (3-D for the surface).
+        """
         from sloshshaper.plotting.design import residual_slice_plot, residual_surface_plot
 
         return residual_surface_plot(self, **kw) if kind == "surface" else residual_slice_plot(self, **kw)
@@ -82,6 +105,25 @@ def grid_axes(problem: DesignProblem, steps: tuple[float, ...] | None = None) ->
 
     Default steps: 0.015 for amplitudes (thesis §4.3), the controller grid (or 0.01 s)
     for times, 1 V/m for Kp.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        Its bounds, variable kinds and controller grid span the grid.
+    steps : tuple of float, optional
+        One step per design variable (amplitudes dimensionless, times s, Kp V/m); a time
+        step is rounded to a whole number of controller-grid steps.
+
+    Returns
+    -------
+    list of ndarray
+        The grid values of each variable, in the order of ``problem.variable_names``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``steps`` does not have one value per variable, a step is not > 0, or the grid
+        has more than :data:`MAX_GRID_POINTS` points.
     """
     names, kinds = problem.variable_names, problem.variable_kinds
     if steps is None:
@@ -128,6 +170,30 @@ def run_grid(
 
     The grid's moves (and those of ``plan``'s polish and robustness sweep) are checked
     against the budget of :mod:`.limits` before the first one.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        What is designed.
+    recorder : Recorder
+        Evaluates the grid (at most 50 000 moves per plant call) and counts the moves.
+    steps : tuple of float, optional
+        Grid steps, as :func:`grid_axes`.
+    plan : SearchPlan, optional
+        The run's sizes (polish, robustness sweep); default a bare grid plan.
+
+    Returns
+    -------
+    x : (n_var,) ndarray
+        The grid point of least objective.
+    surface : EnumerationSurface or None
+        The residual and objective surface when the variables are (A_1, t_2), else None.
+
+    Raises
+    ------
+    SloshshaperError
+        What :func:`grid_axes` refuses, or a total of moves beyond the budget of
+        :mod:`.limits`.
     """
     axes = grid_axes(problem, steps)
     points = math.prod(a.size for a in axes)

@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
+from sloshshaper.design.evaluation import Evaluation
 from sloshshaper.design.limits import MAX_FILLS, MAX_IMPULSES, check_count
 from sloshshaper.design.objectives import Objective
 from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
@@ -94,58 +95,6 @@ def _amplitudes(x_free: np.ndarray, stick_breaking: bool) -> np.ndarray:
     left = np.cumprod(np.column_stack([np.ones(frac.shape[0]), 1.0 - frac]), axis=1)
     amps = np.column_stack([frac * left[:, :-1], left[:, -1]])
     return amps / amps.sum(axis=1, keepdims=True)
-
-
-@dataclass(frozen=True)
-class Evaluation:
-    """Everything :meth:`DesignProblem.evaluate` learnt about a population of P candidates.
-
-    Attributes
-    ----------
-    objective : (P,) ndarray
-        Scalar objective (penalties included).
-    terms : dict
-        Term name → ``(weight, (P,) values)``; ``objective = Σ weight · value``.
-    feasible : (P,) bool ndarray
-        All constraints met (peak limit, no spill, settled).
-    F, G : (P, m), (P, 3) ndarray
-        Multi-objective values and hard constraints (feasible when G ≤ 0).
-    metrics : dict
-        ``simulate --json`` keys (and ``settled``) → (P, H) arrays, one column per height.
-    amplitudes, times_s : (P, n) ndarray
-        Decoded shapers (impulse times on the grid, ascending, s).
-    kp_v_per_m : (P,) ndarray or None
-        Controller gains, V/m, when Kp is designed.
-    moves : int
-        Simulated moves of this call (P·H).
-    """
-
-    objective: np.ndarray
-    terms: dict[str, tuple[float, np.ndarray]]
-    feasible: np.ndarray
-    F: np.ndarray
-    G: np.ndarray
-    metrics: dict[str, np.ndarray]
-    amplitudes: np.ndarray
-    times_s: np.ndarray
-    kp_v_per_m: np.ndarray | None
-    moves: int
-
-    def to_dict(self) -> dict[str, np.ndarray]:
-        """Flat dict of arrays: objective, feasible, F, G, each metric (P, H), each term (P,)."""
-        out: dict[str, np.ndarray] = {
-            "objective": self.objective,
-            "feasible": self.feasible,
-            "F": self.F,
-            "G": self.G,
-            "amplitudes": self.amplitudes,
-            "times": self.times_s,
-        }
-        if self.kp_v_per_m is not None:
-            out["kp_v_per_m"] = self.kp_v_per_m
-        out.update(self.metrics)
-        out.update({f"term_{k}": v for k, (_w, v) in self.terms.items()})
-        return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -391,6 +340,26 @@ class DesignProblem:
 
         Amplitudes by the module docstring's rule (stick-breaking for ``n ≥ 3`` without
         negatives), times rounded to the controller grid, impulses sorted by time.
+
+        Parameters
+        ----------
+        X : (P, n_var) or (n_var,) array_like
+            Design vectors (one vector is a population of one); entries outside the bounds
+            are clipped onto them.
+
+        Returns
+        -------
+        amplitudes : (P, n) ndarray
+            Impulse amplitudes, each row Σ = 1.
+        times : (P, n) ndarray
+            Impulse times, s, on the controller grid, ascending, the first 0.
+        kp : (P,) ndarray or None
+            Controller gains, V/m, when Kp is designed.
+
+        Raises
+        ------
+        SloshshaperError
+            If the vectors do not have ``n_var`` entries.
         """
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         if X.shape[1] != self.n_var:
@@ -489,7 +458,19 @@ class DesignProblem:
         return np.clip(x, self.lower, self.upper)
 
     def shaper(self, x: np.ndarray):
-        """The :class:`~sloshshaper.shapers.Shaper` of one design vector (coincident impulses merged)."""
+        """The :class:`~sloshshaper.shapers.Shaper` of one design vector (coincident impulses merged).
+
+        Parameters
+        ----------
+        x : (n_var,) array_like
+            The design vector (decoded by :meth:`decode`).
+
+        Returns
+        -------
+        Shaper
+            Impulses closer than half the time resolution merged, zero amplitudes dropped,
+            the last amplitude set so Σ A = 1; ``allow_negative`` when an amplitude is < 0.
+        """
         from sloshshaper.shapers import Shaper
 
         a, t, _ = self.decode(np.asarray(x, dtype=np.float64)[None, :])
@@ -512,7 +493,22 @@ class DesignProblem:
     def simulate(
         self, amplitudes: np.ndarray, times: np.ndarray, kp: np.ndarray | None, heights_m: np.ndarray
     ) -> dict[str, np.ndarray]:
-        """Every shaper (P, n) at every height (H,) in one plant call → (P, H) metric arrays."""
+        """Every shaper (P, n) at every height (H,) in one plant call → (P, H) metric arrays.
+
+        Parameters
+        ----------
+        amplitudes, times : (P, n) ndarray
+            The decoded shapers (times in s).
+        kp : (P,) ndarray or None
+            Controller gain of each shaper, V/m (None: the plant's).
+        heights_m : (H,) ndarray
+            Fill heights to simulate every shaper at, m.
+
+        Returns
+        -------
+        dict of str to (P, H) ndarray
+            Every metric of :data:`~sloshshaper.design.plants.METRIC_KEYS` and ``settled``.
+        """
         P = amplitudes.shape[0]
         H = heights_m.size
         A = np.repeat(amplitudes, H, axis=0)
@@ -526,6 +522,17 @@ class DesignProblem:
         """Objective, terms, constraints and metrics of a whole population ``X (P, n_var)``.
 
         One plant call simulates all P candidates at all H heights (P·H moves).
+
+        Parameters
+        ----------
+        X : (P, n_var) array_like
+            The population of design vectors.
+
+        Returns
+        -------
+        Evaluation
+            Objective, terms, feasibility, multi-objective values and constraints, metrics
+            and decoded shapers of the P candidates.
         """
         amps, times, kp = self.decode(X)
         metrics = self.simulate(amps, times, kp, np.asarray(self.heights_m))
@@ -547,8 +554,24 @@ class DesignProblem:
     def sweep(self, x: np.ndarray, heights_m: np.ndarray) -> tuple[dict, dict]:
         """Metrics of the design ``x`` and of the unshaped move at each of ``heights_m`` (one call).
 
-        Returns ``(shaped, unshaped)``, dicts of (H,) arrays — the robustness curve of thesis
-        Fig. 4-10/4-12.
+        Parameters
+        ----------
+        x : (n_var,) array_like
+            The design vector.
+        heights_m : (H,) array_like
+            Fill heights, m, each strictly inside the plant's fill limits.
+
+        Returns
+        -------
+        shaped, unshaped : dict of str to (H,) ndarray
+            The metrics of the design and of the unshaped move at each height — the
+            robustness curve of thesis Fig. 4-10/4-12.
+
+        Raises
+        ------
+        SloshshaperError
+            If a height is not inside the tank (``plant.fill_limits_m``), or ``x`` does not
+            have ``n_var`` entries.
         """
         h = np.asarray(heights_m, dtype=np.float64)
         if h.size > MAX_FILLS + 1:  # each fill needs its own liquid modes; + 1 for the design fill

@@ -82,10 +82,33 @@ def build_problem(
     """The :class:`DesignProblem` of a family with the thesis defaults (see the module table).
 
     ``heights`` are factors ``c_i`` of the design fill (eq. 4-4); ``fill_range_m`` is an
-    absolute band ``(lo, hi)`` in m; they exclude each other. ``peak_scope`` says where the
-    peak limit applies: ``"design"`` fill (default) or ``"all"`` evaluated fills. A
-    ``plan`` is checked against the move budget (:mod:`.limits`) before the problem
-    simulates its unshaped reference.
+    absolute band ``(lo, hi)`` in m; they exclude each other.
+
+    Parameters
+    ----------
+    model, fill_m : Rig or Plant, float or None
+        What every candidate is simulated on; the design fill, m (default the model's).
+    kind, method, n_impulses : str, str or None, int or None
+        Family (:data:`KINDS`: its impulses, weights, peak limit, method), optimizer
+        (``"nsga2"`` makes the DL peak an objective), impulses (fixed for ZV, ZVD).
+    weights, heights, fill_range_m, band_points, peak_limit_m, peak_scope :
+        Weights k_i, factors c_i (default 1, 0.75, 0.5), fill band (m) and its points, peak
+        limit (m; DL 0.01) and its scope (``"design"``/``"all"`` fills): :class:`Objective`.
+    allow_negative, amplitude_bounds, time_bounds_s, kp_bounds_v_per_m, duration_s, time_resolution_s :
+        As in :class:`DesignProblem` (times and durations s, Kp V/m).
+    plan : SearchPlan, optional
+        Checked against the move budget (:mod:`.limits`) before the unshaped reference.
+
+    Returns
+    -------
+    DesignProblem
+        The problem with the family's objective (eq. 4-1, eq. 4-4 or the fill band).
+
+    Raises
+    ------
+    SloshshaperError
+        A bad kind, method or impulse count, both ``heights`` and ``fill_range_m``, a plan
+        over budget, or what :class:`Objective` / :class:`DesignProblem` refuse.
     """
     if kind not in KINDS:
         raise SloshshaperError(f"shaper kind must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -228,11 +251,14 @@ def design(
     Returns
     -------
     DesignResult
+        The designed shaper, its objective by term, its metrics beside the unshaped move,
+        the history and, when asked, surface, Pareto front and robustness sweep.
 
     Raises
     ------
     SloshshaperError
-        An unknown kind or method, a bad problem option, or a size beyond
+        Both ``problem`` and ``problem_kw``, an unknown kind or method, a bad problem
+        option, or a size beyond
         :mod:`sloshshaper.design.limits` (population, generations, fills, impulses,
         robustness points, or the total moves of the run) — checked before any move.
 

@@ -1,4 +1,4 @@
-"""Figures of sloshshaper's results, with matplotlib only (never pyplot, never ``matplotlib.use``).
+"""Figures of sloshshaper's results, with matplotlib only: never pyplot, never a backend switch.
 
 Every figure is drawn by a ``<thing>_plot`` function that takes a result object (and an optional
 ``ax``) and returns the axes or figure it drew; results' ``.plot()`` methods delegate here, as
