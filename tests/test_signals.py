@@ -12,6 +12,7 @@ staging path anywhere, and the previous outputs byte for byte as they were.
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -42,6 +43,33 @@ setattr(cls, "{attr}", slow)
 from sloshshaper.cli import main
 sys.exit(main(sys.argv[1:]))
 """
+
+
+# While computing: the wrapped compute step leaves a mark outside the command's directory and
+# sleeps, so the signal lands mid-computation however fast or loaded the machine is (a fixed
+# delay raced the command: on a quiet machine `design zv` ends in about 1.5 s).
+_COMPUTE_WRAPPER = """
+import importlib, os, sys, time
+cls = getattr(importlib.import_module("{module}"), "{cls}")
+orig = getattr(cls, "{attr}")
+
+def slow(*a, **k):
+    open(os.environ["SLOSHSHAPER_TEST_MARK"], "w").close()
+    time.sleep(120)  # the signal comes during this sleep
+    return orig(*a, **k)
+
+setattr(cls, "{attr}", slow)
+from sloshshaper.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def _start_computing(argv, cwd, mark: Path, wrap):
+    module, cls, attr = wrap
+    code = _COMPUTE_WRAPPER.format(module=module, cls=cls, attr=attr)
+    env = {**os.environ, "SLOSHSHAPER_TEST_MARK": str(mark)}
+    return subprocess.Popen([sys.executable, "-c", code, *argv], cwd=cwd, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def _start(argv, cwd, wrap=None):
@@ -109,9 +137,11 @@ def test_report_interrupted_while_writing(tmp_path, signum):
     assert _tree(tmp_path) == before  # the old report, no stage, no temporaries
 
 
-def test_report_interrupted_while_computing(tmp_path):
-    proc = _start(["report", "--quick", "--out", "out"], tmp_path)
-    time.sleep(4.0)
+def test_report_interrupted_while_computing(tmp_path_factory):
+    tmp_path, mark = tmp_path_factory.mktemp("cwd"), tmp_path_factory.mktemp("mark") / "computing"
+    proc = _start_computing(["report", "--quick", "--out", "out"], tmp_path, mark,
+                            ("sloshshaper.design.plants", "RigPlant", "run_batch"))
+    _wait_for(proc, mark.exists)
     _signal(proc, signal.SIGINT, "report")
     assert list(tmp_path.iterdir()) == []
 
@@ -127,9 +157,11 @@ def test_design_interrupted_while_writing(tmp_path):
     assert (out / MANIFEST).is_file()
 
 
-def test_design_new_directory_interrupted_while_computing(tmp_path):
-    proc = _start(["design", "zv", "--out", "new"], tmp_path)
-    time.sleep(4.0)
+def test_design_new_directory_interrupted_while_computing(tmp_path_factory):
+    tmp_path, mark = tmp_path_factory.mktemp("cwd"), tmp_path_factory.mktemp("mark") / "computing"
+    proc = _start_computing(["design", "zv", "--out", "new"], tmp_path, mark,
+                            ("sloshshaper.design.plants", "RigPlant", "run_batch"))
+    _wait_for(proc, mark.exists)
     _signal(proc, signal.SIGTERM, "design")
     assert list(tmp_path.iterdir()) == []
 
