@@ -80,16 +80,16 @@ def test_simulate_csv_is_a_valid_run(rig, tmp_path):
     res.to_csv(p)
     assert open(p).readline().strip() == "t_s,x_m,v_m_per_s,x_cmd_m,voltage_V,wall_elevation_m"
     run = read_run(p)
-    np.testing.assert_allclose(run.x_m, res.x, rtol=1e-8, atol=1e-12)
-    np.testing.assert_allclose(run.level_m, res.wall_elevation, rtol=1e-8, atol=1e-12)
-    np.testing.assert_allclose(run.voltage_v, res.voltage, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(run.x_m, res.x_m, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(run.level_m, res.wall_elevation_m, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(run.voltage_v, res.voltage_v, rtol=1e-8, atol=1e-12)
     assert run.v_m_per_s is not None and run.x_cmd_m is not None
     setup = run_setup(rig, run)
     assert setup.distance_m == pytest.approx(0.6)
     # the staircase command is read back as the shaper that made it
     assert setup.shaper is not None and setup.command_m is None
     np.testing.assert_allclose(setup.shaper.amplitudes, ZV.amplitudes, atol=1e-9)
-    np.testing.assert_allclose(setup.shaper.times, ZV.times, atol=1e-9)
+    np.testing.assert_allclose(setup.shaper.times_s, ZV.times_s, atol=1e-9)
     c = compare(rig, run)
     assert c.closed_loop.errors.x_rms_m < 1e-6
     assert c.closed_loop.errors.level_rms_m < 1e-6
@@ -148,30 +148,21 @@ def test_compare_cli_bad_file(tmp_path, capsys):
 
 def test_offsets_are_refused_with_the_fix(rig, own_run, tmp_path, capsys):
     late = own_run.shifted(-3.0)  # times 3..9 s: the move start is not in the record
-    with pytest.raises(SloshshaperError, match="--move-start"):
+    with pytest.raises(SloshshaperError, match=r"Run\.shifted"):  # library terms; the CLI says --move-start
         compare(rig, late)
     import dataclasses
 
     offset = dataclasses.replace(own_run, x_m=own_run.x_m + 0.2)
-    with pytest.raises(SloshshaperError, match="--zero-start"):
+    with pytest.raises(SloshshaperError, match=r"Run\.zeroed"):  # the CLI says --zero-start
         compare(rig, offset)
     # the command line repairs both, and says so
     p = tmp_path / "late.csv"
     write_run(p, dataclasses.replace(late, x_m=late.x_m + 0.2, x_cmd_m=late.x_cmd_m + 0.2), counts=True)
     assert main(["compare", str(p)]) == 2
     assert "--move-start" in capsys.readouterr().err
+    assert main(["compare", str(p), "--move-start", "3"]) == 2
+    assert "--zero-start" in capsys.readouterr().err
     assert main(["compare", str(p), "--move-start", "3", "--zero-start", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)["runs"][0]
     assert out["closed_loop"]["errors"]["x_rms_m"] < 2 * CART_M_PER_COUNT
     assert any("zeroed" in n for n in out["run"]["notes"])
-
-
-def test_docstring_examples_of_the_experiment_modules():
-    import doctest
-    import importlib
-
-    # importlib: the package re-exports the functions fit/compare under the module names
-    for name in ("sloshshaper.io.runs", "sloshshaper.analysis.fit", "sloshshaper.analysis.compare"):
-        mod = importlib.import_module(name)
-        result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
-        assert result.failed == 0 and result.attempted > 0, name

@@ -16,6 +16,7 @@ import pytest
 
 from sloshshaper.cli import main
 from sloshshaper.design import build_problem, design
+from sloshshaper.design import run as design_run
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
 from sloshshaper.simulate import simulate_batch  # noqa: F401  (the design's plant: a broken API fails here)
@@ -65,7 +66,7 @@ def test_ga_finds_the_enumeration_optimum_and_is_deterministic(rig, zv4):
     a = design(rig, "zv", method="ga", fill_m=0.04, seed=0, robustness_points=0)
     b = design(rig, "zv", method="ga", fill_m=0.04, seed=0, robustness_points=0)
     assert a.shaper == b.shaper and a.objective == b.objective
-    assert a.shaper.times[1] == pytest.approx(zv4.shaper.times[1], abs=1e-9)  # same t2 on the 0.01 s grid
+    assert a.shaper.times_s[1] == pytest.approx(zv4.shaper.times_s[1], abs=1e-9)  # same t2 on the 0.01 s grid
     assert a.objective <= zv4.objective * 1.001  # continuous A1 may do slightly better than the 0.015 grid
     assert a.evaluations < zv4.evaluations / 2
 
@@ -77,7 +78,7 @@ def test_default_zvd_at_5cm_has_three_impulses_and_beats_the_thesis_zvd(rig):
     same problem (same simulator, heights and weights).
     """
     r = design(rig, "zvd", fill_m=0.05, robustness_points=0)
-    a, t = r.shaper.amplitudes, r.shaper.times
+    a, t = r.shaper.amplitudes, r.shaper.times_s
     assert a.size == 3 and np.all(a > 0.0) and np.all(np.diff(t) > 0.0)
     p = build_problem(rig, "zvd", fill_m=0.05)
     thesis = p.encode([0.2, 0.19, 0.61], [0.0, 1.02, 1.22])  # thesis appendix C, ZVD
@@ -202,15 +203,19 @@ def test_bad_input_exits_2_with_one_line(argv, match, capsys):
 
 
 def test_cli_out_dir_holds_exactly_one_run(tmp_path, capsys, monkeypatch):
-    """Re-running into --out DIR replaces it: no file of the earlier run is left, mode as mkdir."""
+    """Re-running into --out DIR replaces the earlier run's files (none is left), mode as mkdir.
+
+    A file the user added is kept (issue 16: it used to be deleted with the old run).
+    """
     out_dir = tmp_path / "run"
     quick = ["--fill", "0.04", "--generations", "2", "--json", "--out", str(out_dir)]
     assert main(["design", "zv", "--method", "nsga2", "--pop", "8", *quick]) in (0, 1)
     assert (out_dir / "pareto.csv").exists()
-    (out_dir / "notes.txt").write_text("the user's own file is part of the old run directory too")
+    (out_dir / "notes.txt").write_text("the user's own file, not the design's")
     assert main(["design", "zv", "--method", "ga", "--pop", "4", *quick]) == 0
     files = {p.name for p in out_dir.iterdir()}
-    assert "pareto.csv" not in files and "notes.txt" not in files
+    assert "pareto.csv" not in files
+    assert (out_dir / "notes.txt").read_text() == "the user's own file, not the design's"
     assert {"shaper.json", "result.json", "history.csv"} <= files
     umask = os.umask(0)
     os.umask(umask)
@@ -222,7 +227,7 @@ def test_cli_out_dir_holds_exactly_one_run(tmp_path, capsys, monkeypatch):
     def no_design(*a, **k):
         raise AssertionError("the design ran before --out was checked")
 
-    monkeypatch.setattr("sloshshaper.design.run.design", no_design)
+    monkeypatch.setattr(design_run, "design", no_design)
     (tmp_path / "file").write_text("x")
     assert main(["design", "zv", "--out", str(tmp_path / "file")]) == 2
     err = capsys.readouterr().err
@@ -232,10 +237,11 @@ def test_cli_out_dir_holds_exactly_one_run(tmp_path, capsys, monkeypatch):
 
 def test_kp_as_a_design_variable(rig):
     r = design(
-        rig, "zv", method="ga", fill_m=0.04, kp_bounds=(10.0, 40.0), generations=3, robustness_points=0
+        rig, "zv", method="ga", fill_m=0.04, kp_bounds_v_per_m=(10.0, 40.0), generations=3,
+        robustness_points=0,
     )
     assert r.variable_names == ("A1", "t2", "Kp") and 10.0 <= r.kp_v_per_m <= 40.0
-    p = build_problem(rig, "dl", fill_m=0.04, kp_bounds=(10.0, 40.0))
+    p = build_problem(rig, "dl", fill_m=0.04, kp_bounds_v_per_m=(10.0, 40.0))
     assert p.variable_names == ("A1", "f2", "t2", "t3", "Kp")
     assert p.variable_kinds == ("amplitude", "amplitude", "time", "time", "gain")
     assert r.shaper_dict()["kp_v_per_m"] == r.kp_v_per_m

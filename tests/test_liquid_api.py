@@ -19,13 +19,13 @@ G = 9.81
 # ------------------------------------------------------------------ Tank
 def test_tank_validates_and_copies():
     tank = Tank.lab()
-    assert (tank.length, tank.width, tank.wall_height, tank.fill) == (0.1, 0.1, 0.08, 0.04)
-    assert tank.liquid_mass == pytest.approx(0.4)
+    assert (tank.length_m, tank.width_m, tank.wall_height_m, tank.fill_m) == (0.1, 0.1, 0.08, 0.04)
+    assert tank.liquid_mass_kg == pytest.approx(0.4)
     other = tank.with_fill(0.03)
-    assert other.fill == 0.03 and tank.fill == 0.04
+    assert other.fill_m == 0.03 and tank.fill_m == 0.04
     with pytest.raises(SloshshaperError, match="below the wall height"):
         tank.with_fill(0.08)
-    with pytest.raises(SloshshaperError, match="width must be > 0"):
+    with pytest.raises(SloshshaperError, match="width_m must be > 0"):
         Tank(0.1, -0.1, 0.08, 0.04)
 
 
@@ -37,7 +37,7 @@ def test_default_keeps_six_excited_modes_up_to_10_hz(model):
     assert m.count == 6 and m.excited.all()
     assert m.frequencies_hz.max() <= DEFAULT_MAX_FREQUENCY_HZ
     assert m.frequencies_hz[0] == pytest.approx(2.5783 if model == "fe" else 2.5762, abs=5e-5)  # table 2-1
-    assert m.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(m.liquid_mass, rel=1e-9)
+    assert m.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(m.liquid_mass_kg, rel=1e-9)
     np.testing.assert_allclose(m.damping_ratios, 0.0025 * m.omegas / 2)  # thesis ζ_K = 0.0025 s
 
 
@@ -65,7 +65,7 @@ def test_truncated_set_keeps_the_static_force():
     m = liquid_modes(Tank.lab())
     a = 1.3
     eta = m.wall_participation * a / m.omegas**2  # quasi-static modal coordinates
-    assert m.liquid_force(a, eta) == pytest.approx(-m.liquid_mass * a, rel=1e-9)
+    assert m.liquid_force(a, eta) == pytest.approx(-m.liquid_mass_kg * a, rel=1e-9)
     assert eta.sum() > 0  # rear wall (x = 0) rises under +x acceleration
     assert eta.sum() == pytest.approx(a * L / (2 * G), rel=0.03)  # 6 modes carry ~97 % of a L/(2g)
 

@@ -46,6 +46,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._repr import short_repr
 from sloshshaper.io.runs import Run
 
 if TYPE_CHECKING:
@@ -105,7 +106,7 @@ def without_liquid(rig: Rig) -> Rig:
     narrowest stand-in: the liquid then weighs ~4e-10 kg, adds nothing to the cart mass,
     the friction normal force or the sloshing force; its modes are never compared.
     """
-    return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density=NO_LIQUID_DENSITY))
+    return dataclasses.replace(rig, tank=dataclasses.replace(rig.tank, density_kg_per_m3=NO_LIQUID_DENSITY))
 
 
 #: A recorded command with at most this many distinct levels is read as a staircase.
@@ -151,7 +152,7 @@ def run_setup(rig: Rig, run: Run) -> RunSetup:
     if run.t_s[0] > run.dt_s * (1 + 1e-9) or run.t_s[-1] <= 0.0:
         raise SloshshaperError(
             f"{name}: spans {run.t_s[0]:.6g}..{run.t_s[-1]:.6g} s, but the model starts the move at "
-            "t = 0 s; shift the time axis to the move start (--move-start S)"
+            "t = 0 s; shift the time axis to the move start (Run.shifted(move_start_s))"
         )
     open_loop = run.voltage_v is not None and run.x_cmd_m is None and run.shaper is None
     if run.distance_m is not None:
@@ -165,18 +166,18 @@ def run_setup(rig: Rig, run: Run) -> RunSetup:
     else:
         raise SloshshaperError(
             f"{run.source or 'run'}: no move distance: declare '# distance_m: ...' in the file, "
-            "record the command column, or pass --distance"
+            "record the command column, or pass distance_m to read_run"
         )
     x0 = float(np.interp(0.0, run.t_s, run.x_m))
     if abs(x0) > 0.02 * abs(dist):
         raise SloshshaperError(
             f"{name}: the cart is at {x0:.6g} m when the move starts, the model at 0 m; "
-            "zero the encoder trace at the start (--zero-start) or check the units"
+            "zero the encoder trace at the start (Run.zeroed()) or check the units"
         )
     r = rig.with_command(distance_m=dist)
     has_liquid = True
     if run.fill_m is None:
-        notes.append(f"fill {r.tank.fill:.6g} m from the rig (the run declares none)")
+        notes.append(f"fill {r.tank.fill_m:.6g} m from the rig (the run declares none)")
     elif run.fill_m == 0.0:
         has_liquid = False
         r = without_liquid(r)
@@ -195,7 +196,7 @@ def run_setup(rig: Rig, run: Run) -> RunSetup:
         if stairs is not None:
             shaper = stairs
             notes.append("command: the steps of the recorded command column, read as the shaper "
-                         + ", ".join(f"{a:.4g}@{t:.4g}" for a, t in zip(stairs.amplitudes, stairs.times,
+                         + ", ".join(f"{a:.4g}@{t:.4g}" for a, t in zip(stairs.amplitudes, stairs.times_s,
                                                                         strict=True)))
         else:
             command = np.asarray(run.x_cmd_m, dtype=float)
@@ -242,6 +243,7 @@ def model_on_run(
     liquid with the measured cart trace.
     """
     from sloshshaper.simulate import choose_step, simulate, simulate_prescribed, simulate_voltage
+    from sloshshaper.simulate.grid import MAX_STEPS
 
     rig = setup.rig
     m = rig.modes() if modes is None else modes
@@ -250,6 +252,11 @@ def model_on_run(
     if t_end <= 2 * h:
         raise SloshshaperError(f"{run.source or 'run'}: ends at {t_end:.3g} s, before the move has started")
     n = math.ceil(t_end / h - 1e-9)
+    if n > MAX_STEPS:  # before the grid below is allocated
+        raise SloshshaperError(
+            f"{run.source or 'run'}: ends at {t_end:.6g} s, {n} model steps of {h:g} s, above the "
+            f"simulator's limit of {MAX_STEPS} steps; shorten the run"
+        )
     duration = n * h
     grid = np.arange(n + 1) * h
     if mode == "prescribed":
@@ -266,11 +273,11 @@ def model_on_run(
             res = simulate(rig, command=cmd, duration_s=duration, dt_s=h, modes=m)
     else:
         res = simulate(rig, duration_s=duration, dt_s=h, modes=m)
-    t = np.asarray(res.t)
-    x = np.interp(run.t_s, t, np.asarray(res.x), left=0.0)
+    t = np.asarray(res.t_s)
+    x = np.interp(run.t_s, t, np.asarray(res.x_m), left=0.0)
     if mode == "prescribed":
         x = np.asarray(run.x_m, dtype=float)
-    lvl = np.interp(run.t_s, t, np.asarray(res.wall_elevation), left=0.0)
+    lvl = np.interp(run.t_s, t, np.asarray(res.wall_elevation_m), left=0.0)
     return x, lvl, res
 
 
@@ -291,24 +298,37 @@ class RunMetrics:
     residual_slosh_m: float
     peak_slosh_m: float
     final_position_m: float
+    settled: bool = True  # at the target (±2 %) for the last 10 % of the trace; else T_s, residual NaN
+    not_settled_reason: str | None = None
 
-    def to_dict(self) -> dict[str, float]:
-        return {k: float(v) for k, v in dataclasses.asdict(self).items()}
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON: an undefined metric (a trace that did not settle) is None, with the reason."""
+        keys = ("settling_time_s", "residual_slosh_m", "peak_slosh_m", "final_position_m")
+        d: dict[str, Any] = {k: (v if math.isfinite(v := float(getattr(self, k))) else None) for k in keys}
+        d["settled"] = bool(self.settled)
+        if not self.settled:
+            d["not_settled_reason"] = self.not_settled_reason
+        return d
 
 
 def run_metrics(t_s: np.ndarray, x_m: np.ndarray, level_m: np.ndarray, distance_m: float) -> RunMetrics:
     """Metrics of one trace with the DESIGN.md definitions (wall level only, for measurements)."""
     from sloshshaper.simulate import residual_slosh
+    from sloshshaper.simulate.metrics import not_settled_reason
 
     t = np.asarray(t_s, dtype=float)
     sel = t >= 0.0
     x = np.asarray(x_m, dtype=float)[sel]
     lv = np.asarray(level_m, dtype=float)[sel]
+    ts = settling_time(t[sel], x, distance_m)
+    why = not_settled_reason(bool(ts <= 0.9 * t[sel][-1]), float(x[-1]), distance_m, float(t[sel][-1]))
     return RunMetrics(
-        settling_time_s=settling_time(t[sel], x, distance_m),
-        residual_slosh_m=float(residual_slosh(lv, x, distance_m)),
+        settling_time_s=ts if why is None else math.nan,
+        residual_slosh_m=float(residual_slosh(lv, x, distance_m)) if why is None else math.nan,
         peak_slosh_m=float(np.max(np.abs(lv))),
         final_position_m=float(x[-1]),
+        settled=why is None,
+        not_settled_reason=why,
     )
 
 
@@ -369,9 +389,33 @@ def first_peak_hz(spec: Spectrum, near_hz: float, rel_band: float = 0.3) -> floa
 
 # ---------------------------------------------------------------------------- comparison
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Comparison:
-    """Model vs measurement for one run (see the module docstring)."""
+    """Model vs measurement for one run (see the module docstring).
+
+    Built by :func:`compare`; the fields are its constructor.
+
+    Parameters
+    ----------
+    run : Run
+        The recorded run.
+    setup : RunSetup
+        How the run was simulated: the rig variant, the command and what was assumed.
+    measured : RunMetrics
+        Settling time (s), residual and peak slosh (m) and final position (m) of the run.
+    closed_loop : ModelTrace
+        The closed-loop model on the run's grid, its metrics and its errors against the run.
+    prescribed : ModelTrace or None
+        The liquid model driven by the measured cart trace (None when skipped or without
+        liquid).
+    spectra : dict of str to Spectrum, optional
+        Water-level spectra of the whole record by ``"measured"``, ``"closed-loop"``,
+        ``"prescribed"`` (empty without liquid).
+    mode_frequencies_hz : (k,) ndarray, optional
+        The model's mode frequencies at the run's fill, Hz (empty without liquid).
+    first_peak_hz : dict of str to float, optional
+        The first-mode peak of each spectrum after the measured cart settles, Hz.
+    """
 
     run: Run
     setup: RunSetup
@@ -382,12 +426,30 @@ class Comparison:
     mode_frequencies_hz: np.ndarray = field(default_factory=lambda: np.zeros(0))
     first_peak_hz: dict = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            run=self.run.label,
+            samples=self.run.t_s.size,
+            distance_m=self.setup.distance_m,
+            has_liquid=self.has_liquid,
+            prescribed=self.prescribed is not None,
+        )
+
     @property
     def has_liquid(self) -> bool:
         return self.setup.has_liquid
 
     def to_dict(self) -> dict:
-        """Plain-JSON summary (no time series)."""
+        """Plain-JSON summary (no time series).
+
+        Returns
+        -------
+        dict
+            Run metadata, setup notes, distance (m), has_liquid, the measured metrics, both
+            models' metrics and errors (``prescribed`` None when absent), the mode
+            frequencies and first-mode peaks, Hz.
+        """
         out: dict[str, Any] = {
             "run": self.run.metadata(),
             "setup_notes": list(self.setup.notes),
@@ -404,7 +466,21 @@ class Comparison:
         return out
 
     def plot(self, path: Any = None, **kwargs: Any) -> Any:
-        """Overlay and spectra figure (:func:`sloshshaper.plotting.experiments.comparison_plot`)."""
+        """Overlay and spectra figure (:func:`sloshshaper.plotting.experiments.comparison_plot`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Also save the figure there (PNG/SVG/PDF by suffix).
+        **kwargs
+            Passed on to :func:`~sloshshaper.plotting.experiments.comparison_plot`
+            (``max_freq_hz``).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            Cart position, water level and spectra, model vs measured.
+        """
         from sloshshaper.plotting.experiments import comparison_plot
 
         return comparison_plot(self, path, **kwargs)
@@ -451,8 +527,8 @@ def compare(rig: Rig, run: Run, *, prescribed: bool = True, modes: SloshModes | 
     measured = run_metrics(run.t_s, run.x_m, run.level_m, dist)
     x_cl, l_cl, res = model_on_run(setup, run, modes=m)
     cmd = None
-    if res.x_cmd is not None:
-        cmd = np.interp(run.t_s, np.asarray(res.t), np.asarray(res.x_cmd), left=0.0)
+    if res.x_cmd_m is not None:
+        cmd = np.interp(run.t_s, np.asarray(res.t_s), np.asarray(res.x_cmd_m), left=0.0)
     closed = ModelTrace(
         "closed-loop", x_cl, l_cl, cmd, run_metrics(run.t_s, x_cl, l_cl, dist),
         _errors(run, x_cl, l_cl if setup.has_liquid else None),
@@ -473,7 +549,8 @@ def compare(rig: Rig, run: Run, *, prescribed: bool = True, modes: SloshModes | 
             spectra[key] = level_spectrum(run.t_s, lvl, key, m)
             # the peak is read after the cart settles: during the move the forced response
             # pulls the whole-record peak away from the natural frequency
-            t_res = min(measured.settling_time_s, float(run.t_s[-1]) - 8 * run.dt_s)
+            t_set = measured.settling_time_s if measured.settled else 0.0  # not settled: the whole record
+            t_res = min(t_set, float(run.t_s[-1]) - 8 * run.dt_s)
             peaks[key] = first_peak_hz(
                 level_spectrum(run.t_s, lvl, key, m, t_start_s=t_res), float(freqs[0]))
     return Comparison(run, setup, measured, closed, pres, spectra, freqs, peaks)

@@ -93,6 +93,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_PARAMS",
+    "MAX_NFEV",
     "PARAMETERS",
     "Estimate",
     "FitResult",
@@ -148,6 +149,10 @@ DEFAULT_PARAMS = ("t1", "t2", "mu", "static", "damping", "freq_scale")
 
 #: Relative forward-difference step of the Jacobian (on parameters scaled to ~1).
 DIFF_STEP = 1e-3
+#: Largest ``max_nfev``: each residual evaluation simulates every run (~10 ms for a 6 s
+#: run on a 1 ms grid), each Jacobian P more, so 2 000 evaluations of 6 parameters are
+#: ~2–3 minutes per run on two cores; 10× the default 200 and above scipy's own 100·P.
+MAX_NFEV = 2_000
 
 
 def parse_params(text: str | Sequence[str]) -> tuple[str, ...]:
@@ -166,13 +171,13 @@ def parse_params(text: str | Sequence[str]) -> tuple[str, ...]:
         name = _ALIAS.get(it.lower())
         if name is None:
             raise SloshshaperError(
-                f"unknown parameter {it!r} for --params; accepted: {', '.join(PARAMETERS)}"
+                f"unknown parameter {it!r} in params; accepted: {', '.join(PARAMETERS)}"
             )
         if name in out:
-            raise SloshshaperError(f"parameter {it!r} given twice in --params")
+            raise SloshshaperError(f"parameter {it!r} given twice in params")
         out.append(name)
     if not out:
-        raise SloshshaperError("--params must name at least one parameter, e.g. t1,t2,mu")
+        raise SloshshaperError("params must name at least one parameter, e.g. t1,t2,mu")
     return tuple(out)
 
 
@@ -304,8 +309,8 @@ def fit(
     start : dict, optional
         Start values overriding the rig's (physical units; ``static`` is μ_s).
     max_nfev : int
-        Budget of residual evaluations (each simulates every run once; the
-        forward-difference Jacobians, P evaluations each, come on top).
+        Budget of residual evaluations, in [1, :data:`MAX_NFEV`] (each simulates every run
+        once; the forward-difference Jacobians, P evaluations each, come on top).
     channels : {"both", "x"}
         ``"x"``: fit the cart position only (what :func:`fit_motor` uses).
 
@@ -341,6 +346,12 @@ def fit(
     if channels not in ("both", "x"):
         raise SloshshaperError(f"channels must be 'both' or 'x', got {channels!r}")
     wx, wl = (check_positive("weights[0]", weights[0]), check_positive("weights[1]", weights[1]))
+    whole = isinstance(max_nfev, int | np.integer) and not isinstance(max_nfev, bool)
+    if not whole or not 1 <= max_nfev <= MAX_NFEV:
+        raise SloshshaperError(
+            f"max_nfev={max_nfev!r} must be a whole number in [1, {MAX_NFEV}] (each evaluation "
+            "simulates every run)"
+        )
     data = _prepare(rig, runs)
     liquid_runs = [d for d in data if d.setup.has_liquid]
     for nm in ("damping", "freq_scale"):
@@ -511,6 +522,28 @@ def fit_motor(rig: Rig, runs: Sequence[Run], params: Sequence[str] | str = ("t1"
 
     Runs must declare ``fill_m = 0`` (``# fill_m: 0``); the fit then uses the cart channel
     with a negligible liquid mass (:func:`sloshshaper.analysis.compare.without_liquid`).
+
+    Parameters
+    ----------
+    rig : Rig
+        The start model; everything not fitted stays as it is.
+    runs : sequence of Run
+        Runs without liquid (``fill_m = 0``).
+    params : names, default ("t1", "t2", "mu", "static")
+        From :data:`PARAMETERS`: the motor time constants and the friction coefficients.
+    **kwargs
+        Passed on to :func:`fit` (``weights``, ``start``, ``max_nfev``); ``channels`` is
+        always ``"x"``.
+
+    Returns
+    -------
+    FitResult
+        The tuned rig, estimates and conditioning of the cart-only fit.
+
+    Raises
+    ------
+    SloshshaperError
+        If a run has liquid, or anything :func:`fit` refuses.
     """
     runs = list(runs)
     wet = [r.label for r in runs if r.has_liquid]

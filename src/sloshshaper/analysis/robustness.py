@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
+from sloshshaper._repr import short_repr
 from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 from sloshshaper.shapers import Shaper
 
@@ -75,7 +76,7 @@ def first_excited_hz(modes: SloshModes) -> float:
 def _design_fill(rig: Rig) -> tuple[float, float]:
     """(fill height, tank length) of the rig, m, read from its modes."""
     modes = rig.modes()
-    return float(modes.fill_height), float(modes.length)
+    return float(modes.fill_m), float(modes.length_m)
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,13 +108,32 @@ class FillFrequencyCurve:
     model: str = ""
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw it (:func:`sloshshaper.plotting.analysis.fill_frequency_plot`)."""
+        """Draw it (:func:`sloshshaper.plotting.analysis.fill_frequency_plot`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Draw into it; default a new figure.
+        **kwargs
+            To :func:`~sloshshaper.plotting.analysis.fill_frequency_plot` (``title``).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on.
+        """
         from sloshshaper.plotting.analysis import fill_frequency_plot
 
         return fill_frequency_plot(self, ax=ax, **kwargs)
 
     def to_rows(self) -> tuple[list[str], list[list[float]]]:
-        """CSV header and rows (SI units)."""
+        """CSV header and rows (SI units).
+
+        Returns
+        -------
+        header, rows : list of str, list of list of float
+            ``normalized_fill, fill_m, analytic_hz, model_hz``, and one row per fill.
+        """
         header = ["normalized_fill", "fill_m", "analytic_hz", "model_hz"]
         rows = [
             [float(a), float(b), float(c), float(d)]
@@ -131,6 +151,26 @@ def fill_frequency_curve(
 
     The model is evaluated only where ``h ≤ max_fill_m`` (default: where
     ``rig.with_fill(h)`` accepts the fill); elsewhere ``model_hz`` is NaN.
+
+    Parameters
+    ----------
+    rig : Rig
+        Its fill is the design fill h_d, its tank length and liquid model give the curves.
+    normalized_fills : (F,) array_like
+        The factors c = h / h_d, each > 0.
+    max_fill_m : float, optional
+        Highest fill the liquid model is evaluated at, m (a refused fill below it raises).
+
+    Returns
+    -------
+    FillFrequencyCurve
+        Analytic and model first-mode frequencies at each fill, Hz.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``normalized_fills`` is empty, ≤ 0 or not finite; with ``max_fill_m``, if the rig
+        refuses a fill up to it; if the liquid model excites no mode at a fill.
     """
     c = as_float_array("normalized_fills", normalized_fills)
     if c.size == 0 or np.any(c <= 0):
@@ -154,7 +194,7 @@ def fill_frequency_curve(
     return FillFrequencyCurve(h_d, c, fills, analytic, model, name)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class RobustnessCurve:
     """Simulated metrics of several shapers over a range of fill heights.
 
@@ -181,6 +221,12 @@ class RobustnessCurve:
     settled : (S, F) bool array, optional
         False where the cart had not settled within ``duration_s`` (its metrics then refer
         to the end of the run); default all True.
+
+    Raises
+    ------
+    SloshshaperError
+        If the names are not unique or do not match the shapers, an array does not have
+        one entry per fill (or (S, F)), a value is not finite, or design_fill_m is ≤ 0.
     """
 
     names: tuple[str, ...]
@@ -224,6 +270,16 @@ class RobustnessCurve:
         ok.setflags(write=False)
         object.__setattr__(self, "settled", ok)
 
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            names=self.names,
+            design_fill_m=self.design_fill_m,
+            fills=self.fills_m.size,
+            fills_m=(float(self.fills_m[0]), float(self.fills_m[-1])) if self.fills_m.size else (),
+            duration_s=self.duration_s,
+        )
+
     # ------------------------------------------------------------------ views
     @property
     def normalized_fill(self) -> np.ndarray:
@@ -231,22 +287,75 @@ class RobustnessCurve:
         return self.fills_m / self.design_fill_m
 
     def index(self, name: str) -> int:
-        """Row of shaper ``name``."""
+        """Row of shaper ``name``.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        int
+            Its row in the (S, F) metric arrays.
+
+        Raises
+        ------
+        SloshshaperError
+            If no shaper has that name.
+        """
         try:
             return self.names.index(name)
         except ValueError:
             raise SloshshaperError(f"no shaper named {name!r}; have {', '.join(self.names)}") from None
 
     def residual(self, name: str) -> np.ndarray:
-        """Residual slosh of shaper ``name`` at each fill, m."""
+        """Residual slosh of shaper ``name`` at each fill, m.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        (F,) ndarray of m
+        """
         return self.residual_slosh_m[self.index(name)]
 
     def percent_of_unshaped(self, name: str) -> np.ndarray:
-        """Residual slosh of ``name`` as % of the unshaped residual at the same fill (Fig. 4-11)."""
+        """Residual slosh of ``name`` as % of the unshaped residual at the same fill (Fig. 4-11).
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        (F,) ndarray of %
+        """
         return 100.0 * self.residual(name) / self.unshaped_residual_slosh_m
 
     def worst_residual_m(self, name: str, lo: float = 0.5, hi: float = 1.0) -> float:
-        """Largest residual of ``name`` over the normalized fills in ``[lo, hi]``, m."""
+        """Largest residual of ``name`` over the normalized fills in ``[lo, hi]``, m.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+        lo, hi : float, default 0.5, 1.0
+            The band of normalized fills h / h_d (inclusive).
+
+        Returns
+        -------
+        float, m
+
+        Raises
+        ------
+        SloshshaperError
+            If no simulated fill lies in the band, or no shaper has that name.
+        """
         c = self.normalized_fill
         sel = (c >= lo - 1e-9) & (c <= hi + 1e-9)
         if not np.any(sel):
@@ -257,7 +366,15 @@ class RobustnessCurve:
 
     # --------------------------------------------------------------- exchange
     def to_rows(self) -> tuple[list[str], list[list[float]]]:
-        """CSV header and rows: one row per fill, columns per shaper (SI units)."""
+        """CSV header and rows: one row per fill, columns per shaper (SI units).
+
+        Returns
+        -------
+        header, rows : list of str, list of list of float
+            Fill and frequency columns, the unshaped residual, then per shaper ``<name>_``
+            ``residual_slosh_m``, ``percent_of_unshaped``, ``settling_time_s``,
+            ``peak_slosh_m``, ``settled`` (1.0/0.0); one row per fill.
+        """
         header = [
             "normalized_fill",
             "fill_m",
@@ -294,7 +411,13 @@ class RobustnessCurve:
         return header, rows
 
     def to_csv(self) -> str:
-        """The :meth:`to_rows` as CSV text."""
+        """The :meth:`to_rows` as CSV text.
+
+        Returns
+        -------
+        str
+            The header line and one line per fill, values to 9 significant digits.
+        """
         header, rows = self.to_rows()
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
@@ -303,7 +426,13 @@ class RobustnessCurve:
         return buf.getvalue()
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-JSON description."""
+        """Plain-JSON description.
+
+        Returns
+        -------
+        dict
+            Fills, frequencies, duration, the unshaped metrics and each shaper's metrics.
+        """
         return {
             "design_fill_m": self.design_fill_m,
             "fills_m": self.fills_m.tolist(),
@@ -331,7 +460,22 @@ class RobustnessCurve:
 
     def plot(self, kind: str = "absolute", ax: Any = None, **kwargs: Any) -> Any:
         """Draw ``kind`` = ``"absolute"`` (Figs. 4-10, 4-12), ``"percent"`` (Fig. 4-11) or
-        ``"frequency"`` (Fig. 4-9) with :mod:`sloshshaper.plotting.analysis`."""
+        ``"frequency"`` (Fig. 4-9) with :mod:`sloshshaper.plotting.analysis`.
+
+        Parameters
+        ----------
+        kind : {"absolute", "percent", "frequency"}, default "absolute"
+            Which figure.
+        ax : matplotlib.axes.Axes, optional
+            Draw into it; default a new figure.
+        **kwargs
+            To :func:`~sloshshaper.plotting.analysis.robustness_plot` (names, title, band).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on.
+        """
         from sloshshaper.plotting.analysis import robustness_plot
 
         return robustness_plot(self, kind=kind, ax=ax, **kwargs)
@@ -423,7 +567,7 @@ def robustness(
     for k, idx in by_k.items():
         # fill-major order: all moves at one fill are contiguous (one modal model each)
         amps = np.array([runs[r].amplitudes for _ in fills for r in idx], dtype=float).reshape(-1, k)
-        times = np.array([runs[r].times for _ in fills for r in idx], dtype=float).reshape(-1, k)
+        times = np.array([runs[r].times_s for _ in fills for r in idx], dtype=float).reshape(-1, k)
         fill_col = np.repeat(fills, len(idx))
         batch = simulate_batch(rig, amps, times, fills_m=fill_col, duration_s=duration)
         shape = (n_fill, len(idx))

@@ -28,7 +28,7 @@ MODELS = ("fe", "analytic")
 def tank_dimensions(tank: Tank | Sequence[float]) -> tuple[float, float, float, float]:
     """``(length, width, fill, density)`` from a :class:`Tank` or a ``(length, width, fill)`` triple, m."""
     if isinstance(tank, Tank):
-        return tank.length, tank.width, tank.fill, tank.density
+        return tank.length_m, tank.width_m, tank.fill_m, tank.density_kg_per_m3
     try:
         length, width, fill = tank
     except (TypeError, ValueError):
@@ -77,12 +77,21 @@ def liquid_modes(
         FE only: lumped instead of consistent free-surface matrix.
     full : bool
         Return every mode (excited or not, no cut-off) instead of the simulator's set.
+    gravity : float
+        Gravitational acceleration, m/s².
 
     Returns
     -------
     SloshModes
         Truncated with :meth:`SloshModes.truncated`: masses of dropped modes are rigid, so
-        ``impulsive_mass + Σ sloshing_masses == liquid_mass`` still holds.
+        ``impulsive_mass_kg + Σ sloshing_masses_kg == liquid_mass_kg`` still holds.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``model`` is not one of :data:`MODELS`, ``tank`` is neither a `Tank` nor a triple of
+        sizes in :data:`~sloshshaper.liquid.tank.TANK_SIZE_RANGE_M`, the mesh is malformed or too
+        large, or ``count``/``max_frequency_hz``/damping is invalid.
 
     Examples
     --------

@@ -2,7 +2,8 @@
 
 Each column shows the tank to true scale with the liquid surface through the FE surface
 nodes, the wall the slosh is measured at, and below it the cart on its track with the
-position command. Frames are drawn with matplotlib (Agg) and assembled with pillow.
+position command. Frames are drawn on an Agg canvas of their own (the user's backend is
+not touched) and assembled with pillow.
 """
 
 from __future__ import annotations
@@ -13,16 +14,32 @@ from typing import Any
 import numpy as np
 
 from sloshshaper.plotting.analysis import shaper_style
+from sloshshaper.plotting.figure import agg_canvas, new_subplots
 
 __all__ = ["animation_gif"]
 
 
 def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
-    """Render a :class:`~sloshshaper.analysis.animation.SloshAnimation` to GIF bytes."""
-    import matplotlib
+    """Render a :class:`~sloshshaper.analysis.animation.SloshAnimation` to GIF bytes.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    One column per move: the tank to true scale with its free surface (top) and the cart
+    on its track with the command marked (bottom), one frame per ``anim.t_s`` sample.
+
+    Parameters
+    ----------
+    anim : SloshAnimation
+        The frames (:func:`~sloshshaper.analysis.free_surface_animation`).
+    dpi : int
+        Meant as the resolution of the frames, dots per inch (default 72); currently not
+        used: the frames are drawn at matplotlib's ``figure.dpi``.
+    colors : int
+        Size of the GIF palette, taken from the first frame (default 64, at most 256).
+
+    Returns
+    -------
+    bytes
+        An animated GIF that loops, ``1000 / anim.fps`` ms per frame.
+    """
     from matplotlib.patches import Polygon, Rectangle
     from PIL import Image
 
@@ -30,9 +47,9 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     L = anim.length_m * 1e3
     h = anim.fill_m * 1e3
     wall = anim.wall_height_m * 1e3
-    x_nodes = anim.surface_x * 1e3
+    x_nodes = anim.surface_x_m * 1e3
     dist = anim.distance_m
-    fig, axes = plt.subplots(
+    fig, axes = new_subplots(
         2,
         s_count,
         figsize=(3.6 * s_count, 4.2),
@@ -40,8 +57,9 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
         gridspec_kw={"height_ratios": [3.2, 1.0]},
         layout="constrained",
     )
+    agg_canvas(fig)  # frames are read back as pixels
     surf_polys, surf_lines, labels, carts, cmds = [], [], [], [], []
-    track_hi = max(dist * 1.15, float(np.max(anim.cart_x)) + anim.length_m)
+    track_hi = max(dist * 1.15, float(np.max(anim.cart_x_m)) + anim.length_m)
     for i, name in enumerate(anim.names):
         col = shaper_style(name)["color"]
         ax = axes[0, i]
@@ -86,15 +104,15 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     background = fig.canvas.copy_from_bbox(fig.bbox)
     frames: list[Image.Image] = []
     palette_img = None
-    for k, t in enumerate(anim.t):
+    for k, t in enumerate(anim.t_s):
         for i in range(s_count):
-            eta = anim.elevation[i, k] * 1e3
+            eta = anim.elevation_m[i, k] * 1e3
             pts = np.column_stack([np.r_[x_nodes, L, 0.0], np.r_[eta, -h, -h]])
             surf_polys[i].set_xy(pts)
             surf_lines[i].set_data(x_nodes, eta)
             labels[i].set_text(f"wall η = {eta[0] + 0.0:+.1f} mm".replace("-0.0 ", "+0.0 "))
-            carts[i].set_x(float(anim.cart_x[i, k]))
-            cmds[i].set_data([float(anim.command_x[i, k]) + 0.5 * anim.length_m], [1.35])
+            carts[i].set_x(float(anim.cart_x_m[i, k]))
+            cmds[i].set_data([float(anim.command_x_m[i, k]) + 0.5 * anim.length_m], [1.35])
         title.set_text(f"Free surface to true scale, t = {t:4.2f} s")
         fig.canvas.restore_region(background)
         for a in moving:
@@ -106,7 +124,6 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
             frames.append(palette_img)
         else:
             frames.append(img.quantize(palette=palette_img, dither=Image.Dither.NONE))
-    plt.close(fig)
     buf = io.BytesIO()
     duration_ms = round(1000.0 / anim.fps)
     frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:], duration=duration_ms, loop=0)

@@ -12,20 +12,16 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._files import atomic_write, check_figure_path
+from sloshshaper.plotting.figure import new_subplots, release
+from sloshshaper.shapers.families import STYLES
 
-__all__ = ["plot_simulation", "plot_simulations"]
+__all__ = ["simulation_plot", "simulations_plot"]
 
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+#: Colours of runs given without colours, in order: the registry styles of these kinds.
+_DEFAULT_KINDS = ("unshaped", "zv", "zvd", "dl", "ei", "zvdd")
 
 
-def plot_simulations(
+def simulations_plot(
     results: Sequence[Any],
     labels: Sequence[str] | None = None,
     colours: Sequence[str] | None = None,
@@ -37,19 +33,43 @@ def plot_simulations(
 
     Vertical dotted lines mark each run's settling time; the residual-slosh band is
     shaded from T_s on. Returns the figure (also written to ``path`` when given).
+
+    Parameters
+    ----------
+    results : sequence of SimResult
+        The runs to overlay (the command is not drawn for a prescribed-motion run).
+    labels : sequence of str, optional
+        Legend label of each run (default ``"run 1"``, ``"run 2"``, ...).
+    colours : sequence of str, optional
+        Matplotlib colour of each run (default the registry colours of unshaped, ZV, ZVD,
+        DL, EI and ZVDD, in turn).
+    path : str or os.PathLike, optional
+        Also write the figure here, atomically, at 120 dpi in the format its suffix names;
+        the figure is then released.
+    title : str, optional
+        Title of the top panel (default ``"Cart position, command and wall elevation"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The two panels.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` has no or an unknown figure suffix, or cannot be written.
     """
-    plt = _plt()
     n = len(results)
     labels = list(labels) if labels is not None else [f"run {i + 1}" for i in range(n)]
-    default = ["tab:gray", "tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
+    default = [STYLES[k].color for k in _DEFAULT_KINDS]
     colours = list(colours) if colours is not None else default[:n] + default[: max(0, n - len(default))]
-    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(8.0, 6.0), constrained_layout=True)
+    fig, (ax1, ax2) = new_subplots(2, 1, sharex=True, figsize=(8.0, 6.0), layout="constrained")
     for res, lab, col in zip(results, labels, colours, strict=False):
-        t = np.asarray(res.t)
-        ax1.plot(t, res.x, color=col, lw=1.6, label=f"{lab}: cart position")
-        if res.x_cmd is not None and res.mode != "prescribed":
-            ax1.step(t, res.x_cmd, where="post", color=col, lw=1.0, ls="--", label=f"{lab}: command")
-        ax2.plot(t, np.asarray(res.wall_elevation) * 100.0, color=col, lw=1.2,
+        t = np.asarray(res.t_s)
+        ax1.plot(t, res.x_m, color=col, lw=1.6, label=f"{lab}: cart position")
+        if res.x_cmd_m is not None and res.mode != "prescribed":
+            ax1.step(t, res.x_cmd_m, where="post", color=col, lw=1.0, ls="--", label=f"{lab}: command")
+        ax2.plot(t, np.asarray(res.wall_elevation_m) * 100.0, color=col, lw=1.2,
                  label=f"{lab}: residual {res.residual_slosh_m * 100:.2f} cm, "
                  f"peak (surface) {res.peak_slosh_m * 100:.2f} cm")
         for ax in (ax1, ax2):
@@ -69,11 +89,11 @@ def plot_simulations(
     if path is not None:
         fmt = check_figure_path(path)
         atomic_write(path, lambda p: fig.savefig(p, dpi=120, format=fmt))
-        plt.close(fig)
+        release(fig)
     return fig
 
 
-def plot_simulation(
+def simulation_plot(
     result: Any,
     *,
     path: str | os.PathLike[str] | None = None,
@@ -81,5 +101,29 @@ def plot_simulation(
     label: str = "simulated",
     colour: str = "tab:blue",
 ) -> Any:
-    """One run: cart position and command (top), wall elevation with settling time (bottom)."""
-    return plot_simulations([result], [label], [colour], path=path, title=title)
+    """One run: cart position and command (top), wall elevation with settling time (bottom).
+
+    Parameters
+    ----------
+    result : SimResult
+        The run to draw.
+    path : str or os.PathLike, optional
+        Also write the figure here (see :func:`simulations_plot`).
+    title : str, optional
+        Title of the top panel.
+    label : str
+        Legend label (default ``"simulated"``).
+    colour : str
+        Matplotlib colour (default ``"tab:blue"``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The two panels of :func:`simulations_plot`.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` has no or an unknown figure suffix, or cannot be written.
+    """
+    return simulations_plot([result], [label], [colour], path=path, title=title)

@@ -66,7 +66,21 @@ def _num_text(v: float, spec: str) -> str:
 
 
 def format_value(v: Any, spec: str | None = None) -> str:
-    """How a stored value is shown: numbers with ``spec`` (default ``.4g``), None as ``n/a``."""
+    """How a stored value is shown: numbers with ``spec`` (default ``.4g``), None as ``n/a``.
+
+    Parameters
+    ----------
+    v : object
+        A value of ``report.json``: None, bool, int, float or str (anything else via ``str``).
+    spec : str, optional
+        Python format spec for a number (default ``.4g`` for a float, ``str`` for an int).
+
+    Returns
+    -------
+    str
+        ``"n/a"`` for None and non-finite floats, ``"yes"``/``"no"`` for booleans, the
+        formatted number, or ``str(v)``.
+    """
     if v is None:
         return "n/a"
     if isinstance(v, bool):
@@ -173,7 +187,19 @@ def _section(s: Section, i: int) -> str:
 
 
 def render_html(data: ReportData) -> str:
-    """The whole report page as a string (UTF-8 HTML5, no external resources)."""
+    """The whole report page as a string (UTF-8 HTML5, no external resources).
+
+    Parameters
+    ----------
+    data : ReportData
+        The report, from :func:`~sloshshaper.report.build_report`.
+
+    Returns
+    -------
+    str
+        The HTML page: figures and the animation embedded as base64 data URIs, every
+        number wrapped in a span citing its JSON pointer in ``report.json``.
+    """
     meta = data.meta
     toc = "".join(
         f'<li><a href="#s{s.number}">{_refs(html.escape(s.title))}</a>'

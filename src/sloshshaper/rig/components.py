@@ -34,6 +34,10 @@ __all__ = ["Cart", "Command", "Controller", "Friction", "Liquid", "Motor", "Tank
 # The tank (sizes, fill, density) is the liquid package's value object, reused here.
 
 GRAVITY = 9.81  # m/s², the thesis value
+#: Accepted motor constants C1 (N/V) and C2 (N·s/m) derived from the [motor] table: 1e-12 to
+#: 1e12 (the thesis motor: C1 1.55, C2 7.7); beyond, they overflowed (Km 1e160, r 1e308)
+#: or divided by zero (r 1e-308) in tracebacks, or made the simulation run for ever.
+MOTOR_CONSTANT_RANGE = (1e-12, 1e12)
 
 
 def _set(obj: object, name: str, value: object) -> None:
@@ -58,6 +62,11 @@ class Motor:
     pinion_radius_m : output pinion radius r, m.
     t1, t2 : volt and back-emf tuning factors (dimensionless, > 0).
 
+    Raises
+    ------
+    SloshshaperError
+        If a constant is not finite and > 0 (the message names the field, e.g. ``motor.rm_ohm``).
+
     Examples
     --------
     >>> m = Motor(2.6, 0.00767, 3.7, 0.00635, 0.9, 1.1)
@@ -79,6 +88,18 @@ class Motor:
         _set(self, "pinion_radius_m", check_positive("motor.pinion_radius_m", self.pinion_radius_m, "m"))
         _set(self, "t1", check_positive("motor.t1", self.t1))
         _set(self, "t2", check_positive("motor.t2", self.t2))
+        try:
+            derived = (("C1 = t1·Km·Kg/(Rm·r)", self.c1_n_per_v, "N/V"),
+                       ("C2 = t2·Km²·Kg²/(Rm·r²)", self.c2_n_s_per_m, "N·s/m"))
+        except (OverflowError, ZeroDivisionError):
+            derived = (("C1 or C2", math.inf, "(overflow)"),)
+        lo, hi = MOTOR_CONSTANT_RANGE
+        for what, v, unit in derived:
+            if not lo <= v <= hi:
+                raise SloshshaperError(
+                    f"the motor constants give {what} = {v:.6g} {unit}, outside [{lo:g}, {hi:g}]; check "
+                    "rm_ohm, km_v_s_per_rad, kg, pinion_radius_m, t1, t2 (thesis: C1 1.55 N/V, C2 7.7 N·s/m)"
+                )
 
     @property
     def c1_n_per_v(self) -> float:
@@ -104,7 +125,18 @@ class Motor:
 
 @dataclass(frozen=True)
 class Cart:
-    """The cart (without the liquid): its mass, kg (thesis appendix A: 0.815 kg)."""
+    """The cart (without the liquid): its mass, kg (thesis appendix A: 0.815 kg).
+
+    Parameters
+    ----------
+    mass_kg : float
+        Cart mass without the liquid, kg (> 0).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``mass_kg`` is not finite and > 0.
+    """
 
     mass_kg: float
 
@@ -126,6 +158,12 @@ class Friction:
     mu_static : static limit coefficient μ_s ≥ μ; None (default) means μ_s = μ
         (appendix A gives one coefficient).
     stick_velocity_m_per_s : velocity threshold below which the cart may stick, m/s.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``mu``, ``mu_static`` or ``stick_velocity_m_per_s`` is not finite and >= 0, or
+        ``mu_static < mu``.
     """
 
     mu: float = 0.0
@@ -169,6 +207,12 @@ class Controller:
     saturation_v : saturation voltage, V (> 0; ``math.inf`` switches saturation off).
     sample_period_s : None (default, continuous controller as in the thesis's numerical
         model) or the period of a discrete controller whose voltage is held (ZOH), s.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``kp_v_per_m`` is not finite and > 0, ``saturation_v`` is not a real number > 0
+        (inf allowed), or ``sample_period_s`` is given and not finite and > 0.
     """
 
     kp_v_per_m: float
@@ -230,6 +274,14 @@ class Liquid:
         scales with the stiffness it damps); a ``damping_ratio`` stays as given.
         See :meth:`apply_to`.
 
+    Raises
+    ------
+    SloshshaperError
+        If ``zeta_k_s`` is not finite and >= 0, ``damping_ratio`` is outside [0, 1), ``model``
+        is not ``"fe"``/``"analytic"``, ``mesh`` is not two whole numbers >= 2,
+        ``max_frequency_hz`` or ``frequency_scale`` is not a finite real number > 0, or
+        ``max_modes`` is not a whole number >= 1.
+
     Examples
     --------
     >>> Liquid().frequency_scale
@@ -247,7 +299,9 @@ class Liquid:
     frequency_scale: float = 1.0
 
     def __post_init__(self) -> None:
-        _set(self, "zeta_k_s", check_nonnegative("liquid.zeta_k_s", self.zeta_k_s, "s"))
+        # [0, 1e3] s: far past the point where every mode is at the 0.999 damping cap; 1e308 overflowed
+        check_nonnegative("liquid.zeta_k_s", self.zeta_k_s, "s")
+        _set(self, "zeta_k_s", check_in_range("liquid.zeta_k_s", self.zeta_k_s, 0.0, 1e3, unit="s"))
         if self.damping_ratio is not None:
             _set(
                 self,
@@ -272,13 +326,26 @@ class Liquid:
             raise SloshshaperError(
                 f"liquid.frequency_scale must be a real number > 0, got {self.frequency_scale!r}"
             )
-        _set(self, "frequency_scale", check_positive("liquid.frequency_scale", self.frequency_scale))
+        # (0, 1e3]: a fit moves it by a few % (fit bounds 0.7..1.3); 1e308 overflowed the frequencies
+        check_positive("liquid.frequency_scale", self.frequency_scale)
+        _set(self, "frequency_scale", check_in_range(
+            "liquid.frequency_scale", self.frequency_scale, 0.0, 1e3, lo_open=True))
 
     def damped(self, modes: SloshModes) -> SloshModes:
         """``modes`` with this liquid's damping: ``damping_ratio`` if set, else ζ_n = ζ_K·ω_n/2.
 
         Stiffness-proportional ratios are capped at
         :data:`sloshshaper.liquid.modes.MAX_DAMPING_RATIO`, the one rule every model uses.
+
+        Parameters
+        ----------
+        modes : SloshModes
+            Modes of a liquid model.
+
+        Returns
+        -------
+        SloshModes
+            The same modes with this liquid's damping ratios.
         """
         if self.damping_ratio is not None:
             return modes.with_damping(self.damping_ratio)
@@ -296,6 +363,16 @@ class Liquid:
         ``frequency_scale`` ≠ 1, and what ``sloshshaper fit`` simulates while it fits,
         so a fitted rig file reproduces the fitted model exactly.
 
+        Parameters
+        ----------
+        modes : SloshModes
+            Retained modes of the liquid model as computed (``frequency_scale`` = 1).
+
+        Returns
+        -------
+        SloshModes
+            The scaled and damped modes.
+
         Examples
         --------
         >>> from sloshshaper.rig import preset
@@ -311,6 +388,11 @@ class Liquid:
         return self.damped(m)
 
 
+#: Largest accepted |move distance|, m (10 km: far beyond any rail; 1e308 overflowed the
+#: reported error to -inf mm)
+MAX_DISTANCE_M = 1e4
+
+
 @dataclass(frozen=True)
 class Command:
     """The move: distance and the controller's time resolution for impulse times.
@@ -321,6 +403,11 @@ class Command:
     time_resolution_s : impulse times of a shaper are rounded to multiples of this
         period (the digital command generator of the thesis rig runs at 0.01 s, §4.3);
         the simulation step divides it exactly.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``distance_m`` is not finite or is 0, or ``time_resolution_s`` is not finite and > 0.
     """
 
     distance_m: float = 0.6
@@ -328,8 +415,10 @@ class Command:
 
     def __post_init__(self) -> None:
         d = check_finite("command.distance_m", self.distance_m)
-        if d == 0.0:
-            raise SloshshaperError("command.distance_m must be non-zero m, got 0")
+        if d == 0.0 or abs(d) > MAX_DISTANCE_M:
+            raise SloshshaperError(
+                f"command.distance_m must be non-zero with |distance| <= {MAX_DISTANCE_M:g} m, got {d:g}"
+            )
         _set(self, "distance_m", d)
         _set(
             self,

@@ -27,9 +27,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_in_range, check_positive
+from sloshshaper._roots import brentq  # scipy.optimize.brentq, bit for bit, without its 0.3 s import
+from sloshshaper.shapers.design_mode import DESIGN_FREQ_RANGE_HZ, DESIGN_ZETA_MAX, check_design_mode
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = [
@@ -44,40 +45,6 @@ __all__ = [
     "sensitivity_curve",
     "step_response",
 ]
-
-
-#: Design frequencies accepted for shaper design, Hz. Liquid slosh and cart modes lie far
-#: inside (thesis rig: 0.5-10 Hz); outside, impulse times become absurd (1e-3 Hz: a ZV of
-#: 500 s; below, years) or shorter than any command resolution (1e4 Hz: 50 µs), and the
-#: vector sum over ω·t overflows to inf/NaN for f near the float limit.
-DESIGN_FREQ_RANGE_HZ = (1e-3, 1e4)
-#: Largest design damping ratio: as ζ → 1 the damped period 1/(f√(1−ζ²)) diverges
-#: (ζ = 0.999999999 put a ZV impulse 11 000 s after the first at 1 Hz); 0.99 keeps it
-#: within ~7 undamped periods, far above slosh damping (thesis: ζ ≈ 0.01-0.05).
-DESIGN_ZETA_MAX = 0.99
-
-
-def check_design_mode(
-    freq_hz: float, zeta: float, *, freq_name: str = "freq_hz", zeta_name: str = "zeta"
-) -> tuple[float, float]:
-    """Return (f, ζ) of a shaper design mode, or raise naming the accepted ranges.
-
-    f in :data:`DESIGN_FREQ_RANGE_HZ` (Hz), ζ in [0, :data:`DESIGN_ZETA_MAX`].
-
-    Examples
-    --------
-    >>> check_design_mode(2.5, 0.02)
-    (2.5, 0.02)
-    """
-    check_positive(freq_name, freq_hz, "Hz")  # physical: f > 0, ζ in [0, 1) ...
-    z = check_in_range(zeta_name, zeta, 0.0, 1.0, hi_open=True)
-    f = check_in_range(freq_name, freq_hz, *DESIGN_FREQ_RANGE_HZ, unit="Hz")  # ... then the design range
-    if z > DESIGN_ZETA_MAX:
-        raise SloshshaperError(
-            f"{zeta_name} must be in [0, {DESIGN_ZETA_MAX:g}] for shaper design (the damped period diverges "
-            f"as zeta -> 1), got {z:.12g}"
-        )
-    return f, z
 
 
 def _check_zeta_array(zeta: Any) -> np.ndarray:
@@ -125,6 +92,12 @@ def residual_vibration(shaper: Shaper, freq_hz: Any, zeta: Any = 0.0) -> np.ndar
         V ≥ 0 with the broadcast shape of ``freq_hz`` and ``zeta`` (a float for scalars).
         V = 1 at f = 0 (Σ A = 1); V = 0 where the shaper cancels the mode.
 
+    Raises
+    ------
+    SloshshaperError
+        If ``shaper`` is not a `Shaper`, ``freq_hz`` is negative or not finite, or ``zeta`` is
+        outside [0, 1).
+
     References
     ----------
     Thesis eq. 1-5; Singer & Seering (1990), eq. 7.
@@ -143,7 +116,7 @@ def residual_vibration(shaper: Shaper, freq_hz: Any, zeta: Any = 0.0) -> np.ndar
     f = _check_freq_array(freq_hz)
     z = _check_zeta_array(zeta)
     f, z = np.broadcast_arrays(f, z)
-    w, _ = _vector_sum(shaper.amplitudes, shaper.times, 2.0 * np.pi * f, z)
+    w, _ = _vector_sum(shaper.amplitudes, shaper.times_s, 2.0 * np.pi * f, z)
     v = np.abs(w)
     return float(v) if v.ndim == 0 else v
 
@@ -152,11 +125,30 @@ def residual_vibration_slope(shaper: Shaper, freq_hz: Any, zeta: Any = 0.0) -> n
     """∂V/∂f (per Hz) at fixed ζ, analytic; where V = 0 it returns 0 (V has a corner there).
 
     A ZVD-type shaper has zero slope at its design point (Singer & Seering 1990).
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    freq_hz : float or array_like
+        Undamped natural frequency of the mode, Hz (>= 0).
+    zeta : float or array_like
+        Damping ratio, in [0, 1); broadcast against ``freq_hz``.
+
+    Returns
+    -------
+    float or ndarray
+        ∂V/∂f, 1/Hz, of the broadcast shape (a float for scalars).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``freq_hz`` is negative or not finite, or ``zeta`` is outside [0, 1).
     """
     f = _check_freq_array(freq_hz)
     z = _check_zeta_array(zeta)
     f, z = np.broadcast_arrays(f, z)
-    w, dw = _vector_sum(shaper.amplitudes, shaper.times, 2.0 * np.pi * f, z)
+    w, dw = _vector_sum(shaper.amplitudes, shaper.times_s, 2.0 * np.pi * f, z)
     v = np.abs(w)
     with np.errstate(invalid="ignore", divide="ignore"):
         slope = np.where(v > 0.0, np.real(np.conj(w) * dw) / np.where(v > 0.0, v, 1.0), 0.0)
@@ -179,6 +171,30 @@ def insensitive_band(
     Edges are found on a scan of 1e-4 relative steps and refined with Brent's method;
     an interval that is still open at ``max_ratio · freq_hz`` is cut there. Returns
     ``(freq_hz, freq_hz)`` when V(freq_hz) > vtol.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    freq_hz : float
+        Design frequency, Hz, in :data:`~sloshshaper.shapers.design_mode.DESIGN_FREQ_RANGE_HZ`.
+    zeta : float
+        Damping ratio of the mode, in [0, 1).
+    vtol : float
+        Vibration tolerance, fraction of unshaped, in (0, 1).
+    max_ratio : float
+        Upper end of the search, f / freq_hz, in (1, 1000].
+
+    Returns
+    -------
+    (float, float)
+        ``(f_lo, f_hi)``, Hz.
+
+    Raises
+    ------
+    SloshshaperError
+        If an argument is out of range, or V is not finite on the scan (impulse times × frequency
+        overflow).
     """
     f0 = check_in_range("freq_hz", freq_hz, *DESIGN_FREQ_RANGE_HZ, unit="Hz")
     z = check_in_range("zeta", zeta, 0.0, 1.0, hi_open=True)
@@ -219,6 +235,27 @@ def insensitivity(shaper: Shaper, freq_hz: float, zeta: float = 0.0, vtol: float
     (Singhose, Seering & Singer 1994). Undamped textbook values at 5 %: ZV ≈ 0.063,
     ZVD ≈ 0.287, EI ≈ 0.399 (pinned in ``tests/test_shapers_families.py``).
 
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    freq_hz : float
+        Design frequency, Hz.
+    zeta : float
+        Damping ratio of the mode, in [0, 1).
+    vtol : float
+        Vibration tolerance, fraction of unshaped, in (0, 1).
+
+    Returns
+    -------
+    float
+        I, dimensionless (0 when V(freq_hz) > vtol).
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`insensitive_band`.
+
     Examples
     --------
     >>> from sloshshaper.shapers import zvd
@@ -233,7 +270,7 @@ def insensitivity(shaper: Shaper, freq_hz: float, zeta: float = 0.0, vtol: float
 class SensitivityCurve:
     """V against frequency for one shaper designed at ``design_freq_hz`` (thesis Fig. 1-6).
 
-    Attributes
+    Parameters
     ----------
     freq_hz : (m,) ndarray
         Mode frequencies evaluated, Hz.
@@ -259,6 +296,14 @@ class SensitivityCurve:
         return self.freq_hz / self.design_freq_hz
 
     def to_dict(self) -> dict[str, Any]:
+        """Plain-JSON form.
+
+        Returns
+        -------
+        dict
+            ``label``, ``design_freq_hz`` (Hz), ``zeta``, and the lists ``freq_hz`` (Hz) and
+            ``vibration`` (fraction of unshaped).
+        """
         return {
             "label": self.label,
             "design_freq_hz": self.design_freq_hz,
@@ -268,10 +313,23 @@ class SensitivityCurve:
         }
 
     def plot(self, ax: Any = None, **kwargs: Any) -> Any:
-        """Draw this curve (see :func:`sloshshaper.plotting.shapers.plot_sensitivity`)."""
-        from sloshshaper.plotting.shapers import plot_sensitivity
+        """Draw this curve (see :func:`sloshshaper.plotting.shapers.sensitivity_plot`).
 
-        return plot_sensitivity([self], ax=ax, **kwargs)
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on; a new figure when None.
+        **kwargs
+            Passed to :func:`~sloshshaper.plotting.shapers.sensitivity_plot`.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn on.
+        """
+        from sloshshaper.plotting.shapers import sensitivity_plot
+
+        return sensitivity_plot([self], ax=ax, **kwargs)
 
 
 def sensitivity_curve(
@@ -284,6 +342,31 @@ def sensitivity_curve(
     label: str | None = None,
 ) -> SensitivityCurve:
     """Sample V(f, ζ) for f/f_design in ``ratio_range`` (thesis Fig. 1-6 data).
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper.
+    design_freq_hz : float
+        The frequency f_design the ratios refer to, Hz (> 0).
+    zeta : float
+        Damping ratio of the mode at every f, in [0, 1).
+    ratio_range : (float, float)
+        f / f_design from ``lo >= 0`` to ``hi > lo``.
+    points : int
+        Number of frequencies, 2 … 1e7.
+    label : str, optional
+        Legend text; default the shaper's name.
+
+    Returns
+    -------
+    SensitivityCurve
+        With read-only arrays.
+
+    Raises
+    ------
+    SloshshaperError
+        If an argument is out of range or not finite.
 
     Examples
     --------
@@ -311,13 +394,34 @@ def step_response(shaper: Shaper, freq_hz: float, zeta: float, t: Any) -> np.nda
     ``y(t) = Σ_i A_i g(t − t_i)`` with g the unit step response
     ``g(τ) = 1 − e^{−ζωτ}(cos ω_dτ + ζ/√(1−ζ²) sin ω_dτ)`` for τ ≥ 0 (0 before).
     With ``Shaper([1], [0])`` it is the unshaped response (thesis Fig. 1-4).
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The shaper (``Shaper([1], [0])`` for the unshaped step).
+    freq_hz : float
+        Undamped natural frequency of the mode, Hz (> 0).
+    zeta : float
+        Damping ratio, in [0, 1).
+    t : float or array_like
+        Times, s (flattened).
+
+    Returns
+    -------
+    (k,) ndarray
+        Mode output per unit step, dimensionless.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``freq_hz`` is not finite and > 0, ``zeta`` is outside [0, 1), or ``t`` is not finite.
     """
     f0 = check_positive("freq_hz", freq_hz, "Hz")
     z = check_in_range("zeta", zeta, 0.0, 1.0, hi_open=True)
     tt = as_float_array("t", np.atleast_1d(np.asarray(t, dtype=np.float64)).ravel())
     w = 2.0 * np.pi * f0
     beta = np.sqrt(1.0 - z * z)
-    tau = tt[:, None] - shaper.times
+    tau = tt[:, None] - shaper.times_s
     pos = np.maximum(tau, 0.0)
     g = 1.0 - np.exp(-z * w * pos) * (np.cos(w * beta * pos) + z / beta * np.sin(w * beta * pos))
     g = np.where(tau >= 0.0, g, 0.0)

@@ -27,8 +27,14 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
+from sloshshaper._repr import short_repr
 
-__all__ = ["Shaper"]
+__all__ = ["NEGATIVE_FAMILIES", "Shaper"]
+
+#: Registry families (:data:`sloshshaper.shapers.SHAPERS`) whose amplitudes include negatives:
+#: :meth:`Shaper.from_dict` accepts a mapping that names one of them. Their registry entries
+#: read ``negative`` from here, so the two cannot disagree.
+NEGATIVE_FAMILIES: frozenset[str] = frozenset({"um_zv"})
 
 #: Tolerance on Σ A_i = 1 (issue 2).
 SUM_TOL = 1e-9
@@ -54,6 +60,10 @@ def _merge(amplitudes: np.ndarray, times: np.ndarray, tol_s: float) -> tuple[np.
     return np.array([out_a[i] for i in keep]), np.array([out_t[i] for i in keep])
 
 
+#: a Shaper's repr lists its impulses up to this many, else only counts them
+_REPR_IMPULSES = 6
+
+
 @dataclass(frozen=True, eq=False)
 class Shaper:
     """An input shaper: impulse amplitudes and times (seconds), validated when built.
@@ -63,7 +73,7 @@ class Shaper:
     amplitudes : (n,) array_like
         Impulse amplitudes ``A_i``; they must sum to 1 within 1e-9 so the shaped
         command reaches the reference. Stored as a read-only float64 array.
-    times : (n,) array_like
+    times_s : (n,) array_like
         Impulse times ``t_i`` in seconds: ``t_1 = 0`` (|t_1| ≤ 1e-12 is snapped to 0)
         and strictly ascending. Stored as a read-only float64 array.
     allow_negative : bool, default False
@@ -91,13 +101,13 @@ class Shaper:
     """
 
     amplitudes: np.ndarray
-    times: np.ndarray
+    times_s: np.ndarray
     allow_negative: bool = False
     name: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         a = as_float_array("shaper amplitudes", self.amplitudes)
-        t = np.array(as_float_array("shaper times", self.times))
+        t = np.array(as_float_array("shaper times", self.times_s))
         if a.size == 0:
             raise SloshshaperError("a shaper needs at least one impulse, got 0 amplitudes")
         if a.shape != t.shape:
@@ -129,7 +139,7 @@ class Shaper:
                 "unless the shaper is built with allow_negative=True (UM / negative-impulse families)"
             )
         object.__setattr__(self, "amplitudes", a)
-        object.__setattr__(self, "times", t)
+        object.__setattr__(self, "times_s", t)
         object.__setattr__(self, "allow_negative", bool(self.allow_negative))
         object.__setattr__(self, "name", str(self.name))
 
@@ -143,27 +153,29 @@ class Shaper:
         return (
             self.allow_negative == other.allow_negative
             and np.array_equal(self.amplitudes, other.amplitudes)
-            and np.array_equal(self.times, other.times)
+            and np.array_equal(self.times_s, other.times_s)
         )
 
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
         # Rebuild through the constructor so unpickled arrays are validated and read-only.
-        return (Shaper, (self.amplitudes, self.times, self.allow_negative, self.name))
+        return (Shaper, (self.amplitudes, self.times_s, self.allow_negative, self.name))
 
     def __hash__(self) -> int:
-        return hash((self.amplitudes.tobytes(), self.times.tobytes(), self.allow_negative))
+        return hash((self.amplitudes.tobytes(), self.times_s.tobytes(), self.allow_negative))
 
     def __repr__(self) -> str:
+        if self.amplitudes.size > _REPR_IMPULSES:  # a long (digitized, SI) shaper: no array dump
+            return short_repr(self, name=self.name, impulses=self.amplitudes.size, duration_s=self.duration)
         label = f"{self.name!r}, " if self.name else ""
         return (
             f"Shaper({label}amplitudes={np.array2string(self.amplitudes, precision=6)}, "
-            f"times={np.array2string(self.times, precision=6)} s)"
+            f"times_s={np.array2string(self.times_s, precision=6)})"
         )
 
     @property
     def duration(self) -> float:
         """Time of the last impulse, s (the delay the shaper adds to a move)."""
-        return float(self.times[-1])
+        return float(self.times_s[-1])
 
     @property
     def has_negative(self) -> bool:
@@ -171,8 +183,19 @@ class Shaper:
         return bool(np.any(self.amplitudes < 0.0))
 
     def named(self, name: str) -> Shaper:
-        """A copy with another label."""
-        return Shaper(self.amplitudes, self.times, allow_negative=self.allow_negative, name=name)
+        """A copy with another label.
+
+        Parameters
+        ----------
+        name : str
+            The new label.
+
+        Returns
+        -------
+        Shaper
+            Same impulses and ``allow_negative``, labelled ``name``.
+        """
+        return Shaper(self.amplitudes, self.times_s, allow_negative=self.allow_negative, name=name)
 
     # ------------------------------------------------------------- operations
     def convolved(self, other: Shaper) -> Shaper:
@@ -184,6 +207,22 @@ class Shaper:
         ``V_{a*b}(f, ζ) = V_a(f, ζ) · V_b(f, ζ)``, so the result suppresses every
         frequency either factor suppresses (Singer & Seering 1990; Singhose 2009 §4).
 
+        Parameters
+        ----------
+        other : Shaper
+            The shaper applied after ``self``.
+
+        Returns
+        -------
+        Shaper
+            The convolution, labelled ``"self.name*other.name"``; negative amplitudes allowed
+            when either factor allows them.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``other`` is not a `Shaper`.
+
         Examples
         --------
         >>> a = Shaper([0.5, 0.5], [0.0, 0.25])
@@ -193,7 +232,7 @@ class Shaper:
         if not isinstance(other, Shaper):
             raise SloshshaperError(f"can only convolve a Shaper with a Shaper, got {type(other).__name__}")
         amps = np.multiply.outer(self.amplitudes, other.amplitudes).ravel()
-        times = np.add.outer(self.times, other.times).ravel()
+        times = np.add.outer(self.times_s, other.times_s).ravel()
         tol = 1e-9 * (self.duration + other.duration) + 1e-12
         a, t = _merge(amps, times, tol)
         names = [n for n in (self.name, other.name) if n]
@@ -209,9 +248,19 @@ class Shaper:
 
         Returns an array of the shape of ``t``; it is 0 before 0 and exactly
         Σ A_i = 1 from :attr:`duration` on.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, s.
+
+        Returns
+        -------
+        ndarray
+            The shaped step at ``t``, shape of ``t``.
         """
         tt = np.asarray(t, dtype=np.float64)
-        steps = tt[..., None] >= self.times
+        steps = tt[..., None] >= self.times_s
         return (steps * self.amplitudes).sum(axis=-1)
 
     def shape(self, signal: np.ndarray, sample_rate: float) -> np.ndarray:
@@ -230,6 +279,11 @@ class Shaper:
         -------
         (m + ceil(duration · sample_rate),) ndarray
             The shaped command, long enough to reach its final value.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``sample_rate`` is not finite and > 0, or ``signal`` is not a non-empty finite 1-D array.
 
         Notes
         -----
@@ -253,7 +307,7 @@ class Shaper:
         k = np.arange(n_out, dtype=np.float64)
         y = np.zeros(n_out)
         idx = np.arange(u.size, dtype=np.float64)
-        for a_i, t_i in zip(self.amplitudes, self.times, strict=True):
+        for a_i, t_i in zip(self.amplitudes, self.times_s, strict=True):
             y += a_i * np.interp(k - t_i * fs, idx, u)  # np.interp holds the end values
         return y
 
@@ -262,6 +316,21 @@ class Shaper:
 
         Amplitudes are kept and impulses that land on the same sample are added, so
         Σ A = 1 holds exactly. Each time moves by ``|δ_i| ≤ period/2``.
+
+        Parameters
+        ----------
+        period : float
+            Grid period, s (> 0).
+
+        Returns
+        -------
+        Shaper
+            Impulses at multiples of ``period``, same label and ``allow_negative``.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``period`` is not finite and > 0.
 
         Notes
         -----
@@ -279,19 +348,28 @@ class Shaper:
 
         Examples
         --------
-        >>> Shaper([0.5, 0.5], [0.0, 0.194]).digitized(0.01).times.tolist()
+        >>> Shaper([0.5, 0.5], [0.0, 0.194]).digitized(0.01).times_s.tolist()
         [0.0, 0.19]
         """
         dt = check_positive("period", period, "s")
-        steps = np.round(self.times / dt)
+        steps = np.round(self.times_s / dt)
         times = steps * dt
         a, t = _merge(self.amplitudes.copy(), times, 0.5 * dt)
         return Shaper(a, t, allow_negative=self.allow_negative, name=self.name)
 
     # -------------------------------------------------------------- exchange
     def to_dict(self) -> dict[str, list[float]]:
-        """``{"amplitudes": [...], "times": [...]}`` (plain floats, seconds), JSON-ready."""
-        return {"amplitudes": self.amplitudes.tolist(), "times": self.times.tolist()}
+        """``{"amplitudes": [...], "times": [...]}`` (plain floats, seconds), JSON-ready.
+
+        The key stays ``"times"`` (the shaper.json / ``shaper --json`` format) although the
+        field is :attr:`times_s`.
+
+        Returns
+        -------
+        dict
+            ``{"amplitudes": [...], "times": [...]}``, times in s.
+        """
+        return {"amplitudes": self.amplitudes.tolist(), "times": self.times_s.tolist()}
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], *, allow_negative: bool | None = None) -> Shaper:
@@ -302,6 +380,23 @@ class Shaper:
         ``allow_negative`` is None, negative amplitudes are accepted if the mapping
         says ``"allow_negative": true`` or names a registered family that produces
         them (``"um_zv"``...), so CLI JSON round-trips.
+
+        Parameters
+        ----------
+        d : Mapping
+            With ``"amplitudes"`` and ``"times"`` (s); optional ``"name"`` and ``"allow_negative"``.
+        allow_negative : bool, optional
+            Accept negative amplitudes; None: decided from ``d`` as described above.
+
+        Returns
+        -------
+        Shaper
+            The validated shaper.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``d`` is not a mapping, lacks a key, or its impulses are not a valid shaper.
         """
         if not isinstance(d, Mapping):
             raise SloshshaperError(f"a shaper mapping must be a dict, got {type(d).__name__}")
@@ -318,9 +413,4 @@ class Shaper:
 
 
 def _family_allows_negative(name: str) -> bool:
-    try:
-        from sloshshaper.shapers.families import SHAPERS
-    except ImportError:  # pragma: no cover - families not importable
-        return False
-    fam = SHAPERS.get(name)
-    return bool(fam is not None and fam.negative)
+    return name in NEGATIVE_FAMILIES

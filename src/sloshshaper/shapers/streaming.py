@@ -47,31 +47,23 @@ References
 from __future__ import annotations
 
 import array
+import functools
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
+from sloshshaper.shapers.residual import residual_vibration
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = ["GridRounding", "StreamingShaper", "round_to_grid"]
-
-
-def _residual_function():
-    """`sloshshaper.shapers.residual_vibration` if that module exists yet, else None."""
-    try:
-        from sloshshaper import shapers
-    except ImportError:  # pragma: no cover
-        return None
-    return getattr(shapers, "residual_vibration", None)
 
 
 @dataclass(frozen=True, eq=False)
 class GridRounding:
     """Impulse times of a shaper moved to a controller's sample grid, and what that costs.
 
-    Attributes
+    Parameters
     ----------
     sample_rate_hz : float
         Controller sample rate fs, Hz.
@@ -129,7 +121,14 @@ class GridRounding:
         )
 
     def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary (plain floats and ints; units in the keys)."""
+        """JSON-ready summary (plain floats and ints; units in the keys).
+
+        Returns
+        -------
+        dict
+            Sample rate (Hz), delays (samples), rounded times and errors (s), and the design point
+            and residuals when known.
+        """
         return {
             "sample_rate_hz": self.sample_rate_hz,
             "delays_samples": [int(d) for d in self.delays_samples],
@@ -184,7 +183,7 @@ def round_to_grid(
         raise SloshshaperError(f"shaper must be a Shaper, got {type(shaper).__name__}")
     fs = check_positive("sample_rate_hz", sample_rate_hz, "Hz")
     period = 1.0 / fs
-    t = shaper.times
+    t = shaper.times_s
     spacing = np.diff(t)
     # A spacing that is exactly one period may come out of float arithmetic a hair short.
     if spacing.size and float(spacing.min()) * fs < 1.0 - 1e-9:
@@ -193,6 +192,12 @@ def round_to_grid(
             f"sample rate {fs:.6g} Hz is too low for this shaper: impulses {i} and {i + 1} are "
             f"{spacing[i]:.6g} s apart, below one sample period ({period:.6g} s); "
             f"use a sample rate >= {1.0 / float(spacing[i]):.6g} Hz"
+        )
+    t_max = float(t.max()) if t.size else 0.0
+    if t_max * fs >= 2.0**53:  # delays are exact integers in float64 (and fit an int64) below 2^53
+        raise SloshshaperError(
+            f"sample rate {fs:.6g} Hz is too high for this shaper: its last impulse ({t_max:.6g} s) would "
+            f"be {t_max * fs:.4g} samples late; use a sample rate < {2.0**53 / t_max:.6g} Hz"
         )
     delays = np.round(t / period).astype(np.int64)  # same expression as Shaper.digitized
     same = np.flatnonzero(np.diff(delays) <= 0)
@@ -211,15 +216,13 @@ def round_to_grid(
     if freq_hz is not None and zeta is not None:
         freq_hz = check_positive("freq_hz", freq_hz, "Hz")
         zeta = check_finite("zeta", zeta)
-        residual = _residual_function()
-        if residual is not None:
-            rounded_shaper = Shaper(shaper.amplitudes, rounded, allow_negative=shaper.has_negative)
-            r_exact = float(np.asarray(residual(shaper, freq_hz, zeta)))
-            r_rounded = float(np.asarray(residual(rounded_shaper, freq_hz, zeta)))
+        rounded_shaper = Shaper(shaper.amplitudes, rounded, allow_negative=shaper.has_negative)
+        r_exact = float(np.asarray(residual_vibration(shaper, freq_hz, zeta)))
+        r_rounded = float(np.asarray(residual_vibration(rounded_shaper, freq_hz, zeta)))
     return GridRounding(
         sample_rate_hz=fs,
         amplitudes=shaper.amplitudes,
-        times_s=shaper.times,
+        times_s=shaper.times_s,
         delays_samples=delays,
         rounded_times_s=rounded,
         time_errors_s=errors,
@@ -230,8 +233,15 @@ def round_to_grid(
     )
 
 
-@njit(cache=True)
-def _stream_block(buf, head, amps, delays, x, out):  # pragma: no cover - compiled
+@functools.cache
+def _stream_block():
+    """The compiled :func:`_stream_block_py`; numba is imported on first use, not at import (start-up)."""
+    from numba import njit
+
+    return njit(cache=True)(_stream_block_py)
+
+
+def _stream_block_py(buf, head, amps, delays, x, out):  # pragma: no cover - compiled
     """Push ``x`` sample by sample through the ring buffer; returns the new head index."""
     n = buf.size
     m = amps.size
@@ -325,13 +335,34 @@ class StreamingShaper:
 
         Call it at start-up and whenever the axis is re-homed or re-enabled, with the
         current position, so the first shaped sample does not jump.
+
+        Parameters
+        ----------
+        initial : float
+            Position the history is filled with, m (the units of the setpoint).
+
+        Raises
+        ------
+        SloshshaperError
+            If ``initial`` is not finite.
         """
         v = check_finite("initial", initial)
         self._np_buf[:] = v
         self._head = 0
 
     def push(self, x: float) -> float:
-        """Feed one setpoint sample; return the shaped setpoint for this sample period."""
+        """Feed one setpoint sample; return the shaped setpoint for this sample period.
+
+        Parameters
+        ----------
+        x : float
+            Setpoint sample (any unit; the output has the same).
+
+        Returns
+        -------
+        float
+            ``Σ A_i x[k − d_i]``.
+        """
         buf = self._buf
         n = self._n
         h = self._head + 1
@@ -352,6 +383,23 @@ class StreamingShaper:
 
         ``out``, when given, must be a float64 array of the same length; it is filled
         and returned, so a caller processing fixed-size blocks allocates nothing.
+
+        Parameters
+        ----------
+        x : (k,) array_like
+            Setpoint samples.
+        out : (k,) float64 ndarray, optional
+            Output buffer, filled in place.
+
+        Returns
+        -------
+        (k,) ndarray
+            The shaped samples (``out`` when given).
+
+        Raises
+        ------
+        SloshshaperError
+            If ``x`` is not a finite 1-D array, or ``out`` is not float64 of its shape.
         """
         xs = np.ascontiguousarray(x, dtype=np.float64)
         if xs.ndim != 1:
@@ -364,7 +412,7 @@ class StreamingShaper:
             raise SloshshaperError(
                 f"out must be a float64 array of shape {xs.shape}, got {out.dtype} {out.shape}"
             )
-        self._head = int(_stream_block(self._np_buf, self._head, self._amps, self._delays, xs, out))
+        self._head = int(_stream_block()(self._np_buf, self._head, self._amps, self._delays, xs, out))
         return out
 
     def run(self, signal: np.ndarray, *, initial: float | None = None) -> np.ndarray:
@@ -372,6 +420,23 @@ class StreamingShaper:
 
         Returns ``len(signal) + d_max`` samples, the length :meth:`Shaper.shape` returns
         for the digitized shaper, so the output reaches its final value.
+
+        Parameters
+        ----------
+        signal : (k,) array_like
+            Setpoint samples.
+        initial : float, optional
+            Position before the first sample; default ``signal[0]``.
+
+        Returns
+        -------
+        (k + delay_samples,) ndarray
+            The shaped signal.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``signal`` is not a non-empty finite 1-D array or ``initial`` is not finite.
         """
         u = np.ascontiguousarray(signal, dtype=np.float64)
         if u.ndim != 1 or u.size == 0:

@@ -33,7 +33,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.linalg import expm
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 from sloshshaper.liquid.modes import SloshModes
@@ -56,6 +55,8 @@ def _foh_blocks(omega: float, zeta: float, drive_pos: float, drive_vel: float, h
     m[1, 2] = drive_pos
     m[1, 3] = drive_vel
     m[2, 3] = 1.0
+    from scipy.linalg import expm  # here, not at import (start-up time)
+
     return expm(m * h)
 
 
@@ -149,7 +150,7 @@ def simulate_prescribed(
         Sample period of ``x``, s; defaults to the simulator's step
         (:func:`~sloshshaper.simulate.grid.choose_step`).
     keep_nodes : bool
-        Keep the elevation of every surface node (``node_elevation``).
+        Keep the elevation of every surface node (``node_elevation_m``).
     modes : SloshModes, optional
         Use these modes instead of ``rig.modes()``.
     interpolation : {"linear", "cubic"}
@@ -158,7 +159,7 @@ def simulate_prescribed(
     Returns
     -------
     SimResult
-        ``mode == "prescribed"``, ``x_cmd`` the prescribed x, ``voltage`` None.
+        ``mode == "prescribed"``, ``x_cmd_m`` the prescribed x, ``voltage_v`` None.
 
     Raises
     ------
@@ -182,7 +183,7 @@ def simulate_prescribed(
                 f"x has {xs.size} samples, more than the {n} of duration_s = {duration_s} s"
             )
         xs = np.concatenate([xs, np.full(n - xs.size, xs[-1])])
-    check_nodes(xs.size - 1, int(m.surface_x.size))  # every node's series is computed here
+    check_nodes(xs.size - 1, int(m.surface_x_m.size))  # every node's series is computed here
     t = np.arange(xs.size) * h
     if interpolation == "linear":
         eta = modal_response(m, h, xs, drive="position")
@@ -201,8 +202,8 @@ def simulate_prescribed(
     )
     k, _ = metrics.settling_index(xs, X)
     return SimResult.from_run(
-        t=t, x=xs, v=v, x_cmd=xs, voltage=None, wall_elevation=wall,
-        node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x, metrics=measured,
-        distance_m=X, freeboard_m=rig.tank.freeboard, saturation_time_s=0.0, mode="prescribed", dt_s=h,
+        t_s=t, x_m=xs, v_m_per_s=v, x_cmd_m=xs, voltage_v=None, wall_elevation_m=wall,
+        node_elevation_m=nodes if keep_nodes else None, surface_x_m=m.surface_x_m, metrics=measured,
+        distance_m=X, freeboard_m=rig.tank.freeboard_m, saturation_time_s=0.0, mode="prescribed", dt_s=h,
         extra={"interpolation": interpolation, "settling_index": k},
     )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import io
+import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -12,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
-from sloshshaper.simulate.metrics import MoveMetrics
+from sloshshaper._repr import short_repr
+from sloshshaper.simulate.metrics import MoveMetrics, not_settled_reason
 
 __all__ = ["METRIC_NAMES", "BatchMetrics", "SimResult", "metric_value"]
 
@@ -25,38 +27,76 @@ def _ro(a: np.ndarray | None) -> np.ndarray | None:
     return a
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class SimResult:
     """One simulated move: time series and metrics (SI units; DESIGN.md "Metrics").
 
-    Attributes
+    Built by every simulator through :meth:`from_run`; the arrays are stored read-only copies.
+
+    Parameters
     ----------
-    t : (N,) s, the fixed grid t_k = k·dt.
-    x, v : cart (tank) position, m, and velocity, m/s.
-    x_cmd : position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
+    t_s : (N,) ndarray
+        The fixed grid t_k = k·dt, s.
+    x_m, v_m_per_s : (N,) ndarray
+        Cart (tank) position, m, and velocity, m/s.
+    x_cmd_m : (N,) ndarray or None
+        Position command x_d, m (closed loop; the prescribed x(t) in prescribed mode;
         None in open loop, whose command is the voltage).
-    voltage : motor voltage actually applied, V (after saturation; None in prescribed mode).
-    wall_elevation : η at the wall node x = 0 (the rear wall for a move towards +x), m.
-    node_elevation : (N, nodes) elevation of every surface node, m, when ``keep_nodes`` was
-        asked, else None; ``surface_x`` the node positions, m.
-    settling_time_s, residual_slosh_m, peak_slosh_m, final_position_m, final_error_m,
-    freeboard_margin_m, spill : the metrics. ``settled`` is False when the cart was not at
-    rest inside the ±2 % band by the end of the run (then T_s and the residual refer to
-    the position at the end and should not be trusted).
-    saturation_time_s : time the controller demanded more than the saturation voltage, s.
-    mode : "closed-loop", "open-loop" or "prescribed". dt_s : the fixed step, s.
-    impulse_times_s / impulse_amplitudes : the shaper as executed (times on the command
-    resolution grid), or None for a sampled command.
+    voltage_v : (N,) ndarray or None
+        Motor voltage actually applied, V (after saturation; None in prescribed mode).
+    wall_elevation_m : (N,) ndarray
+        η at the wall node x = 0 (the rear wall for a move towards +x), m.
+    node_elevation_m : (N, nodes) ndarray or None
+        Elevation of every surface node, m, when ``keep_nodes`` was asked, else None.
+    surface_x_m : (nodes,) ndarray
+        The surface node positions, m.
+    settling_time_s : float
+        Settling time T_s of the cart into the ±2 % band, s.
+    residual_slosh_m : float
+        max |η| at the wall node for T_s ≤ t ≤ T_f, m.
+    peak_slosh_m : float
+        max |η| over all free-surface nodes over the whole run, m.
+    final_position_m : float
+        Cart position at the end of the run, m.
+    final_error_m : float
+        ``final_position_m − distance_m``, m.
+    freeboard_margin_m : float
+        Freeboard (wall height − fill) minus ``peak_slosh_m``, m; ≤ 0 when it spills.
+    spill : bool
+        True when ``peak_slosh_m`` reached the freeboard.
+    settled : bool
+        False when the cart was not at rest inside the ±2 % band *around the target* by the
+        end of the run (it stopped short, never moved, or was still moving): the settling time
+        and the residual slosh are then undefined — NaN here, null in :meth:`to_dict`.
+    saturation_time_s : float
+        Time the controller demanded more than the saturation voltage, s.
+    mode : str
+        ``"closed-loop"``, ``"open-loop"`` or ``"prescribed"``.
+    dt_s : float
+        The fixed step, s.
+    distance_m : float
+        The move distance, m.
+    impulse_times_s, impulse_amplitudes : (K,) ndarray or None, optional
+        The shaper as executed (times on the command resolution grid, s; amplitudes
+        dimensionless), or None for a sampled command.
+    switching_events : int, optional
+        Number of regime switches (friction stick/slip, saturation) the integrator located
+        during the run (0 when the path counts none).
+    extra : dict, optional
+        Path-specific details (the shaped profile, solver tolerances...); not compared.
+    not_settled_reason : str or None, optional
+        Why the run did not settle (None when it settled; a generic reason is filled in when
+        ``settled`` is False and none is given).
     """
 
-    t: np.ndarray
-    x: np.ndarray
-    v: np.ndarray
-    x_cmd: np.ndarray | None
-    voltage: np.ndarray | None
-    wall_elevation: np.ndarray
-    node_elevation: np.ndarray | None
-    surface_x: np.ndarray
+    t_s: np.ndarray
+    x_m: np.ndarray
+    v_m_per_s: np.ndarray
+    x_cmd_m: np.ndarray | None
+    voltage_v: np.ndarray | None
+    wall_elevation_m: np.ndarray
+    node_elevation_m: np.ndarray | None
+    surface_x_m: np.ndarray
     settling_time_s: float
     residual_slosh_m: float
     peak_slosh_m: float
@@ -73,25 +113,47 @@ class SimResult:
     impulse_amplitudes: np.ndarray | None = None
     switching_events: int = 0
     extra: dict = field(default_factory=dict, compare=False)
+    not_settled_reason: str | None = None
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _ro(v))
+        if self.settled:
+            object.__setattr__(self, "not_settled_reason", None)
+        else:  # undefined for a move that did not settle: never a number that looks like one
+            object.__setattr__(self, "settling_time_s", math.nan)
+            object.__setattr__(self, "residual_slosh_m", math.nan)
+            if self.not_settled_reason is None:
+                object.__setattr__(self, "not_settled_reason", "the cart did not settle at the target")
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            mode=self.mode,
+            steps=self.t_s.size,
+            dt_s=self.dt_s,
+            distance_m=self.distance_m,
+            settling_time_s=self.settling_time_s,
+            residual_slosh_m=self.residual_slosh_m,
+            peak_slosh_m=self.peak_slosh_m,
+            settled=self.settled,
+            spill=self.spill,
+        )
 
     @classmethod
     def from_run(
         cls,
         *,
-        t: np.ndarray,
-        x: np.ndarray,
-        v: np.ndarray,
-        x_cmd: np.ndarray | None,
-        voltage: np.ndarray | None,
-        wall_elevation: np.ndarray,
-        node_elevation: np.ndarray | None,
-        surface_x: np.ndarray,
+        t_s: np.ndarray,
+        x_m: np.ndarray,
+        v_m_per_s: np.ndarray,
+        x_cmd_m: np.ndarray | None,
+        voltage_v: np.ndarray | None,
+        wall_elevation_m: np.ndarray,
+        node_elevation_m: np.ndarray | None,
+        surface_x_m: np.ndarray,
         metrics: MoveMetrics,
         distance_m: float,
         freeboard_m: float,
@@ -112,7 +174,7 @@ class SimResult:
 
         Parameters
         ----------
-        t, x, v, x_cmd, voltage, wall_elevation, node_elevation, surface_x :
+        t_s, x_m, v_m_per_s, x_cmd_m, voltage_v, wall_elevation_m, node_elevation_m, surface_x_m :
             The series (see the class docstring).
         metrics : MoveMetrics
             Settling time, residual and peak slosh, final position, settled.
@@ -131,21 +193,21 @@ class SimResult:
         """
         peak = metrics.peak_slosh_m
         return cls(
-            t=t, x=x, v=v, x_cmd=x_cmd, voltage=voltage, wall_elevation=wall_elevation,
-            node_elevation=node_elevation, surface_x=surface_x,
+            t_s=t_s, x_m=x_m, v_m_per_s=v_m_per_s, x_cmd_m=x_cmd_m, voltage_v=voltage_v,
+            wall_elevation_m=wall_elevation_m, node_elevation_m=node_elevation_m, surface_x_m=surface_x_m,
             settling_time_s=metrics.settling_time_s, residual_slosh_m=metrics.residual_slosh_m,
             peak_slosh_m=peak, final_position_m=metrics.final_position_m,
             final_error_m=metrics.final_position_m - distance_m, freeboard_margin_m=freeboard_m - peak,
             spill=bool(peak >= freeboard_m), settled=metrics.settled, saturation_time_s=saturation_time_s,
             mode=mode, dt_s=dt_s, distance_m=distance_m, impulse_times_s=impulse_times_s,
             impulse_amplitudes=impulse_amplitudes, switching_events=switching_events,
-            extra={} if extra is None else extra,
+            extra={} if extra is None else extra, not_settled_reason=metrics.not_settled_reason,
         )
 
     @property
     def saturation_fraction(self) -> float:
         """Fraction of the run spent demanding more than the saturation voltage."""
-        return float(self.saturation_time_s / self.t[-1]) if self.t[-1] > 0 else 0.0
+        return float(self.saturation_time_s / self.t_s[-1]) if self.t_s[-1] > 0 else 0.0
 
     def to_dict(self) -> dict:
         """The metrics as plain JSON types: the ``simulate --json`` keys (no time series).
@@ -154,11 +216,13 @@ class SimResult:
         -------
         dict
             Settling time, residual and peak slosh, final position and error, freeboard
-            margin, spill, settled, saturation time, mode and step.
+            margin, spill, settled, saturation time, mode and step; for a run that did not
+            settle the settling time and the residual are None and ``not_settled_reason``
+            says why (strict JSON: no NaN).
         """
-        return {
-            "settling_time_s": float(self.settling_time_s),
-            "residual_slosh_m": float(self.residual_slosh_m),
+        d = {
+            "settling_time_s": _finite_or_none(self.settling_time_s),
+            "residual_slosh_m": _finite_or_none(self.residual_slosh_m),
             "peak_slosh_m": float(self.peak_slosh_m),
             "final_position_m": float(self.final_position_m),
             "spill": bool(self.spill),
@@ -169,6 +233,9 @@ class SimResult:
             "mode": self.mode,
             "dt_s": float(self.dt_s),
         }
+        if not self.settled:
+            d["not_settled_reason"] = self.not_settled_reason
+        return d
 
     def csv_text(self) -> str:
         """CSV with units in the header: t_s,x_m,v_m_per_s,x_cmd_m,voltage_V,wall_elevation_m.
@@ -181,12 +248,12 @@ class SimResult:
         str
             The header line and one line per grid point.
         """
-        cols = [("t_s", self.t), ("x_m", self.x), ("v_m_per_s", self.v)]
-        if self.x_cmd is not None:
-            cols.append(("x_cmd_m", self.x_cmd))
-        if self.voltage is not None:
-            cols.append(("voltage_V", self.voltage))
-        cols.append(("wall_elevation_m", self.wall_elevation))
+        cols = [("t_s", self.t_s), ("x_m", self.x_m), ("v_m_per_s", self.v_m_per_s)]
+        if self.x_cmd_m is not None:
+            cols.append(("x_cmd_m", self.x_cmd_m))
+        if self.voltage_v is not None:
+            cols.append(("voltage_V", self.voltage_v))
+        cols.append(("wall_elevation_m", self.wall_elevation_m))
         buf = io.StringIO()
         buf.write(",".join(c for c, _ in cols) + "\n")
         data = np.column_stack([a for _, a in cols])
@@ -213,23 +280,76 @@ class SimResult:
     def plot(self, path: str | os.PathLike[str] | None = None, **kwargs):
         """Cart position, command and wall elevation (thesis Fig. 3-6 / 4-6 style).
 
-        Delegates to :func:`sloshshaper.plotting.simulate.plot_simulation`.
+        Delegates to :func:`sloshshaper.plotting.simulate.simulation_plot`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Save the figure there; None only returns it.
+        **kwargs
+            Passed on to :func:`~sloshshaper.plotting.simulate.simulation_plot`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            What :func:`~sloshshaper.plotting.simulate.simulation_plot` returns.
         """
-        from sloshshaper.plotting.simulate import plot_simulation
+        from sloshshaper.plotting.simulate import simulation_plot
 
-        return plot_simulation(self, path=path, **kwargs)
+        return simulation_plot(self, path=path, **kwargs)
 
 
-@dataclass(frozen=True, eq=False)
+def _finite_or_none(v: float) -> float | None:
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+#: BatchMetrics.not_settled_code: 0 settled, then the reasons of metrics.not_settled_reason
+SETTLED, COMMAND_INCOMPLETE, OFF_TARGET, NOT_AT_REST = 0, 1, 2, 3
+
+
+@dataclass(frozen=True, eq=False, repr=False)
 class BatchMetrics:
     """Metrics of B candidate moves, each a read-only (B,) array (SI units).
 
-    ``settled[b]`` is False when candidate b's cart was not at rest in the ±2 % band by
-    the end of the run: its ``settling_time_s`` and ``residual_slosh_m`` then refer to the
-    position at the end of the run (finite, never NaN) and should be penalised, not trusted.
+    ``settled[b]`` is False when candidate b's cart was not at rest in the ±2 % band
+    around the target by the end of the run (it stopped short, never moved, or was still
+    moving; :meth:`not_settled_reason` says which). This is the optimisers' interface, so
+    ``settling_time_s`` and ``residual_slosh_m`` stay finite (never NaN, a population must be
+    ranked): for such a candidate they are measured against its position at the end of the
+    run and are to be penalised, not trusted; :meth:`to_rows` gives them as None.
     ``saturation_time_s`` is the time the controller demanded more than the saturation
     voltage; ``exit_time_s`` when the compiled loop could stop integrating the cart
     (stuck for good; the remaining free decay is evaluated in closed form).
+
+    Parameters
+    ----------
+    settling_time_s : (B,) ndarray
+        Settling time of each candidate, s.
+    residual_slosh_m, peak_slosh_m : (B,) ndarray
+        max |η| at the wall node after settling, and over all surface nodes over the run, m.
+    final_position_m, final_error_m : (B,) ndarray
+        Cart position at the end of the run and its error from the move distance, m.
+    freeboard_margin_m : (B,) ndarray
+        Freeboard minus peak slosh, m (≤ 0 when it spills).
+    spill, settled : (B,) bool ndarray
+        Whether the peak reached the freeboard; whether the cart settled within the run.
+    saturation_time_s : (B,) ndarray
+        Time the controller demanded more than the saturation voltage, s.
+    exit_time_s : (B,) ndarray
+        Time the compiled loop stopped integrating the cart, s.
+    fill_m : (B,) ndarray
+        Fill height of each candidate, m.
+    kp_v_per_m : (B,) ndarray
+        Controller gain of each candidate, V/m.
+    dt_s : float
+        The fixed step shared by the batch, s.
+    duration_s : float
+        The run length, s.
+    not_settled_code : (B,) int8 ndarray or None, optional
+        Why each candidate did not settle: ``SETTLED`` 0, ``COMMAND_INCOMPLETE`` 1,
+        ``OFF_TARGET`` 2, ``NOT_AT_REST`` 3 (in words: :meth:`not_settled_reason`); derived
+        from ``settled`` and the final error when None.
     """
 
     settling_time_s: np.ndarray
@@ -246,19 +366,57 @@ class BatchMetrics:
     kp_v_per_m: np.ndarray
     dt_s: float
     duration_s: float
+    not_settled_code: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        if self.not_settled_code is None:
+            band = 0.02 * np.abs(self.final_position_m - self.final_error_m)
+            off = np.abs(self.final_error_m) > band
+            code = np.where(self.settled, SETTLED, np.where(off, OFF_TARGET, NOT_AT_REST))
+            object.__setattr__(self, "not_settled_code", code.astype(np.int8))
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             if isinstance(v, np.ndarray):
                 object.__setattr__(self, f.name, _ro(v))
 
+    def not_settled_reason(self, b: int) -> str | None:
+        """Why candidate ``b`` did not settle, in words (None when it settled).
+
+        Parameters
+        ----------
+        b : int
+            The candidate (row).
+
+        Returns
+        -------
+        str or None
+            :func:`sloshshaper.simulate.metrics.not_settled_reason` of its code.
+        """
+        code = int(self.not_settled_code[b])  # type: ignore[index]
+        if code == SETTLED:
+            return None
+        x = float(self.final_position_m[b])
+        target = x - float(self.final_error_m[b])
+        if code == NOT_AT_REST:  # on target, but not at rest in the band for the last 10 %
+            return not_settled_reason(False, target, target, self.duration_s)
+        return not_settled_reason(False, x, target, self.duration_s, command_done=code != COMMAND_INCOMPLETE)
+
     def __len__(self) -> int:
         return int(self.settling_time_s.size)
 
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            candidates=len(self),
+            settled=int(np.count_nonzero(self.settled)),
+            dt_s=self.dt_s,
+            duration_s=self.duration_s,
+            best_residual_slosh_m=float(np.min(self.residual_slosh_m)) if len(self) else None,
+        )
+
     @property
     def did_not_settle(self) -> np.ndarray:
-        """True for candidates that did not settle within the run (``~settled``)."""
+        """True for candidates that did not settle at the target within the run (``~settled``)."""
         return ~self.settled
 
     def to_rows(self) -> list[dict]:
@@ -270,10 +428,10 @@ class BatchMetrics:
             Row b holds candidate b's settling time, residual and peak slosh, final
             position and error, freeboard margin, spill, settled and saturation time.
         """
-        return [
+        rows = [
             {
-                "settling_time_s": float(self.settling_time_s[b]),
-                "residual_slosh_m": float(self.residual_slosh_m[b]),
+                "settling_time_s": float(self.settling_time_s[b]) if self.settled[b] else None,
+                "residual_slosh_m": float(self.residual_slosh_m[b]) if self.settled[b] else None,
                 "peak_slosh_m": float(self.peak_slosh_m[b]),
                 "final_position_m": float(self.final_position_m[b]),
                 "spill": bool(self.spill[b]),
@@ -284,6 +442,10 @@ class BatchMetrics:
             }
             for b in range(len(self))
         ]
+        for b, row in enumerate(rows):
+            if not row["settled"]:
+                row["not_settled_reason"] = self.not_settled_reason(b)
+        return rows
 
 
 #: the metric fields of SimResult that metric_value reads
@@ -312,8 +474,8 @@ def metric_value(res: SimResult | Mapping[str, float], name: str) -> float:
     SloshshaperError
         When ``name`` is not a metric of a SimResult.
     """
-    if isinstance(res, Mapping):
-        return float(res[name])
+    if isinstance(res, Mapping):  # a JSON-style mapping gives an undefined metric as None
+        return math.nan if res[name] is None else float(res[name])
     if name not in METRIC_NAMES:
         raise SloshshaperError(f"metric must be one of {list(METRIC_NAMES)}, got {name!r}")
     return float(getattr(res, name))

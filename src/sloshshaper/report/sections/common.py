@@ -52,7 +52,7 @@ NAME_DL = "DL (GA)"
 class SummaryRow:
     """One move in the report's summary table (millimetres and seconds, as shown).
 
-    Attributes
+    Parameters
     ----------
     name : str
         The move's name.
@@ -81,7 +81,13 @@ class SummaryRow:
     note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        """The row as the summary figure reads it."""
+        """The row as the summary figure reads it.
+
+        Returns
+        -------
+        dict
+            Field name to value, for every field (mm and s, as shown).
+        """
         return {
             "name": self.name,
             "impulses": self.impulses,
@@ -176,6 +182,7 @@ def run_summary_row(
         unshaped=unshaped,
         shaper=shaper,
         worst_m=worst_m,
+        note="" if run.settled else "NOT settled",  # its T_s and residual are NaN: n/a in the table
     )
 
 
@@ -183,7 +190,7 @@ def run_summary_row(
 class Prose:
     """The worded section: what :class:`~sloshshaper.report.data.Section` shows.
 
-    Attributes
+    Parameters
     ----------
     paragraphs : tuple of str
         Texts with ``{key:spec}`` placeholders into ``values`` and ``[[ref]]`` marks.
@@ -226,16 +233,50 @@ class ProseWriter:
         self._gif_caption = ""
 
     def p(self, text: str, **values: Any) -> None:
-        """A paragraph; ``{key:spec}`` in ``text`` refers to ``values``."""
+        """A paragraph; ``{key:spec}`` in ``text`` refers to ``values``.
+
+        Parameters
+        ----------
+        text : str
+            The paragraph in the report markup (``{key:spec}`` placeholders, ``[[ref]]``
+            marks).
+        **values
+            Values the text (or a later one) refers to, added to the section's values.
+        """
         self._values.update(values)
         self._paragraphs.append(text)
 
     def v(self, **values: Any) -> None:
-        """Values the texts refer to."""
+        """Values the texts refer to.
+
+        Parameters
+        ----------
+        **values
+            Added to the section's values (stored in ``report.json``).
+        """
         self._values.update(values)
 
     def fig(self, key: str, figure: Any, caption: str, *, wide: bool = False, **values: Any) -> None:
-        """Embed the matplotlib Figure ``figure`` as a PNG (the figure is closed)."""
+        """Embed the matplotlib Figure ``figure`` as a PNG (the figure is closed).
+
+        Parameters
+        ----------
+        key : str
+            File stem of ``figures/<key>.png``, lower-case ``[a-z0-9_-]``.
+        figure : matplotlib.figure.Figure
+            The figure, encoded at the writer's ``figure_dpi`` and released.
+        caption : str
+            Caption in the report markup.
+        wide : bool
+            Show the figure across the page width (default False).
+        **values
+            Values the caption refers to, added to the section's values.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``key`` is not lower-case ``[a-z0-9_-]``.
+        """
         import sloshshaper.plotting.report as plotting_report
 
         self._values.update(values)
@@ -250,19 +291,69 @@ class ProseWriter:
         rows: Sequence[tuple[Any, ...]],
         formats: tuple[str, ...],
     ) -> None:
-        """A table; ``formats`` has one format spec per column."""
+        """A table; ``formats`` has one format spec per column.
+
+        Parameters
+        ----------
+        key : str
+            Name of the table in ``report.json``.
+        caption : str
+            Caption in the report markup.
+        columns : tuple of str
+            Column headers (units in the header).
+        rows : sequence of tuple
+            One tuple per row, one cell (str or number) per column.
+        formats : tuple of str
+            One Python format spec per column.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``formats`` or a row does not have one entry per column.
+        """
         self._tables.append(Table(key, caption, columns, tuple(rows), formats))
 
     def curve(self, key: str, header: Sequence[str], rows: Any) -> None:
-        """Data of a plotted curve set, written to ``csv/<key>.csv``."""
+        """Data of a plotted curve set, written to ``csv/<key>.csv``.
+
+        Parameters
+        ----------
+        key : str
+            File stem, lower-case ``[a-z0-9_-]``.
+        header : sequence of str
+            Column names with their SI unit suffix.
+        rows : iterable of sequences of float
+            One row of ``len(header)`` values each (a 2-D array works).
+
+        Raises
+        ------
+        SloshshaperError
+            If ``key`` is not lower-case ``[a-z0-9_-]`` or a row's length differs from
+            the header's.
+        """
         self._curves.append(Curve(key, tuple(header), tuple(tuple(float(v) for v in r) for r in rows)))
 
     def animation(self, gif: bytes, caption: str) -> None:
-        """The section's animated GIF."""
+        """The section's animated GIF.
+
+        Parameters
+        ----------
+        gif : bytes
+            The GIF file's bytes.
+        caption : str
+            Its caption, in the report markup.
+        """
         self._gif, self._gif_caption = gif, caption
 
     def done(self) -> Prose:
-        """The frozen prose."""
+        """The frozen prose.
+
+        Returns
+        -------
+        Prose
+            Everything written so far: paragraphs, values, figures, tables, curves and the
+            animation.
+        """
         return Prose(
             paragraphs=tuple(self._paragraphs),
             values=dict(self._values),
@@ -278,7 +369,7 @@ class ProseWriter:
 class SectionSpec:
     """A numbered section: its needs among the shared designs, its compute and its prose step.
 
-    Attributes
+    Parameters
     ----------
     number : int
         1 to 8, the order of the thesis.
@@ -317,16 +408,16 @@ def series_rows(results: Mapping[str, SimResult]) -> tuple[list[str], list[list[
         At most about 1500 rows.
     """
     names = list(results)
-    t = np.asarray(results[names[0]].t, dtype=float)
+    t = np.asarray(results[names[0]].t_s, dtype=float)
     header = ["t_s"]
     cols = [t]
     for n in names:
         r = results[n]
         key = "".join(ch if ch.isalnum() else "_" for ch in n.lower()).strip("_")
-        series = (("x", "m", r.x), ("x_cmd", "m", r.x_cmd), ("voltage", "v", r.voltage))
-        for attr, unit, y in (*series, ("wall_elevation", "m", r.wall_elevation)):
+        series = (("x", "m", r.x_m), ("x_cmd", "m", r.x_cmd_m), ("voltage", "v", r.voltage_v))
+        for attr, unit, y in (*series, ("wall_elevation", "m", r.wall_elevation_m)):
             header.append(f"{key}_{attr}_{unit}")
-            cols.append(np.interp(t, np.asarray(r.t, dtype=float), np.asarray(y, dtype=float)))
+            cols.append(np.interp(t, np.asarray(r.t_s, dtype=float), np.asarray(y, dtype=float)))
     step = max(1, t.size // 1500)
     return header, np.column_stack(cols)[::step].tolist()
 
@@ -350,8 +441,8 @@ def analytic_marks(rig: Rig, fill_m: float | None = None) -> tuple[np.ndarray, n
     """
     from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 
-    h = float(rig.tank.fill) if fill_m is None else fill_m
-    f = rectangular_frequencies_hz(float(rig.tank.length), h, 4)
+    h = float(rig.tank.fill_m) if fill_m is None else fill_m
+    f = rectangular_frequencies_hz(float(rig.tank.length_m), h, 4)
     return f, np.arange(1, f.size + 1) % 2 == 1
 
 
@@ -368,7 +459,7 @@ def impulses_text(shaper: Shaper) -> str:
     str
         Amplitude at time of every impulse.
     """
-    return ", ".join(f"{a:.3f} @ {t:.2f} s" for a, t in zip(shaper.amplitudes, shaper.times, strict=True))
+    return ", ".join(f"{a:.3f} @ {t:.2f} s" for a, t in zip(shaper.amplitudes, shaper.times_s, strict=True))
 
 
 def merged_note(shaper: Shaper, designed: int) -> str:

@@ -20,7 +20,7 @@ __all__ = ["HeadFacts", "highlights", "summary_table_and_figures"]
 class HeadFacts:
     """What the highlights need beyond the summary rows (None when its section did not run).
 
-    Attributes
+    Parameters
     ----------
     fill_m, max_fill_m : float
         The rig's fill and the largest fill the sweeps use, m.
@@ -189,7 +189,7 @@ def summary_table_and_figures(
     )
     import sloshshaper.plotting.report as plotting_report
 
-    fig = plotting_report.summary_figure(
+    fig = plotting_report.summary_plot(
         [r.to_dict() for r in rows], title=f"Moves at {fill_m * 100:.3g} cm fill"
     )
     return table, (

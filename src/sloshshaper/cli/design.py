@@ -16,15 +16,18 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper._cliargs import (
+from sloshshaper._errors import check_in_range, check_positive
+from sloshshaper.cli._args import (
     add_rig_arguments,
+    flag_words,
+    in_flags,
     parse_float,
     parse_floats,
     parse_int,
     parse_range,
     rig_from_args,
 )
-from sloshshaper._errors import check_in_range, check_positive
+from sloshshaper.design.limits import MAX_FILLS, MAX_GENERATIONS, MAX_POPULATION
 from sloshshaper.design.output import check_out_dir, write_outputs
 
 __all__ = ["add_parser", "run"]
@@ -63,7 +66,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     hg.add_argument("--heights", metavar="C1,C2,..", help="fill factors c_i of eq. 4-4 (default 1,0.75,0.5)")
     hg.add_argument("--fill-range", metavar="LO:HI", help="robust over a band of fills LO..HI m")
     p.add_argument(
-        "--band-points", metavar="N", default="11", help="fills sampled in --fill-range (default 11)"
+        "--band-points", metavar="N", default="11",
+        help=f"fills sampled in --fill-range, 2..{MAX_FILLS} (default 11)",
     )
     p.add_argument("--peak-limit", metavar="M", help="peak-slosh limit, m (dl default 0.01)")
     p.add_argument(
@@ -73,8 +77,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="apply the peak limit at the design fill (default) or at every evaluated fill",
     )
     p.add_argument("--seed", metavar="N", default="0", help="random seed (default 0); same seed, same shaper")
-    p.add_argument("--pop", metavar="N", default="60", help="population size (default 60, thesis app. B)")
-    p.add_argument("--generations", metavar="N", help="generations (default 20; nsga2 30)")
+    p.add_argument("--pop", metavar="N", default="60",
+                   help=f"population size, 4..{MAX_POPULATION} (default 60, thesis app. B)")
+    p.add_argument("--generations", metavar="N",
+                   help=f"generations, 1..{MAX_GENERATIONS} (default 20; nsga2 30)")
     p.add_argument("--polish", action="store_true", help="refine the best point by a batched pattern search")
     p.add_argument("--negative", action="store_true", help="allow negative impulse amplitudes")
     p.add_argument("--amp-bounds", metavar="LO:HI", help="bounds on each free amplitude")
@@ -84,7 +90,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--duration", metavar="S", default="6", help="simulated time per move, s, in (0, 600] (default 6)"
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--out", metavar="DIR", help="write shaper.json, result.json, history.csv and figures")
+    p.add_argument("--out", metavar="DIR", help="write shaper.json, result.json, history.csv and figures "
+                   "into DIR (new, empty or an earlier design output: only its own files are replaced)")
+    p.add_argument("--force", action="store_true",
+                   help="write into a --out DIR that is neither empty nor an earlier "
+                   "output (its files are kept, never replaced)")
     p.set_defaults(func=run)
     return p
 
@@ -112,7 +122,7 @@ def _problem_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     if args.time_bounds is not None:
         kw["time_bounds_s"] = parse_range("--time-bounds", args.time_bounds)
     if args.kp_range is not None:
-        kw["kp_bounds"] = parse_range("--kp-range", args.kp_range)
+        kw["kp_bounds_v_per_m"] = parse_range("--kp-range", args.kp_range)
     from sloshshaper.design.problem import MAX_DURATION_S
 
     kw["duration_s"] = check_in_range(
@@ -121,7 +131,27 @@ def _problem_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     return kw
 
 
+#: library terms of the design errors and messages, as the flags of this command
+FLAG_WORDS = {
+    "the 'ga' or 'de' method": "--method ga or de",
+    "allow_negative=True": "--negative",
+    "n_impulses=": "--impulses",
+    "(heights)": "(--heights)",
+    "(weights)": "(--weights)",
+    "(fill_range_m)": "(--fill-range)",
+    "pop_size=": "--pop",
+    "generations=": "--generations",
+    "band_points=": "--band-points",
+}
+
+
 def run(args: argparse.Namespace) -> int:
+    """Entry point of ``sloshshaper design``; library errors name the flags (:data:`FLAG_WORDS`)."""
+    with flag_words(FLAG_WORDS):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from sloshshaper.cli import print_json
     from sloshshaper.design.run import design
 
@@ -130,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
     pop = parse_int("--pop", args.pop, 4)
     gens = None if args.generations is None else parse_int("--generations", args.generations, 1)
     if args.out is not None:
-        check_out_dir(args.out)
+        check_out_dir(args.out, force=args.force)
     model = rig_from_args(args)
     result = design(
         model,
@@ -144,16 +174,16 @@ def run(args: argparse.Namespace) -> int:
         **kw,
     )
     if args.out is not None:
-        write_outputs(result, args.out)
+        write_outputs(result, args.out, force=args.force)
     if args.json:
         print_json(result.to_dict())
     else:
-        print(result.summary())
+        print(in_flags(result.summary(), FLAG_WORDS))
         if args.out is not None:
             print(f"  wrote {args.out}/ (shaper.json, result.json, history.csv, figures)")
     if not result.feasible:
         import sys
 
-        print(f"sloshshaper design: warning: {result.message}", file=sys.stderr)
+        print(f"sloshshaper design: warning: {in_flags(result.message, FLAG_WORDS)}", file=sys.stderr)
         return 1
     return 0

@@ -19,8 +19,8 @@ import sys
 import time
 from typing import Any
 
-from sloshshaper._cliargs import add_rig_arguments, rig_from_args
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli._args import add_rig_arguments, rig_from_args
 
 __all__ = ["add_parser", "run"]
 
@@ -33,7 +33,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "DIR/report.html (self-contained), DIR/report.json, figures, CSVs and the animation.",
     )
     add_rig_arguments(p, preset_help="built-in rig (default: thesis-lab)")
-    p.add_argument("--out", metavar="DIR", default="out", help="output directory (default: out)")
+    p.add_argument("--out", metavar="DIR", default="out", help="output directory (default: out): new, empty "
+                   "or an earlier report (only its own files are replaced)")
+    p.add_argument("--force", action="store_true",
+                   help="write into a --out DIR that is neither empty nor an earlier "
+                   "output (its files are kept, never replaced)")
     p.add_argument(
         "--quick",
         action="store_true",
@@ -74,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     sections = _sections(args.sections)
     rig, source = _load_rig(args)
-    check_writable(args.out)
+    check_writable(args.out, force=args.force)
     settings = ReportSettings.quick() if args.quick else ReportSettings.full()
 
     def say(msg: str) -> None:
@@ -87,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     data = build_report(
         rig, settings=settings, source=source, progress=say, sections=sections, command=" ".join(cmd)
     )
-    path = write_report(data, render_html(data), args.out)
+    path = write_report(data, render_html(data), args.out, force=args.force)
     failed = [s for s in data.sections if s.status == "error"]
     missing = [s for s in data.sections if s.status == "unavailable"]
     elapsed = time.perf_counter() - t0

@@ -12,8 +12,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
+from sloshshaper.cli._args import parse_float
 from sloshshaper.shapers.families import SHAPERS, get_family
 from sloshshaper.shapers.residual import insensitivity, residual_vibration
 from sloshshaper.shapers.shaper import Shaper
@@ -83,7 +83,7 @@ def _summary(shaper: Shaper, name: str, freq_hz: float, zeta: float) -> dict[str
         "freq_hz": freq_hz,
         "zeta": zeta,
         "amplitudes": shaper.amplitudes.tolist(),
-        "times": shaper.times.tolist(),
+        "times": shaper.times_s.tolist(),
         "duration_s": shaper.duration,
         "residual_at_design": float(residual_vibration(shaper, freq_hz, zeta)),
         "insensitivity_5pct": insensitivity(shaper, freq_hz, zeta, 0.05),
@@ -103,9 +103,10 @@ def _print_text(d: dict[str, Any], extra: list[str]) -> None:
 
 
 def _plot(path: str, shaper: Shaper, freq_hz: float, zeta: float, vtol: float, band: Any = None) -> None:
-    from sloshshaper.plotting.shapers import save_figure, shaper_figure
+    from sloshshaper.plotting.shapers import save_figure
+    from sloshshaper.shapers.overview import shaper_overview
 
-    save_figure(shaper_figure(shaper, freq_hz, zeta, vtol=vtol, band_hz=band), path)
+    save_figure(shaper_overview(shaper, freq_hz, zeta, vtol=vtol, band_hz=band).plot(), path)
 
 
 def _run_si(args: argparse.Namespace) -> int:
@@ -141,7 +142,7 @@ def _run_si(args: argparse.Namespace) -> int:
             "zeta_range": list(zr),
             "vtol": vtol,
             "max_residual_in_band": design.max_vibration,
-            "dt_s": design.dt,
+            "dt_s": design.dt_s,
         }
     )
     if args.plot:
@@ -156,7 +157,7 @@ def _run_si(args: argparse.Namespace) -> int:
             [
                 f"band               {lo:.6g} .. {hi:.6g} Hz, zeta {zr[0]:.4g} .. {zr[1]:.4g}",
                 f"max V in band      {design.max_vibration:.4f} <= vtol {vtol:.4g} (dense check)",
-                f"time grid          {design.dt:.6g} s ({design.lp_solves} linear programmes)",
+                f"time grid          {design.dt_s:.6g} s ({design.lp_solves} linear programmes)",
             ],
         )
         if args.plot:
