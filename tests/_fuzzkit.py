@@ -8,8 +8,9 @@ checked is what a user of ``sloshshaper ...`` would see. :func:`run_cli` returns
 :func:`violations` lists every way it breaks the contract of issue 16:
 
 * exit code 0, 1 or 2 (130/143 belong to signals, which these runs never send);
-* on a non-zero exit exactly one non-empty line on stderr, and never a traceback or a NumPy
-  RuntimeWarning on stderr;
+* on exit 2 (bad input) exactly one non-empty line on stderr; on exit 1 (a result that misses its
+  goal, e.g. a move that does not settle, which the output says) at most one; never a traceback
+  or a NumPy RuntimeWarning on stderr;
 * no NaN or infinity in stdout or in any file written (JSON parsed strictly, CSV cells, TOML values,
   generated C / Structured Text);
 * no file created, changed or removed except the outputs the command line names; nothing left in
@@ -440,8 +441,10 @@ def violations(o: Outcome, *, extra_outputs: Iterable[str] = ()) -> list[str]:
     if "RuntimeWarning" in o.err:
         bad.append("NumPy RuntimeWarning on stderr")
     lines = o.err.splitlines()
-    if o.code != 0 and not (len(lines) == 1 and lines[0].strip()):
+    if o.code == 2 and not (len(lines) == 1 and lines[0].strip()):
         bad.append(f"{len(lines)} lines on stderr for an error (expected exactly one)")
+    if o.code == 1 and len(lines) > 1:  # a result that misses its goal (the output says so)
+        bad.append(f"{len(lines)} lines on stderr for exit 1 (expected at most one)")
     bad += nonfinite_in_output(o.out, "stdout")
     outputs = (*named_outputs(o.argv), *extra_outputs)
     for rel in sorted(o.created):

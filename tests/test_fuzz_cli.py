@@ -1,9 +1,9 @@
 """Fuzz every command on bad and edge inputs and check the command-line contract (issue 16).
 
-The contract (checked by tests/_fuzzkit.py on every run): exit code 0, 1 or 2; on an error exactly
-one line on stderr and never a traceback or a NumPy warning; no NaN or infinity in stdout or in any
-file written; no file created, changed or removed except those the command line names; nothing left
-in the temporary directory.
+The contract (checked by tests/_fuzzkit.py on every run): exit code 0, 1 or 2; on exit 2 exactly
+one line on stderr (on exit 1 at most one), never a traceback or a NumPy warning; no NaN or
+infinity in stdout or in any file written; no file created, changed or removed except those the
+command line names; nothing left in the temporary directory.
 
 Two parts:
 
@@ -477,26 +477,17 @@ def _float(text: str | None) -> float | None:
 KNOWN: list[tuple[str, Callable[[Case, Outcome], bool]]] = [
     ("d7-*-deep-*", lambda c, o: "RecursionError" in o.err),
     ("d7-shaper-2hump-vtol-tiny", lambda c, o: "ZeroDivisionError" in o.err and "_undamped_ei" in o.err),
-    ("d4-compare-corrupt-timestamp", lambda c, o: c.argv[0] in ("compare", "fit") and "MemoryError" in o.err),
     (
         "d10-simulate-distance-1e308",
         lambda c, o: c.argv[0] == "simulate" and abs(_float(_opt(c.argv, "--distance")) or 0) > 1e300,
     ),
-    ("d10-simulate-density-1e308", lambda c, o: "RuntimeWarning" in o.err and "liquid/fe.py" in o.err),
     ("d10-export-sample-rate-1e308", lambda c, o: "RuntimeWarning" in o.err and "streaming.py" in o.err),
     ("fuzz-*-json-overflow", lambda c, o: "Out of range float values are not JSON compliant" in o.err),
     ("fuzz-export-c-out-dot", lambda c, o: "has an empty name" in o.err),
     ("fuzz-fit-weights-1e308", lambda c, o: "array must not contain infs or NaNs" in o.err),
     ("fuzz-fit-distance-tiny", lambda c, o: "RuntimeWarning" in o.err and c.argv[0] == "fit"),
     ("fuzz-fit-text-inf", lambda c, o: c.argv[0] == "fit" and "--json" not in c.argv and "inf" in o.out),
-    ("fuzz-design-kp-range-astronomic", lambda c, o: "Maximum allowed size exceeded" in o.err),
     ("fuzz-rig-sample-period-huge", lambda c, o: "OverflowError" in o.err and "choose_step" in o.err),
-    (
-        "fuzz-rig-*-overflow-warning",
-        lambda c, o: (
-            "RuntimeWarning" in o.err and ("liquid/modes.py" in o.err or "rig/components.py" in o.err)
-        ),
-    ),
 ]
 
 
@@ -724,7 +715,6 @@ PICKED: list[Picked] = [
             ("simulate", "--config", "rig.toml", "--duration", "2", "--json"),
             lambda b, c=c: {"rig.toml": _rig_with(b, **c)},
             _settled_false,
-            xfail="issue 16 defect 3: a cart that cannot move is reported settled at 0 s",
         )
         for k, c in STUCK.items()
     ],
@@ -733,7 +723,6 @@ PICKED: list[Picked] = [
         ("design", "zv", "--kp-range", "1e-6:1e-5", "--duration", "3", "--json"),
         expect=_design_infeasible,
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="issue 16 defect 3: a design whose move ends at 0 of 0.6 m is feasible with residual 0",
     ),
     Picked(
         "d3-compare-never-moved",
@@ -741,26 +730,22 @@ PICKED: list[Picked] = [
         lambda b: {"run.csv": _run_never_moves(b)},
         _compare_never_settles,
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="issue 16 defect 3: a run that never moved gets a settling time of 0",
     ),
     # --- defect 4: unbounded sizes (a fixed command refuses them before allocating)
     Picked(
         "d4-design-pop",
         ("design", "zvd", "--pop", "100000000", "--generations", "1", "--duration", "3"),
         expect=_refused("--pop"),
-        xfail="issue 16 defect 4: --pop is unchecked (a 29 TiB allocation)",
     ),
     Picked(
         "d4-design-generations",
         ("design", "zvd", "--pop", "4", "--generations", "1000000000", "--duration", "3"),
         expect=_refused("--generations"),
-        xfail="issue 16 defect 4: --generations 1e9 runs for ever",
     ),
     Picked(
         "d4-design-band-points",
         ("design", "zv", "--fill-range", "0.03:0.05", "--band-points", "1000000", "--duration", "3"),
         expect=_refused("--band-points"),
-        xfail="issue 16 defect 4: --band-points 1e6 runs for ever",
     ),
     Picked(
         "d4-compare-corrupt-timestamp",
@@ -768,8 +753,6 @@ PICKED: list[Picked] = [
         lambda b: {"run.csv": _run_1khz(b)},
         _refused("run.csv"),
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="issue 16 defect 4: one corrupt timestamp in a 1 kHz run: resampling allocates GiBs, "
-        "MemoryError traceback",
     ),
     # --- defect 7: deep nesting, division by zero, encoding
     Picked(
@@ -830,8 +813,6 @@ PICKED: list[Picked] = [
     Picked(
         "fuzz-design-kp-range-astronomic",
         ("design", "zv", "--duration", "3", "--kp-range", "1e-300:1e308", "--json"),
-        xfail="found by fuzz: np.arange 'Maximum allowed size exceeded' traceback in grid_axes, before the "
-        "grid-size check that refuses --kp-range 1:1e9",
     ),
     Picked(
         "fuzz-si-wide-damping-range",
@@ -852,15 +833,11 @@ PICKED: list[Picked] = [
         "fuzz-rig-zeta-k-huge",
         ("simulate", "--config", "rig.toml", "--duration", "0.5", "--json"),
         lambda b: {"rig.toml": _rig_with(b, liquid__zeta_k_s=1e308)},
-        xfail="found by fuzz: zeta_k_s = 1e308 is accepted; RuntimeWarning overflow (liquid/modes.py) "
-        "on stderr",
     ),
     Picked(
         "fuzz-rig-frequency-scale-huge",
         ("simulate", "--config", "rig.toml", "--duration", "0.5"),
         lambda b: {"rig.toml": _rig_with(b, liquid__frequency_scale=1e308)},
-        xfail="found by fuzz: RuntimeWarning overflow (rig/components.py) on stderr before the "
-        "one-line error",
     ),
     Picked(
         "fuzz-rig-sample-period-huge",
@@ -872,14 +849,11 @@ PICKED: list[Picked] = [
         "fuzz-rig-rm-ohm-tiny",
         ("simulate", "--config", "rig.toml", "--duration", "0.5", "--json"),
         lambda b: {"rig.toml": _rig_with(b, motor__rm_ohm=1e-300)},
-        xfail="found by fuzz: rm_ohm = 1e-300 is accepted; the metrics are inf: --json ends in a ValueError "
-        "traceback, the text prints 'peak slosh inf mm'",
     ),
     Picked(
         "fuzz-rig-t1-huge",
         ("simulate", "--config", "rig.toml", "--duration", "0.5", "--json"),
         lambda b: {"rig.toml": _rig_with(b, motor__t1=1e308)},
-        xfail="found by fuzz: t1 = 1e308 is accepted and the simulation runs > 20 s (killed)",
     ),
     Picked(
         "fuzz-fit-weights-1e308",
@@ -991,7 +965,6 @@ PICKED: list[Picked] = [
         "d10-simulate-density-1e308",
         ("simulate", "--config", "rig.toml", "--duration", "0.5"),
         lambda b: {"rig.toml": _rig_with(b, tank__density=1e308)},
-        xfail="issue 16 defect 10: NumPy RuntimeWarnings on stderr before the one-line error",
     ),
     Picked(
         "d10-export-sample-rate-1e308",
