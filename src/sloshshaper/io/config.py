@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._nesting import check_toml_nesting
 from sloshshaper.rig import Cart, Command, Controller, Friction, Liquid, Motor, Rig, Tank
 
 __all__ = ["SECTIONS", "load_rig", "rig_from_dict", "rig_from_toml", "rig_to_dict", "rig_to_toml", "save_rig"]
@@ -160,7 +161,7 @@ def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
 def rig_from_toml(text: str, source: str = "") -> Rig:
     """Parse TOML text into a :class:`Rig`."""
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(check_toml_nesting(text, f"{_where(source)}the TOML"))
     except tomllib.TOMLDecodeError as exc:
         raise SloshshaperError(f"{_where(source)}invalid TOML: {exc}") from None
     return rig_from_dict(data, source)

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._nesting import check_json_nesting
 from sloshshaper.shapers.shaper import Shaper
 from sloshshaper.shapers.streaming import GridRounding, round_to_grid
 
@@ -198,7 +199,7 @@ def load_shaper_file(path: str | os.PathLike[str]) -> ShaperFile:
     except UnicodeDecodeError:
         raise SloshshaperError(f"shaper file {p} is not UTF-8 text") from None
     try:
-        data = json.loads(text)
+        data = json.loads(check_json_nesting(text, f"shaper file {p}"))
     except json.JSONDecodeError as exc:
         raise SloshshaperError(
             f"shaper file {p} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"

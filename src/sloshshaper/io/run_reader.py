@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._nesting import check_json_nesting
 from sloshshaper.io.run_columns import (
     FIELD_OF,
     META_KEYS,
@@ -367,7 +368,7 @@ def _run_shaper(meta: Mapping[str, str], shaper: Shaper | None) -> Shaper | None
         s = meta["shaper"]
         if s.startswith("{"):
             try:
-                sh = Shaper.from_dict(json.loads(s))
+                sh = Shaper.from_dict(json.loads(check_json_nesting(s, "'# shaper:'")))
             except json.JSONDecodeError as exc:
                 raise SloshshaperError(f"'# shaper:' is not valid JSON: {exc.msg}") from None
         elif s.lower() in ("none", "unshaped", ""):

@@ -14,14 +14,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sloshshaper._errors import SloshshaperError, check_in_range
+from sloshshaper._errors import SloshshaperError, check_finite
 from sloshshaper.shapers.design_mode import check_design_mode
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = ["DEFAULT_VTOL", "VTOL_RANGE", "ei", "ei2hump", "ei3hump", "ei_critical_frequencies", "um_zv"]
 
-#: Accepted vibration tolerances of the EI families (open interval ends).
-VTOL_RANGE = (0.0, 0.5)
+#: Accepted vibration tolerances of the EI families, [lo, hi). Below 1e-5 the humps
+#: (V = vtol) close onto the zeros and the defining equations lose their solution (ei and
+#: 3hump_ei at 1e-6, zeta 0.02), and the 2-hump closed form underflows to 0 / 0 near 1e-160;
+#: ZVD / ZVDD are the vtol -> 0 limits of these shapes.
+VTOL_RANGE = (1e-5, 0.5)
 #: Vibration tolerance of the EI families when none is given.
 DEFAULT_VTOL = 0.05
 
@@ -176,9 +179,20 @@ def _ei_unit(kind: str, zeta: float, vtol: float) -> tuple[np.ndarray, np.ndarra
     return a.copy(), t, r.copy()
 
 
+def _check_vtol(vtol: float) -> float:
+    """``vtol`` as float if it lies in :data:`VTOL_RANGE`, else raise in the user's terms."""
+    v = check_finite("vtol", vtol)
+    if not VTOL_RANGE[0] <= v < VTOL_RANGE[1]:
+        hint = "; for less vibration use zvd or zvdd (their vtol -> 0 limits)" if v < VTOL_RANGE[0] else ""
+        raise SloshshaperError(
+            f"vtol must be in [{VTOL_RANGE[0]:g}, {VTOL_RANGE[1]:g}) for the EI families, got {v:.6g}{hint}"
+        )
+    return v
+
+
 def _ei_family(kind: str, freq_hz: float, zeta: float, vtol: float) -> Shaper:
     f, z = check_design_mode(freq_hz, zeta)
-    v = check_in_range("vtol", vtol, *VTOL_RANGE, lo_open=True, hi_open=True)
+    v = _check_vtol(vtol)
     a, t, _ = _ei_unit(kind, z, v)
     return Shaper(a / a.sum(), t / (2.0 * math.pi * f), name=kind)
 
@@ -248,7 +262,7 @@ def ei_critical_frequencies(kind: str, freq_hz: float, zeta: float, vtol: float 
     f, z = check_design_mode(freq_hz, zeta)
     if kind not in _LAYOUTS:
         raise SloshshaperError(f"kind must be one of {sorted(_LAYOUTS)}, got {kind!r}")
-    _, _, r = _ei_unit(kind, z, check_in_range("vtol", vtol, *VTOL_RANGE, lo_open=True, hi_open=True))
+    _, _, r = _ei_unit(kind, z, _check_vtol(vtol))
     return r * f
 
 

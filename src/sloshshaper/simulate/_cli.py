@@ -24,6 +24,7 @@ from typing import Any
 
 from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_positive
+from sloshshaper._nesting import check_json_nesting
 
 __all__ = ["add_parser", "parse_impulses", "run"]
 
@@ -98,12 +99,14 @@ def _shaper(args: argparse.Namespace) -> tuple[Any, str]:
     if args.shaper_file is not None:
         path = Path(args.shaper_file)
         try:
-            d = json.loads(path.read_text(encoding="utf-8"))
+            d = json.loads(check_json_nesting(path.read_text(encoding="utf-8"), "the JSON"))
+            return Shaper.from_dict(d), f"shaper file {path}"
         except FileNotFoundError:
             raise SloshshaperError(f"shaper file {path} does not exist") from None
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise SloshshaperError(f"cannot read shaper file {path}: {exc}") from None
-        return Shaper.from_dict(d), f"shaper file {path}"
+        except SloshshaperError as exc:  # names the option and the file, not only "a shaper mapping"
+            raise SloshshaperError(f"--shaper-file {path}: {exc}") from None
     return None, "unshaped step"
 
 
