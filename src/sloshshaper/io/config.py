@@ -198,9 +198,46 @@ def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
     return out
 
 
-def _toml_value(v: Any) -> str:
+#: TOML basic-string escapes with a short form; other control characters get \uXXXX
+_TOML_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
+#: ASCII spellings of the symbols in the comments, for an output that cannot carry them
+_ASCII_SPELLINGS = {"μ": "mu", "ζ": "zeta", "ρ": "rho", "ω": "w", "·": "*", "²": "^2", "³": "^3"}
+
+
+def _unicode_escape(ch: str) -> str:
+    return f"\\u{ord(ch):04X}" if ord(ch) < 0x10000 else f"\\U{ord(ch):08X}"
+
+
+def _toml_string(v: str, ascii_only: bool = False) -> str:
+    """``v`` as a TOML basic string that ``tomllib`` reads back to ``v`` (control characters escaped)."""
+    out = []
+    for ch in v:
+        code = ord(ch)
+        if 0xD800 <= code <= 0xDFFF:
+            raise SloshshaperError(f"cannot write {v!r} to TOML: it holds a lone surrogate U+{code:04X}")
+        if ch in _TOML_ESCAPES:
+            out.append(_TOML_ESCAPES[ch])
+        elif code < 0x20 or 0x7F <= code <= 0x9F or (ascii_only and code > 0x7E):
+            out.append(_unicode_escape(ch))
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def _toml_comment(text: str, ascii_only: bool = False) -> str:
+    """``text`` as one TOML comment line: control characters (TOML refuses them) shown escaped."""
+    if ascii_only:
+        text = "".join(_ASCII_SPELLINGS.get(ch, ch) for ch in text)
+    return "".join(
+        _unicode_escape(ch) if ord(ch) < 0x20 and ch != "\t" or 0x7F <= ord(ch) <= 0x9F
+        or 0xD800 <= ord(ch) <= 0xDFFF or (ascii_only and ord(ch) > 0x7E) else ch
+        for ch in text
+    )
+
+
+def _toml_value(v: Any, ascii_only: bool = False) -> str:
     if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return _toml_string(v, ascii_only)
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int):
@@ -210,15 +247,20 @@ def _toml_value(v: Any) -> str:
             return "inf" if v > 0 else "-inf"
         return repr(v)
     if isinstance(v, list | tuple):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+        return "[" + ", ".join(_toml_value(x, ascii_only) for x in v) + "]"
     raise SloshshaperError(f"cannot write {v!r} to TOML")  # pragma: no cover
 
 
-def rig_to_toml(rig: Rig) -> str:
-    """The rig as a commented TOML file that :func:`load_rig` reads back to an equal rig."""
+def rig_to_toml(rig: Rig, *, ascii_only: bool = False) -> str:
+    """The rig as a commented TOML file that :func:`load_rig` reads back to an equal rig.
+
+    ``ascii_only`` writes only ASCII (for an output that cannot carry more): the comments
+    spell μ, ζ, ρ, ·, ² as mu, zeta, rho, *, ^2, and strings use ``\\u`` escapes.
+    """
+    head = f"sloshshaper rig file: {rig.name} (SI units; see DESIGN.md \"Rig\" and thesis appendix A)"
     lines = [
-        f"# sloshshaper rig file: {rig.name} (SI units; see DESIGN.md \"Rig\" and thesis appendix A)",
-        f"name = {_toml_value(rig.name)}",
+        "# " + _toml_comment(head, ascii_only),
+        f"name = {_toml_value(rig.name, ascii_only)}",
     ]
     d = rig_to_dict(rig)
     for section, (_cls, fields) in SECTIONS.items():
@@ -228,9 +270,10 @@ def rig_to_toml(rig: Rig) -> str:
         width = max(len(k) for k in fields)
         for key, comment in fields.items():
             if key in table:
-                lines.append(f"{key:<{width}} = {_toml_value(table[key]):<10} # {comment}")
+                value = _toml_value(table[key], ascii_only)
+                lines.append(f"{key:<{width}} = {value:<10} # {_toml_comment(comment, ascii_only)}")
             else:
-                lines.append(f"{'# ' + key:<{width}} = {'...':<10} # {comment}")
+                lines.append(f"{'# ' + key:<{width}} = {'...':<10} # {_toml_comment(comment, ascii_only)}")
     return "\n".join(lines) + "\n"
 
 

@@ -33,6 +33,7 @@ __all__ = [
     "check_buffer",
     "check_prefix",
     "default_prefix",
+    "comment_text",
     "design_line",
     "load_shaper_file",
     "numeric_format",
@@ -371,6 +372,36 @@ def check_prefix(prefix: str) -> str:
     return prefix
 
 
+def comment_text(text: str) -> str:
+    r"""``text`` made safe inside one line of a C ``/* */`` or a Structured Text ``(* *)`` comment.
+
+    Everything outside printable ASCII (newlines, control characters, non-ASCII letters) is
+    written as a ``\uXXXX`` / ``\UXXXXXXXX`` escape; the comment delimiters of both languages
+    (``/*``, ``*/``, ``(*``, ``*)``) get a space between their two characters, and ``??`` (the
+    start of a C trigraph; ``??/`` splices lines) becomes ``?\?``.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> comment_text("a*/b(*c\nd")
+    'a* /b( *c\\u000ad'
+    """
+    out = "".join(
+        ch if " " <= ch <= "~" else f"\\u{ord(ch):04x}" if ord(ch) < 0x10000 else f"\\U{ord(ch):08x}"
+        for ch in text
+    )
+    for pair in ("*/", "/*", "(*", "*)"):
+        out = out.replace(pair, f"{pair[0]} {pair[1]}")
+    return out.replace("??", "?\\?")
+
+
 def design_line(loaded: ShaperFile | None, shaper: Shaper) -> str:
     """One comment line: shaper name, impulses, duration, design point and source file.
 
@@ -391,7 +422,7 @@ def design_line(loaded: ShaperFile | None, shaper: Shaper) -> str:
         parts.append(f"designed for f = {loaded.freq_hz:.9g} Hz, zeta = {zeta:.6g}")
     if loaded is not None and loaded.source:
         parts.append(f"from {Path(loaded.source).name}")
-    return "; ".join(parts)
+    return comment_text("; ".join(parts))
 
 
 def table_comment(rounding: GridRounding, coefs: list[str] | None, indent: str) -> list[str]:

@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from sloshshaper._cliargs import add_rig_arguments, rig_from_args
@@ -63,7 +64,12 @@ def _show(args: argparse.Namespace) -> int:
         }
         print_json(d)
     else:
-        print(rig_to_toml(rig), end="")
+        text = rig_to_toml(rig)
+        try:  # an ASCII-only stdout gets mu, zeta, rho... instead of a UnicodeEncodeError
+            text.encode(sys.stdout.encoding or "utf-8")
+        except UnicodeEncodeError:
+            text = rig_to_toml(rig, ascii_only=True)
+        print(text, end="")
     return 0
 
 

@@ -63,6 +63,9 @@ _COS = math.cos(math.pi / _ANGLES)
 #: The dense check demands V <= V_tol·(1 − 1e-3), a cushion far above the O(1e-6) rise
 #: that V can make between neighbouring check frequencies.
 _CHECK_MARGIN = 1.0 - 1e-3
+#: Smallest vtol: the LP solver (HiGHS) meets constraints to ~1e-7, so below 1e-5 the design
+#: either fails inside the solver (vtol 1e-9, zeta 0:0.1) or cannot pass the dense check.
+MIN_SI_VTOL = 1e-5
 
 
 @dataclass(frozen=True)
@@ -146,10 +149,10 @@ class _Programme:
         res = linprog(c, A_ub=a_ub, b_ub=b_ub, A_eq=a_eq, b_eq=[1.0], bounds=bounds, method="highs")
         if res.status != 0:  # feasible and bounded in exact arithmetic; HiGHS fails on absurd scales
             f_all = [p[0] for p in self.points]
-            raise SloshshaperError(
-                f"specified-insensitivity LP failed for the band {min(f_all):.6g}:{max(f_all):.6g} Hz "
-                f"on a grid of {n + 1} points of dt = {self.dt:.6g} s ({res.message}); "
-                "the band or the grid is too large for one LP: narrow the band or use a larger dt"
+            raise SloshshaperError(  # the solver's status text is not the user's business
+                f"the specified-insensitivity design could not be solved for the band "
+                f"{min(f_all):.6g}:{max(f_all):.6g} Hz on {n + 1} impulse slots of dt = {self.dt:.6g} s; "
+                "use a larger vtol, a narrower band or a larger dt"
             )
         return float(res.x[-1]), np.clip(res.x[:-1], 0.0, None)
 
@@ -189,6 +192,17 @@ def _cutting_planes(
     return new
 
 
+def _no_shaper_message(
+    t_max: float, vt: float, lo: float, hi: float, step: float, max_duration: float | None, dt: float | None
+) -> str:
+    """Why the bracket gave up, naming only the inputs the caller gave."""
+    limit = "max_duration" if max_duration is not None else f"8 periods of the band's lowest frequency {lo:.6g} Hz"
+    msg = f"no shaper up to {t_max:.4g} s ({limit}) keeps V <= {vt:.6g} over {lo:.6g}:{hi:.6g} Hz"
+    if dt is not None and t_max / step < 16:
+        return msg + f": dt = {step:.6g} s leaves only {math.floor(t_max / step + 1e-9)} steps; use a smaller dt"
+    return msg + "; widen vtol or narrow the band" + (" or raise max_duration" if max_duration is not None else "")
+
+
 def si_design(
     f_lo: float,
     f_hi: float,
@@ -208,7 +222,7 @@ def si_design(
     zeta : float or (float, float)
         Damping ratio, or a range (zeta_lo, zeta_hi), in [0, 1).
     vtol : float
-        Tolerated residual vibration, fraction of unshaped, in (0, 1).
+        Tolerated residual vibration, fraction of unshaped, in [1e-5, 1) (:data:`MIN_SI_VTOL`).
     dt : float, optional
         Impulse time grid, s (default 1/(40 f_hi)); pass the controller period to get a
         shaper that is already on the controller's grid.
@@ -234,7 +248,7 @@ def si_design(
     """
     lo, hi = _check_band(f_lo, f_hi)
     zr = _zeta_range(zeta)
-    vt = check_in_range("vtol", vtol, 0.0, 1.0, lo_open=True, hi_open=True)
+    vt = check_in_range("vtol", vtol, MIN_SI_VTOL, 1.0, hi_open=True)
     step = check_positive("dt", dt, "s") if dt is not None else 1.0 / (40.0 * hi)
     t_max = check_positive("max_duration", max_duration, "s") if max_duration is not None else 8.0 / lo
     n_max = max(1, math.floor(t_max / step + 1e-9))
@@ -264,10 +278,7 @@ def si_design(
                 f"keeps V <= {vt:.6g} over {lo:.6g}:{hi:.6g} Hz; use a larger dt or narrow the band"
             )
         if good >= n_max:
-            raise SloshshaperError(
-                f"no shaper up to {t_max:.4g} s keeps V <= {vt:.6g} over {lo:.6g}:{hi:.6g} Hz; "
-                "widen vtol, narrow the band or raise max_duration"
-            )
+            raise SloshshaperError(_no_shaper_message(t_max, vt, lo, hi, step, max_duration, dt))
         good = min(n_max, cap, 2 * good)
     bad = good // 2 if good > 1 else 0
     while good - bad > 1:
