@@ -229,7 +229,7 @@ def _toml_comment(text: str, ascii_only: bool = False) -> str:
     if ascii_only:
         text = "".join(_ASCII_SPELLINGS.get(ch, ch) for ch in text)
     return "".join(
-        _unicode_escape(ch) if ord(ch) < 0x20 and ch != "\t" or 0x7F <= ord(ch) <= 0x9F
+        _unicode_escape(ch) if (ord(ch) < 0x20 and ch != "\t") or 0x7F <= ord(ch) <= 0x9F
         or 0xD800 <= ord(ch) <= 0xDFFF or (ascii_only and ord(ch) > 0x7E) else ch
         for ch in text
     )

@@ -196,11 +196,13 @@ def _no_shaper_message(
     t_max: float, vt: float, lo: float, hi: float, step: float, max_duration: float | None, dt: float | None
 ) -> str:
     """Why the bracket gave up, naming only the inputs the caller gave."""
-    limit = "max_duration" if max_duration is not None else f"8 periods of the band's lowest frequency {lo:.6g} Hz"
+    limit = "max_duration" if max_duration is not None else f"8 periods of the lowest frequency {lo:.6g} Hz"
     msg = f"no shaper up to {t_max:.4g} s ({limit}) keeps V <= {vt:.6g} over {lo:.6g}:{hi:.6g} Hz"
-    if dt is not None and t_max / step < 16:
-        return msg + f": dt = {step:.6g} s leaves only {math.floor(t_max / step + 1e-9)} steps; use a smaller dt"
-    return msg + "; widen vtol or narrow the band" + (" or raise max_duration" if max_duration is not None else "")
+    steps = math.floor(t_max / step + 1e-9)
+    if dt is not None and steps < 16:
+        return msg + f": dt = {step:.6g} s leaves only {steps} step(s); use a smaller dt"
+    more = " or raise max_duration" if max_duration is not None else ""
+    return msg + "; widen vtol or narrow the band" + more
 
 
 def si_design(
