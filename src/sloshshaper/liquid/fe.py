@@ -73,6 +73,17 @@ MAX_MESH_ELEMENTS = 40_000
 MAX_MESH_NX = 400
 #: |Γ_n| below this fraction of the largest is a mode lateral motion does not excite (symmetric).
 _EXCITED_RTOL = 1e-8
+#: Rounding checks of the condensed system. Its conditioning, and with it the rounding of
+#: the zero (volume) mode and of the mass balance, grows as (nx·a)² = (L·ny/h)², a = dx/dz the
+#: element aspect ratio (flat elements: a shallow fill or a long tank); measured 1/20 .. 1/30 of
+#: eps·(L·ny/h)² (fill 1e-4 m in the 0.1 m tank on 20x20: 4e-9 of the liquid mass; a 100 m tank
+#: at 0.04 m: ω0² = 3e-8 ω1²; 10 m at 1e-4 m on 400x2: ω0² = 2.7e-7 ω1²). Each check allows
+#: max(base, eps·(L·ny/h)²), at most _ROUNDING_CAP; beyond that the mesh, not rounding, is at
+#: fault and the model is refused, naming a mesh that works.
+_ZERO_MODE_RTOL = 1e-8  # |ω0²| / ω1² on a well-shaped mesh
+_MASS_BALANCE_RTOL = 1e-9  # |m_imp + Σ m_n − m_liquid| / m_liquid, as SloshModes checks it
+_ROUNDING_CAP = 1e-4
+_GOOD_SPAN = 6.7e4  # L·ny/h of a mesh a refusal suggests: eps·span² ≈ 1e-6, 100x below the cap
 
 
 def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
@@ -115,6 +126,23 @@ def _q4_stiffness(dx: float, dz: float) -> np.ndarray:
     kx = np.array([[2, -2, -1, 1], [-2, 2, 1, -1], [-1, 1, 2, -2], [1, -1, -2, 2]], dtype=float)
     kz = np.array([[2, 1, -1, -2], [1, 2, -2, -1], [-1, -2, 2, 1], [-2, -1, 1, 2]], dtype=float)
     return dz / (6.0 * dx) * kx + dx / (6.0 * dz) * kz
+
+
+def _rounding_rtol(base: float, L: float, h: float, ny: int) -> float:
+    """Relative rounding tolerance of a check on an ny-layer mesh of an L × h liquid section."""
+    span = L * ny / h
+    return min(_ROUNDING_CAP, max(base, float(np.finfo(float).eps) * span * span))
+
+
+def _ill_conditioned(what: str, L: float, h: float, nx: int, ny: int) -> SloshshaperError:
+    """The message for a mesh too flat for double precision, naming the inputs and what works."""
+    ny_ok = min(ny, int(_GOOD_SPAN * h / L))
+    fix = (f"use a mesh of {nx}x{ny_ok} elements or the analytic model" if ny_ok >= 2
+           else 'use the analytic model (--model analytic; model = "analytic" in a rig file)')
+    return SloshshaperError(
+        f"{what}: length {L:.6g} m with fill {h:.6g} m on a {nx}x{ny} mesh makes elements "
+        f"{(L / nx) / (h / ny):.3g} times wider than tall, too flat for double precision; {fix}"
+    )
 
 
 def _assemble(length: float, fill: float, nx: int, ny: int) -> sp.csr_matrix:
@@ -330,6 +358,26 @@ class FEModel:
         )
 
     # ------------------------------------------------------------- modes
+    def _balanced_impulsive_mass(self, impulsive: float, sloshing: float) -> float:
+        """``impulsive``, or on a flat mesh ``m_liquid − sloshing`` when they differ by rounding only.
+
+        The mass balance m_imp + Σ m_n = ρLhB is exact in exact arithmetic. Within
+        :data:`_MASS_BALANCE_RTOL` (what :class:`SloshModes` checks) nothing changes; a larger
+        residual that is still within the rounding of this mesh's aspect ratio goes to the
+        impulsive mass (the complement of the sloshing masses); anything more is refused.
+        """
+        liq = self.liquid_mass
+        residual = abs(impulsive + sloshing - liq)
+        if residual <= _MASS_BALANCE_RTOL * liq:
+            return impulsive
+        tol = _rounding_rtol(_MASS_BALANCE_RTOL, self.length, self.fill, self.ny)
+        if residual > tol * liq or sloshing > liq * (1 + _MASS_BALANCE_RTOL):
+            raise _ill_conditioned(
+                f"the FE mass balance is off by {residual / liq:.2g} of the liquid mass",
+                self.length, self.fill, self.nx, self.ny,
+            )
+        return liq - sloshing
+
     def modes(self, *, zeta_k_s: float | None = 0.0025, damping_ratio=None) -> SloshModes:
         """All ``nx`` sloshing modes as a `SloshModes` (zero mode excluded, unexcited modes flagged Γ = 0).
 
@@ -350,6 +398,7 @@ class FEModel:
         folded = float(masses[unexcited].sum())  # ~1e-30 kg: symmetric modes, rounding only
         gam[unexcited] = 0.0
         masses[unexcited] = 0.0
+        imp = self._balanced_impulsive_mass(self.impulsive_mass + folded, float(masses.sum()))
         f = np.sqrt(w2) / (2.0 * np.pi)
         if damping_ratio is not None:
             try:
@@ -368,7 +417,7 @@ class FEModel:
             damping_ratios=zeta,
             wall_participation=gam,
             sloshing_masses=masses,
-            impulsive_mass=self.impulsive_mass + folded,
+            impulsive_mass=imp,
             liquid_mass=self.liquid_mass,
             surface_x=self.surface_x,
             shapes=(phi / wall).T,
@@ -447,8 +496,11 @@ def build_fe_model(
     m_imp = (B / rho) * float(f_i @ y_i)
     M = _surface_mass(nx, dx, g, lumped)
     w2, vecs = sla.eigh(k_c, M)
-    if abs(w2[0]) > 1e-8 * abs(w2[1]):
-        raise SloshshaperError(f"the condensed FE system lost its zero (volume) mode: ω0² = {w2[0]:.3g}")
+    if abs(w2[0]) > _rounding_rtol(_ZERO_MODE_RTOL, L, h, ny) * abs(w2[1]):
+        raise _ill_conditioned(
+            f"the FE model's zero (volume) mode is lost to rounding (ω0² = {w2[0]:.3g}, ω1² = {w2[1]:.3g})",
+            L, h, nx, ny,
+        )
     w2[0] = 0.0
     surface_x = np.linspace(0.0, L, nx + 1)
     for arr in (surface_x, M, k_c, b_c, w2, vecs, f_i):
