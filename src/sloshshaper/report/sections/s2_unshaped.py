@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sloshshaper._errors import SloshshaperError
 from sloshshaper.report.sections.common import (
     NAME_LINEAR,
     NAME_UNSHAPED,
@@ -101,6 +102,12 @@ def compute(inp: SectionInput) -> UnshapedValues:
     dt = float(rig.command.time_resolution_s)
     lin = get_family("zv")(f1, z1).digitized(dt).named(NAME_LINEAR)
     un = inp.shared.unshaped_run
+    if not (float(un.residual_slosh_m) > 0.0 and float(un.settling_time_s) > 0.0):  # both divide below
+        raise SloshshaperError(
+            f"the unshaped move of {float(rig.command.distance_m):g} m leaves no residual slosh (it ends "
+            f"{abs(float(un.final_error_m)) * 1e3:.3g} mm from the target): the cart does not move, so "
+            "there is no slosh to compare with; check the rig's motor, controller and friction"
+        )
     lr = inp.simulate(lin)
     t = np.asarray(lr.t, dtype=float)
     v = np.asarray(lr.voltage, dtype=float)
