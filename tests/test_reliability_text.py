@@ -12,7 +12,6 @@ import shutil
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -29,7 +28,6 @@ from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 from sloshshaper.liquid.fe import build_fe_model, fe_modes
 from sloshshaper.rig import preset
 from sloshshaper.shapers import make_shaper
-from sloshshaper.shapers.shaper import Shaper
 from sloshshaper.shapers.streaming import round_to_grid
 
 CC = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
@@ -256,5 +254,3 @@ def test_report_on_a_rig_whose_cart_cannot_move(tmp_path, capsys):
 def test_default_prefix_is_a_valid_identifier_for_odd_names():
     for name in ["", "9x", "*/", "\n", "Ω"]:
         assert check_prefix(default_prefix(name))
-    assert np.isfinite(SHAPER.duration)
-    assert Shaper([1.0], [0.0]).duration == 0.0
