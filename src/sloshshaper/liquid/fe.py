@@ -445,7 +445,9 @@ def build_fe_model(
     length, width, fill : float
         Tank length along the motion, width across it, liquid depth, m.
     mesh : (nx, ny) or "NXxNY"
-        Elements along the length and along the depth (each >= 2).
+        Elements along the length and along the depth (each >= 2). A mesh too flat for double
+        precision (L·ny/h above ~6e5: 1 km at 0.1 mm; or 10 m at 0.1 mm on 20x20) is refused,
+        naming a mesh that works or, when L/h is above ~3e5, the analytic model.
     lumped : bool
         Lump the free-surface matrix (row sums) instead of the consistent one.
     density, gravity : float
