@@ -37,7 +37,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--list", action="store_true", help="list the shaper families, one line each")
     p.add_argument("--freq", type=str, metavar="HZ", help="mode frequency, Hz (> 0)")
     p.add_argument("--zeta", type=str, metavar="Z", help="damping ratio in [0, 1); for si also Z_LO:Z_HI")
-    p.add_argument("--vtol", type=str, metavar="V", help="vibration tolerance: EI families [1e-5, 0.5), si [1e-5, 1)")
+    p.add_argument("--vtol", type=str, metavar="V", help="vibration tolerance, EI [1e-5, 0.5), si [1e-5, 1)")
     p.add_argument("--band", type=str, metavar="F_LO:F_HI", help="frequency band for si, Hz")
     p.add_argument("--dt", type=str, metavar="S", help="si impulse time grid, s (e.g. controller period)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
