@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -254,3 +255,25 @@ def test_report_on_a_rig_whose_cart_cannot_move(tmp_path, capsys):
 def test_default_prefix_is_a_valid_identifier_for_odd_names():
     for name in ["", "9x", "*/", "\n", "Ω"]:
         assert check_prefix(default_prefix(name))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(hostile, max_size=3))
+def test_run_file_comments_stay_comments(comments):
+    from sloshshaper.io.run_types import Run, format_run
+
+    run = Run(t_s=np.arange(3) * 0.01, x_m=[0, 1e-3, 2e-3], level_m=[0, 0, 1e-4], comments=tuple(comments))
+    text = format_run(run)
+    lines = text.splitlines()
+    assert len(lines) == len(comments) + 4  # the comments, the header and three rows
+    assert all(line.startswith("#") for line in lines[: len(comments)])
+
+
+def test_fit_toml_header_survives_run_names_with_newlines():
+    from sloshshaper.analysis.fit_result import FitResult
+
+    rig = preset("thesis-lab")
+    res = FitResult(rig=rig, start_rig=rig, estimates={}, cost_before=1.0, cost_after=0.5,
+                    correlation=np.eye(0), condition_number=1.0, n_residuals=3, nfev=1, success=True,
+                    message="", runs=("a\nname = 'x'.csv", "b\x00.csv"))
+    assert rig_from_toml(res.to_toml()) == rig

@@ -120,10 +120,10 @@ class FitResult:
         frequency_scale``), written at full precision, so ``simulate --config`` and
         ``design --config`` on it use the fitted model.
         """
-        from sloshshaper.io.config import rig_to_toml
+        from sloshshaper.io.config import rig_to_toml, toml_comment
 
         text = rig_to_toml(self.rig)
-        head = ["# tuned by `sloshshaper fit` on: " + ", ".join(self.runs)]
+        head = ["# " + toml_comment("tuned by `sloshshaper fit` on: " + ", ".join(self.runs))]
         for k, e in self.estimates.items():
             head.append(f"#   {k} = {e.value:.6g} ± {e.stderr:.2g}")
         return "\n".join(head) + "\n" + text

@@ -33,7 +33,10 @@ from sloshshaper._errors import SloshshaperError
 from sloshshaper._nesting import check_toml_nesting
 from sloshshaper.rig import Cart, Command, Controller, Friction, Liquid, Motor, Rig, Tank
 
-__all__ = ["SECTIONS", "load_rig", "rig_from_dict", "rig_from_toml", "rig_to_dict", "rig_to_toml", "save_rig"]
+__all__ = [
+    "SECTIONS", "load_rig", "rig_from_dict", "rig_from_toml", "rig_to_dict", "rig_to_toml", "save_rig",
+    "toml_comment",
+]
 
 #: table name → (class, {field: unit/comment})
 SECTIONS: dict[str, tuple[type, dict[str, str]]] = {
@@ -224,8 +227,20 @@ def _toml_string(v: str, ascii_only: bool = False) -> str:
     return '"' + "".join(out) + '"'
 
 
-def _toml_comment(text: str, ascii_only: bool = False) -> str:
-    """``text`` as one TOML comment line: control characters (TOML refuses them) shown escaped."""
+def toml_comment(text: str, ascii_only: bool = False) -> str:
+    """``text`` as the body of one TOML comment line: control characters (TOML refuses them) escaped.
+
+    Parameters
+    ----------
+    text : str
+    ascii_only : bool
+        Also spell μ, ζ, ρ, ·, ² in ASCII and escape any other non-ASCII character.
+
+    Returns
+    -------
+    str
+        To be written after ``"# "``; ``tomllib`` reads the file it ends up in.
+    """
     if ascii_only:
         text = "".join(_ASCII_SPELLINGS.get(ch, ch) for ch in text)
     return "".join(
@@ -259,7 +274,7 @@ def rig_to_toml(rig: Rig, *, ascii_only: bool = False) -> str:
     """
     head = f"sloshshaper rig file: {rig.name} (SI units; see DESIGN.md \"Rig\" and thesis appendix A)"
     lines = [
-        "# " + _toml_comment(head, ascii_only),
+        "# " + toml_comment(head, ascii_only),
         f"name = {_toml_value(rig.name, ascii_only)}",
     ]
     d = rig_to_dict(rig)
@@ -271,9 +286,9 @@ def rig_to_toml(rig: Rig, *, ascii_only: bool = False) -> str:
         for key, comment in fields.items():
             if key in table:
                 value = _toml_value(table[key], ascii_only)
-                lines.append(f"{key:<{width}} = {value:<10} # {_toml_comment(comment, ascii_only)}")
+                lines.append(f"{key:<{width}} = {value:<10} # {toml_comment(comment, ascii_only)}")
             else:
-                lines.append(f"{'# ' + key:<{width}} = {'...':<10} # {_toml_comment(comment, ascii_only)}")
+                lines.append(f"{'# ' + key:<{width}} = {'...':<10} # {toml_comment(comment, ascii_only)}")
     return "\n".join(lines) + "\n"
 
 

@@ -300,6 +300,16 @@ def resample_run(t: np.ndarray, channels: dict[str, np.ndarray], dt: float, base
 
 # ---------------------------------------------------------------------------- writer
 
+def _one_line(text: str) -> str:
+    """``text`` as one comment line: characters that ``str.splitlines`` breaks on, and other
+    control characters, written as ``\\uXXXX``, so that one comment stays one line."""
+    return "".join(
+        f"\\u{ord(ch):04x}" if (ord(ch) < 0x20 and ch != "\t") or 0x7F <= ord(ch) <= 0x9F
+        or ch in "\u2028\u2029" else ch
+        for ch in text
+    )
+
+
 def format_run(run: Run, *, counts: bool = False, separator: str = ",",
                calibration: Calibration | None = None) -> str:
     """The CSV text :func:`read_run` reads back into ``run``: metadata lines, header, rows.
@@ -323,7 +333,7 @@ def format_run(run: Run, *, counts: bool = False, separator: str = ",",
     if separator not in (",", ";", "\t"):
         raise SloshshaperError(f"separator must be ',', ';' or a tab, got {separator!r}")
     cal = Calibration() if calibration is None else calibration
-    lines = [f"# {c.lstrip('#').strip()}" for c in run.comments]
+    lines = [f"# {_one_line(c.lstrip('#').strip())}" for c in run.comments]
     if run.distance_m is not None:
         lines.append(f"# distance_m: {run.distance_m:.12g}")
     if run.fill_m is not None:
