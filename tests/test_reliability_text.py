@@ -205,7 +205,7 @@ def test_rig_show_of_a_file_with_a_control_character_in_its_name(tmp_path, capsy
 # ----------------------------------------------------------------------------- defect 9: documented ranges
 def test_fill_at_the_documented_minimum():
     m = fe_modes(0.1, 0.1, 1e-4)  # failed the mass balance on main
-    assert m.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(m.liquid_mass, rel=1e-9)
+    assert m.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(m.liquid_mass_kg, rel=1e-9)
     ref = rectangular_frequencies_hz(0.1, 1e-4)
     assert m.frequencies_hz[0] == pytest.approx(ref[0], rel=5e-3)
 
@@ -217,7 +217,7 @@ def test_long_tanks_keep_their_zero_mode(length):
     f1 = rectangular_frequencies_hz(length, 0.04)[0]
     assert fe.frequencies_hz[0] == pytest.approx(f1, rel=3e-3)  # 20 elements along L: O(dx²) error
     m = fe.modes()
-    assert m.impulsive_mass + m.sloshing_masses.sum() == pytest.approx(m.liquid_mass, rel=1e-9)
+    assert m.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(m.liquid_mass_kg, rel=1e-9)
 
 
 def test_a_mesh_too_flat_for_double_precision_is_refused_in_the_users_terms(capsys):

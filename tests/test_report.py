@@ -19,6 +19,7 @@ from matplotlib.colors import to_hex
 from PIL import Image
 
 from sloshshaper import SloshshaperError
+from sloshshaper._files import MANIFEST
 from sloshshaper.cli import main
 from sloshshaper.report import Curve, Figure, ReportData, Section, Table, render_html, write_report
 from sloshshaper.report.html import format_value
@@ -409,7 +410,7 @@ def test_invalid_config_is_one_line_exit_2(tmp_path, capsys):
 
 
 def test_a_config_file_runs_and_a_changed_rig_shows_no_thesis_columns(tmp_path):
-    text = re.sub(r"(\[tank\][^\[]*?\nfill\s*=\s*)0\.04", r"\g<1>0.035", _lab_toml(), count=1, flags=re.S)
+    text = re.sub(r"(\[tank\][^\[]*?\nfill_m\s*=\s*)0\.04", r"\g<1>0.035", _lab_toml(), count=1, flags=re.S)
     assert "0.035" in text
     cfg = tmp_path / "rig.toml"
     cfg.write_text(text)
@@ -486,7 +487,7 @@ def test_failed_write_leaves_the_old_report_in_place(tmp_path, monkeypatch):
     with pytest.raises(SloshshaperError, match="No space left"):
         write_report(_tiny_report(2.0), render_html(_tiny_report(2.0)), out)
     assert (out / "report.html").read_text() == before
-    assert sorted(p.name for p in out.iterdir()) == ["csv", "figures", "report.html", "report.json"]
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "csv", "figures", "report.html", "report.json"]
     new = tmp_path / "new"
     with pytest.raises(SloshshaperError):
         write_report(_tiny_report(2.0), render_html(_tiny_report(2.0)), new)
@@ -500,7 +501,7 @@ def test_rewrite_replaces_the_whole_report(tmp_path):
     write_report(_tiny_report(7.0), render_html(_tiny_report(7.0)), out)
     assert json.loads((out / "report.json").read_text())["sections"][0]["values"]["x"] == 7.0
     assert (out / "keep.txt").read_text() == "user file"
-    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+    assert not [p for p in out.iterdir() if p.name.startswith(".") and p.name != MANIFEST]
 
 
 # ----------------------------------------------------------------------------- animation
@@ -514,19 +515,19 @@ def test_free_surface_animation_follows_the_simulation():
     zv = Shaper([0.4, 0.6], [0.0, 0.52])  # thesis appendix C
     anim = free_surface_animation(rig, {"unshaped": None, "ZV": zv}, duration_s=2.0, fps=10)
     assert anim.names == ("unshaped", "ZV")
-    assert anim.t.size == 21 and anim.elevation.shape == (2, 21, anim.surface_x.size)
-    np.testing.assert_allclose(anim.surface_x, rig.modes().surface_x)
+    assert anim.t_s.size == 21 and anim.elevation_m.shape == (2, 21, anim.surface_x_m.size)
+    np.testing.assert_allclose(anim.surface_x_m, rig.modes().surface_x_m)
     one = simulate(rig, zv, duration_s=2.0, keep_nodes=True)
     # the wall node of the frames is the simulated wall elevation at the frame times
     np.testing.assert_allclose(
-        anim.elevation[1, :, 0], np.interp(anim.t, one.t, one.wall_elevation), atol=1e-12
+        anim.elevation_m[1, :, 0], np.interp(anim.t_s, one.t_s, one.wall_elevation_m), atol=1e-12
     )
-    np.testing.assert_allclose(anim.cart_x[1], np.interp(anim.t, one.t, one.x), atol=1e-12)
-    assert np.all(anim.elevation[:, 0] == 0.0)  # the liquid starts at rest
+    np.testing.assert_allclose(anim.cart_x_m[1], np.interp(anim.t_s, one.t_s, one.x_m), atol=1e-12)
+    assert np.all(anim.elevation_m[:, 0] == 0.0)  # the liquid starts at rest
     assert anim.peak_slosh_m[1] == pytest.approx(one.peak_slosh_m)
     gif = anim.to_gif()
     with Image.open(io.BytesIO(gif)) as im:
-        assert im.format == "GIF" and im.n_frames == anim.t.size
+        assert im.format == "GIF" and im.n_frames == anim.t_s.size
     for kwargs, match in (({"fps": 0.5}, "fps"), ({"duration_s": -1.0}, "duration_s")):
         with pytest.raises(SloshshaperError, match=match):
             free_surface_animation(rig, {"unshaped": None}, **kwargs)
@@ -546,10 +547,12 @@ def test_json_flag_prints_one_object(tmp_path, capsys):
 def test_a_failing_shared_design_fails_its_sections_plainly_and_shows_no_numbers(monkeypatch, tmp_path):
     """A shared design that raises marks the sections that need it failed (message, no numbers);
     a section that does not need it is computed, and a design nobody requested is not run."""
-    import sloshshaper.design as design_mod
+    import importlib
+
     from sloshshaper.report import ReportSettings, build_report
     from sloshshaper.rig import preset
 
+    design_mod = importlib.import_module("sloshshaper.design")
     calls = []
 
     def broken_design(*_a, **_k):

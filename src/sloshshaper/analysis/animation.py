@@ -40,28 +40,34 @@ class SloshAnimation:
     ----------
     names : tuple of str
         One label per move (``"unshaped"``, ``"ZV"``...), the panel titles.
-    t : (T,) array
+    t_s : (T,) array
         Frame times, s.
-    cart_x, command_x : (S, T) arrays
+    cart_x_m, command_x_m : (S, T) arrays
         Cart position and position command at each frame, m.
-    surface_x : (m,) array
+    surface_x_m : (m,) array
         Positions of the free-surface nodes in the tank, m (0 = rear wall).
-    elevation : (S, T, m) array
+    elevation_m : (S, T, m) array
         Free-surface elevation at each node, m.
     length_m, fill_m, wall_height_m : float
         Tank length, liquid depth and wall height, m.
     distance_m : float
         Commanded move distance, m.
     settling_time_s, peak_slosh_m, residual_slosh_m : (S,) arrays
-        Metrics of each move (DESIGN.md "Metrics").
+        Metrics of each move (DESIGN.md "Metrics"): s, m, m.
+
+    Raises
+    ------
+    SloshshaperError
+        If an array is not finite, the cart or command arrays do not reshape to (S, T), or
+        ``elevation_m`` is not of shape (S, T, m).
     """
 
     names: tuple[str, ...]
-    t: np.ndarray
-    cart_x: np.ndarray
-    command_x: np.ndarray
-    surface_x: np.ndarray
-    elevation: np.ndarray
+    t_s: np.ndarray
+    cart_x_m: np.ndarray
+    command_x_m: np.ndarray
+    surface_x_m: np.ndarray
+    elevation_m: np.ndarray
     length_m: float
     fill_m: float
     wall_height_m: float
@@ -72,36 +78,55 @@ class SloshAnimation:
 
     def __post_init__(self) -> None:
         s = len(self.names)
-        t = as_float_array("t", self.t)
-        x = as_float_array("surface_x", self.surface_x)
-        for name in ("cart_x", "command_x"):
+        t = as_float_array("t_s", self.t_s)
+        x = as_float_array("surface_x_m", self.surface_x_m)
+        for name in ("cart_x_m", "command_x_m"):
             arr = as_float_array(name, np.reshape(getattr(self, name), (s, t.size)), ndim=2)
             object.__setattr__(self, name, arr)
-        el = np.array(self.elevation, dtype=float)
+        el = np.array(self.elevation_m, dtype=float)
         if el.shape != (s, t.size, x.size) or not np.all(np.isfinite(el)):
             raise SloshshaperError(
-                f"elevation must be finite with shape {(s, t.size, x.size)}, got {el.shape}"
+                f"elevation_m must be finite with shape {(s, t.size, x.size)}, got {el.shape}"
             )
         el.setflags(write=False)
-        object.__setattr__(self, "elevation", el)
-        object.__setattr__(self, "t", t)
-        object.__setattr__(self, "surface_x", x)
+        object.__setattr__(self, "elevation_m", el)
+        object.__setattr__(self, "t_s", t)
+        object.__setattr__(self, "surface_x_m", x)
         for name in ("settling_time_s", "peak_slosh_m", "residual_slosh_m"):
             object.__setattr__(self, name, np.asarray(getattr(self, name), dtype=float).reshape(s))
 
     @property
     def fps(self) -> float:
         """Frames per second."""
-        return float(1.0 / np.mean(np.diff(self.t))) if self.t.size > 1 else 1.0
+        return float(1.0 / np.mean(np.diff(self.t_s))) if self.t_s.size > 1 else 1.0
 
     def to_gif(self, *, dpi: int = 72) -> bytes:
-        """The animation as GIF bytes (:func:`sloshshaper.plotting.animation.animation_gif`)."""
+        """The animation as GIF bytes (:func:`sloshshaper.plotting.animation.animation_gif`).
+
+        Parameters
+        ----------
+        dpi : int, default 72
+            Resolution of the frames, dots per inch.
+
+        Returns
+        -------
+        bytes
+            The GIF file's contents, one frame per entry of ``t_s``.
+        """
         from sloshshaper.plotting.animation import animation_gif
 
         return animation_gif(self, dpi=dpi)
 
     def save_gif(self, path: str | os.PathLike[str], *, dpi: int = 72) -> None:
-        """Write :meth:`to_gif` to ``path`` atomically."""
+        """Write :meth:`to_gif` to ``path`` atomically.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The GIF file.
+        dpi : int, default 72
+            Resolution of the frames, dots per inch.
+        """
         from sloshshaper._files import write_bytes
 
         write_bytes(path, self.to_gif(dpi=dpi))
@@ -128,6 +153,17 @@ def free_surface_animation(
         Length of the animation (and of each simulation), s.
     fps : float
         Frames per second (1..60).
+
+    Returns
+    -------
+    SloshAnimation
+        The moves resampled onto frames 0, 1/fps, … up to ``duration_s``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``shapers`` is not a non-empty mapping, ``duration_s`` or ``fps`` is not > 0,
+        ``fps`` is outside [1, 60], or a simulation kept no surface nodes.
     """
     from sloshshaper.simulate import simulate
 
@@ -142,29 +178,29 @@ def free_surface_animation(
     surface_x = None
     for name, shaper in shapers.items():
         res = simulate(rig, shaper, duration_s=dur, keep_nodes=True)
-        t = np.asarray(res.t, dtype=float)
-        if res.node_elevation is None:
-            raise SloshshaperError(f"the simulation of {name!r} kept no surface nodes (node_elevation)")
-        nodes = np.asarray(res.node_elevation, dtype=float)  # (N, nodes)
-        cart.append(np.interp(frames, t, np.asarray(res.x, dtype=float)))
-        cmd.append(np.interp(frames, t, np.asarray(res.x_cmd, dtype=float)))
+        t = np.asarray(res.t_s, dtype=float)
+        if res.node_elevation_m is None:
+            raise SloshshaperError(f"the simulation of {name!r} kept no surface nodes (node_elevation_m)")
+        nodes = np.asarray(res.node_elevation_m, dtype=float)  # (N, nodes)
+        cart.append(np.interp(frames, t, np.asarray(res.x_m, dtype=float)))
+        cmd.append(np.interp(frames, t, np.asarray(res.x_cmd_m, dtype=float)))
         elev.append(np.stack([np.interp(frames, t, nodes[:, j]) for j in range(nodes.shape[1])], axis=1))
         ts.append(float(res.settling_time_s))
         pk.append(float(res.peak_slosh_m))
         rs.append(float(res.residual_slosh_m))
         if surface_x is None:
-            surface_x = np.asarray(res.surface_x, dtype=float)
+            surface_x = np.asarray(res.surface_x_m, dtype=float)
     tank = rig.tank
     return SloshAnimation(
         names=tuple(str(k) for k in shapers),
-        t=frames,
-        cart_x=np.array(cart),
-        command_x=np.array(cmd),
-        surface_x=surface_x,
-        elevation=np.array(elev),
-        length_m=float(tank.length),
-        fill_m=float(tank.fill),
-        wall_height_m=float(tank.wall_height),
+        t_s=frames,
+        cart_x_m=np.array(cart),
+        command_x_m=np.array(cmd),
+        surface_x_m=surface_x,
+        elevation_m=np.array(elev),
+        length_m=float(tank.length_m),
+        fill_m=float(tank.fill_m),
+        wall_height_m=float(tank.wall_height_m),
         distance_m=float(rig.command.distance_m),
         settling_time_s=np.array(ts),
         peak_slosh_m=np.array(pk),

@@ -43,6 +43,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
+from sloshshaper.design.evaluation import Evaluation
+from sloshshaper.design.limits import MAX_FILLS, MAX_IMPULSES, check_count
 from sloshshaper.design.objectives import Objective
 from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
 
@@ -95,58 +97,6 @@ def _amplitudes(x_free: np.ndarray, stick_breaking: bool) -> np.ndarray:
     return amps / amps.sum(axis=1, keepdims=True)
 
 
-@dataclass(frozen=True)
-class Evaluation:
-    """Everything :meth:`DesignProblem.evaluate` learnt about a population of P candidates.
-
-    Attributes
-    ----------
-    objective : (P,) ndarray
-        Scalar objective (penalties included).
-    terms : dict
-        Term name → ``(weight, (P,) values)``; ``objective = Σ weight · value``.
-    feasible : (P,) bool ndarray
-        All constraints met (peak limit, no spill, settled).
-    F, G : (P, m), (P, 3) ndarray
-        Multi-objective values and hard constraints (feasible when G ≤ 0).
-    metrics : dict
-        ``simulate --json`` keys (and ``settled``) → (P, H) arrays, one column per height.
-    amplitudes, times : (P, n) ndarray
-        Decoded shapers (times on the grid, ascending).
-    kp : (P,) ndarray or None
-        Controller gains when Kp is designed.
-    moves : int
-        Simulated moves of this call (P·H).
-    """
-
-    objective: np.ndarray
-    terms: dict[str, tuple[float, np.ndarray]]
-    feasible: np.ndarray
-    F: np.ndarray
-    G: np.ndarray
-    metrics: dict[str, np.ndarray]
-    amplitudes: np.ndarray
-    times: np.ndarray
-    kp: np.ndarray | None
-    moves: int
-
-    def to_dict(self) -> dict[str, np.ndarray]:
-        """Flat dict of arrays: objective, feasible, F, G, each metric (P, H), each term (P,)."""
-        out: dict[str, np.ndarray] = {
-            "objective": self.objective,
-            "feasible": self.feasible,
-            "F": self.F,
-            "G": self.G,
-            "amplitudes": self.amplitudes,
-            "times": self.times,
-        }
-        if self.kp is not None:
-            out["kp_v_per_m"] = self.kp
-        out.update(self.metrics)
-        out.update({f"term_{k}": v for k, (_w, v) in self.terms.items()})
-        return out
-
-
 @dataclass(frozen=True, eq=False)
 class DesignProblem:
     """A shaper design problem: plant, design fill, parameterization, bounds, objective.
@@ -177,7 +127,7 @@ class DesignProblem:
         Bounds on each free impulse time, s. Default ``(0.2, T_s,u)`` for ZV (thesis §4.3,
         ``T_s,u`` the unshaped settling time), ``(grid, 1.5 T_s,u)`` otherwise (the thesis's
         ZVD and DL of appendix C end before 1.3 s, about 1.2 T_s,u of its model).
-    kp_bounds : (float, float), optional
+    kp_bounds_v_per_m : (float, float), optional
         Make the controller gain Kp (V/m) a design variable within these bounds
         (thesis chapter 5, future work). The unshaped reference keeps the rig's Kp.
     duration_s : float, default 6.0
@@ -210,7 +160,7 @@ class DesignProblem:
     allow_negative: bool = False
     amplitude_bounds: tuple[float, float] | None = None
     time_bounds_s: tuple[float, float] | None = None
-    kp_bounds: tuple[float, float] | None = None
+    kp_bounds_v_per_m: tuple[float, float] | None = None
     duration_s: float = 6.0
     time_resolution_s: float | None = None
     plant: Plant = field(init=False, repr=False)
@@ -220,10 +170,9 @@ class DesignProblem:
     def __post_init__(self) -> None:
         plant = as_plant(self.rig)
         object.__setattr__(self, "plant", plant)
-        n = self.n_impulses
-        if int(n) != n or n < 2:
-            raise SloshshaperError(f"number of impulses must be a whole number >= 2, got {n!r}")
-        object.__setattr__(self, "n_impulses", int(n))
+        n = check_count("n_impulses", self.n_impulses, 2, MAX_IMPULSES,
+                        "impulses of a shaper: the polish's pairwise amplitude exchanges grow as n²")
+        object.__setattr__(self, "n_impulses", n)
         object.__setattr__(self, "allow_negative", bool(self.allow_negative))
         fill = plant.nominal_fill_m if self.fill_m is None else self.fill_m
         lo_tank, hi_tank = plant.fill_limits_m
@@ -267,15 +216,15 @@ class DesignProblem:
             if tb[0] < 0.0:
                 raise SloshshaperError(f"time bounds must be >= 0 s, got low {tb[0]:g} s")
             object.__setattr__(self, "time_bounds_s", tb)
-        if self.kp_bounds is not None:
-            kb = _bounds("Kp bounds", self.kp_bounds, "V/m")
+        if self.kp_bounds_v_per_m is not None:
+            kb = _bounds("Kp bounds", self.kp_bounds_v_per_m, "V/m")
             if kb[0] <= 0.0:
                 raise SloshshaperError(f"Kp bounds must be > 0 V/m, got low {kb[0]:g}")
             if plant.nominal_kp is None:
                 raise SloshshaperError(
                     f"the {plant.label} has no controller gain, so Kp cannot be a design variable"
                 )
-            object.__setattr__(self, "kp_bounds", kb)
+            object.__setattr__(self, "kp_bounds_v_per_m", kb)
         # unshaped reference at every height, once
         H = heights.size
         ref = plant.run_batch(np.ones((H, 1)), np.zeros((H, 1)), np.array(heights), None, self.duration_s)
@@ -283,8 +232,11 @@ class DesignProblem:
         for k in ref.values():
             k.setflags(write=False)
         if not np.all(ref["settled"]):
+            j = int(np.argmin(ref["settled"]))
             raise SloshshaperError(
-                f"the unshaped move does not settle within {self.duration_s:g} s; raise the duration"
+                f"the unshaped move does not settle within ±2 % of the target in {self.duration_s:g} s at "
+                f"{heights[j]:g} m (it ends at {float(ref['final_position_m'][j]):.6g} m); raise the "
+                "duration, or check that the cart can move"
             )
         if np.any(ref["residual_slosh_m"] <= 0.0):
             h0 = heights[np.argmax(ref["residual_slosh_m"] <= 0.0)]
@@ -304,8 +256,8 @@ class DesignProblem:
             object.__setattr__(self, "amplitude_bounds", ab)
         elif not self.allow_negative and self.amplitude_bounds[0] < 0.0:
             raise SloshshaperError(
-                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative "
-                "(--negative) to design shapers with negative impulses"
+                f"amplitude bounds reach {self.amplitude_bounds[0]:g} < 0; pass allow_negative=True "
+                "to design shapers with negative impulses"
             )
         elif self._stick_breaking and self.amplitude_bounds[1] > 1.0:
             raise SloshshaperError(
@@ -333,7 +285,7 @@ class DesignProblem:
     @property
     def n_var(self) -> int:
         """Number of design variables."""
-        return 2 * (self.n_impulses - 1) + (self.kp_bounds is not None)
+        return 2 * (self.n_impulses - 1) + (self.kp_bounds_v_per_m is not None)
 
     @property
     def variable_names(self) -> tuple[str, ...]:
@@ -343,7 +295,7 @@ class DesignProblem:
         n = self.n_impulses
         amp = [f"f{i}" if (self._stick_breaking and i > 1) else f"A{i}" for i in range(1, n)]
         names = amp + [f"t{i}" for i in range(2, n + 1)]
-        if self.kp_bounds is not None:
+        if self.kp_bounds_v_per_m is not None:
             names.append("Kp")
         return tuple(names)
 
@@ -351,7 +303,7 @@ class DesignProblem:
     def variable_kinds(self) -> tuple[str, ...]:
         """``"amplitude"``, ``"time"`` or ``"gain"`` for each design variable."""
         m = self.n_impulses - 1
-        return ("amplitude",) * m + ("time",) * m + (("gain",) if self.kp_bounds is not None else ())
+        return ("amplitude",) * m + ("time",) * m + (("gain",) if self.kp_bounds_v_per_m is not None else ())
 
     @property
     def lower(self) -> np.ndarray:
@@ -366,8 +318,8 @@ class DesignProblem:
     def _bound(self, i: int) -> np.ndarray:
         n = self.n_impulses - 1
         b = [self.amplitude_bounds[i]] * n + [self.time_bounds_s[i]] * n  # type: ignore[index]
-        if self.kp_bounds is not None:
-            b.append(self.kp_bounds[i])
+        if self.kp_bounds_v_per_m is not None:
+            b.append(self.kp_bounds_v_per_m[i])
         return np.array(b, dtype=np.float64)
 
     @property
@@ -388,6 +340,26 @@ class DesignProblem:
 
         Amplitudes by the module docstring's rule (stick-breaking for ``n ≥ 3`` without
         negatives), times rounded to the controller grid, impulses sorted by time.
+
+        Parameters
+        ----------
+        X : (P, n_var) or (n_var,) array_like
+            Design vectors (one vector is a population of one); entries outside the bounds
+            are clipped onto them.
+
+        Returns
+        -------
+        amplitudes : (P, n) ndarray
+            Impulse amplitudes, each row Σ = 1.
+        times : (P, n) ndarray
+            Impulse times, s, on the controller grid, ascending, the first 0.
+        kp : (P,) ndarray or None
+            Controller gains, V/m, when Kp is designed.
+
+        Raises
+        ------
+        SloshshaperError
+            If the vectors do not have ``n_var`` entries.
         """
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         if X.shape[1] != self.n_var:
@@ -406,7 +378,7 @@ class DesignProblem:
         # t_1 = 0 must stay first: the zero column sorts first (times >= 0, stable sort)
         times = np.take_along_axis(times, order, axis=1)
         amps = np.take_along_axis(amps, order, axis=1)
-        kp = X[:, -1].copy() if self.kp_bounds is not None else None
+        kp = X[:, -1].copy() if self.kp_bounds_v_per_m is not None else None
         return amps, times, kp
 
     def encode(
@@ -463,9 +435,9 @@ class DesignProblem:
             )
         if t[0] != 0.0:
             raise SloshshaperError(f"the first impulse time must be 0 s, got {t[0]:g} s")
-        if (kp_v_per_m is None) != (self.kp_bounds is None):
+        if (kp_v_per_m is None) != (self.kp_bounds_v_per_m is None):
             raise SloshshaperError(
-                "give kp_v_per_m exactly when Kp is a design variable (kp_bounds set)"
+                "give kp_v_per_m exactly when Kp is a design variable (kp_bounds_v_per_m set)"
             )
         if self._stick_breaking:
             left = 1.0 - np.concatenate([[0.0], np.cumsum(a[: n - 2])])
@@ -486,7 +458,19 @@ class DesignProblem:
         return np.clip(x, self.lower, self.upper)
 
     def shaper(self, x: np.ndarray):
-        """The :class:`~sloshshaper.shapers.Shaper` of one design vector (coincident impulses merged)."""
+        """The :class:`~sloshshaper.shapers.Shaper` of one design vector (coincident impulses merged).
+
+        Parameters
+        ----------
+        x : (n_var,) array_like
+            The design vector (decoded by :meth:`decode`).
+
+        Returns
+        -------
+        Shaper
+            Impulses closer than half the time resolution merged, zero amplitudes dropped,
+            the last amplitude set so Σ A = 1; ``allow_negative`` when an amplitude is < 0.
+        """
         from sloshshaper.shapers import Shaper
 
         a, t, _ = self.decode(np.asarray(x, dtype=np.float64)[None, :])
@@ -509,7 +493,22 @@ class DesignProblem:
     def simulate(
         self, amplitudes: np.ndarray, times: np.ndarray, kp: np.ndarray | None, heights_m: np.ndarray
     ) -> dict[str, np.ndarray]:
-        """Every shaper (P, n) at every height (H,) in one plant call → (P, H) metric arrays."""
+        """Every shaper (P, n) at every height (H,) in one plant call → (P, H) metric arrays.
+
+        Parameters
+        ----------
+        amplitudes, times : (P, n) ndarray
+            The decoded shapers (times in s).
+        kp : (P,) ndarray or None
+            Controller gain of each shaper, V/m (None: the plant's).
+        heights_m : (H,) ndarray
+            Fill heights to simulate every shaper at, m.
+
+        Returns
+        -------
+        dict of str to (P, H) ndarray
+            Every metric of :data:`~sloshshaper.design.plants.METRIC_KEYS` and ``settled``.
+        """
         P = amplitudes.shape[0]
         H = heights_m.size
         A = np.repeat(amplitudes, H, axis=0)
@@ -523,6 +522,17 @@ class DesignProblem:
         """Objective, terms, constraints and metrics of a whole population ``X (P, n_var)``.
 
         One plant call simulates all P candidates at all H heights (P·H moves).
+
+        Parameters
+        ----------
+        X : (P, n_var) array_like
+            The population of design vectors.
+
+        Returns
+        -------
+        Evaluation
+            Objective, terms, feasibility, multi-objective values and constraints, metrics
+            and decoded shapers of the P candidates.
         """
         amps, times, kp = self.decode(X)
         metrics = self.simulate(amps, times, kp, np.asarray(self.heights_m))
@@ -536,18 +546,38 @@ class DesignProblem:
             G=G,
             metrics=metrics,
             amplitudes=amps,
-            times=times,
-            kp=kp,
+            times_s=times,
+            kp_v_per_m=kp,
             moves=int(amps.shape[0] * self.heights_m.size),
         )
 
     def sweep(self, x: np.ndarray, heights_m: np.ndarray) -> tuple[dict, dict]:
         """Metrics of the design ``x`` and of the unshaped move at each of ``heights_m`` (one call).
 
-        Returns ``(shaped, unshaped)``, dicts of (H,) arrays — the robustness curve of thesis
-        Fig. 4-10/4-12.
+        Parameters
+        ----------
+        x : (n_var,) array_like
+            The design vector.
+        heights_m : (H,) array_like
+            Fill heights, m, each strictly inside the plant's fill limits.
+
+        Returns
+        -------
+        shaped, unshaped : dict of str to (H,) ndarray
+            The metrics of the design and of the unshaped move at each height — the
+            robustness curve of thesis Fig. 4-10/4-12.
+
+        Raises
+        ------
+        SloshshaperError
+            If a height is not inside the tank (``plant.fill_limits_m``), or ``x`` does not
+            have ``n_var`` entries.
         """
         h = np.asarray(heights_m, dtype=np.float64)
+        if h.size > MAX_FILLS + 1:  # each fill needs its own liquid modes; + 1 for the design fill
+            raise SloshshaperError(
+                f"sweep over {h.size} fills exceeds the limit of {MAX_FILLS + 1} (heights_m)"
+            )
         lo, hi = self.plant.fill_limits_m
         if np.any((h <= lo) | (h >= hi)):
             raise SloshshaperError(f"sweep heights must be inside the tank, in ({lo:g}, {hi:g}) m")

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
+
+from sloshshaper._repr import short_repr
 
 if TYPE_CHECKING:
     from sloshshaper.analysis.robustness import RobustnessCurve
@@ -16,22 +19,42 @@ if TYPE_CHECKING:
 __all__ = ["DesignResult"]
 
 
-def _robustness_columns(r: RobustnessCurve) -> dict[str, list[float]]:
-    """The design's sweep as ``result.json`` columns (``robustness.csv`` has the same, fills_m as fill_m)."""
+def _num(v: Any) -> float:
+    """A metric as a float, NaN for an undefined (None) one."""
+    return math.nan if v is None else float(v)
+
+
+def _g(v: float, spec: str) -> str:
+    """``format(v, spec)``, "n/a" for a metric undefined because the move did not settle."""
+    return format(v, spec) if math.isfinite(v) else "n/a"
+
+
+def _json_num(v: float) -> float | None:
+    return v if math.isfinite(v) else None
+
+
+def _robustness_columns(r: RobustnessCurve) -> dict[str, list[float | None]]:
+    """The design's sweep as ``result.json`` columns (``robustness.csv`` has the same, fills_m as fill_m).
+
+    The residual of a fill whose move did not settle is undefined: None.
+    """
+    ok = r.settled[0].tolist()
     return {
         "fills_m": r.fills_m.tolist(),
-        "residual_m": r.residual_slosh_m[0].tolist(),
+        "residual_m": [v if s else None for v, s in zip(r.residual_slosh_m[0].tolist(), ok, strict=True)],
         "unshaped_residual_m": r.unshaped_residual_slosh_m.tolist(),
         "peak_m": r.peak_slosh_m[0].tolist(),
         "unshaped_peak_m": r.unshaped_peak_slosh_m.tolist(),
     }
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class DesignResult:
     """A designed shaper, its objective broken into terms, and the reference it beat.
 
-    Attributes
+    Built by :func:`sloshshaper.design.design`; the fields are its constructor.
+
+    Parameters
     ----------
     shaper : Shaper
         The design (times on the controller grid).
@@ -41,6 +64,8 @@ class DesignResult:
         Design fill, m.
     x : tuple of float
         Design vector, named by ``variable_names``.
+    variable_names : tuple of str
+        The name of each design variable (amplitudes, times in s, ``kp_v_per_m``).
     kp_v_per_m : float or None
         Designed controller gain (when Kp was a variable).
     objective : float
@@ -69,6 +94,16 @@ class DesignResult:
     robustness : RobustnessCurve or None
         Dense sweep over fills after the design: one row, the design (named
         ``"<kind>-designed"``), beside the unshaped move at each fill (thesis Fig. 4-12).
+    peak_limit_m : float or None, optional
+        The peak-slosh limit the design was held to, m (None: no limit).
+    seed : int or None, optional
+        Random seed of a stochastic method (None for ``grid``).
+    elapsed_s : float, optional
+        Wall-clock time the design took, s.
+    plant : str, optional
+        Label of the plant the design simulated on.
+    extras : dict, optional
+        Further keys merged into :meth:`to_dict` (empty by default).
     """
 
     shaper: Shaper
@@ -98,18 +133,38 @@ class DesignResult:
     plant: str = ""
     extras: dict[str, Any] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            kind=self.kind,
+            method=self.method,
+            fill_m=self.fill_m,
+            impulses=self.shaper.amplitudes.size,
+            duration_s=self.shaper.duration,
+            objective=self.objective,
+            feasible=self.feasible,
+            evaluations=self.evaluations,
+        )
+
     @property
     def residual_ratio(self) -> float:
         """Residual at the design fill relative to the unshaped move."""
-        return self.metrics["residual_slosh_m"] / self.unshaped["residual_slosh_m"]
+        return _num(self.metrics["residual_slosh_m"]) / _num(self.unshaped["residual_slosh_m"])
 
     @property
     def settling_increase_s(self) -> float:
         """Settling-time increase over the unshaped move at the design fill, s."""
-        return self.metrics["settling_time_s"] - self.unshaped["settling_time_s"]
+        return _num(self.metrics["settling_time_s"]) - _num(self.unshaped["settling_time_s"])
 
     def shaper_dict(self) -> dict[str, Any]:
-        """Shaper JSON (``Shaper.from_dict`` and ``simulate --shaper-file`` read it)."""
+        """Shaper JSON (``Shaper.from_dict`` and ``simulate --shaper-file`` read it).
+
+        Returns
+        -------
+        dict
+            The shaper's ``to_dict`` keys plus ``name`` (``"<kind>-designed"``),
+            ``allow_negative``, ``design_fill_m`` and, when Kp was designed, ``kp_v_per_m``.
+        """
         d: dict[str, Any] = {"name": f"{self.kind}-designed"}
         d.update(self.shaper.to_dict())
         d["allow_negative"] = bool(self.shaper.allow_negative)
@@ -119,7 +174,14 @@ class DesignResult:
         return d
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``design --json`` object: shaper, objective, terms, metrics, unshaped, evaluations, ..."""
+        """The ``design --json`` object: shaper, objective, terms, metrics, unshaped, evaluations, ...
+
+        Returns
+        -------
+        dict
+            Plain JSON types; ``pareto`` and ``robustness`` only when the result has them,
+            then ``extras`` merged in.
+        """
         d: dict[str, Any] = {
             "shaper": self.shaper.to_dict(),
             "objective": self.objective,
@@ -132,8 +194,8 @@ class DesignResult:
             "plant": self.plant,
             "fill_m": self.fill_m,
             "design_vector": dict(zip(self.variable_names, self.x, strict=True)),
-            "residual_ratio": self.residual_ratio,
-            "settling_increase_s": self.settling_increase_s,
+            "residual_ratio": _json_num(self.residual_ratio),
+            "settling_increase_s": _json_num(self.settling_increase_s),
             "feasible": self.feasible,
             "message": self.message,
             "peak_limit_m": self.peak_limit_m,
@@ -158,7 +220,14 @@ class DesignResult:
         return d
 
     def history_csv(self) -> str:
-        """Convergence history as CSV text (one row per evaluated population)."""
+        """Convergence history as CSV text (one row per evaluated population).
+
+        Returns
+        -------
+        str
+            Header ``generation,moves,best_objective,population_best,population_mean,
+            feasible_fraction`` and one line per row of ``history``.
+        """
         buf = io.StringIO()
         cols = [
             "generation",
@@ -175,19 +244,27 @@ class DesignResult:
         return buf.getvalue()
 
     def summary(self) -> str:
-        """A few human-readable lines."""
+        """A few human-readable lines.
+
+        Returns
+        -------
+        str
+            Impulses, residual and peak slosh (mm) and settling time against the unshaped
+            move, the objective by term, and the constraint message if any.
+        """
         m, u = self.metrics, self.unshaped
         sh = self.shaper
-        r_mm, ru_mm = m["residual_slosh_m"] * 1e3, u["residual_slosh_m"] * 1e3
+        r_mm, ru_mm = _num(m["residual_slosh_m"]) * 1e3, _num(u["residual_slosh_m"]) * 1e3
         p_mm, pu_mm = m["peak_slosh_m"] * 1e3, u["peak_slosh_m"] * 1e3
-        imp = ", ".join(f"{a:.4g} @ {t:.4g} s" for a, t in zip(sh.amplitudes, sh.times, strict=True))
+        imp = ", ".join(f"{a:.4g} @ {t:.4g} s" for a, t in zip(sh.amplitudes, sh.times_s, strict=True))
         lines = [
             f"{self.kind.upper()} shaper by {self.method} at fill {self.fill_m * 100:.3g} cm "
             f"({self.evaluations} simulated moves, {self.elapsed_s:.2f} s)",
             f"  impulses        {imp}" + (f"   Kp {self.kp_v_per_m:.3g} V/m" if self.kp_v_per_m else ""),
-            f"  residual slosh  {r_mm:.3g} mm   (unshaped {ru_mm:.3g} mm, {100 * self.residual_ratio:.0f} %)",
-            f"  settling time   {m['settling_time_s']:.3g} s   (unshaped {u['settling_time_s']:.3g} s, "
-            f"{self.settling_increase_s:+.3g} s)",
+            f"  residual slosh  {_g(r_mm, '.3g')} mm   (unshaped {_g(ru_mm, '.3g')} mm, "
+            f"{_g(100 * self.residual_ratio, '.0f')} %)",
+            f"  settling time   {_g(_num(m['settling_time_s']), '.3g')} s   (unshaped "
+            f"{_g(_num(u['settling_time_s']), '.3g')} s, {_g(self.settling_increase_s, '+.3g')} s)",
             f"  peak slosh      {p_mm:.3g} mm   (unshaped {pu_mm:.3g} mm)",
             f"  objective       {self.objective:.4g} = "
             + " + ".join(
@@ -201,9 +278,20 @@ class DesignResult:
     def plot(self, which: str = "all", **kw):
         """Figures of this result (delegates to :mod:`sloshshaper.plotting.design`).
 
-        ``which``: ``"all"`` (dict name → Figure), ``"surface"``, ``"slice"``,
-        ``"convergence"``, ``"pareto"``, ``"robustness"``.
-        """
-        from sloshshaper.plotting.design import plot_design
+        Parameters
+        ----------
+        which : str, optional
+            ``"all"`` (dict name → Figure), ``"surface"``, ``"slice"``,
+            ``"convergence"``, ``"pareto"``, ``"robustness"``.
+        **kw
+            Passed on to :func:`~sloshshaper.plotting.design.design_plot` (which takes no
+            further options today).
 
-        return plot_design(self, which=which, **kw)
+        Returns
+        -------
+        dict of str to matplotlib.figure.Figure, or matplotlib.figure.Figure
+            Every figure this result has for ``"all"``, else the one asked for.
+        """
+        from sloshshaper.plotting.design import design_plot
+
+        return design_plot(self, which=which, **kw)

@@ -26,14 +26,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sloshshaper._errors import SloshshaperError
+from sloshshaper._errors import SloshshaperError, check_finite, check_in_range
 from sloshshaper.design._recorder import Recorder
 from sloshshaper.design.drivers import polish as polish_fn
 from sloshshaper.design.drivers import run_de, run_ga, run_nsga2
 from sloshshaper.design.enumeration import run_grid
+from sloshshaper.design.limits import MAX_IMPULSES, SearchPlan, check_count
 from sloshshaper.design.objectives import BAND_WEIGHTS, DL_WEIGHTS, HEIGHT_FACTORS, ZVD_WEIGHTS, Objective
-from sloshshaper.design.plants import METRIC_KEYS, Plant
-from sloshshaper.design.problem import DesignProblem, Evaluation
+from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
+from sloshshaper.design.problem import MAX_DURATION_S, DesignProblem, Evaluation
 from sloshshaper.design.result import DesignResult
 
 if TYPE_CHECKING:
@@ -73,15 +74,41 @@ def build_problem(
     allow_negative: bool = False,
     amplitude_bounds: tuple[float, float] | None = None,
     time_bounds_s: tuple[float, float] | None = None,
-    kp_bounds: tuple[float, float] | None = None,
+    kp_bounds_v_per_m: tuple[float, float] | None = None,
     duration_s: float = 6.0,
     time_resolution_s: float | None = None,
+    plan: SearchPlan | None = None,
 ) -> DesignProblem:
     """The :class:`DesignProblem` of a family with the thesis defaults (see the module table).
 
     ``heights`` are factors ``c_i`` of the design fill (eq. 4-4); ``fill_range_m`` is an
-    absolute band ``(lo, hi)`` in m; they exclude each other. ``peak_scope`` says where the
-    peak limit applies: ``"design"`` fill (default) or ``"all"`` evaluated fills.
+    absolute band ``(lo, hi)`` in m; they exclude each other.
+
+    Parameters
+    ----------
+    model, fill_m : Rig or Plant, float or None
+        What every candidate is simulated on; the design fill, m (default the model's).
+    kind, method, n_impulses : str, str or None, int or None
+        Family (:data:`KINDS`: its impulses, weights, peak limit, method), optimizer
+        (``"nsga2"`` makes the DL peak an objective), impulses (fixed for ZV, ZVD).
+    weights, heights, fill_range_m, band_points, peak_limit_m, peak_scope :
+        Weights k_i, factors c_i (default 1, 0.75, 0.5), fill band (m) and its points, peak
+        limit (m; DL 0.01) and its scope (``"design"``/``"all"`` fills): :class:`Objective`.
+    allow_negative, amplitude_bounds, time_bounds_s, kp_bounds_v_per_m, duration_s, time_resolution_s :
+        As in :class:`DesignProblem` (times and durations s, Kp V/m).
+    plan : SearchPlan, optional
+        Checked against the move budget (:mod:`.limits`) before the unshaped reference.
+
+    Returns
+    -------
+    DesignProblem
+        The problem with the family's objective (eq. 4-1, eq. 4-4 or the fill band).
+
+    Raises
+    ------
+    SloshshaperError
+        A bad kind, method or impulse count, both ``heights`` and ``fill_range_m``, a plan
+        over budget, or what :class:`Objective` / :class:`DesignProblem` refuse.
     """
     if kind not in KINDS:
         raise SloshshaperError(f"shaper kind must be one of {', '.join(KINDS)}, got {kind!r}")
@@ -92,11 +119,11 @@ def build_problem(
     n = n_default if n_impulses is None else n_impulses
     if kind in ("zv", "zvd") and n != n_default:
         raise SloshshaperError(
-            f"a {kind.upper()} shaper has {n_default} impulses, got --impulses {n}; use 'custom' or 'dl'"
+            f"a {kind.upper()} shaper has {n_default} impulses, got n_impulses={n}; use 'custom' or 'dl'"
         )
     if heights is not None and fill_range_m is not None:
         raise SloshshaperError(
-            "give either height factors (--heights) or a fill range (--fill-range), not both"
+            "give either height factors (heights) or a fill range (fill_range_m), not both"
         )
     limit = peak_default if peak_limit_m is None else peak_limit_m
     peak_obj = kind == "dl" and method == "nsga2"
@@ -136,6 +163,8 @@ def build_problem(
             peak_objective=peak_obj,
             peak_scope=peak_scope,
         )
+    if plan is not None:
+        _check_plan(plan, model, obj, n, fill_m, kp_bounds_v_per_m, duration_s)
     return DesignProblem(
         model,
         fill_m=fill_m,
@@ -144,10 +173,23 @@ def build_problem(
         allow_negative=allow_negative,
         amplitude_bounds=amplitude_bounds,
         time_bounds_s=time_bounds_s,
-        kp_bounds=kp_bounds,
+        kp_bounds_v_per_m=kp_bounds_v_per_m,
         duration_s=duration_s,
         time_resolution_s=time_resolution_s,
     )
+
+
+def _check_plan(
+    plan: SearchPlan, model: Rig | Plant, obj: Objective, n: int, fill_m: float | None,
+    kp_bounds_v_per_m: tuple[float, float] | None, duration_s: float,
+) -> None:
+    """The plan's moves within budget, counted from the objective's fills before any move."""
+    n = check_count("n_impulses", n, 2, MAX_IMPULSES,
+                    "impulses of a shaper: the polish's pairwise amplitude exchanges grow as n²")
+    duration = check_in_range("duration", duration_s, 0.0, MAX_DURATION_S, lo_open=True, unit="s")
+    fill = as_plant(model).nominal_fill_m if fill_m is None else check_finite("design fill", fill_m)
+    n_var = 2 * (n - 1) + (kp_bounds_v_per_m is not None)
+    plan.check(int(obj.heights(fill).size), n_var, duration)
 
 
 def _robustness_heights(problem: DesignProblem, points: int) -> np.ndarray:
@@ -204,11 +246,21 @@ def design(
         Fills of the robustness sweep after the design (0 to skip).
     **problem_kw
         Passed to :func:`build_problem`: ``fill_m``, ``n_impulses``, ``weights``,
-        ``heights``, ``fill_range_m``, ``peak_limit_m``, bounds, ``kp_bounds`` ...
+        ``heights``, ``fill_range_m``, ``peak_limit_m``, bounds, ``kp_bounds_v_per_m`` ...
 
     Returns
     -------
     DesignResult
+        The designed shaper, its objective by term, its metrics beside the unshaped move,
+        the history and, when asked, surface, Pareto front and robustness sweep.
+
+    Raises
+    ------
+    SloshshaperError
+        Both ``problem`` and ``problem_kw``, an unknown kind or method, a bad problem
+        option, or a size beyond
+        :mod:`sloshshaper.design.limits` (population, generations, fills, impulses,
+        robustness points, or the total moves of the run) — checked before any move.
 
     Examples
     --------
@@ -217,22 +269,28 @@ def design(
     >>> from sloshshaper.design import LinearPlant
     >>> r = design(LinearPlant(zeta=0.0, time_resolution_s=0.001), "zv", time_bounds_s=(0.05, 0.4),
     ...            grid_steps=(0.005, 0.001), robustness_points=0)
-    >>> r.shaper.amplitudes.round(2).tolist(), r.shaper.times.round(3).tolist()
+    >>> r.shaper.amplitudes.round(2).tolist(), r.shaper.times_s.round(3).tolist()
     ([0.5, 0.5], [0.0, 0.194])
     """
     t0 = time.perf_counter()
-    if problem is None:
-        problem = build_problem(model, kind, method=method, **problem_kw)
-    elif problem_kw:
-        raise SloshshaperError(
-            f"give either a problem or problem options, not both ({', '.join(problem_kw)})"
-        )
+    if kind not in KINDS:
+        raise SloshshaperError(f"shaper kind must be one of {', '.join(KINDS)}, got {kind!r}")
     method = KINDS[kind][3] if method is None else method
     if method not in METHODS:
         raise SloshshaperError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
     gens = generations if generations is not None else (30 if method == "nsga2" else 20)
+    # every size within its limit, and the whole run within the move budget, before any move
+    plan = SearchPlan(method, pop_size, gens, polish, robustness_points)
+    if problem is None:
+        problem = build_problem(model, kind, method=method, plan=plan, **problem_kw)
+    elif problem_kw:
+        raise SloshshaperError(
+            f"give either a problem or problem options, not both ({', '.join(problem_kw)})"
+        )
+    elif method != "grid":
+        plan.check(problem.n_heights, problem.n_var, float(problem.duration_s))
     rec = Recorder(problem)
-    x, surface, pareto = _search(problem, rec, method, seed, pop_size, gens, grid_steps, progress)
+    x, surface, pareto = _search(problem, rec, method, seed, plan, grid_steps, progress)
     if polish:
         x = polish_fn(problem, rec, x, progress=progress)
     final = rec.evaluate(x[None, :], record=False)
@@ -253,16 +311,15 @@ def _search(
     rec: Recorder,
     method: str,
     seed: int,
-    pop_size: int,
-    generations: int,
+    plan: SearchPlan,
     grid_steps: tuple[float, ...] | None,
     progress: bool | None,
 ) -> tuple[np.ndarray, EnumerationSurface | None, ParetoFront | None]:
     """Run the optimizer ``method``: (best design vector, surface of the grid, NSGA-II front)."""
     if method == "grid":
-        x, surface = run_grid(problem, rec, grid_steps)
+        x, surface = run_grid(problem, rec, grid_steps, plan=plan)
         return x, surface, None
-    kw = dict(pop_size=pop_size, generations=generations, seed=seed, progress=progress)
+    kw = dict(pop_size=plan.pop_size, generations=plan.generations, seed=seed, progress=progress)
     if method == "ga":
         return run_ga(problem, rec, **kw), None, None
     if method == "de":
@@ -297,9 +354,15 @@ def _robustness(problem: DesignProblem, x: np.ndarray, shaper: Shaper, points: i
     )
 
 
-def _metrics_at(m: dict[str, np.ndarray], j: int) -> dict[str, float | bool]:
+def _metrics_at(m: dict[str, np.ndarray], j: int) -> dict[str, float | bool | str | None]:
     """One move's metrics (the ``simulate --json`` keys) from (H,) arrays at index j."""
-    return {k: bool(m[k][j]) if k == "spill" else float(m[k][j]) for k in METRIC_KEYS}
+    out: dict[str, float | bool | str | None] = {
+        k: bool(m[k][j]) if k == "spill" else float(m[k][j]) for k in METRIC_KEYS
+    }
+    if "settled" in m and not bool(m["settled"][j]):  # undefined for a move that did not settle
+        out.update(settling_time_s=None, residual_slosh_m=None, settled=False, not_settled_reason=(
+            "the cart is not at rest within ±2 % of the target by the end of the run"))
+    return out
 
 
 def _result(
@@ -333,7 +396,7 @@ def _result(
         fill_m=float(problem.fill_m),  # type: ignore[arg-type]
         x=tuple(float(v) for v in x),
         variable_names=problem.variable_names,
-        kp_v_per_m=None if final.kp is None else float(final.kp[0]),
+        kp_v_per_m=None if final.kp_v_per_m is None else float(final.kp_v_per_m[0]),
         objective=float(final.objective[0]),
         terms=terms,
         feasible=feasible,
@@ -372,13 +435,14 @@ def _message(problem: DesignProblem, m: dict[str, np.ndarray], feasible: bool, m
                 f"could not meet the {lim * 100:.3g} cm peak-slosh limit: best peak reached "
                 f"{min(peak, min_peak_m) * 100:.3g} cm {where} (this design {peak * 100:.3g} cm, unshaped "
                 f"{scoped(problem.unshaped) * 100:.3g} cm); try more impulses "
-                f"(--impulses {problem.n_impulses + 2}), another seed, more generations or a looser limit"
+                f"(n_impulses={problem.n_impulses + 2}), another seed, more generations or a looser limit"
             )
     if np.any(m["spill"]):
         parts.append("the design spills (peak slosh above the freeboard) at some evaluated fill")
     if not np.all(m["settled"]):
         parts.append(
-            f"the cart does not settle within the {problem.duration_s:g} s run at some evaluated fill"
+            f"the cart does not settle within ±2 % of the target by the end of the {problem.duration_s:g} s "
+            "run at some evaluated fill"
         )
     if not feasible and not parts:
         parts.append("constraints not met")

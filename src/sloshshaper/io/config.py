@@ -8,7 +8,10 @@ and ``liquid.frequency_scale`` (the multiplier on the model's slosh frequencies 
 so files from before that key existed still load.
 Unknown tables or keys, wrong types and missing values raise
 :class:`~sloshshaper.SloshshaperError` naming the key, e.g.
-``rig.toml: [controller] kp_v_per_m must be a number (V/m), got "25"``.
+``rig.toml: [controller] kp_v_per_m must be a number (V/m), got "25"``. Keys carry their
+unit like the fields they set; a key from before a field was renamed to carry its unit is
+refused with a message naming the new one, e.g.
+``rig.toml: [tank] key 'fill' was renamed 'fill_m' (m)`` (:data:`~sloshshaper.rig.rig.FORMER_NAMES`).
 
 ``sloshshaper rig show --preset thesis-lab`` prints a working file to start from.
 
@@ -32,6 +35,7 @@ from typing import Any
 from sloshshaper._errors import SloshshaperError
 from sloshshaper._nesting import check_toml_nesting
 from sloshshaper.rig import Cart, Command, Controller, Friction, Liquid, Motor, Rig, Tank
+from sloshshaper.rig.rig import FORMER_NAMES
 
 __all__ = [
     "SECTIONS", "load_rig", "rig_from_dict", "rig_from_toml", "rig_to_dict", "rig_to_toml", "save_rig",
@@ -60,11 +64,11 @@ SECTIONS: dict[str, tuple[type, dict[str, str]]] = {
         "sample_period_s": "discrete controller period, s (leave out: continuous)",
     }),
     "tank": (Tank, {
-        "length": "inside length along the motion L, m",
-        "width": "inside width B, m",
-        "wall_height": "wall height, m",
-        "fill": "liquid depth h, m (< wall_height)",
-        "density": "liquid density ρ, kg/m³",
+        "length_m": "inside length along the motion L, m",
+        "width_m": "inside width B, m",
+        "wall_height_m": "wall height, m",
+        "fill_m": "liquid depth h, m (< wall_height_m)",
+        "density_kg_per_m3": "liquid density ρ, kg/m³",
     }),
     "liquid": (Liquid, {
         "zeta_k_s": "stiffness-proportional damping ζK, s (ζn = ζK·ωn/2, ωn after frequency_scale)",
@@ -97,6 +101,23 @@ def _where(source: str) -> str:
     return f"{source}: " if source else ""
 
 
+def _unit(comment: str) -> str:
+    """The unit a key comment ends with: ``"liquid depth h, m (< wall_height_m)"`` → ``"m"``."""
+    return comment.split(" (")[0].rsplit(", ", 1)[-1]
+
+
+def _refuse_former_keys(source: str, section: str, table: dict[str, Any]) -> None:
+    """Raise for a key that a field had before it was renamed to carry its unit."""
+    renamed = {old: new for new, old in FORMER_NAMES.get(section, {}).items()}
+    for key in table:
+        if key in renamed:
+            new = renamed[key]
+            raise SloshshaperError(
+                f"{_where(source)}[{section}] key {key!r} was renamed {new!r} "
+                f"({_unit(SECTIONS[section][1][new])})"
+            )
+
+
 def _check_value(source: str, section: str, key: str, value: Any) -> Any:
     unit = SECTIONS[section][1][key]
     loc = f"{_where(source)}[{section}] {key}"
@@ -119,7 +140,29 @@ def _check_value(source: str, section: str, key: str, value: Any) -> Any:
 
 
 def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
-    """Build a :class:`Rig` from the parsed TOML tables (see the module docstring)."""
+    """Build a :class:`Rig` from the parsed TOML tables (see the module docstring).
+
+    Parameters
+    ----------
+    data : dict
+        ``{"name": str, "motor": {...}, "cart": {...}, ...}``: one table per entry of
+        :data:`SECTIONS`, one key per field (SI units, the unit in the key); ``name``
+        defaults to ``"custom"``.
+    source : str
+        Where the data came from (a file name), prefixed to every message; default none.
+
+    Returns
+    -------
+    Rig
+        The validated rig.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``data`` is not a table of tables, a table or key is unknown or missing, a key
+        has a former name (the message names the new one), a value has the wrong type, or
+        a component rejects its values; the message names the table and the key.
+    """
     if not isinstance(data, dict):
         raise SloshshaperError(f"{_where(source)}a rig must be a table of tables, got {type(data).__name__}")
     unknown = sorted(set(data) - set(SECTIONS) - {"name"})
@@ -138,6 +181,7 @@ def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
         table = data[section]
         if not isinstance(table, dict):
             raise SloshshaperError(f"{_where(source)}[{section}] must be a table, got {table!r}")
+        _refuse_former_keys(source, section, table)
         bad = sorted(set(table) - set(fields))
         if bad:
             raise SloshshaperError(
@@ -162,7 +206,25 @@ def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
 
 
 def rig_from_toml(text: str, source: str = "") -> Rig:
-    """Parse TOML text into a :class:`Rig`."""
+    """Parse TOML text into a :class:`Rig`.
+
+    Parameters
+    ----------
+    text : str
+        A rig file's content (see the module docstring).
+    source : str
+        Where the text came from (a file name), prefixed to every message; default none.
+
+    Returns
+    -------
+    Rig
+        The validated rig.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``text`` is not valid TOML, or for any reason :func:`rig_from_dict` gives.
+    """
     try:
         data = tomllib.loads(check_toml_nesting(text, f"{_where(source)}the TOML"))
     except tomllib.TOMLDecodeError as exc:
@@ -171,7 +233,26 @@ def rig_from_toml(text: str, source: str = "") -> Rig:
 
 
 def load_rig(path: str | os.PathLike[str]) -> Rig:
-    """Read a TOML rig file; errors name the file, the table and the key."""
+    """Read a TOML rig file; errors name the file, the table and the key.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML rig file (UTF-8), in the layout :func:`rig_to_toml` writes.
+
+    Returns
+    -------
+    Rig
+        The validated rig the file describes.
+
+    Raises
+    ------
+    SloshshaperError
+        If the file does not exist or cannot be read, is not valid TOML, has an unknown or
+        missing table or key, uses a former key name (the message names the new one), or
+        holds a value of the wrong type or one the rig's components reject; the message
+        names the file, the table and the key.
+    """
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -183,10 +264,29 @@ def load_rig(path: str | os.PathLike[str]) -> Rig:
 
 
 def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
-    """Nested dict in the TOML layout; ``json_safe`` writes infinities as the string "inf"."""
+    """Nested dict in the TOML layout (unset optional keys left out).
+
+    ``json_safe`` gives what ``rig show --json`` prints: infinities as the string "inf",
+    and the keys JSON outputs have always used, i.e. the former names of the fields that
+    were renamed to carry their unit (:data:`~sloshshaper.rig.rig.FORMER_NAMES`).
+
+    Parameters
+    ----------
+    rig : Rig
+        The rig to describe.
+    json_safe : bool
+        Give the JSON form described above (default False: the TOML form, which
+        :func:`rig_from_dict` reads back to an equal rig).
+
+    Returns
+    -------
+    dict
+        ``{"name": ..., "motor": {...}, ...}``, tuples as lists.
+    """
     out: dict[str, Any] = {"name": rig.name}
     for section in SECTIONS:
         obj = getattr(rig, section)
+        former = FORMER_NAMES.get(section, {}) if json_safe else {}
         table = {}
         for f in dataclasses.fields(obj):
             v = getattr(obj, f.name)
@@ -196,7 +296,7 @@ def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
                 v = list(v)
             if json_safe and isinstance(v, float) and math.isinf(v):
                 v = "inf" if v > 0 else "-inf"
-            table[f.name] = v
+            table[former.get(f.name, f.name)] = v
         out[section] = table
     return out
 
@@ -269,8 +369,19 @@ def _toml_value(v: Any, ascii_only: bool = False) -> str:
 def rig_to_toml(rig: Rig, *, ascii_only: bool = False) -> str:
     """The rig as a commented TOML file that :func:`load_rig` reads back to an equal rig.
 
-    ``ascii_only`` writes only ASCII (for an output that cannot carry more): the comments
-    spell μ, ζ, ρ, ·, ² as mu, zeta, rho, *, ^2, and strings use ``\\u`` escapes.
+    Parameters
+    ----------
+    rig : Rig
+        The rig to write.
+    ascii_only : bool
+        Write only ASCII (for an output that cannot carry more): the comments spell
+        μ, ζ, ρ, ·, ² as mu, zeta, rho, *, ^2, and strings use ``\\u`` escapes.
+
+    Returns
+    -------
+    str
+        The file: a header comment, then one table per component with every key and its
+        unit as a comment; an unset optional key is a commented-out line.
     """
     head = f"sloshshaper rig file: {rig.name} (SI units; see DESIGN.md \"Rig\" and thesis appendix A)"
     lines = [
@@ -293,7 +404,26 @@ def rig_to_toml(rig: Rig, *, ascii_only: bool = False) -> str:
 
 
 def save_rig(path: str | os.PathLike[str], rig: Rig) -> Path:
-    """Write :func:`rig_to_toml` to ``path`` atomically."""
+    """Write :func:`rig_to_toml` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file to write (replaced if it exists; its directory must exist).
+    rig : Rig
+        The rig to save; :func:`load_rig` reads the file back to an equal rig.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is an existing directory, or its directory does not exist or cannot be
+        written (nothing is left behind).
+    """
     from sloshshaper._files import write_text
 
     return write_text(path, rig_to_toml(rig))

@@ -73,6 +73,21 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
     ``T``; the message names the largest sample rate that fits,
     ``fs <= (MAX_BUFFER_SAMPLES - 1) / T`` (rounded down).
 
+    Parameters
+    ----------
+    rounding : GridRounding
+        The shaper on the controller's sample grid.
+
+    Returns
+    -------
+    GridRounding
+        ``rounding`` itself, when its buffer fits.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``rounding.buffer_len`` exceeds :data:`MAX_BUFFER_SAMPLES`.
+
     Examples
     --------
     >>> from sloshshaper.shapers import Shaper
@@ -81,7 +96,7 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
     ... except SloshshaperError as exc:
     ...     for part in str(exc).split("; "):
     ...         print(part)
-    --sample-rate 1e9 Hz needs a 200 million-sample buffer for this 0.2 s shaper
+    sample_rate_hz=1e9 Hz needs a 200 million-sample buffer for this 0.2 s shaper
     the exporter's limit is 1e6 samples (use <= 4.99 MHz)
     """
     n = int(rounding.buffer_len)
@@ -89,7 +104,7 @@ def check_buffer(rounding: GridRounding) -> GridRounding:
         fs = float(rounding.sample_rate_hz)
         dur = float(rounding.delay_s) if float(rounding.delay_s) > 0 else (n - 1) / fs
         raise SloshshaperError(
-            f"--sample-rate {_g(fs)} Hz needs a {_count(n)}-sample buffer for this {dur:.3g} s shaper; "
+            f"sample_rate_hz={_g(fs)} Hz needs a {_count(n)}-sample buffer for this {dur:.3g} s shaper; "
             f"the exporter's limit is {_g(MAX_BUFFER_SAMPLES)} samples "
             f"(use <= {_rate((MAX_BUFFER_SAMPLES - 1) / dur)})"
         )
@@ -102,6 +117,21 @@ class NumericFormat:
 
     ``frac_bits`` is None for floating point; ``signed`` False means negative
     amplitudes cannot be represented.
+
+    Parameters
+    ----------
+    name : str
+        ``"double"``, ``"int32-q30"``, ... (its key in :data:`NUMERIC_FORMATS`).
+    c_sample, c_coef, c_acc : str
+        C types of the samples, the amplitudes and the accumulator.
+    frac_bits : int or None
+        Fraction bits F of the fixed-point amplitudes (``q = A 2^F``); None for floating point.
+    signed : bool
+        Whether negative amplitudes can be represented.
+    st_type : str or None
+        The IEC 61131-3 type (``"LREAL"``, ``"REAL"``); None: no Structured Text export.
+    description : str
+        One line for help texts.
     """
 
     name: str
@@ -162,7 +192,19 @@ def numeric_format(name: str) -> NumericFormat:
 # ----------------------------------------------------------------------------- shaper files
 @dataclass(frozen=True)
 class ShaperFile:
-    """A shaper read from JSON, with the design point when the file states it."""
+    """A shaper read from JSON, with the design point when the file states it.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The impulse sequence the file holds.
+    name : str
+        The shaper's name from the file (``"zvd"``, ...), ``""`` when the file has none.
+    freq_hz, zeta : float or None
+        Design frequency (Hz) and damping ratio (dimensionless), when the file states them.
+    source : str
+        The path the shaper was read from, for messages and generated comments.
+    """
 
     shaper: Shaper
     name: str
@@ -186,11 +228,22 @@ def load_shaper_file(path: str | os.PathLike[str]) -> ShaperFile:
     Accepts an object with ``amplitudes`` and ``times`` at the top level or under a
     ``"shaper"`` key; ``name``, ``freq_hz`` and ``zeta`` are kept when present.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The shaper JSON file (UTF-8).
+
+    Returns
+    -------
+    ShaperFile
+        The validated shaper, its name and design point, and ``source=str(path)``.
+
     Raises
     ------
     SloshshaperError
         One line naming the file: unreadable, not JSON (with line and column), not an
-        object, missing keys, or an invalid shaper.
+        object, missing keys, amplitudes or times that are not lists of numbers, a
+        ``freq_hz`` or ``zeta`` that is not a finite number, or an invalid shaper.
     """
     p = Path(path)
     try:
@@ -238,6 +291,25 @@ def quantize_amplitudes(amplitudes: np.ndarray, frac_bits: int, *, signed: bool 
     Each ``|q_i − A_i 2^F| < 1``. Raises for a negative amplitude when ``signed`` is
     False.
 
+    Parameters
+    ----------
+    amplitudes : (n,) array_like
+        Impulse amplitudes A_i (sum 1).
+    frac_bits : int
+        Fraction bits F.
+    signed : bool
+        Whether negative amplitudes are allowed (default True).
+
+    Returns
+    -------
+    (n,) ndarray of int64
+        The integer amplitudes q_i, summing to ``2^F``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``signed`` is False and an amplitude is negative (the message names it).
+
     Examples
     --------
     >>> quantize_amplitudes(np.array([1/3, 1/3, 1/3]), 4).tolist()
@@ -248,7 +320,7 @@ def quantize_amplitudes(amplitudes: np.ndarray, frac_bits: int, *, signed: bool 
         i = int(np.argmax(a < 0.0))
         raise SloshshaperError(
             f"amplitude A[{i}] = {a[i]:.6g} is negative and the unsigned fixed-point format cannot "
-            "represent it; use --numeric double, float or int32-q30"
+            "represent it; use numeric='double', 'float' or 'int32-q30'"
         )
     one = 1 << frac_bits
     scaled = a * one
@@ -272,6 +344,19 @@ class ExportReference:
     the generated code's rounding and saturation. Tests compare the compiled C output
     with it sample by sample; :meth:`quantization_bound` is the documented error bound
     of a fixed-point format against the exact filter.
+
+    Parameters
+    ----------
+    rounding : GridRounding
+        The shaper on the sample grid (:func:`round_to_grid`); the filter starts at rest at 0.
+    numeric : str
+        A key of :data:`NUMERIC_FORMATS` (default ``"double"``).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``numeric`` is unknown, the buffer exceeds :data:`MAX_BUFFER_SAMPLES`, or an
+        amplitude is negative and the format unsigned (``"uint16-q16"``).
     """
 
     def __init__(self, rounding: GridRounding, numeric: str = "double") -> None:
@@ -290,7 +375,18 @@ class ExportReference:
         self.reset(0)
 
     def quantization_bound(self, max_abs_input: float) -> float:
-        """``1/2 LSB + max|x| Σ|q_i/2^F − A_i|`` for fixed point, 0 for floating point."""
+        """``1/2 LSB + max|x| Σ|q_i/2^F − A_i|`` for fixed point, 0 for floating point.
+
+        Parameters
+        ----------
+        max_abs_input : float
+            Largest ``|x|`` of the input samples, in their unit.
+
+        Returns
+        -------
+        float
+            Bound on ``|y − y_exact|`` per output sample, in output LSBs; 0.0 for floating point.
+        """
         fmt = self.numeric
         if not fmt.is_fixed:
             return 0.0
@@ -299,6 +395,18 @@ class ExportReference:
         return 0.5 + max_abs_input * err
 
     def reset(self, initial: float | int) -> None:
+        """Put the filter at rest at ``initial``: every sample of the history equals it.
+
+        Parameters
+        ----------
+        initial : float or int
+            The held input (fixed point: an integer in the format's sample range).
+
+        Raises
+        ------
+        SloshshaperError
+            For fixed point, if ``initial`` is not an integer in the sample range.
+        """
         v = self._convert(initial)
         self.history = [v] * self.n
         self.head = 0
@@ -316,6 +424,24 @@ class ExportReference:
         return xi
 
     def push(self, x: float | int) -> Any:
+        """Feed one input sample and return the shaped output sample, as the generated code does.
+
+        Parameters
+        ----------
+        x : float or int
+            The next input sample (an integer in the format's range for fixed point).
+
+        Returns
+        -------
+        float, numpy.float32 or int
+            ``Σ c_i x[k − d_i]`` in the format's arithmetic: float (double), numpy.float32
+            (float), or a rounded integer, saturated for int32-q30 (fixed point).
+
+        Raises
+        ------
+        SloshshaperError
+            For a fixed-point format, if ``x`` is not an integer in the sample range.
+        """
         h = self.head + 1
         if h == self.n:
             h = 0
@@ -342,7 +468,19 @@ _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 def default_prefix(name: str) -> str:
-    """A C identifier from a shaper name: ``"zvd"`` → ``"zvd_shaper"``."""
+    """A C identifier from a shaper name: ``"zvd"`` → ``"zvd_shaper"``.
+
+    Parameters
+    ----------
+    name : str
+        The shaper's name (may be empty).
+
+    Returns
+    -------
+    str
+        Lower case, ending in ``_shaper``; other characters become ``_``, and an empty
+        name or one starting with a digit gets a ``slosh`` prefix.
+    """
     base = re.sub(r"[^A-Za-z0-9_]", "_", name or "").strip("_").lower()
     if not base or base[0].isdigit():
         base = "slosh" + (f"_{base}" if base else "")

@@ -25,14 +25,33 @@ def export_json(
     rounding: GridRounding | None = None,
     shaped: ShapedProfile | None = None,
 ) -> dict[str, Any]:
-    """The export object: the shaper, its grid rounding and shaped-profile figures when given."""
+    """The export object: the shaper, its grid rounding and shaped-profile figures when given.
+
+    Parameters
+    ----------
+    loaded : ShaperFile
+        The shaper with its name and design point (``freq_hz``, ``zeta``; None when unknown).
+    rounding : GridRounding, optional
+        The shaper on a controller's sample grid; adds a ``"rounding"`` entry
+        (:meth:`GridRounding.to_dict`).
+    shaped : ShapedProfile, optional
+        A profile shaped at that rate; adds a ``"profile"`` entry
+        (:meth:`ShapedProfile.to_dict`).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``name``, ``freq_hz`` (Hz), ``zeta``, ``amplitudes``, ``times`` (s),
+        ``duration_s``, ``allow_negative``, ``generator``, plus ``rounding`` and ``profile``
+        when given.
+    """
     s = loaded.shaper
     out: dict[str, Any] = {
         "name": loaded.name,
         "freq_hz": loaded.freq_hz,
         "zeta": loaded.zeta,
         "amplitudes": s.amplitudes.tolist(),
-        "times": s.times.tolist(),
+        "times": s.times_s.tolist(),
         "duration_s": s.duration,
         "allow_negative": s.has_negative,
         "generator": f"sloshshaper {__version__}",
@@ -45,14 +64,28 @@ def export_json(
 
 
 def export_csv_impulses(shaper: Shaper, rounding: GridRounding | None = None) -> str:
-    """``index,amplitude,time_s`` (+ ``delay_samples,rounded_time_s,time_error_s``), one impulse a row."""
+    """``index,amplitude,time_s`` (+ ``delay_samples,rounded_time_s,time_error_s``), one impulse a row.
+
+    Parameters
+    ----------
+    shaper : Shaper
+        The impulses to list.
+    rounding : GridRounding, optional
+        The same shaper on a sample grid; adds its delays (samples), rounded times (s) and
+        time errors (s) as three more columns.
+
+    Returns
+    -------
+    str
+        CSV text with a header row, ``\\n`` line endings, floats written with ``repr``.
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     head = ["index", "amplitude", "time_s"]
     if rounding is not None:
         head += ["delay_samples", "rounded_time_s", "time_error_s"]
     w.writerow(head)
-    for i, (a, t) in enumerate(zip(shaper.amplitudes, shaper.times, strict=True)):
+    for i, (a, t) in enumerate(zip(shaper.amplitudes, shaper.times_s, strict=True)):
         row = [str(i), _f(a), _f(t)]
         if rounding is not None:
             row += [str(int(rounding.delays_samples[i])), _f(rounding.rounded_times_s[i]),
@@ -62,7 +95,19 @@ def export_csv_impulses(shaper: Shaper, rounding: GridRounding | None = None) ->
 
 
 def export_csv_profile(shaped: ShapedProfile) -> str:
-    """``time_s,setpoint_m,unshaped_setpoint_m`` at the sample rate; ``setpoint_m`` is the shaped command."""
+    """``time_s,setpoint_m,unshaped_setpoint_m`` at the sample rate; ``setpoint_m`` is the shaped command.
+
+    Parameters
+    ----------
+    shaped : ShapedProfile
+        The profile and its shaped version on one sample grid.
+
+    Returns
+    -------
+    str
+        CSV text with a header row and one row per sample (time in s, setpoints in m),
+        ``\\n`` line endings, floats written with ``repr``.
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(["time_s", "setpoint_m", "unshaped_setpoint_m"])

@@ -14,11 +14,14 @@ from pathlib import Path
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_nonnegative, check_positive
+from sloshshaper._repr import short_repr
 from sloshshaper.shapers.shaper import Shaper
 
 __all__ = [
     "CART_CM_PER_COUNT",
     "LEVEL_CM_PER_COUNT",
+    "MAX_GAP_RATIO",
+    "MAX_RUN_SAMPLES",
     "UNIFORM_RTOL",
     "Calibration",
     "Run",
@@ -34,6 +37,16 @@ LEVEL_CM_PER_COUNT = 0.0087
 
 #: Relative spread of the time steps (vs the median step) above which a run is resampled.
 UNIFORM_RTOL = 1e-3
+#: Most samples of a run, as read or resampled (a resource limit, checked before the grid
+#: is allocated). It is the simulator's step limit (``sloshshaper.simulate.grid.MAX_STEPS``),
+#: so that ``compare`` and ``fit`` can simulate any run on its own grid: 2 000 000 samples
+#: are 33 minutes at 1 kHz, ~16 MB per channel. One corrupt timestamp (1e6 s at the end of
+#: a 6 s run at 1 kHz) asked for 10⁹ samples, 7.45 GiB, before this limit.
+MAX_RUN_SAMPLES = 2_000_000
+#: Largest time step, as a multiple of the median step, that resampling bridges. A longer
+#: step is a corrupt timestamp or lost data: linear interpolation across more than 100
+#: samples would invent a straight line where the slosh was never recorded.
+MAX_GAP_RATIO = 100.0
 
 
 @dataclass(frozen=True)
@@ -47,6 +60,11 @@ class Calibration:
     level_cm_per_count : float
         Water-level encoder, default 0.0087 cm/count (thesis table A-1). Negative
         flips the sign (a sensor arm mounted the other way round).
+
+    Raises
+    ------
+    SloshshaperError
+        If a constant is not a finite real number or is zero.
 
     Examples
     --------
@@ -89,7 +107,7 @@ def _frozen(name: str, values: object, n: int | None = None) -> np.ndarray:
     return arr
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Run:
     """One recorded (or simulated) move, in SI units on a uniform time grid.
 
@@ -118,6 +136,15 @@ class Run:
     comments : tuple of str
         Free-text comment lines of the file, verbatim.
 
+    Raises
+    ------
+    SloshshaperError
+        If ``t_s`` has fewer than 2 samples, is not strictly increasing or not uniformly
+        spaced (steps within 0.1 % of the median); a channel is not 1-dimensional, has a
+        length other than ``t_s``'s or a non-finite sample; ``shaper`` is not a
+        :class:`Shaper`; ``distance_m`` is zero or not finite; ``fill_m`` is negative or
+        not finite.
+
     Examples
     --------
     >>> import numpy as np
@@ -138,6 +165,17 @@ class Run:
     source: str = ""
     notes: tuple[str, ...] = field(default=())
     comments: tuple[str, ...] = field(default=())
+
+    def __repr__(self) -> str:
+        return short_repr(
+            self,
+            label=self.label,
+            samples=self.t_s.size,
+            dt_s=self.dt_s,
+            distance_m=self.distance_m,
+            fill_m=self.fill_m,
+            shaper=None if self.shaper is None else self.shaper.name,
+        )
 
     def __post_init__(self) -> None:
         t = _frozen("t_s", self.t_s)
@@ -199,7 +237,15 @@ class Run:
         return Path(self.source).stem if self.source else "run"
 
     def metadata(self) -> dict:
-        """Plain-JSON description of everything but the samples."""
+        """Plain-JSON description of everything but the samples.
+
+        Returns
+        -------
+        dict
+            ``source``, ``samples`` (count), ``dt_s``, ``duration_s`` (s), ``distance_m``,
+            ``fill_m`` (m or None), ``shaper`` (:meth:`Shaper.to_dict` or None),
+            ``has_command`` (bool) and ``notes`` (list of str).
+        """
         return {
             "source": self.source,
             "samples": int(self.t_s.size),
@@ -214,7 +260,23 @@ class Run:
 
     # ------------------------------------------------------------------ copies
     def resampled(self, dt_s: float) -> Run:
-        """Return a copy linearly interpolated onto a uniform grid of step ``dt_s``."""
+        """Return a copy linearly interpolated onto a uniform grid of step ``dt_s``.
+
+        Parameters
+        ----------
+        dt_s : float
+            The new sample period, s; the grid is ``t_s[0] + k dt_s`` up to the last sample.
+
+        Returns
+        -------
+        Run
+            Every channel interpolated, the metadata kept, a note saying how it was resampled.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``dt_s`` is not finite and > 0, or so long that the grid has fewer than 2 samples.
+        """
         return resample_run(self.t_s, self._channels(), check_positive("dt_s", dt_s, "s"), self)
 
     def shifted(self, move_start_s: float) -> Run:
@@ -222,6 +284,21 @@ class Run:
 
         For loggers that stamp absolute or free-running times: the simulator starts the
         command at t = 0, so give the time of the command step in the file's time base.
+
+        Parameters
+        ----------
+        move_start_s : float
+            Time of the move's start in the run's current time base, s.
+
+        Returns
+        -------
+        Run
+            The same samples with ``t_s − move_start_s``, and a note saying so.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``move_start_s`` is not a finite real number.
         """
         t0 = check_finite("move_start_s", move_start_s)
         return _copy(self, t_s=self.t_s - t0,
@@ -233,6 +310,16 @@ class Run:
         Encoders count from where they were reset; the model starts at x = 0 with a
         level surface. The values at t = 0 (interpolated) are subtracted from the cart
         position, the command and the level, and the note says by how much.
+
+        Returns
+        -------
+        Run
+            The copy, with a note giving the cart (m) and level (m) offsets subtracted.
+
+        Raises
+        ------
+        SloshshaperError
+            If t = 0 is outside the run's time span.
         """
         if not self.t_s[0] <= 0.0 <= self.t_s[-1]:
             raise SloshshaperError(
@@ -281,8 +368,21 @@ def resample_run(t: np.ndarray, channels: dict[str, np.ndarray], dt: float, base
     -------
     Run
         With a note saying how it was resampled.
+
+    Raises
+    ------
+    SloshshaperError
+        When the grid would hold more than :data:`MAX_RUN_SAMPLES` samples (checked
+        before it is allocated).
     """
-    n = math.floor((t[-1] - t[0]) / dt * (1 + 1e-12)) + 1
+    span = float(t[-1] - t[0])
+    count = span / dt * (1 + 1e-12)
+    if not count < MAX_RUN_SAMPLES:  # also inf / nan
+        raise SloshshaperError(
+            f"resampling {span:.6g} s of run onto a {dt:.6g} s grid needs {count:.6g} samples, above the "
+            f"limit of {MAX_RUN_SAMPLES} (a corrupt timestamp, or a step too fine for the run's length?)"
+        )
+    n = math.floor(count) + 1
     grid = t[0] + dt * np.arange(n)
     data = {k: np.interp(grid, t, v) for k, v in channels.items()}
     note = (
@@ -318,6 +418,29 @@ def format_run(run: Run, *, counts: bool = False, separator: str = ",",
     (rounded) with the calibration lines, as a lab PC records them; otherwise SI values
     with unit suffixes (``t_s, x_m, level_m, x_cmd_m``).
 
+    Parameters
+    ----------
+    run : Run
+        The run to write.
+    counts : bool
+        Write cart, command and level as encoder counts with ``calibration``'s
+        constants (default False: SI values, m).
+    separator : str
+        Column separator: ``","`` (default), ``";"`` or a tab.
+    calibration : Calibration, optional
+        Encoder constants for ``counts=True`` (default the thesis values, table A-1).
+
+    Returns
+    -------
+    str
+        The CSV text: ``# key: value`` metadata and comment lines, a header row, one row
+        per sample, newline-terminated.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``separator`` is not ``","``, ``";"`` or a tab.
+
     Examples
     --------
     >>> r = Run(t_s=[0.0, 0.01], x_m=[0.0, 4.54e-4], level_m=[0.0, 8.7e-5], distance_m=0.6)
@@ -340,7 +463,7 @@ def format_run(run: Run, *, counts: bool = False, separator: str = ",",
         lines.append(f"# fill_m: {run.fill_m:.12g}")
     if run.shaper is not None:
         lines.append("# shaper: " + ", ".join(
-            f"{a:.12g}@{t:.12g}" for a, t in zip(run.shaper.amplitudes, run.shaper.times, strict=True)))
+            f"{a:.12g}@{t:.12g}" for a, t in zip(run.shaper.amplitudes, run.shaper.times_s, strict=True)))
     cols: list[tuple[str, np.ndarray, str]] = [("t_s", run.t_s, "%.9g")]
     if counts:
         lines.append(f"# cart_cm_per_count: {cal.cart_cm_per_count:.12g}")
@@ -365,7 +488,28 @@ def format_run(run: Run, *, counts: bool = False, separator: str = ",",
 
 
 def write_run(path: str | os.PathLike[str], run: Run, **kwargs: object) -> Path:
-    """Write :func:`format_run` of ``run`` to ``path`` atomically."""
+    """Write :func:`format_run` of ``run`` to ``path`` atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file to write (replaced if it exists; its directory must exist).
+    run : Run
+        The run to write.
+    **kwargs
+        ``counts``, ``separator`` and ``calibration``, passed to :func:`format_run`.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``separator`` is not accepted, or ``path`` is a directory or its directory does
+        not exist or cannot be written.
+    """
     from sloshshaper._files import write_text
 
     return write_text(path, format_run(run, **kwargs))  # type: ignore[arg-type]

@@ -46,18 +46,19 @@ R. A. Ibrahim, *Liquid Sloshing Dynamics*, Cambridge University Press, 2005.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
-from sloshshaper._errors import SloshshaperError, as_float_array, check_finite, check_positive
+from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper.liquid.analytic import GRAVITY
-from sloshshaper.liquid.field import VelocityField
-from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes, stiffness_damping_ratios
+from sloshshaper.liquid.fe_model import _ZERO_MODE_RTOL, FEModel, _ill_conditioned, _rounding_rtol
+from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes
+
+if TYPE_CHECKING:  # scipy.linalg / scipy.sparse are imported where used: ~0.2 s of start-up
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
 
 __all__ = [
     "MAX_DAMPING_RATIO", "MAX_MESH_ELEMENTS", "MAX_MESH_NX", "FEModel", "build_fe_model", "cached_fe_model",
@@ -71,19 +72,6 @@ __all__ = [
 #: to < 1e-4 (tests/test_liquid_fe.py).
 MAX_MESH_ELEMENTS = 40_000
 MAX_MESH_NX = 400
-#: |Γ_n| below this fraction of the largest is a mode lateral motion does not excite (symmetric).
-_EXCITED_RTOL = 1e-8
-#: Rounding checks of the condensed system. Its conditioning, and with it the rounding of
-#: the zero (volume) mode and of the mass balance, grows as (nx·a)² = (L·ny/h)², a = dx/dz the
-#: element aspect ratio (flat elements: a shallow fill or a long tank); measured 1/20 .. 1/30 of
-#: eps·(L·ny/h)² (fill 1e-4 m in the 0.1 m tank on 20x20: 4e-9 of the liquid mass; a 100 m tank
-#: at 0.04 m: ω0² = 3e-8 ω1²; 10 m at 1e-4 m on 400x2: ω0² = 2.7e-7 ω1²). Each check allows
-#: max(base, eps·(L·ny/h)²), at most _ROUNDING_CAP; beyond that the mesh, not rounding, is at
-#: fault and the model is refused, naming a mesh that works.
-_ZERO_MODE_RTOL = 1e-8  # |ω0²| / ω1² on a well-shaped mesh
-_MASS_BALANCE_RTOL = 1e-9  # |m_imp + Σ m_n − m_liquid| / m_liquid, as SloshModes checks it
-_ROUNDING_CAP = 1e-4
-_GOOD_SPAN = 6.7e4  # L·ny/h of a mesh a refusal suggests: eps·span² ≈ 1e-6, 100x below the cap
 
 
 def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
@@ -91,6 +79,25 @@ def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
 
     At most :data:`MAX_MESH_NX` elements along the length and :data:`MAX_MESH_ELEMENTS`
     elements in all (memory and time of the sparse LU; see there).
+
+    Parameters
+    ----------
+    mesh : str or (int, int)
+        ``"NXxNY"`` (``×`` accepted) or a pair ``(nx, ny)`` of elements along the length and depth.
+
+    Returns
+    -------
+    (int, int)
+        ``(nx, ny)``.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``mesh`` is not of that form, a size is not a whole number >= 2, ``nx`` exceeds
+        :data:`MAX_MESH_NX` or ``nx·ny`` exceeds :data:`MAX_MESH_ELEMENTS`.
+
+    Examples
+    --------
 
     >>> parse_mesh("200x80")
     (200, 80)
@@ -128,25 +135,10 @@ def _q4_stiffness(dx: float, dz: float) -> np.ndarray:
     return dz / (6.0 * dx) * kx + dx / (6.0 * dz) * kz
 
 
-def _rounding_rtol(base: float, L: float, h: float, ny: int) -> float:
-    """Relative rounding tolerance of a check on an ny-layer mesh of an L × h liquid section."""
-    span = L * ny / h
-    return min(_ROUNDING_CAP, max(base, float(np.finfo(float).eps) * span * span))
-
-
-def _ill_conditioned(what: str, L: float, h: float, nx: int, ny: int) -> SloshshaperError:
-    """The message for a mesh too flat for double precision, naming the inputs and what works."""
-    ny_ok = min(ny, int(_GOOD_SPAN * h / L))
-    fix = (f"use a mesh of {nx}x{ny_ok} elements or the analytic model" if ny_ok >= 2
-           else 'use the analytic model (--model analytic; model = "analytic" in a rig file)')
-    return SloshshaperError(
-        f"{what}: length {L:.6g} m with fill {h:.6g} m on a {nx}x{ny} mesh makes elements "
-        f"{(L / nx) / (h / ny):.3g} times wider than tall, too flat for double precision; {fix}"
-    )
-
-
 def _assemble(length: float, fill: float, nx: int, ny: int) -> sp.csr_matrix:
     """Sparse K on nodes ``j*(nx+1) + i`` (j = 0 bottom … ny surface), vectorized COO assembly."""
+    import scipy.sparse as sp
+
     dx, dz = length / nx, fill / ny
     i, j = np.meshgrid(np.arange(nx), np.arange(ny))
     base = (j * (nx + 1) + i).ravel()
@@ -203,6 +195,9 @@ def _condense(
     m × m blocks of the factors: K_si K_ii⁻¹ K_is = C_lᵀ (L₂₂ U₂₂)⁻¹ C_l. The band LU costs
     about ni·m² flops and needs no m right-hand sides; it wins for large meshes.
     """
+    import scipy.linalg as sla
+    import scipy.sparse.linalg as spla
+
     ni = k_ii.shape[0]
     if method not in CONDENSATIONS:
         raise SloshshaperError(f"condensation must be one of {', '.join(CONDENSATIONS)}, got {method!r}")
@@ -225,206 +220,6 @@ def _condense(
     rhs[:, m] = f_i
     sol = factor.solve(rhs)  # K_ii⁻¹ [K_is | f_i]
     return factor, k_is.T @ sol[:, :m], sol[:, m]
-
-
-@dataclass(frozen=True, eq=False)
-class FEModel:
-    """The condensed Q4 pressure model of one tank and fill; build it with :func:`build_fe_model`.
-
-    Attributes
-    ----------
-    length, width, fill, density, gravity : float
-        Tank and liquid (SI).
-    nx, ny : int
-        Elements along x and along the depth.
-    lumped : bool
-        Whether the surface matrix is lumped.
-    surface_x : (nx+1,) array
-        Surface node positions, m (node 0 on the rear wall x = 0).
-    mass, stiffness : (nx+1, nx+1) arrays
-        M = (1/g)∫NNᵀ dx (s²) and the condensed K_c of ``M p̈_s + K_c p_s = b_c ẍ`` (per unit width).
-    load : (nx+1,) array
-        b_c, kg/m², per unit tank acceleration.
-    impulsive_mass : float
-        (B/ρ) f_iᵀ K_ii⁻¹ f_i, kg: the liquid moving rigidly when the surface pressure is held.
-    omega2 : (nx+1,) array
-        Eigenvalues ω² of (K_c, M), rad²/s², ascending; ``omega2[0]`` is the zero (volume) mode.
-    vectors : (nx+1, nx+1) array
-        M-orthonormal eigenvectors, one per column.
-    """
-
-    length: float
-    width: float
-    fill: float
-    density: float
-    gravity: float
-    nx: int
-    ny: int
-    lumped: bool
-    surface_x: np.ndarray
-    mass: np.ndarray
-    stiffness: np.ndarray
-    load: np.ndarray
-    impulsive_mass: float
-    omega2: np.ndarray
-    vectors: np.ndarray
-    _factor: spla.SuperLU = field(repr=False)
-    _k_is: sp.csr_matrix = field(repr=False)
-    _f_i: np.ndarray = field(repr=False)
-
-    # ------------------------------------------------------------- basic views
-    @property
-    def liquid_mass(self) -> float:
-        """ρ·L·B·h, kg."""
-        return self.density * self.length * self.width * self.fill
-
-    @property
-    def frequencies_hz(self) -> np.ndarray:
-        """Sloshing frequencies, Hz, ascending, zero mode excluded."""
-        return np.sqrt(np.maximum(self.omega2[1:], 0.0)) / (2.0 * np.pi)
-
-    @property
-    def modal_loads(self) -> np.ndarray:
-        """β_n = φ_nᵀ b_c of the sloshing modes (zero mode excluded)."""
-        return self.vectors[:, 1:].T @ self.load
-
-    def node_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
-        """(x, z) of every mesh node, m, in node order ``j*(nx+1) + i`` (z = −fill … 0)."""
-        xs = np.linspace(0.0, self.length, self.nx + 1)
-        X, Z = np.meshgrid(xs, np.linspace(-self.fill, 0.0, self.ny + 1))
-        return X.ravel(), Z.ravel()
-
-    def damping_matrix(self, zeta_k_s: float = 0.0025) -> np.ndarray:
-        """C = ζ_K·K_c (thesis eq. 2-19), ζ_K in seconds."""
-        zk = check_finite("zeta_k_s", zeta_k_s)
-        if zk < 0:
-            raise SloshshaperError(f"zeta_k_s must be >= 0 s, got {zk:.6g}")
-        return zk * self.stiffness
-
-    # ------------------------------------------------------------- fields
-    def nodal_pressure(self, surface_pressure: np.ndarray, accel: float = 0.0) -> np.ndarray:
-        """Pressure at every node, Pa, from the surface pressures and the tank acceleration.
-
-        p_i = K_ii⁻¹ (f_i ẍ − K_is p_s) (the condensation, undone).
-        """
-        ps = as_float_array("surface_pressure", surface_pressure)
-        if ps.size != self.nx + 1:
-            raise SloshshaperError(f"surface_pressure needs {self.nx + 1} entries, got {ps.size}")
-        rhs = self._f_i * float(accel) - self._k_is @ ps
-        return np.concatenate([self._factor.solve(rhs), ps])
-
-    def surface_elevation(self, surface_pressure: np.ndarray) -> np.ndarray:
-        """η = p_s/(ρg) at every surface node, m."""
-        return np.asarray(surface_pressure, dtype=float) / (self.density * self.gravity)
-
-    def force(self, surface_pressure: np.ndarray, accel: float) -> float:
-        """Liquid force on the tank along +x, N: −(B/ρ) b_cᵀ p_s − impulsive_mass·ẍ."""
-        ps = np.asarray(surface_pressure, dtype=float)
-        return float(-(self.width / self.density) * (self.load @ ps) - self.impulsive_mass * accel)
-
-    def static_surface_pressure(self, accel: float) -> np.ndarray:
-        """Surface pressure under a steady acceleration, Pa: K_c p = b_c a with 1ᵀM p = 0 (volume kept).
-
-        Solved directly (bordered system), independently of the eigen-solution.
-        """
-        a = check_finite("accel", accel)
-        ns = self.nx + 1
-        c = self.mass @ np.ones(ns)
-        A = np.zeros((ns + 1, ns + 1))
-        A[:ns, :ns] = self.stiffness
-        A[:ns, ns] = c
-        A[ns, :ns] = c
-        rhs = np.concatenate([self.load * a, [0.0]])
-        return np.linalg.solve(A, rhs)[:ns]
-
-    def velocity_field(self, mode: int = 1) -> VelocityField:
-        """Velocity ∇p/(ρω) of mode ``mode`` (1-based) at the element centres, per m of wall elevation."""
-        if int(mode) != mode or not 1 <= mode <= self.nx:
-            raise SloshshaperError(f"mode must be a whole number in [1, {self.nx}], got {mode!r}")
-        phi = self.vectors[:, int(mode)]
-        ps = phi * (self.density * self.gravity / phi[0])  # wall elevation 1 m
-        p = self.nodal_pressure(ps).reshape(self.ny + 1, self.nx + 1)
-        dx, dz = self.length / self.nx, self.fill / self.ny
-        dpdx = ((p[:-1, 1:] - p[:-1, :-1]) + (p[1:, 1:] - p[1:, :-1])) / (2.0 * dx)
-        dpdz = ((p[1:, :-1] - p[:-1, :-1]) + (p[1:, 1:] - p[:-1, 1:])) / (2.0 * dz)
-        omega = float(np.sqrt(self.omega2[int(mode)]))
-        xc = (np.arange(self.nx) + 0.5) * dx
-        zc = -self.fill + (np.arange(self.ny) + 0.5) * dz
-        X, Z = np.meshgrid(xc, zc)
-        scale = 1.0 / (self.density * omega)
-        return VelocityField(
-            x=X.ravel(), z=Z.ravel(), u=(dpdx * scale).ravel(), w=(dpdz * scale).ravel(), mode=int(mode),
-            frequency_hz=omega / (2.0 * np.pi), length=self.length, fill_height=self.fill, model="fe",
-        )
-
-    # ------------------------------------------------------------- modes
-    def _balanced_impulsive_mass(self, impulsive: float, sloshing: float) -> float:
-        """``impulsive``, or on a flat mesh ``m_liquid − sloshing`` when they differ by rounding only.
-
-        The mass balance m_imp + Σ m_n = ρLhB is exact in exact arithmetic. Within
-        :data:`_MASS_BALANCE_RTOL` (what :class:`SloshModes` checks) nothing changes; a larger
-        residual that is still within the rounding of this mesh's aspect ratio goes to the
-        impulsive mass (the complement of the sloshing masses); anything more is refused.
-        """
-        liq = self.liquid_mass
-        residual = abs(impulsive + sloshing - liq)
-        if residual <= _MASS_BALANCE_RTOL * liq:
-            return impulsive
-        tol = _rounding_rtol(_MASS_BALANCE_RTOL, self.length, self.fill, self.ny)
-        if residual > tol * liq or sloshing > liq * (1 + _MASS_BALANCE_RTOL):
-            raise _ill_conditioned(
-                f"the FE mass balance is off by {residual / liq:.2g} of the liquid mass",
-                self.length, self.fill, self.nx, self.ny,
-            )
-        return liq - sloshing
-
-    def modes(self, *, zeta_k_s: float | None = 0.0025, damping_ratio=None) -> SloshModes:
-        """All ``nx`` sloshing modes as a `SloshModes` (zero mode excluded, unexcited modes flagged Γ = 0).
-
-        Damping: ``damping_ratio`` (scalar or one per mode) if given, else ζ_n = ζ_K ω_n/2
-        from ``zeta_k_s`` (s), capped at ``MAX_DAMPING_RATIO`` for the overdamped mesh-scale
-        modes; ``zeta_k_s=None`` and no ratio: undamped.
-        """
-        rho_g = self.density * self.gravity
-        w2 = self.omega2[1:]
-        phi = self.vectors[:, 1:]
-        wall = phi[0]
-        if np.any(np.abs(wall) < 1e-12 * np.abs(phi).max(axis=0)):
-            raise SloshshaperError("a mode has no elevation at the wall node; cannot normalize its shape")
-        beta = phi.T @ self.load
-        gam = wall * beta / rho_g
-        masses = (self.width / self.density) * beta**2 / w2
-        unexcited = np.abs(gam) <= _EXCITED_RTOL * np.abs(gam).max()
-        folded = float(masses[unexcited].sum())  # ~1e-30 kg: symmetric modes, rounding only
-        gam[unexcited] = 0.0
-        masses[unexcited] = 0.0
-        imp = self._balanced_impulsive_mass(self.impulsive_mass + folded, float(masses.sum()))
-        f = np.sqrt(w2) / (2.0 * np.pi)
-        if damping_ratio is not None:
-            try:
-                zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), f.shape).copy()
-            except ValueError:
-                raise SloshshaperError(
-                    f"damping_ratio must be one number or {f.size} (one per mode), got {damping_ratio!r}"
-                ) from None
-        elif zeta_k_s is not None:
-            zeta = stiffness_damping_ratios(np.sqrt(w2), zeta_k_s)
-        else:
-            zeta = np.zeros(f.size)
-        return SloshModes(
-            model="fe",
-            frequencies_hz=f,
-            damping_ratios=zeta,
-            wall_participation=gam,
-            sloshing_masses=masses,
-            impulsive_mass=imp,
-            liquid_mass=self.liquid_mass,
-            surface_x=self.surface_x,
-            shapes=(phi / wall).T,
-            length=self.length,
-            fill_height=self.fill,
-            gravity=self.gravity,
-        )
 
 
 def build_fe_model(
@@ -455,6 +250,18 @@ def build_fe_model(
     condensation : {"auto", "trailing", "solve"}
         How K_si K_ii⁻¹ K_is is formed from the sparse LU of K_ii (both exact, see
         :func:`_condense`); "auto" picks "trailing" for large meshes.
+
+    Returns
+    -------
+    FEModel
+        The solved model (its arrays read-only).
+
+    Raises
+    ------
+    SloshshaperError
+        If a size is outside :data:`~sloshshaper.liquid.tank.TANK_SIZE_RANGE_M`, ``density`` or
+        ``gravity`` is not finite and > 0, the mesh is invalid (:func:`parse_mesh`), or the
+        condensation fails or loses the zero mode (an extreme element aspect ratio).
 
     Examples
     --------
@@ -497,6 +304,8 @@ def build_fe_model(
     b_c = f_s - k_is.T @ y_i
     m_imp = (B / rho) * float(f_i @ y_i)
     M = _surface_mass(nx, dx, g, lumped)
+    import scipy.linalg as sla
+
     w2, vecs = sla.eigh(k_c, M)
     if abs(w2[0]) > _rounding_rtol(_ZERO_MODE_RTOL, L, h, ny) * abs(w2[1]):
         raise _ill_conditioned(
@@ -508,8 +317,9 @@ def build_fe_model(
     for arr in (surface_x, M, k_c, b_c, w2, vecs, f_i):
         arr.setflags(write=False)  # models are shared through the cache
     return FEModel(
-        length=L, width=B, fill=h, density=rho, gravity=g, nx=nx, ny=ny, lumped=bool(lumped),
-        surface_x=surface_x, mass=M, stiffness=k_c, load=b_c, impulsive_mass=m_imp, omega2=w2,
+        length_m=L, width_m=B, fill_m=h, density_kg_per_m3=rho, gravity_m_per_s2=g, nx=nx, ny=ny,
+        lumped=bool(lumped), surface_x_m=surface_x, mass=M, stiffness=k_c, load=b_c,
+        impulsive_mass_kg=m_imp, omega2=w2,
         vectors=vecs, _factor=factor, _k_is=k_is, _f_i=f_i,
     )
 
@@ -545,6 +355,41 @@ def fe_modes(
     Repeated calls with equal arguments reuse the solved model (``functools.lru_cache``);
     damping is applied afterwards, so changing it costs nothing.
 
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    mesh : (nx, ny) or "NXxNY"
+        Elements along the length and along the depth (see :func:`parse_mesh`).
+    lumped : bool
+        Lump the free-surface matrix.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+    zeta_k_s : float or None
+        Stiffness-proportional damping constant ζ_K, s; None with no ``damping_ratio``: undamped.
+    damping_ratio : float or (nx,) array, optional
+        Modal damping ratio(s); overrides ``zeta_k_s``.
+
+    Returns
+    -------
+    SloshModes
+        All ``nx`` modes, ``model="fe"``.
+
+    Raises
+    ------
+    SloshshaperError
+        If a size, ``density`` or ``gravity`` is not finite and > 0, the mesh is invalid, the
+        FE solve fails (see :func:`build_fe_model`), or the damping is out of [0, 1).
+
+    Examples
+    --------
+
     >>> m = fe_modes(0.1, 0.1, 0.04)
     >>> m.count, int(m.excited.sum())
     (20, 10)
@@ -573,7 +418,35 @@ def cached_fe_model(
     density: float = 1000.0,
     gravity: float = GRAVITY,
 ) -> FEModel:
-    """:func:`build_fe_model` through a small cache (the last 4 models), e.g. to plot after a query."""
+    """:func:`build_fe_model` through a small cache (the last 4 models), e.g. to plot after a query.
+
+    Parameters
+    ----------
+    length : float
+        Inside tank length along the motion, m.
+    width : float
+        Inside tank width across the motion, m.
+    fill : float
+        Liquid depth, m.
+    mesh : (nx, ny) or "NXxNY"
+        Elements along the length and along the depth (see :func:`parse_mesh`).
+    lumped : bool
+        Lump the free-surface matrix.
+    density : float
+        Liquid density, kg/m³.
+    gravity : float
+        Gravitational acceleration, m/s².
+
+    Returns
+    -------
+    FEModel
+        Shared with other callers: treat it as read-only.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`build_fe_model`.
+    """
     nx, ny = parse_mesh(mesh)
     return _cached_model(
         check_positive("length", length, "m"), check_positive("width", width, "m"),

@@ -8,20 +8,36 @@ from __future__ import annotations
 
 import numpy as np
 
-from sloshshaper.plotting.analysis import shaper_style
+from sloshshaper._errors import SloshshaperError
+from sloshshaper.plotting.analysis import robustness_plot, shaper_style
 from sloshshaper.plotting.figure import new_figure, new_subplots
 
 __all__ = [
-    "plot_convergence",
-    "plot_design",
-    "plot_pareto",
-    "plot_residual_slice",
-    "plot_residual_surface",
-    "plot_robustness",
+    "convergence_plot",
+    "design_plot",
+    "pareto_plot",
+    "residual_slice_plot",
+    "residual_surface_plot",
 ]
 
-def plot_residual_surface(surface, ax=None, *, title: str | None = None):
-    """3-D residual slosh (mm) over t_2 (s) and A_1 from a grid enumeration (thesis Fig. 4-4)."""
+
+def residual_surface_plot(surface, ax=None, *, title: str | None = None):
+    """3-D residual slosh (mm) over t_2 (s) and A_1 from a grid enumeration (thesis Fig. 4-4).
+
+    Parameters
+    ----------
+    surface : EnumerationSurface
+        The grid enumeration of a ZV design (``DesignResult.surface``); its optimum is marked.
+    ax : matplotlib 3-D Axes, optional
+        Draw into this axes (made with ``projection="3d"``); default a new figure.
+    title : str, optional
+        Axes title; default ``"ZV enumeration: residual slosh vs shaper parameters"``.
+
+    Returns
+    -------
+    mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes drawn into (its figure is ``ax.figure``).
+    """
     if ax is None:
         fig = new_figure(figsize=(7.5, 5.5))
         ax = fig.add_subplot(projection="3d")
@@ -46,8 +62,23 @@ def plot_residual_surface(surface, ax=None, *, title: str | None = None):
     return ax
 
 
-def plot_residual_slice(surface, ax=None, *, title: str | None = None):
-    """Residual slosh vs t_2 at the optimum's A_1 (thesis Fig. 4-5), unshaped level dashed."""
+def residual_slice_plot(surface, ax=None, *, title: str | None = None):
+    """Residual slosh vs t_2 at the optimum's A_1 (thesis Fig. 4-5), unshaped level dashed.
+
+    Parameters
+    ----------
+    surface : EnumerationSurface
+        The grid enumeration of a ZV design (``DesignResult.surface``).
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title; default ``"ZV enumeration: slice through the optimum"``.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 4))
     t, r = surface.slice_at_best()
@@ -70,8 +101,29 @@ def plot_residual_slice(surface, ax=None, *, title: str | None = None):
     return ax
 
 
-def plot_convergence(history, ax=None, *, title: str | None = None, color: str = "tab:orange"):
-    """Best-so-far, population best and mean objective per generation (thesis appendix B figure)."""
+def convergence_plot(history, ax=None, *, title: str | None = None, color: str = "tab:orange"):
+    """Best-so-far, population best and mean objective per generation (thesis appendix B figure).
+
+    The objective axis is logarithmic when the mean spans more than 30 times the best.
+
+    Parameters
+    ----------
+    history : sequence of dict
+        One dict per generation with ``generation``, ``best_objective``,
+        ``population_best`` and ``population_mean`` (``DesignResult.history``).
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title (default ``"Convergence history"``).
+    color : str
+        Matplotlib colour of the best-so-far and population-best lines (default
+        ``"tab:orange"``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 4))
     gen = np.array([h["generation"] for h in history])
@@ -91,10 +143,28 @@ def plot_convergence(history, ax=None, *, title: str | None = None, color: str =
     return ax
 
 
-def plot_pareto(front, axes=None, *, title: str | None = None, chosen=None):
+def pareto_plot(front, axes=None, *, title: str | None = None, chosen=None):
     """Pareto front: residual vs settling-time increase (colour: worst residual), and peak vs it.
 
     ``chosen`` is an optional (settling_increase_s, residual_m, peak_m) of the picked design.
+
+    Parameters
+    ----------
+    front : ParetoFront
+        The front of a multi-objective design (``DesignResult.pareto``); its objectives
+        must include ``settling_increase_s`` and ``residual_slosh_m``.
+    axes : pair of matplotlib Axes, optional
+        Draw into these two axes; default a new figure with two side by side.
+    title : str, optional
+        Figure title (default ``"NSGA-II Pareto front"``).
+    chosen : (float, float, float), optional
+        Settling-time increase (s), residual slosh (m) and peak slosh (m) of the design
+        picked from the front, marked with a star.
+
+    Returns
+    -------
+    pair of matplotlib Axes
+        The axes drawn into (residual vs move time, peak vs move time).
     """
     if axes is None:
         fig, axes = new_subplots(1, 2, figsize=(11, 4.2))
@@ -132,51 +202,38 @@ def plot_pareto(front, axes=None, *, title: str | None = None, chosen=None):
     return axes
 
 
-def plot_robustness(
-    robustness,
-    ax=None,
-    *,
-    title: str | None = None,
-    label: str = "shaped",
-    color: str = "tab:orange",
-    unshaped: bool = True,
-):
-    """Residual slosh vs fill / design fill, shaped and unshaped (thesis Fig. 4-10, 4-12).
+def design_plot(result, which: str = "all"):
+    """Figures of a :class:`~sloshshaper.design.DesignResult`: dict name → Figure, or one Figure.
 
-    ``robustness`` is a :class:`~sloshshaper.analysis.RobustnessCurve`; its first shaper is drawn.
+    Parameters
+    ----------
+    result : DesignResult
+        The design whose figures are drawn: ``"surface"`` and ``"slice"`` (grid
+        enumeration), ``"convergence"`` (GA, DE, NSGA-II with a history), ``"pareto"``
+        (multi-objective) and ``"robustness"`` (when computed) — those the result has.
+    which : str
+        ``"all"`` (default) or the name of one of those figures.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure, or matplotlib.figure.Figure
+        Every available figure by name for ``which="all"``, else the one asked for.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``which`` names a figure this result does not have (the message lists the
+        available ones).
     """
-    if ax is None:
-        _, ax = new_subplots(figsize=(7, 4))
-    x = robustness.fills_m / robustness.design_fill_m
-    ax.plot(x, robustness.residual_slosh_m[0] * 1e3, "-o", ms=3, color=color, label=label)
-    if unshaped:
-        ax.plot(
-            x,
-            robustness.unshaped_residual_slosh_m * 1e3,
-            "--",
-            color=shaper_style("unshaped")["color"],
-            label="unshaped",
-        )
-    ax.axvline(1.0, color="k", lw=0.5)
-    ax.set_xlabel("fill / design fill [-]")
-    ax.set_ylabel("residual slosh [mm]")
-    ax.set_title(title or f"Robustness to fill (design fill {robustness.design_fill_m * 100:.3g} cm)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize="small")
-    return ax
-
-
-def plot_design(result, which: str = "all"):
-    """Figures of a :class:`~sloshshaper.design.DesignResult`: dict name → Figure, or one Figure."""
     color = shaper_style(result.kind)["color"]
     label = f"{result.kind.upper()} ({result.method})"
     makers = {}
     if result.surface is not None:
-        makers["surface"] = lambda: plot_residual_surface(result.surface).figure
-        makers["slice"] = lambda: plot_residual_slice(result.surface).figure
+        makers["surface"] = lambda: residual_surface_plot(result.surface).figure
+        makers["slice"] = lambda: residual_slice_plot(result.surface).figure
     if result.method in ("ga", "de", "nsga2") and result.history:
         makers["convergence"] = lambda: (
-            plot_convergence(result.history, color=color, title=f"{label} convergence").figure
+            convergence_plot(result.history, color=color, title=f"{label} convergence").figure
         )
     if result.pareto is not None:
         chosen = (
@@ -184,11 +241,15 @@ def plot_design(result, which: str = "all"):
             result.metrics["residual_slosh_m"],
             max(m["peak_slosh_m"] for m in result.metrics_by_height),
         )
-        makers["pareto"] = lambda: plot_pareto(result.pareto, chosen=chosen)[0].figure
+        makers["pareto"] = lambda: pareto_plot(result.pareto, chosen=chosen)[0].figure
     if result.robustness is not None:
-        makers["robustness"] = lambda: plot_robustness(result.robustness, label=label, color=color).figure
+        fill_cm = result.robustness.design_fill_m * 100
+        makers["robustness"] = lambda: robustness_plot(
+            result.robustness, "absolute", title=f"{label}: robustness to fill (design fill {fill_cm:.3g} cm)"
+        ).figure
     if which == "all":
         return {name: make() for name, make in makers.items()}
     if which not in makers:
-        raise ValueError(f"no {which!r} figure for this result; available: {', '.join(makers) or 'none'}")
+        available = ", ".join(makers) or "none"
+        raise SloshshaperError(f"no {which!r} figure for this result; available: {available}")
     return makers[which]()

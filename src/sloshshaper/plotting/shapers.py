@@ -20,14 +20,14 @@ if TYPE_CHECKING:
     from sloshshaper.shapers.overview import ShapedStep, ShaperOverview
 
 __all__ = [
-    "plot_impulses",
-    "plot_sensitivity",
-    "plot_step_response",
+    "impulses_plot",
     "save_figure",
-    "shaper_figure",
+    "sensitivity_plot",
+    "shaper_plot",
+    "step_response_plot",
 ]
 
-def plot_sensitivity(
+def sensitivity_plot(
     curves: Sequence[Any],
     ax: Any = None,
     *,
@@ -40,11 +40,22 @@ def plot_sensitivity(
     Parameters
     ----------
     curves : sequence of SensitivityCurve
+        The curves (:func:`~sloshshaper.shapers.sensitivity_curve`), each labelled with its
+        shaper's duration in ms; the first gives the axis range and the default title.
     ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
     vtol : float or None
-        Draw the tolerance as a dashed horizontal line.
+        Draw the tolerance as a dashed horizontal line (fraction of unshaped, default
+        0.05); None draws none.
     band_ratio : (lo, hi), optional
         Shade a design band (in f/f_design).
+    title : str, optional
+        Axes title; default names the design frequency and damping ratio of the first curve.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (V in % of unshaped against f/f_design).
     """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 4))
@@ -72,15 +83,33 @@ def plot_sensitivity(
     return ax
 
 
-def plot_impulses(shapers: Sequence[Any], ax: Any = None, *, title: str | None = None) -> Any:
-    """Stem plot of impulse amplitudes against time, one colour per shaper (slightly offset)."""
+def impulses_plot(shapers: Sequence[Any], ax: Any = None, *, title: str | None = None) -> Any:
+    """Stem plot of impulse amplitudes against time, one colour per shaper (slightly offset).
+
+    Parameters
+    ----------
+    shapers : sequence of Shaper
+        The shapers to draw, each in the colour of its name; the stems of each are
+        shifted by a small fraction of the longest duration so coinciding impulses stay
+        visible.
+    ax : matplotlib Axes, optional
+        Draw into this axes; default a new figure.
+    title : str, optional
+        Axes title (default ``"Impulse sequences (Σ A_i = 1)"``).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (amplitude against time in ms).
+    """
     if ax is None:
         _, ax = new_subplots(figsize=(7, 3))
     span = max((s.duration for s in shapers), default=1.0) or 1.0
     for k, s in enumerate(shapers):
         offset = (k - (len(shapers) - 1) / 2) * 0.006 * span
         colour = shaper_style(s.name or f"shaper {k}")["color"]
-        markers, stems, base = ax.stem((s.times + offset) * 1e3, s.amplitudes, label=s.name or f"shaper {k}")
+        label = s.name or f"shaper {k}"
+        markers, stems, base = ax.stem((s.times_s + offset) * 1e3, s.amplitudes, label=label)
         markers.set_color(colour)
         stems.set_color(colour)
         base.set_visible(False)
@@ -93,7 +122,7 @@ def plot_impulses(shapers: Sequence[Any], ax: Any = None, *, title: str | None =
     return ax
 
 
-def plot_step_response(step: ShapedStep, ax: Any = None) -> Any:
+def step_response_plot(step: ShapedStep, ax: Any = None) -> Any:
     """Shaped vs unshaped unit step into the mode ω²/(s² + 2ζωs + ω²) (thesis Fig. 1-4).
 
     Parameters
@@ -110,9 +139,9 @@ def plot_step_response(step: ShapedStep, ax: Any = None) -> Any:
         _, ax = new_subplots(figsize=(7, 3))
     shaper = step.shaper
     colour = shaper_style(shaper.name or "shaped")["color"]
-    ax.plot(step.t, step.unshaped, color=shaper_style("unshaped")["color"], label="unshaped response")
-    ax.plot(step.t, step.shaped, color=colour, label=f"{shaper.name or 'shaped'} response")
-    ax.step(step.t, step.command, where="post", color=colour, ls=":", lw=1.0, label="shaped command")
+    ax.plot(step.t_s, step.unshaped, color=shaper_style("unshaped")["color"], label="unshaped response")
+    ax.plot(step.t_s, step.shaped, color=colour, label=f"{shaper.name or 'shaped'} response")
+    ax.step(step.t_s, step.command, where="post", color=colour, ls=":", lw=1.0, label="shaped command")
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("mode output / step size [-]")
     ax.set_title(f"Unit step into a {step.freq_hz:.4g} Hz, ζ = {step.zeta:.3g} mode")
@@ -121,7 +150,7 @@ def plot_step_response(step: ShapedStep, ax: Any = None) -> Any:
     return ax
 
 
-def shaper_figure(overview: ShaperOverview) -> Any:
+def shaper_plot(overview: ShaperOverview) -> Any:
     """Three panels for one shaper: sensitivity (with reference families), impulses, step response.
 
     Parameters
@@ -135,16 +164,31 @@ def shaper_figure(overview: ShaperOverview) -> Any:
     """
     shaper = overview.shaper
     fig, axes = new_subplots(3, 1, figsize=(8, 10), gridspec_kw={"height_ratios": [1.6, 1, 1]})
-    plot_sensitivity(list(overview.curves), axes[0], vtol=overview.vtol, band_ratio=overview.band_ratio)
+    sensitivity_plot(list(overview.curves), axes[0], vtol=overview.vtol, band_ratio=overview.band_ratio)
     title = f"{shaper.name or 'shaper'}: {len(shaper)} impulses, duration {shaper.duration:.4f} s"
-    plot_impulses([shaper], axes[1], title=title)
-    plot_step_response(overview.step, axes[2])
+    impulses_plot([shaper], axes[1], title=title)
+    step_response_plot(overview.step, axes[2])
     fig.tight_layout()
     return fig
 
 
 def save_figure(fig: Any, path: str | os.PathLike[str], *, dpi: int = 120) -> None:
-    """Write ``fig`` atomically (format from the suffix) and release it."""
+    """Write ``fig`` atomically (format from the suffix) and release it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to write; released afterwards, even when writing fails.
+    path : str or os.PathLike
+        The figure file; its suffix gives the format.
+    dpi : int
+        Resolution, dots per inch (default 120).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is a directory or its directory does not exist or cannot be written.
+    """
     try:
         atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
     finally:

@@ -25,9 +25,9 @@ __all__ = ["ShapedStep", "ShaperOverview", "shaped_step", "shaper_overview"]
 class ShapedStep:
     """Shaped and unshaped unit step into one mode ω²/(s² + 2ζωs + ω²) (thesis Fig. 1-4).
 
-    Attributes
+    Parameters
     ----------
-    t : (m,) ndarray
+    t_s : (m,) ndarray
         Times, s.
     unshaped, shaped : (m,) ndarray
         Mode output / step size for the plain and the shaped step, -.
@@ -38,7 +38,7 @@ class ShapedStep:
     shaper : Shaper
     """
 
-    t: np.ndarray
+    t_s: np.ndarray
     unshaped: np.ndarray
     shaped: np.ndarray
     command: np.ndarray
@@ -47,7 +47,7 @@ class ShapedStep:
     shaper: Shaper = field(repr=False)
 
     def plot(self, ax: Any = None) -> Any:
-        """Draw it (see :func:`sloshshaper.plotting.shapers.plot_step_response`).
+        """Draw it (see :func:`sloshshaper.plotting.shapers.step_response_plot`).
 
         Parameters
         ----------
@@ -57,9 +57,9 @@ class ShapedStep:
         -------
         matplotlib Axes
         """
-        from sloshshaper.plotting.shapers import plot_step_response
+        from sloshshaper.plotting.shapers import step_response_plot
 
-        return plot_step_response(self, ax)
+        return step_response_plot(self, ax)
 
 
 def shaped_step(
@@ -98,7 +98,7 @@ def shaped_step(
     f0 = check_positive("freq_hz", freq_hz, "Hz")
     t = np.linspace(0.0, shaper.duration + check_positive("periods", periods) / f0, points)
     return ShapedStep(
-        t=t,
+        t_s=t,
         unshaped=step_response(Shaper([1.0], [0.0]), f0, zeta, t),
         shaped=step_response(shaper, f0, zeta, t),
         command=shaper.shape_step(t),
@@ -112,7 +112,7 @@ def shaped_step(
 class ShaperOverview:
     """The three panels of ``sloshshaper shaper --plot`` for one shaper.
 
-    Attributes
+    Parameters
     ----------
     shaper : Shaper
     curves : tuple of SensitivityCurve
@@ -131,15 +131,15 @@ class ShaperOverview:
     band_ratio: tuple[float, float] | None
 
     def plot(self) -> Any:
-        """Draw it (see :func:`sloshshaper.plotting.shapers.shaper_figure`).
+        """Draw it (see :func:`sloshshaper.plotting.shapers.shaper_plot`).
 
         Returns
         -------
         matplotlib.figure.Figure
         """
-        from sloshshaper.plotting.shapers import shaper_figure
+        from sloshshaper.plotting.shapers import shaper_plot
 
-        return shaper_figure(self)
+        return shaper_plot(self)
 
 
 def shaper_overview(

@@ -73,6 +73,18 @@ class Profile:
     duration_s: float
 
     def position(self, t_s: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+        """Setpoint at the times ``t_s``, m (held at the end value after :attr:`duration_s`).
+
+        Parameters
+        ----------
+        t_s : array_like
+            Times, s.
+
+        Raises
+        ------
+        NotImplementedError
+            Here; every subclass implements it and returns an array of the shape of ``t_s``.
+        """
         raise NotImplementedError
 
     def sample(self, sample_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
@@ -80,6 +92,22 @@ class Profile:
 
         From t = 0 to the first sample at or after the end of the move, inclusive, so
         the last sample is the final position.
+
+        Parameters
+        ----------
+        sample_rate_hz : float
+            Controller sample rate fs, Hz (> 0).
+
+        Returns
+        -------
+        t_s, x_m : (n,) ndarray
+            Sample times, s, and setpoints, m.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``sample_rate_hz`` is not finite and > 0, or the move has more than
+            :data:`MAX_PROFILE_SAMPLES` samples.
         """
         fs = check_positive("sample_rate_hz", sample_rate_hz, "Hz")
         t = np.arange(_n_samples(self.duration_s, fs), dtype=np.float64) / fs
@@ -88,29 +116,30 @@ class Profile:
 
 @dataclass(frozen=True, eq=False)
 class _Piecewise(Profile):
-    """Piecewise-cubic motion: on segment k, jerk ``jerk[k]`` from state (x, v, a) at its start."""
+    """Piecewise-cubic motion: on segment k (starting at ``t0_s[k]``), jerk ``jerk_m_per_s3[k]`` from
+    the state ``x0_m[k]``, ``v0_m_per_s[k]``, ``a0_m_per_s2[k]``; held at ``end_x_m`` from ``end_t_s``."""
 
-    t0: np.ndarray
-    x0: np.ndarray
-    v0: np.ndarray
-    a0: np.ndarray
-    jerk: np.ndarray
-    end_t: float
-    end_x: float
+    t0_s: np.ndarray
+    x0_m: np.ndarray
+    v0_m_per_s: np.ndarray
+    a0_m_per_s2: np.ndarray
+    jerk_m_per_s3: np.ndarray
+    end_t_s: float
+    end_x_m: float
 
     def _eval(self, t_s: np.ndarray, order: int) -> np.ndarray:
         t = np.asarray(t_s, dtype=np.float64)
-        k = np.clip(np.searchsorted(self.t0, t, side="right") - 1, 0, self.t0.size - 1)
-        tau = np.clip(t, 0.0, self.end_t) - self.t0[k]
-        x0, v0, a0, j = self.x0[k], self.v0[k], self.a0[k], self.jerk[k]
+        k = np.clip(np.searchsorted(self.t0_s, t, side="right") - 1, 0, self.t0_s.size - 1)
+        tau = np.clip(t, 0.0, self.end_t_s) - self.t0_s[k]
+        x0, v0, a0, j = self.x0_m[k], self.v0_m_per_s[k], self.a0_m_per_s2[k], self.jerk_m_per_s3[k]
         if order == 0:
             out = x0 + tau * (v0 + tau * (a0 / 2.0 + tau * j / 6.0))
-            return np.where(t >= self.end_t, self.end_x, out)
+            return np.where(t >= self.end_t_s, self.end_x_m, out)
         if order == 1:
             out = v0 + tau * (a0 + tau * j / 2.0)
         else:
             out = a0 + tau * j
-        return np.where((t >= self.end_t) | (t < 0.0), 0.0, out)
+        return np.where((t >= self.end_t_s) | (t < 0.0), 0.0, out)
 
     def position(self, t_s: np.ndarray) -> np.ndarray:
         """Setpoint x(t), m."""
@@ -166,6 +195,12 @@ class TrapezoidProfile(_Piecewise):
     start_m : float, default 0
         Start position, m.
 
+    Raises
+    ------
+    SloshshaperError
+        If ``distance_m`` is 0 or not finite, a limit is not finite and > 0, or ``start_m`` is
+        not finite.
+
     Notes
     -----
     ``v_p = min(v_max, √(|D| a_max))``, ``T_a = v_p/a_max``,
@@ -198,8 +233,8 @@ class TrapezoidProfile(_Piecewise):
         for name, value in (
             ("distance_m", d), ("v_max_m_s", v), ("a_max_m_s2", a), ("start_m", s0),
             ("peak_velocity_m_s", vp), ("duration_s", end),
-            ("t0", t0), ("x0", x0), ("v0", v0), ("a0", a0), ("jerk", j),
-            ("end_t", end), ("end_x", s0 + d),
+            ("t0_s", t0), ("x0_m", x0), ("v0_m_per_s", v0), ("a0_m_per_s2", a0), ("jerk_m_per_s3", j),
+            ("end_t_s", end), ("end_x_m", s0 + d),
         ):
             object.__setattr__(self, name, value)
 
@@ -227,6 +262,12 @@ class SCurveProfile(_Piecewise):
         Velocity (m/s), acceleration (m/s²) and jerk (m/s³) limits, all > 0.
     start_m : float, default 0
         Start position, m.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``distance_m`` is 0 or not finite, a limit is not finite and > 0, or ``start_m`` is
+        not finite.
 
     Notes
     -----
@@ -293,8 +334,8 @@ class SCurveProfile(_Piecewise):
         for name, value in (
             ("distance_m", d), ("v_max_m_s", v), ("a_max_m_s2", a), ("j_max_m_s3", j),
             ("start_m", s0), ("peak_velocity_m_s", vp), ("peak_acceleration_m_s2", ap),
-            ("duration_s", end), ("t0", t0), ("x0", x0), ("v0", v0), ("a0", a0), ("jerk", jk),
-            ("end_t", end), ("end_x", s0 + d),
+            ("duration_s", end), ("t0_s", t0), ("x0_m", x0), ("v0_m_per_s", v0), ("a0_m_per_s2", a0),
+            ("jerk_m_per_s3", jk), ("end_t_s", end), ("end_x_m", s0 + d),
         ):
             object.__setattr__(self, name, value)
 
@@ -318,6 +359,12 @@ class SampledProfile(Profile):
         Setpoints, m.
     source : str, default ""
         Where the table came from (file name), for messages.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``t_s`` and ``x_m`` are not finite 1-D arrays of equal length >= 2, or the times do
+        not increase strictly.
     """
 
     t_s: np.ndarray
@@ -354,5 +401,16 @@ class SampledProfile(Profile):
         return float(self.x_m[-1] - self.x_m[0])
 
     def position(self, t_s: np.ndarray) -> np.ndarray:
-        """Setpoint at ``t_s`` (linear interpolation; held before 0 and after the end), m."""
+        """Setpoint at ``t_s`` (linear interpolation; held before 0 and after the end), m.
+
+        Parameters
+        ----------
+        t_s : array_like
+            Times, s.
+
+        Returns
+        -------
+        ndarray
+            Setpoints, m, shape of ``t_s``.
+        """
         return np.interp(np.asarray(t_s, dtype=np.float64), self.t_s, self.x_m)

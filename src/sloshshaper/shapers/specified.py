@@ -72,7 +72,7 @@ MIN_SI_VTOL = 1e-5
 class SIDesign:
     """Result of :func:`si_design`: the shaper and how it was found.
 
-    Attributes
+    Parameters
     ----------
     shaper : Shaper
         The SI shaper (name ``"si"``).
@@ -82,7 +82,7 @@ class SIDesign:
         The damping range.
     vtol : float
         The tolerance V_tol.
-    dt : float
+    dt_s : float
         Time-grid step, s; ``shaper.duration`` is a whole number of steps and at most one
         step longer than the shortest feasible shaper.
     max_vibration : float
@@ -95,7 +95,7 @@ class SIDesign:
     band_hz: tuple[float, float]
     zeta_range: tuple[float, float]
     vtol: float
-    dt: float
+    dt_s: float
     max_vibration: float
     lp_solves: int = field(default=0)
 
@@ -320,5 +320,27 @@ def si(
     *,
     dt: float | None = None,
 ) -> Shaper:
-    """The specified-insensitivity shaper for [f_lo, f_hi] Hz (see :func:`si_design`)."""
+    """The specified-insensitivity shaper for [f_lo, f_hi] Hz (see :func:`si_design`).
+
+    Parameters
+    ----------
+    f_lo, f_hi : float
+        Band of undamped mode frequencies, Hz, 0 < f_lo < f_hi.
+    zeta : float or (float, float)
+        Damping ratio, or a range (zeta_lo, zeta_hi), in [0, 1).
+    vtol : float
+        Tolerated residual vibration over the band, fraction of unshaped, in (0, 1).
+    dt : float, optional
+        Impulse time grid, s (default 1/(40 f_hi)).
+
+    Returns
+    -------
+    Shaper
+        ``si_design(...).shaper``, named ``"si"``.
+
+    Raises
+    ------
+    SloshshaperError
+        As :func:`si_design`.
+    """
     return si_design(f_lo, f_hi, zeta, vtol, dt=dt).shaper

@@ -15,7 +15,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.liquid.modes import SloshModes
@@ -153,6 +152,8 @@ def _integrate(
     model: _HybridModel, t_f: float, h: float, rtol: float, atol: float, method: str
 ) -> tuple[list[tuple[float, float, object, bool]], int]:
     """Integrate from rest to ``t_f`` piece by piece; (pieces (t0, t1, dense, stuck), events)."""
+    from scipy.integrate import solve_ivp  # here, not at import: scipy.integrate costs start-up time
+
     y = np.zeros(2 + 2 * model.n)
     pieces: list[tuple[float, float, object, bool]] = []
     t = 0.0
@@ -286,8 +287,9 @@ def simulate_reference(
     )
     sat_time = float(np.count_nonzero(np.abs(kp_ * (xcmd - x))[:-1] > vs) * h)
     return SimResult.from_run(
-        t=t_grid, x=x, v=v, x_cmd=xcmd, voltage=volt_s, wall_elevation=wall, node_elevation=nodes,
-        surface_x=m.surface_x, metrics=measured, distance_m=X, freeboard_m=rig.tank.freeboard,
+        t_s=t_grid, x_m=x, v_m_per_s=v, x_cmd_m=xcmd, voltage_v=volt_s, wall_elevation_m=wall,
+        node_elevation_m=nodes, surface_x_m=m.surface_x_m, metrics=measured, distance_m=X,
+        freeboard_m=rig.tank.freeboard_m,
         saturation_time_s=sat_time, mode="closed-loop", dt_s=h, impulse_times_s=tim, impulse_amplitudes=amp,
         switching_events=events_count, extra={"rtol": rtol, "atol": atol, "method": method},
     )

@@ -34,8 +34,8 @@ from sloshshaper.simulate.grid import (
     refuse_profile,
     shaper_arrays,
 )
-from sloshshaper.simulate.metrics import MoveMetrics
-from sloshshaper.simulate.result import BatchMetrics, SimResult
+from sloshshaper.simulate.metrics import SETTLING_BAND, MoveMetrics, not_settled_reason
+from sloshshaper.simulate.result import COMMAND_INCOMPLETE, NOT_AT_REST, OFF_TARGET, BatchMetrics, SimResult
 from sloshshaper.simulate.system import CoupledSystem
 
 if TYPE_CHECKING:
@@ -196,7 +196,7 @@ def _grid(
     h = choose_step(rig, m, dt_s)
     nsteps = n_steps(duration_s, h)
     if keep_nodes:
-        check_nodes(nsteps, int(m.surface_x.size))
+        check_nodes(nsteps, int(m.surface_x_m.size))
     return h, nsteps
 
 
@@ -221,14 +221,18 @@ def _engine_result(
     keep_nodes: bool, *, mode: str, saturation_time_s: float | None = None,
 ) -> SimResult:
     out, x, v, c, volt, wall, nodes = run
+    # the engine's rest rule, then the target (metrics.is_settled / not_settled_reason)
+    done = inp.samples.size > 0 or not inp.idx.size or int(inp.idx.max()) <= nsteps
+    why = not_settled_reason(bool(out[4] > 0.5), float(out[3]), inp.distance_m, nsteps * h, command_done=done)
     measured = MoveMetrics(
         settling_time_s=float(out[0]), residual_slosh_m=float(out[1]), peak_slosh_m=float(out[2]),
-        final_position_m=float(out[3]), settled=bool(out[4] > 0.5),
+        final_position_m=float(out[3]), settled=why is None, not_settled_reason=why,
     )
     return SimResult.from_run(
-        t=np.arange(nsteps + 1) * h, x=x, v=v, x_cmd=None if mode == "open-loop" else c, voltage=volt,
-        wall_elevation=wall, node_elevation=nodes if keep_nodes else None, surface_x=m.surface_x,
-        metrics=measured, distance_m=inp.distance_m, freeboard_m=rig.tank.freeboard,
+        t_s=np.arange(nsteps + 1) * h, x_m=x, v_m_per_s=v, x_cmd_m=None if mode == "open-loop" else c,
+        voltage_v=volt,
+        wall_elevation_m=wall, node_elevation_m=nodes if keep_nodes else None, surface_x_m=m.surface_x_m,
+        metrics=measured, distance_m=inp.distance_m, freeboard_m=rig.tank.freeboard_m,
         saturation_time_s=float(out[5]) if saturation_time_s is None else saturation_time_s,
         mode=mode, dt_s=h, impulse_times_s=inp.impulse_times_s, impulse_amplitudes=inp.impulse_amplitudes,
         switching_events=int(out[8]), extra=inp.extra,
@@ -283,7 +287,7 @@ def simulate(
         Fixed step, s (see :func:`~sloshshaper.simulate.grid.choose_step`; default 10 ms for
         the thesis rig).
     keep_nodes : bool
-        Keep the elevation of every surface node (``node_elevation``).
+        Keep the elevation of every surface node (``node_elevation_m``).
     modes : SloshModes, optional
         Use these modes instead of ``rig.modes()``.
 
@@ -311,7 +315,7 @@ def simulate(
     >>> from sloshshaper.shapers import TrapezoidProfile, make_shaper
     >>> zv, move = make_shaper("zv", 2.578, 0.02), TrapezoidProfile(0.6, 0.5, 2.0)
     >>> p = simulate(preset("thesis-lab"), zv, command=move)
-    >>> float(p.x_cmd[-1]), round(p.extra["profile"].added_move_time_s, 2)
+    >>> float(p.x_cmd_m[-1]), round(p.extra["profile"].added_move_time_s, 2)
     (0.6, 0.19)
     """
     m = rig.modes() if modes is None else modes
@@ -349,14 +353,14 @@ def simulate_voltage(
     dt_s : float, optional
         Fixed step, s (:func:`~sloshshaper.simulate.grid.choose_step`).
     keep_nodes : bool
-        Keep the elevation of every surface node (``node_elevation``).
+        Keep the elevation of every surface node (``node_elevation_m``).
     modes : SloshModes, optional
         Use these modes instead of ``rig.modes()``.
 
     Returns
     -------
     SimResult
-        ``mode == "open-loop"``, ``x_cmd`` None, ``voltage`` the clipped input and
+        ``mode == "open-loop"``, ``x_cmd_m`` None, ``voltage_v`` the clipped input and
         ``saturation_time_s`` the time the input was clipped.
 
     Raises
@@ -371,7 +375,7 @@ def simulate_voltage(
     >>> from sloshshaper.simulate import time_grid
     >>> rig = preset("thesis-lab")
     >>> r = simulate_voltage(rig, np.where(time_grid(rig, 2.0) < 0.5, 3.0, 0.0), duration_s=2.0)
-    >>> r.mode, bool(r.x[-1] > 0)
+    >>> r.mode, bool(r.x_m[-1] > 0)
     ('open-loop', True)
     """
     refuse_profile("volts", volts, "simulate_voltage")
@@ -423,6 +427,14 @@ def simulate_batch(
     BatchMetrics
         No time series are kept, so memory grows only with B (100 000 candidates fit easily).
 
+    Raises
+    ------
+    SloshshaperError
+        If ``amplitudes`` and ``times`` are not one (B, K) shape or B is 0, if ``fills_m`` or
+        ``kp`` is not of shape (B,) or a gain is ≤ 0 V/m, if a fill is not valid for the tank,
+        on a bad step or run length, or when the integration of a candidate fails (non-finite
+        state or too many events; a smaller ``dt_s`` may help).
+
     Examples
     --------
     >>> import numpy as np
@@ -440,7 +452,7 @@ def simulate_batch(
     if nb == 0:
         raise SloshshaperError("amplitudes must hold at least one candidate row")
     if fills_m is None:
-        fills = np.full(nb, rig.tank.fill)
+        fills = np.full(nb, rig.tank.fill_m)
     else:
         fills = as_float_array("fills_m", fills_m)
         if fills.shape != (nb,):
@@ -477,12 +489,17 @@ def simulate_batch(
             nsteps, ctrl_every, idx[sel], amp[sel] * X, kps[sel], X,
         )
     _check_status(out, "simulate_batch")
-    freeboard = np.array([rig.tank.wall_height - f for f in fills])
+    freeboard = np.array([rig.tank.wall_height_m - f for f in fills])
     peak = out[:, 2]
+    # the engine's rest rule, then the target (metrics.is_settled / not_settled_reason)
+    done = np.where(amp != 0.0, idx, 0).max(axis=1) <= nsteps
+    off = np.abs(out[:, 3] - X) > SETTLING_BAND * abs(X)
+    at_rest = out[:, 4] > 0.5
+    code = np.where(~done, COMMAND_INCOMPLETE, np.where(off, OFF_TARGET, np.where(at_rest, 0, NOT_AT_REST)))
     return BatchMetrics(
         settling_time_s=out[:, 0].copy(), residual_slosh_m=out[:, 1].copy(), peak_slosh_m=peak.copy(),
         final_position_m=out[:, 3].copy(), final_error_m=out[:, 3] - X,
-        freeboard_margin_m=freeboard - peak, spill=peak >= freeboard, settled=out[:, 4] > 0.5,
+        freeboard_margin_m=freeboard - peak, spill=peak >= freeboard, settled=code == 0,
         saturation_time_s=out[:, 5].copy(), exit_time_s=out[:, 7].copy(), fill_m=fills.copy(),
-        kp_v_per_m=kps.copy(), dt_s=h, duration_s=nsteps * h,
+        kp_v_per_m=kps.copy(), dt_s=h, duration_s=nsteps * h, not_settled_code=code.astype(np.int8),
     )

@@ -24,7 +24,7 @@ PER_ROW = 3  # three parameter/value pairs per table row keep the rig table shor
 class RigValues:
     """The rig's parameters, the FE and analytic frequencies and the modes the simulator keeps.
 
-    Attributes
+    Parameters
     ----------
     rig_rows : tuple of tuple
         The rig table: three parameter/value pairs per row.
@@ -88,7 +88,7 @@ def compute(inp: SectionInput) -> RigValues:
 
     rig = inp.rig
     mesh = tuple(rig.liquid.mesh)
-    L, B, h = float(rig.tank.length), float(rig.tank.width), float(rig.tank.fill)
+    L, B, h = float(rig.tank.length_m), float(rig.tank.width_m), float(rig.tank.fill_m)
     fe = liquid_modes((L, B, h), model="fe", mesh=mesh, full=True)
     model = cached_fe_model(L, B, h, mesh)
     return RigValues(
@@ -158,7 +158,7 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.liquid import modes_figure
+    from sloshshaper.plotting.liquid import modes_plot
 
     rig = inp.rig
     s = ProseWriter(inp.settings.figure_dpi)
@@ -169,10 +169,10 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
         "control (Kp = {kp:.3g} V/m, saturated at ±{vsat:.3g} V) moves it {distance_m:.3g} m. Coulomb and "
         "static friction act on the cart and the liquid pushes back on it ([[§2.2]], [[§2.4]], "
         "[[Appendix A]] of the thesis).",
-        length_mm=float(rig.tank.length) * 1e3,
-        width_mm=float(rig.tank.width) * 1e3,
-        wall_mm=float(rig.tank.wall_height) * 1e3,
-        fill_mm=float(rig.tank.fill) * 1e3,
+        length_mm=float(rig.tank.length_m) * 1e3,
+        width_mm=float(rig.tank.width_m) * 1e3,
+        wall_mm=float(rig.tank.wall_height_m) * 1e3,
+        fill_mm=float(rig.tank.fill_m) * 1e3,
         liquid_kg=rig.liquid_mass_kg,
         cart_kg=rig.cart.mass_kg,
         kp=rig.controller.kp_v_per_m,
@@ -193,8 +193,8 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
         f1_hz=float(kf[0]),
         zeta1=float(kept.damping_ratios[0]),
         zeta_k=float(rig.liquid.zeta_k_s or 0.0),
-        imp_kg=float(kept.impulsive_mass),
-        slosh_kg=float(np.sum(kept.sloshing_masses)),
+        imp_kg=float(kept.impulsive_mass_kg),
+        slosh_kg=float(np.sum(kept.sloshing_masses_kg)),
     )
     s.table(
         "kept-modes",
@@ -205,7 +205,7 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
                 i + 1,
                 float(kf[i]),
                 float(kept.damping_ratios[i]),
-                float(kept.sloshing_masses[i]),
+                float(kept.sloshing_masses_kg[i]),
                 float(kept.wall_participation[i]),
             )
             for i in range(kf.size)
@@ -221,7 +221,7 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
     )
     s.fig(
         "fig-2-5-velocity-fields",
-        modes_figure(v.fe, list(v.fields)),
+        modes_plot(v.fe, list(v.fields)),
         "Free-surface mode shapes and the liquid velocity field of the first three modes "
         "(thesis [[Fig. 2-5]]); the arrows are tangent to the walls and the bottom, as the boundary "
         "conditions require. Only the odd modes are excited by lateral motion.",

@@ -37,7 +37,7 @@ __all__ = ["SECTION", "UnshapedValues", "compute", "prose"]
 class UnshapedValues:
     """The unshaped move, the linear ZV shaper and its move, and the whole-response spectrum.
 
-    Attributes
+    Parameters
     ----------
     f1_hz, zeta1 : float
         First mode, Hz, and its damping ratio.
@@ -78,7 +78,7 @@ class UnshapedValues:
     @property
     def t2_s(self) -> float:
         """Time of the linear shaper's last impulse, s."""
-        return float(self.linear.times[-1])
+        return float(self.linear.times_s[-1])
 
 
 def compute(inp: SectionInput) -> UnshapedValues:
@@ -109,11 +109,11 @@ def compute(inp: SectionInput) -> UnshapedValues:
             "there is no slosh to compare with; check the rig's motor, controller and friction"
         )
     lr = inp.simulate(lin)
-    t = np.asarray(lr.t, dtype=float)
-    v = np.asarray(lr.voltage, dtype=float)
+    t = np.asarray(lr.t_s, dtype=float)
+    v = np.asarray(lr.voltage_v, dtype=float)
     sat = np.abs(v) >= 0.999 * float(rig.controller.saturation_v)
     sat_end = float(t[np.flatnonzero(sat)[-1]]) if np.any(sat) else 0.0
-    x_t2 = float(np.interp(float(lin.times[-1]), t, np.asarray(lr.x, dtype=float)))
+    x_t2 = float(np.interp(float(lin.times_s[-1]), t, np.asarray(lr.x_m, dtype=float)))
     fm, em = analytic_marks(rig)
     spec = response_spectrum(un, label=NAME_UNSHAPED, mode_frequencies_hz=fm, mode_excited=em)
     f_pk, a_pk = spec.peak(0.5 * f1, 1.5 * f1)
@@ -189,7 +189,7 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
     from sloshshaper.plotting.analysis import spectra_plot
-    from sloshshaper.plotting.report import moves_figure
+    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     un, lr, lin = v.unshaped, v.linear_run, v.linear
@@ -223,7 +223,7 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
     _why_it_fails(v, inp, s)
     s.fig(
         "fig-4-1-4-3-linear-zv",
-        moves_figure({NAME_UNSHAPED: un, NAME_LINEAR: lr}, title="Unshaped move and the linear ZV shaper"),
+        moves_plot({NAME_UNSHAPED: un, NAME_LINEAR: lr}, title="Unshaped move and the linear ZV shaper"),
         "Cart position and command (top), wall elevation (middle) and motor voltage (bottom) of the "
         "unshaped move and the linear ZV shaper (thesis [[Figs. 4-1]] and [[4-3]]): the saturated motor "
         "cannot follow the shaped command, so the slosh is the same.",

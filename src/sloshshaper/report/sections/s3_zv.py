@@ -38,7 +38,7 @@ __all__ = ["SECTION", "ZVValues", "compute", "prose"]
 class ZVValues:
     """The enumerated ZV design, its move, residual spectra, frequency vs fill and robustness.
 
-    Attributes
+    Parameters
     ----------
     design : DesignResult
         The shared ZV enumeration (with its residual surface).
@@ -166,7 +166,7 @@ def _design_paragraphs(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
         "{ts_un:.2f} s (+{dts:.2f} s)." + thesis,
         a1=float(zv.amplitudes[0]),
         a2=float(zv.amplitudes[1]),
-        t2_s=float(zv.times[1]),
+        t2_s=float(zv.times_s[1]),
         res_mm=r.metrics["residual_slosh_m"] * 1e3,
         res_un_mm=r.unshaped["residual_slosh_m"] * 1e3,
         pct=100.0 * r.residual_ratio,
@@ -177,7 +177,7 @@ def _design_paragraphs(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def _surface_and_move(v: ZVValues, s: ProseWriter) -> None:
-    from sloshshaper.plotting.report import moves_figure
+    from sloshshaper.plotting.report import moves_plot
 
     surf = v.design.surface
     s.fig(
@@ -199,7 +199,7 @@ def _surface_and_move(v: ZVValues, s: ProseWriter) -> None:
     moves = {NAME_UNSHAPED: v.unshaped, NAME_ZV: v.run}
     s.fig(
         "fig-4-6-4-7-zv-move",
-        moves_figure(moves, title="ZV shaper by enumeration vs unshaped"),
+        moves_plot(moves, title="ZV shaper by enumeration vs unshaped"),
         "Time response with the enumerated ZV shaper against the unshaped move (thesis [[Figs. 4-6]], "
         "[[4-7]]): the residual slosh drops, the settling time grows.",
     )
@@ -247,7 +247,7 @@ def _residual_spectrum(v: ZVValues, s: ProseWriter) -> None:
 def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
     from sloshshaper.plotting.analysis import fill_frequency_plot, robustness_plot
 
-    length_m = float(inp.rig.tank.length)
+    length_m = float(inp.rig.tank.length_m)
     s.fig(
         "fig-4-9-frequency-vs-fill",
         fill_frequency_plot(v.frequency_curve),
@@ -265,7 +265,7 @@ def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
         "The sweep stops at {hi:.2f} of the design fill, where the tank ({wall_cm:.3g} cm) is nearly full "
         "(the thesis's numerical sweep ignored the wall).",
         hi=float(curve.normalized_fill[-1]),
-        wall_cm=float(inp.rig.tank.wall_height) * 100,
+        wall_cm=float(inp.rig.tank.wall_height_m) * 100,
     )
     s.fig(
         "fig-4-11-zv-percent",

@@ -33,7 +33,7 @@ __all__ = ["SECTION", "DLValues", "compute", "prose"]
 class DLValues:
     """The DL design (shared), its move against the unshaped one and whether it met the limit.
 
-    Attributes
+    Parameters
     ----------
     design : DeflectionLimitedDesign
         The shared DL design.
@@ -126,7 +126,7 @@ def _paragraphs(v: DLValues, inp: SectionInput, s: ProseWriter) -> None:
         "settling time {ts:.2f} s (+{dts:.2f} s). The designer's verdict: {message}.",
         impulses=impulses_text(dl),
         amplitudes=dl.amplitudes.tolist(),
-        times_s=dl.times.tolist(),
+        times_s=dl.times_s.tolist(),
         peak_mm=float(dr.peak_slosh_m) * 1e3,
         met=v.limit_met,
         res_mm=float(dr.residual_slosh_m) * 1e3,
@@ -152,7 +152,7 @@ def prose(v: DLValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.report import moves_figure
+    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     _paragraphs(v, inp, s)
@@ -178,7 +178,7 @@ def prose(v: DLValues, inp: SectionInput) -> Prose:
     moves = {NAME_UNSHAPED: v.unshaped, NAME_DL: v.run}
     s.fig(
         "fig-4-19-dl-move",
-        moves_figure(moves, title="Deflection-limited shaper", peak_limit_m=inp.settings.dl_peak_limit_m),
+        moves_plot(moves, title="Deflection-limited shaper", peak_limit_m=inp.settings.dl_peak_limit_m),
         "The DL move against the unshaped one with the peak limit dashed (thesis [[Fig. 4-19]]); the wall "
         "node is drawn, the limit applies to every surface node.",
     )

@@ -26,7 +26,7 @@ __all__ = ["SECTION", "AnimationValues", "compute", "prose"]
 class AnimationValues:
     """The animation and its GIF.
 
-    Attributes
+    Parameters
     ----------
     names : tuple of str
         The moves side by side.
@@ -92,7 +92,7 @@ def prose(v: AnimationValues, inp: SectionInput) -> Prose:
         n_moves=len(v.names),
         fps=st.animation_fps,
         dur_s=st.animation_duration_s,
-        frames=int(v.animation.t.size),
+        frames=int(v.animation.t_s.size),
         gif_kb=len(v.gif) / 1024,
     )
     s.p(

@@ -22,16 +22,15 @@ import json
 from pathlib import Path
 from typing import Any
 
-from sloshshaper._cliargs import parse_float
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper._nesting import check_json_nesting
+from sloshshaper.cli._args import parse_float
 
 __all__ = ["add_parser", "parse_impulses", "run"]
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
-    from sloshshaper._cliargs import add_rig_arguments
-    from sloshshaper.rig._cli import RIG_HELP
+    from sloshshaper.cli._args import RIG_HELP, add_rig_arguments
 
     p = subparsers.add_parser(
         "simulate",
@@ -158,13 +157,13 @@ def _profile_lines(profile: Any, res: Any) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sloshshaper._cliargs import rig_from_args
+    from sloshshaper._files import check_figure_path, check_files, write_files
+    from sloshshaper.cli._args import rig_from_args
     from sloshshaper.simulate import simulate
 
     if args.plot:
-        from sloshshaper._files import check_figure_path
-
         check_figure_path(args.plot)  # a bad figure name fails before any work or output
+    check_files([args.csv or None, args.plot or None])
     rig = rig_from_args(args, apply_fill=True)
     profile = _profile(args) if args.profile is not None else None
     if profile is not None:
@@ -177,15 +176,14 @@ def run(args: argparse.Namespace) -> int:
     if profile is not None:
         label = f"profile {args.profile}" + ("" if shaper is None else f", shaped by {label}")
     res = simulate(rig, shaper, command=profile, duration_s=duration, dt_s=dt)
-    if args.csv:
-        res.to_csv(args.csv)
-    if args.plot:
-        title = f"{rig.name}: {label}"
-        if profile is not None:  # the full label does not fit a figure title
-            how = args.shaper or ("impulses" if args.impulses is not None
-                                  else "shaper file" if args.shaper_file is not None else "")
-            title = f"{rig.name}: {args.profile}" + (f", {how}-shaped" if how else ", unshaped")
-        res.plot(args.plot, title=title)
+    title = f"{rig.name}: {label}"
+    if profile is not None:  # the full label does not fit a figure title
+        how = args.shaper or ("impulses" if args.impulses is not None
+                              else "shaper file" if args.shaper_file is not None else "")
+        title = f"{rig.name}: {args.profile}" + (f", {how}-shaped" if how else ", unshaped")
+    outputs = [(args.csv, res.to_csv)] if args.csv else []
+    outputs += [(args.plot, lambda p: res.plot(p, title=title))] if args.plot else []
+    write_files(outputs)  # both or neither
     if args.json:
         from sloshshaper.cli import print_json
 
@@ -193,25 +191,27 @@ def run(args: argparse.Namespace) -> int:
         if profile is not None:
             d["profile"] = _profile_dict(args.profile, profile, res)
         print_json(d)
-        return 0
-    fb = rig.tank.freeboard
+        return 0 if res.settled else 1
+    fb = rig.tank.freeboard_m
     imp = ""
     if res.impulse_times_s is not None and shaper is not None:
         imp = "  (executed: " + ", ".join(
             f"{a:.4g}@{t:.4g}" for a, t in zip(res.impulse_amplitudes, res.impulse_times_s, strict=True)
         ) + " s)"
     lines = [
-        f"rig             {rig.name}: fill {rig.tank.fill:g} m, move {rig.command.distance_m:g} m, "
+        f"rig             {rig.name}: fill {rig.tank.fill_m:g} m, move {rig.command.distance_m:g} m, "
         f"Kp {rig.controller.kp_v_per_m:g} V/m, +/-{rig.controller.saturation_v:g} V",
         f"command         {label}{imp}",
         *(_profile_lines(profile, res) if profile is not None else []),
-        f"settling time   {res.settling_time_s:.3f} s" + ("" if res.settled else "  (NOT settled)"),
-        f"residual slosh  {res.residual_slosh_m * 1e3:.2f} mm  (max |eta| at the wall after settling)",
+        f"settling time   {res.settling_time_s:.3f} s" if res.settled else
+        f"settling time   NOT settled: {res.not_settled_reason}",
+        f"residual slosh  {res.residual_slosh_m * 1e3:.2f} mm  (max |eta| at the wall after settling)"
+        if res.settled else "residual slosh  undefined (the move did not settle)",
         f"peak slosh      {res.peak_slosh_m * 1e3:.2f} mm  (freeboard {fb * 1e3:.1f} mm, margin "
         f"{res.freeboard_margin_m * 1e3:.1f} mm{', SPILLS' if res.spill else ''})",
         f"final position  {res.final_position_m:.4f} m  (error {res.final_error_m * 1e3:+.2f} mm)",
         f"saturation      {res.saturation_time_s:.2f} s at the voltage limit",
-        f"step            {res.dt_s * 1e3:g} ms, {res.t.size - 1} steps, "
+        f"step            {res.dt_s * 1e3:g} ms, {res.t_s.size - 1} steps, "
         f"{res.switching_events} switching events",
     ]
     if args.csv:
@@ -219,4 +219,4 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         lines.append(f"wrote           {args.plot}")
     print("\n".join(lines))
-    return 0
+    return 0 if res.settled else 1
