@@ -13,7 +13,6 @@ from sloshshaper.io.export_common import (
     NumericFormat,
     ShaperFile,
     check_prefix,
-    comment_text,
     default_prefix,
     design_line,
     numeric_format,
@@ -21,6 +20,7 @@ from sloshshaper.io.export_common import (
     rounding_for,
     table_comment,
 )
+from sloshshaper.io.export_text import comment_text
 from sloshshaper.shapers.shaper import Shaper
 from sloshshaper.shapers.streaming import GridRounding
 

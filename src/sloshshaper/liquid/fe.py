@@ -53,7 +53,8 @@ import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper.liquid.analytic import GRAVITY
-from sloshshaper.liquid.fe_model import _ZERO_MODE_RTOL, FEModel, _ill_conditioned, _rounding_rtol
+from sloshshaper.liquid.fe_model import FEModel
+from sloshshaper.liquid.fe_rounding import ZERO_MODE_RTOL, ill_conditioned, rounding_rtol
 from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes
 
 if TYPE_CHECKING:  # scipy.linalg / scipy.sparse are imported where used: ~0.2 s of start-up
@@ -307,8 +308,8 @@ def build_fe_model(
     import scipy.linalg as sla
 
     w2, vecs = sla.eigh(k_c, M)
-    if abs(w2[0]) > _rounding_rtol(_ZERO_MODE_RTOL, L, h, ny) * abs(w2[1]):
-        raise _ill_conditioned(
+    if abs(w2[0]) > rounding_rtol(ZERO_MODE_RTOL, L, h, ny) * abs(w2[1]):
+        raise ill_conditioned(
             f"the FE model's zero (volume) mode is lost to rounding (ω0² = {w2[0]:.3g}, ω1² = {w2[1]:.3g})",
             L, h, nx, ny,
         )

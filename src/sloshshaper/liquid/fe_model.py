@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_finite
+from sloshshaper.liquid.fe_rounding import MASS_BALANCE_RTOL, ill_conditioned, rounding_rtol
 from sloshshaper.liquid.field import VelocityField
 from sloshshaper.liquid.modes import SloshModes, stiffness_damping_ratios
 
@@ -25,34 +26,7 @@ __all__ = ["FEModel"]
 
 #: |Γ_n| below this fraction of the largest is a mode lateral motion does not excite (symmetric).
 _EXCITED_RTOL = 1e-8
-#: Rounding checks of the condensed system. Its conditioning, and with it the rounding of
-#: the zero (volume) mode and of the mass balance, grows as (nx·a)² = (L·ny/h)², a = dx/dz the
-#: element aspect ratio (flat elements: a shallow fill or a long tank); measured 1/20 .. 1/30 of
-#: eps·(L·ny/h)² (fill 1e-4 m in the 0.1 m tank on 20x20: 4e-9 of the liquid mass; a 100 m tank
-#: at 0.04 m: ω0² = 3e-8 ω1²; 10 m at 1e-4 m on 400x2: ω0² = 2.7e-7 ω1²). Each check allows
-#: max(base, eps·(L·ny/h)²), at most _ROUNDING_CAP; beyond that the mesh, not rounding, is at
-#: fault and the model is refused, naming a mesh that works.
-_ZERO_MODE_RTOL = 1e-8  # |ω0²| / ω1² on a well-shaped mesh
-_MASS_BALANCE_RTOL = 1e-9  # |m_imp + Σ m_n − m_liquid| / m_liquid, as SloshModes checks it
-_ROUNDING_CAP = 1e-4
-_GOOD_SPAN = 6.7e4  # L·ny/h of a mesh a refusal suggests: eps·span² ≈ 1e-6, 100x below the cap
 
-
-def _rounding_rtol(base: float, L: float, h: float, ny: int) -> float:
-    """Relative rounding tolerance of a check on an ny-layer mesh of an L × h liquid section."""
-    span = L * ny / h
-    return min(_ROUNDING_CAP, max(base, float(np.finfo(float).eps) * span * span))
-
-
-def _ill_conditioned(what: str, L: float, h: float, nx: int, ny: int) -> SloshshaperError:
-    """The message for a mesh too flat for double precision, naming the inputs and what works."""
-    ny_ok = min(ny, int(_GOOD_SPAN * h / L))
-    fix = (f"use a mesh of {nx}x{ny_ok} elements or the analytic model" if ny_ok >= 2
-           else 'use the analytic model (--model analytic; model = "analytic" in a rig file)')
-    return SloshshaperError(
-        f"{what}: length {L:.6g} m with fill {h:.6g} m on a {nx}x{ny} mesh makes elements "
-        f"{(L / nx) / (h / ny):.3g} times wider than tall, too flat for double precision; {fix}"
-    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -290,17 +264,17 @@ class FEModel:
         """``impulsive``, or on a flat mesh ``m_liquid − sloshing`` when they differ by rounding only.
 
         The mass balance m_imp + Σ m_n = ρLhB is exact in exact arithmetic. Within
-        :data:`_MASS_BALANCE_RTOL` (what :class:`SloshModes` checks) nothing changes; a larger
+        :data:`MASS_BALANCE_RTOL` (what :class:`SloshModes` checks) nothing changes; a larger
         residual that is still within the rounding of this mesh's aspect ratio goes to the
         impulsive mass (the complement of the sloshing masses); anything more is refused.
         """
         liq = self.liquid_mass_kg
         residual = abs(impulsive + sloshing - liq)
-        if residual <= _MASS_BALANCE_RTOL * liq:
+        if residual <= MASS_BALANCE_RTOL * liq:
             return impulsive
-        tol = _rounding_rtol(_MASS_BALANCE_RTOL, self.length_m, self.fill_m, self.ny)
-        if residual > tol * liq or sloshing > liq * (1 + _MASS_BALANCE_RTOL):
-            raise _ill_conditioned(
+        tol = rounding_rtol(MASS_BALANCE_RTOL, self.length_m, self.fill_m, self.ny)
+        if residual > tol * liq or sloshing > liq * (1 + MASS_BALANCE_RTOL):
+            raise ill_conditioned(
                 f"the FE mass balance is off by {residual / liq:.2g} of the liquid mass",
                 self.length_m, self.fill_m, self.nx, self.ny,
             )
