@@ -86,4 +86,6 @@ def comment_text(text: str) -> str:
     )
     for pair in ("*/", "/*", "(*", "*)"):
         out = out.replace(pair, f"{pair[0]} {pair[1]}")
-    return out.replace("??", "?\\?")
+    while "??" in out:  # "???" needs two passes
+        out = out.replace("??", "?\\?")
+    return out
