@@ -195,10 +195,10 @@ class FitResult:
         str
             The TOML text: comment lines with the runs and estimates, then the rig.
         """
-        from sloshshaper.io.config import rig_to_toml
+        from sloshshaper.io.config import rig_to_toml, toml_comment
 
         text = rig_to_toml(self.rig)
-        head = ["# tuned by `sloshshaper fit` on: " + ", ".join(self.runs)]
+        head = ["# " + toml_comment("tuned by `sloshshaper fit` on: " + ", ".join(self.runs))]
         for k, e in self.estimates.items():
             head.append(f"#   {k} = {e.value:.6g} ± {e.stderr:.2g}")
         return "\n".join(head) + "\n" + text

@@ -33,10 +33,14 @@ from pathlib import Path
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._nesting import check_toml_nesting
 from sloshshaper.rig import Cart, Command, Controller, Friction, Liquid, Motor, Rig, Tank
 from sloshshaper.rig.rig import FORMER_NAMES
 
-__all__ = ["SECTIONS", "load_rig", "rig_from_dict", "rig_from_toml", "rig_to_dict", "rig_to_toml", "save_rig"]
+__all__ = [
+    "SECTIONS", "load_rig", "rig_from_dict", "rig_from_toml", "rig_to_dict", "rig_to_toml", "save_rig",
+    "toml_comment",
+]
 
 #: table name → (class, {field: unit/comment})
 SECTIONS: dict[str, tuple[type, dict[str, str]]] = {
@@ -222,7 +226,7 @@ def rig_from_toml(text: str, source: str = "") -> Rig:
         If ``text`` is not valid TOML, or for any reason :func:`rig_from_dict` gives.
     """
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(check_toml_nesting(text, f"{_where(source)}the TOML"))
     except tomllib.TOMLDecodeError as exc:
         raise SloshshaperError(f"{_where(source)}invalid TOML: {exc}") from None
     return rig_from_dict(data, source)
@@ -297,9 +301,58 @@ def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
     return out
 
 
-def _toml_value(v: Any) -> str:
+#: TOML basic-string escapes with a short form; other control characters get \uXXXX
+_TOML_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
+#: ASCII spellings of the symbols in the comments, for an output that cannot carry them
+_ASCII_SPELLINGS = {"μ": "mu", "ζ": "zeta", "ρ": "rho", "ω": "w", "·": "*", "²": "^2", "³": "^3"}
+
+
+def _unicode_escape(ch: str) -> str:
+    return f"\\u{ord(ch):04X}" if ord(ch) < 0x10000 else f"\\U{ord(ch):08X}"
+
+
+def _toml_string(v: str, ascii_only: bool = False) -> str:
+    """``v`` as a TOML basic string that ``tomllib`` reads back to ``v`` (control characters escaped)."""
+    out = []
+    for ch in v:
+        code = ord(ch)
+        if 0xD800 <= code <= 0xDFFF:
+            raise SloshshaperError(f"cannot write {v!r} to TOML: it holds a lone surrogate U+{code:04X}")
+        if ch in _TOML_ESCAPES:
+            out.append(_TOML_ESCAPES[ch])
+        elif code < 0x20 or 0x7F <= code <= 0x9F or (ascii_only and code > 0x7E):
+            out.append(_unicode_escape(ch))
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def toml_comment(text: str, ascii_only: bool = False) -> str:
+    """``text`` as the body of one TOML comment line: control characters (TOML refuses them) escaped.
+
+    Parameters
+    ----------
+    text : str
+    ascii_only : bool
+        Also spell μ, ζ, ρ, ·, ² in ASCII and escape any other non-ASCII character.
+
+    Returns
+    -------
+    str
+        To be written after ``"# "``; ``tomllib`` reads the file it ends up in.
+    """
+    if ascii_only:
+        text = "".join(_ASCII_SPELLINGS.get(ch, ch) for ch in text)
+    return "".join(
+        _unicode_escape(ch) if (ord(ch) < 0x20 and ch != "\t") or 0x7F <= ord(ch) <= 0x9F
+        or 0xD800 <= ord(ch) <= 0xDFFF or (ascii_only and ord(ch) > 0x7E) else ch
+        for ch in text
+    )
+
+
+def _toml_value(v: Any, ascii_only: bool = False) -> str:
     if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return _toml_string(v, ascii_only)
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int):
@@ -309,17 +362,20 @@ def _toml_value(v: Any) -> str:
             return "inf" if v > 0 else "-inf"
         return repr(v)
     if isinstance(v, list | tuple):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+        return "[" + ", ".join(_toml_value(x, ascii_only) for x in v) + "]"
     raise SloshshaperError(f"cannot write {v!r} to TOML")  # pragma: no cover
 
 
-def rig_to_toml(rig: Rig) -> str:
+def rig_to_toml(rig: Rig, *, ascii_only: bool = False) -> str:
     """The rig as a commented TOML file that :func:`load_rig` reads back to an equal rig.
 
     Parameters
     ----------
     rig : Rig
         The rig to write.
+    ascii_only : bool
+        Write only ASCII (for an output that cannot carry more): the comments spell
+        μ, ζ, ρ, ·, ² as mu, zeta, rho, *, ^2, and strings use ``\\u`` escapes.
 
     Returns
     -------
@@ -327,9 +383,10 @@ def rig_to_toml(rig: Rig) -> str:
         The file: a header comment, then one table per component with every key and its
         unit as a comment; an unset optional key is a commented-out line.
     """
+    head = f"sloshshaper rig file: {rig.name} (SI units; see DESIGN.md \"Rig\" and thesis appendix A)"
     lines = [
-        f"# sloshshaper rig file: {rig.name} (SI units; see DESIGN.md \"Rig\" and thesis appendix A)",
-        f"name = {_toml_value(rig.name)}",
+        "# " + toml_comment(head, ascii_only),
+        f"name = {_toml_value(rig.name, ascii_only)}",
     ]
     d = rig_to_dict(rig)
     for section, (_cls, fields) in SECTIONS.items():
@@ -339,9 +396,10 @@ def rig_to_toml(rig: Rig) -> str:
         width = max(len(k) for k in fields)
         for key, comment in fields.items():
             if key in table:
-                lines.append(f"{key:<{width}} = {_toml_value(table[key]):<10} # {comment}")
+                value = _toml_value(table[key], ascii_only)
+                lines.append(f"{key:<{width}} = {value:<10} # {toml_comment(comment, ascii_only)}")
             else:
-                lines.append(f"{'# ' + key:<{width}} = {'...':<10} # {comment}")
+                lines.append(f"{'# ' + key:<{width}} = {'...':<10} # {toml_comment(comment, ascii_only)}")
     return "\n".join(lines) + "\n"
 
 

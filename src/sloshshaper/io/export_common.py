@@ -19,6 +19,8 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._nesting import check_json_nesting
+from sloshshaper.io.export_text import check_prefix, comment_text, default_prefix
 from sloshshaper.shapers.shaper import Shaper
 from sloshshaper.shapers.streaming import GridRounding, round_to_grid
 
@@ -251,7 +253,7 @@ def load_shaper_file(path: str | os.PathLike[str]) -> ShaperFile:
     except UnicodeDecodeError:
         raise SloshshaperError(f"shaper file {p} is not UTF-8 text") from None
     try:
-        data = json.loads(text)
+        data = json.loads(check_json_nesting(text, f"shaper file {p}"))
     except json.JSONDecodeError as exc:
         raise SloshshaperError(
             f"shaper file {p} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
@@ -462,52 +464,6 @@ class ExportReference:
 
 
 # ----------------------------------------------------------------------------- C / ST comments
-_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-
-
-def default_prefix(name: str) -> str:
-    """A C identifier from a shaper name: ``"zvd"`` → ``"zvd_shaper"``.
-
-    Parameters
-    ----------
-    name : str
-        The shaper's name (may be empty).
-
-    Returns
-    -------
-    str
-        Lower case, ending in ``_shaper``; other characters become ``_``, and an empty
-        name or one starting with a digit gets a ``slosh`` prefix.
-    """
-    base = re.sub(r"[^A-Za-z0-9_]", "_", name or "").strip("_").lower()
-    if not base or base[0].isdigit():
-        base = "slosh" + (f"_{base}" if base else "")
-    return f"{base}_shaper"
-
-
-def check_prefix(prefix: str) -> str:
-    """``prefix`` if it is a valid C / ST identifier.
-
-    Parameters
-    ----------
-    prefix : str
-
-    Returns
-    -------
-    str
-
-    Raises
-    ------
-    SloshshaperError
-        For anything else (empty, leading digit, other characters).
-    """
-    if not isinstance(prefix, str) or not _IDENT.match(prefix):
-        raise SloshshaperError(
-            f"name {prefix!r} is not a valid C/ST identifier (letters, digits, _; not starting with a digit)"
-        )
-    return prefix
-
-
 def design_line(loaded: ShaperFile | None, shaper: Shaper) -> str:
     """One comment line: shaper name, impulses, duration, design point and source file.
 
@@ -528,7 +484,7 @@ def design_line(loaded: ShaperFile | None, shaper: Shaper) -> str:
         parts.append(f"designed for f = {loaded.freq_hz:.9g} Hz, zeta = {zeta:.6g}")
     if loaded is not None and loaded.source:
         parts.append(f"from {Path(loaded.source).name}")
-    return "; ".join(parts)
+    return comment_text("; ".join(parts))
 
 
 def table_comment(rounding: GridRounding, coefs: list[str] | None, indent: str) -> list[str]:

@@ -54,6 +54,7 @@ import numpy as np
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper.liquid.analytic import GRAVITY
 from sloshshaper.liquid.fe_model import FEModel
+from sloshshaper.liquid.fe_rounding import ZERO_MODE_RTOL, ill_conditioned, rounding_rtol
 from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes
 
 if TYPE_CHECKING:  # scipy.linalg / scipy.sparse are imported where used: ~0.2 s of start-up
@@ -240,7 +241,9 @@ def build_fe_model(
     length, width, fill : float
         Tank length along the motion, width across it, liquid depth, m.
     mesh : (nx, ny) or "NXxNY"
-        Elements along the length and along the depth (each >= 2).
+        Elements along the length and along the depth (each >= 2). A mesh too flat for double
+        precision (L·ny/h above ~6e5: 1 km at 0.1 mm; or 10 m at 0.1 mm on 20x20) is refused,
+        naming a mesh that works or, when L/h is above ~3e5, the analytic model.
     lumped : bool
         Lump the free-surface matrix (row sums) instead of the consistent one.
     density, gravity : float
@@ -305,8 +308,11 @@ def build_fe_model(
     import scipy.linalg as sla
 
     w2, vecs = sla.eigh(k_c, M)
-    if abs(w2[0]) > 1e-8 * abs(w2[1]):
-        raise SloshshaperError(f"the condensed FE system lost its zero (volume) mode: ω0² = {w2[0]:.3g}")
+    if abs(w2[0]) > rounding_rtol(ZERO_MODE_RTOL, L, h, ny) * abs(w2[1]):
+        raise ill_conditioned(
+            f"the FE model's zero (volume) mode is lost to rounding (ω0² = {w2[0]:.3g}, ω1² = {w2[1]:.3g})",
+            L, h, nx, ny,
+        )
     w2[0] = 0.0
     surface_x = np.linspace(0.0, L, nx + 1)
     for arr in (surface_x, M, k_c, b_c, w2, vecs, f_i):

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_finite
+from sloshshaper.liquid.fe_rounding import MASS_BALANCE_RTOL, ill_conditioned, rounding_rtol
 from sloshshaper.liquid.field import VelocityField
 from sloshshaper.liquid.modes import SloshModes, stiffness_damping_ratios
 
@@ -25,6 +26,7 @@ __all__ = ["FEModel"]
 
 #: |Γ_n| below this fraction of the largest is a mode lateral motion does not excite (symmetric).
 _EXCITED_RTOL = 1e-8
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -258,6 +260,26 @@ class FEModel:
         )
 
     # ------------------------------------------------------------- modes
+    def _balanced_impulsive_mass(self, impulsive: float, sloshing: float) -> float:
+        """``impulsive``, or on a flat mesh ``m_liquid − sloshing`` when they differ by rounding only.
+
+        The mass balance m_imp + Σ m_n = ρLhB is exact in exact arithmetic. Within
+        :data:`MASS_BALANCE_RTOL` (what :class:`SloshModes` checks) nothing changes; a larger
+        residual that is still within the rounding of this mesh's aspect ratio goes to the
+        impulsive mass (the complement of the sloshing masses); anything more is refused.
+        """
+        liq = self.liquid_mass_kg
+        residual = abs(impulsive + sloshing - liq)
+        if residual <= MASS_BALANCE_RTOL * liq:
+            return impulsive
+        tol = rounding_rtol(MASS_BALANCE_RTOL, self.length_m, self.fill_m, self.ny)
+        if residual > tol * liq or sloshing > liq * (1 + MASS_BALANCE_RTOL):
+            raise ill_conditioned(
+                f"the FE mass balance is off by {residual / liq:.2g} of the liquid mass",
+                self.length_m, self.fill_m, self.nx, self.ny,
+            )
+        return liq - sloshing
+
     def modes(self, *, zeta_k_s: float | None = 0.0025, damping_ratio=None) -> SloshModes:
         """All ``nx`` sloshing modes as a `SloshModes` (zero mode excluded, unexcited modes flagged Γ = 0).
 
@@ -296,6 +318,7 @@ class FEModel:
         folded = float(masses[unexcited].sum())  # ~1e-30 kg: symmetric modes, rounding only
         gam[unexcited] = 0.0
         masses[unexcited] = 0.0
+        imp = self._balanced_impulsive_mass(self.impulsive_mass_kg + folded, float(masses.sum()))
         f = np.sqrt(w2) / (2.0 * np.pi)
         if damping_ratio is not None:
             try:
@@ -314,7 +337,7 @@ class FEModel:
             damping_ratios=zeta,
             wall_participation=gam,
             sloshing_masses_kg=masses,
-            impulsive_mass_kg=self.impulsive_mass_kg + folded,
+            impulsive_mass_kg=imp,
             liquid_mass_kg=self.liquid_mass_kg,
             surface_x_m=self.surface_x_m,
             shapes=(phi / wall).T,
