@@ -186,3 +186,18 @@ def test_frequency_scale_default_and_model_modes():
     # the selection by max_frequency_hz is made on the model: a mode scaled past it stays
     big = r.with_liquid(frequency_scale=1.3).modes()
     assert big.count == r.modes().count and big.frequencies_hz.max() > r.liquid.max_frequency_hz
+
+
+@pytest.mark.parametrize(
+    ("changes", "match"),
+    [
+        ({"kp_v_per_m": 1e308}, r"kp_v_per_m must be in \(0, 1e\+07\] V/m"),
+        ({"kp_v_per_m": 0.0}, r"kp_v_per_m must be in \(0, 1e\+07\] V/m"),
+        ({"sample_period_s": 1e308}, r"sample_period_s must be in \(0, 10\] s"),
+    ],
+)
+def test_controller_refuses_gains_and_periods_the_engine_cannot_run(changes, match):
+    """Issue 16 (reliability): Kp = 1e308 V/m never ended a move (a compiled loop no signal
+    reaches); a controller period of 1e308 s overflowed the time grid (found by the fuzz suite)."""
+    with pytest.raises(SloshshaperError, match=match):
+        preset("thesis-lab").with_controller(**changes)

@@ -197,13 +197,22 @@ class Friction:
         return self.mu > 0.0 or self.static_coefficient > 0.0
 
 
+#: Largest controller gain, V/m: at 1e7 V/m a 0.5 µm position error already demands 5 V, and
+#: above it the loop is a bang-bang switch the engine cannot resolve (1e9 V/m exhausted its
+#: switching events; 1e308 never ended a move).
+MAX_KP_V_PER_M = 1e7
+#: Longest discrete controller period, s (a controller updating less often than every 10 s
+#: does not hold a position; 1e308 overflowed the time grid).
+MAX_SAMPLE_PERIOD_S = 10.0
+
+
 @dataclass(frozen=True)
 class Controller:
     """Proportional position controller V = Kp·(x_d − x), saturated at ±V_sat (thesis eq. 2-16).
 
     Parameters
     ----------
-    kp_v_per_m : proportional gain, V/m (> 0).
+    kp_v_per_m : proportional gain, V/m, in (0, MAX_KP_V_PER_M].
     saturation_v : saturation voltage, V (> 0; ``math.inf`` switches saturation off).
     sample_period_s : None (default, continuous controller as in the thesis's numerical
         model) or the period of a discrete controller whose voltage is held (ZOH), s.
@@ -211,8 +220,8 @@ class Controller:
     Raises
     ------
     SloshshaperError
-        If ``kp_v_per_m`` is not finite and > 0, ``saturation_v`` is not a real number > 0
-        (inf allowed), or ``sample_period_s`` is given and not finite and > 0.
+        If ``kp_v_per_m`` is not in (0, 1e7] V/m, ``saturation_v`` is not a real number > 0
+        (inf allowed), or ``sample_period_s`` is given and not in (0, 10] s.
     """
 
     kp_v_per_m: float
@@ -220,7 +229,9 @@ class Controller:
     sample_period_s: float | None = None
 
     def __post_init__(self) -> None:
-        _set(self, "kp_v_per_m", check_positive("controller.kp_v_per_m", self.kp_v_per_m, "V/m"))
+        kp = check_in_range("controller.kp_v_per_m", self.kp_v_per_m, 0.0, MAX_KP_V_PER_M,
+                            lo_open=True, unit="V/m")
+        _set(self, "kp_v_per_m", kp)
         try:
             sat = float(self.saturation_v)
         except (TypeError, ValueError):
@@ -234,7 +245,8 @@ class Controller:
             _set(
                 self,
                 "sample_period_s",
-                check_positive("controller.sample_period_s", self.sample_period_s, "s"),
+                check_in_range("controller.sample_period_s", self.sample_period_s, 0.0,
+                               MAX_SAMPLE_PERIOD_S, lo_open=True, unit="s"),
             )
 
     @property
