@@ -685,6 +685,8 @@ def _simulate_one(
 
 
 N_OUT = 11
+#: moves per compiled call of :func:`run_batch` (see the comment there)
+CHUNK_MOVES = 2048
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
@@ -757,12 +759,21 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
         status, exit time, events, stuck.
     """
     smax = np.abs(shapes).max(axis=1) if shapes.size else np.zeros(omega.size)
+    cmd_idx = np.ascontiguousarray(cmd_idx, dtype=np.int64)
+    cmd_val = np.ascontiguousarray(cmd_val)
+    kps = np.ascontiguousarray(kps, dtype=np.float64)
+    shapes = np.ascontiguousarray(shapes)
     out = np.zeros((cmd_idx.shape[0], N_OUT))
-    _batch_kernel(
-        kind, prm, phi, g, omega, zeta, gamma, coef, np.ascontiguousarray(shapes), smax, levels, nsteps,
-        ctrl_every, np.ascontiguousarray(cmd_idx, dtype=np.int64), np.ascontiguousarray(cmd_val),
-        np.ascontiguousarray(kps, dtype=np.float64), float(distance), out,
-    )
+    # A compiled call cannot be interrupted: Python runs a signal handler only between
+    # bytecodes. Cutting a large batch into chunks of CHUNK_MOVES moves (~0.1-0.3 s each on
+    # this machine) lets SIGINT/SIGTERM end a long design or sweep within a second; every
+    # candidate is independent, so the results are the same bit for bit.
+    for lo in range(0, cmd_idx.shape[0], CHUNK_MOVES):
+        hi = lo + CHUNK_MOVES
+        _batch_kernel(
+            kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
+            ctrl_every, cmd_idx[lo:hi], cmd_val[lo:hi], kps[lo:hi], float(distance), out[lo:hi],
+        )
     return out
 
 
