@@ -441,7 +441,10 @@ def violations(o: Outcome, *, extra_outputs: Iterable[str] = ()) -> list[str]:
     if "RuntimeWarning" in o.err:
         bad.append("NumPy RuntimeWarning on stderr")
     lines = o.err.splitlines()
-    if o.code == 2 and not (len(lines) == 1 and lines[0].strip()):
+    # `sloshshaper` with no command is the one exit 2 that is not an error message: the usage
+    # line and the command list, in a few lines on stderr (issue 16, defect 10's convention)
+    usage_only = not o.argv and 1 <= len(lines) <= 3 and lines[0].startswith("usage: sloshshaper")
+    if o.code == 2 and not usage_only and not (len(lines) == 1 and lines[0].strip()):
         bad.append(f"{len(lines)} lines on stderr for an error (expected exactly one)")
     if o.code == 1 and len(lines) > 1:  # a result that misses its goal (the output says so)
         bad.append(f"{len(lines)} lines on stderr for exit 1 (expected at most one)")

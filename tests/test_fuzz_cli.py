@@ -843,7 +843,6 @@ PICKED: list[Picked] = [
         "fuzz-rig-sample-period-huge",
         ("simulate", "--config", "rig.toml", "--duration", "0.5"),
         lambda b: {"rig.toml": _rig_with(b, controller__sample_period_s=1e308)},
-        xfail="found by fuzz: OverflowError traceback in simulate/grid.py choose_step",
     ),
     Picked(
         "fuzz-rig-rm-ohm-tiny",
@@ -986,7 +985,6 @@ PICKED: list[Picked] = [
         "d10-no-arguments",
         (),
         expect=_no_args,
-        xfail="issue 16 defect 10: no arguments print 21 lines of help on stderr with exit 2",
     ),
 ]
 
