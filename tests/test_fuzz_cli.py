@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -651,7 +652,10 @@ def _c_holds_no_payload(o: Outcome) -> None:
     if o.code == 0:
         for name in ("o.c", "o.h"):
             code = _strip_c_comments((o.cwd / name).read_text())
-            assert "injected" not in code, f"{name}: the shaper name escaped its comment"
+            # the name may become part of an identifier (zv____int_injected_shaper_...); the
+            # payload is the statement `int injected;`, a token of its own
+            escaped = re.search(r"(?<!\w)injected(?!\w)", code)
+            assert not escaped, f"{name}: the shaper name escaped its comment"
         cc = shutil.which("cc")
         if cc:
             r = subprocess.run(
@@ -670,7 +674,8 @@ def _st_holds_no_payload(o: Outcome) -> None:
     assert o.code in (0, 2), o.code
     if o.code == 0:
         code = re.sub(r"\(\*.*?\*\)", "", (o.cwd / "o.st").read_text(), flags=re.S)
-        assert "injected" not in code, "the shaper name escaped its (* comment *)"
+        # as in C: inside an identifier (FB_zv____injected_shaper) the name is inert
+        assert not re.search(r"(?<!\w)injected(?!\w)", code), "the shaper name escaped its (* comment *)"
 
 
 def _rig_toml_round_trips(o: Outcome) -> None:
@@ -760,48 +765,41 @@ PICKED: list[Picked] = [
         ("simulate", "--shaper-file", "s.json", "--duration", "0.5"),
         lambda b: {"s.json": DEEP_JSON},
         _refused("s.json"),
-        xfail="issue 16 defect 7: RecursionError traceback on a deeply nested shaper file",
     ),
     Picked(
         "d7-export-deep-shaper-file",
         ("export", "s.json", "--format", "json"),
         lambda b: {"s.json": DEEP_JSON},
         _refused("s.json"),
-        xfail="issue 16 defect 7: RecursionError traceback on a deeply nested shaper file",
     ),
     Picked(
         "d7-rig-deep-toml",
         ("rig", "show", "--config", "rig.toml"),
         lambda b: {"rig.toml": DEEP_TOML},
         _refused("rig.toml"),
-        xfail="issue 16 defect 7: RecursionError traceback on a deeply nested rig file",
     ),
     Picked(
         "d7-compare-deep-shaper-line",
         ("compare", "run.csv", "--no-prescribed"),
         lambda b: {"run.csv": f"# shaper: {DEEP_SHAPER}\n" + b["run"]},
         _refused("run.csv"),
-        xfail="issue 16 defect 7: RecursionError traceback on a deeply nested '# shaper:' line",
     ),
     Picked(
         "d7-shaper-2hump-vtol-tiny",
         ("shaper", "2hump_ei", "--freq", "1", "--zeta", "0", "--vtol", "1e-300"),
         expect=_refused("--vtol"),
-        xfail="issue 16 defect 7: ZeroDivisionError traceback",
     ),
     Picked(
         "d7-rig-show-ascii-stdout",
         ("rig", "show"),
         expect=_ok,
         encoding="ascii",
-        xfail="issue 16 defect 7: UnicodeEncodeError traceback when stdout is ASCII-only",
     ),
     Picked(
         "fuzz-rig-deep-header",
         ("rig", "show", "--config", "rig.toml"),
         lambda b: {"rig.toml": "[" + ".".join(["a"] * 100_000) + "]\nb = 1\n"},
         _refused("rig.toml"),
-        xfail="found by fuzz: a 100 000-deep table header (200 kB) takes tomllib ~40 s before the refusal",
     ),
     Picked(
         "fuzz-design-weights-1e308",
@@ -891,41 +889,35 @@ PICKED: list[Picked] = [
         ("export", "s.json", "--format", "c", "--sample-rate", "100", "--out", "o"),
         lambda b: {"s.json": _shaper_with(b, name="zv */ int injected; /*")},
         _c_holds_no_payload,
-        xfail="issue 16 defect 8: a shaper name holding '*/' injects code into the generated C",
     ),
     Picked(
         "d8-export-st-comment-injection",
         ("export", "s.json", "--format", "st", "--sample-rate", "100", "--out", "o.st"),
         lambda b: {"s.json": _shaper_with(b, name="zv *) injected (*")},
         _st_holds_no_payload,
-        xfail="issue 16 defect 8: a shaper name holding '*)' injects code into the Structured Text",
     ),
     Picked(
         "d8-rig-name-newline",
         ("rig", "show", "--config", "rig.toml"),
         lambda b: {"rig.toml": _rig_with(b, name="lab\nrig")},
         _rig_toml_round_trips,
-        xfail="issue 16 defect 8: a rig name with a newline prints TOML its own reader refuses",
     ),
     Picked(
         "d8-rig-name-control-char",
         ("rig", "show", "--config", "rig.toml"),
         lambda b: {"rig.toml": _rig_with(b, name="lab\x01rig")},
         _rig_toml_round_trips,
-        xfail="issue 16 defect 8: a rig name with a control character prints TOML its own reader refuses",
     ),
     # --- defect 9: inputs in range refused, or refused in jargon
     Picked(
         "d9-modes-fill-minimum",
         ("modes", "--length", "0.1", "--width", "0.1", "--fill", "1e-4"),
         expect=_ok,
-        xfail="issue 16 defect 9: fill 1e-4 m (the documented minimum) fails a mass-balance check",
     ),
     Picked(
         "d9-modes-tank-1km",
         ("modes", "--length", "1000", "--width", "0.1", "--fill", "1"),
         expect=_ok,
-        xfail="issue 16 defect 9: a 1 km tank fails a mass-balance check",
     ),
     Picked(
         "d9-modes-tank-100m",
@@ -938,27 +930,23 @@ PICKED: list[Picked] = [
         ("shaper", "si", "--zeta", "0", "--band", "0.8:1.2", "--vtol", "0.05", "--dt", "10"),
         expect=_not_in_err("max_duration"),
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="issue 16 defect 9: `si --dt 10` advises 'raise max_duration', an option the user cannot give",
     ),
     Picked(
         "d9-si-vtol-1e-9",
         ("shaper", "si", "--zeta", "0", "--band", "0.8:1.2", "--vtol", "1e-9"),
         expect=_not_in_err("HiGHS", "status"),
-        xfail="issue 16 defect 9: --vtol 1e-9 (a HiGHS status in the issue; here the LP runs > 3 s)",
     ),
     Picked(
         "d9-simulate-shaper-file-empty-list",
         ("simulate", "--shaper-file", "s.json", "--duration", "0.5"),
         lambda b: {"s.json": "[]"},
         _refused("s.json", "--shaper-file"),
-        xfail="issue 16 defect 9: a shaper file holding [] names neither the file nor the option",
     ),
     # --- defect 10: numbers that should be refused
     Picked(
         "d10-simulate-distance-1e308",
         ("simulate", "--distance", "1e308", "--duration", "0.5"),
         expect=_refused("--distance"),
-        xfail="issue 16 defect 10: accepted, prints 'error -inf mm'",
     ),
     Picked(
         "d10-simulate-density-1e308",
@@ -979,7 +967,6 @@ PICKED: list[Picked] = [
         ),
         lambda b: {"s.json": b["shaper_text"]},
         _refused("--sample-rate"),
-        xfail="issue 16 defect 10: NumPy RuntimeWarning on stderr before the one-line error",
     ),
     Picked(
         "d10-no-arguments",
@@ -1014,13 +1001,11 @@ PROCESS_CASES = [
         ("shaper", "2hump_ei", "--freq", "1", "--zeta", "0", "--vtol", "1e-300"),
         {},
         id="d7-zero-division",
-        marks=pytest.mark.xfail(strict=True, reason="issue 16 defect 7: ZeroDivisionError traceback"),
     ),
     pytest.param(
         ("rig", "show"),
         {"PYTHONIOENCODING": "ascii"},
         id="d7-ascii-stdout",
-        marks=pytest.mark.xfail(strict=True, reason="issue 16 defect 7: UnicodeEncodeError traceback"),
     ),
 ]
 

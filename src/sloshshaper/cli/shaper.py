@@ -13,7 +13,7 @@ import argparse
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
-from sloshshaper.cli._args import parse_float
+from sloshshaper.cli._args import flag_words, parse_float
 from sloshshaper.shapers.families import SHAPERS, get_family
 from sloshshaper.shapers.residual import insensitivity, residual_vibration
 from sloshshaper.shapers.shaper import Shaper
@@ -196,7 +196,8 @@ def run(args: argparse.Namespace) -> int:
     vtol = None
     if args.vtol is not None:
         vtol = check_in_range("--vtol", _number("--vtol", args.vtol), 0.0, 1.0, lo_open=True, hi_open=True)
-    shaper = family(freq, zeta, vtol)
+    with flag_words({"vtol must": "--vtol must"}):
+        shaper = family(freq, zeta, vtol)
     d = _summary(shaper, family.name, freq, zeta)
     if args.plot:
         _plot(args.plot, shaper, freq, zeta, vtol if vtol is not None else 0.05)

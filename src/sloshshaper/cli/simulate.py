@@ -24,7 +24,7 @@ from typing import Any
 
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper._nesting import check_json_nesting
-from sloshshaper.cli._args import parse_float
+from sloshshaper.cli._args import flag_words, parse_float
 
 __all__ = ["add_parser", "parse_impulses", "run"]
 
@@ -169,7 +169,8 @@ def run(args: argparse.Namespace) -> int:
     if profile is not None:
         rig = rig.with_command(distance_m=profile.distance_m)
     elif args.distance is not None:
-        rig = rig.with_command(distance_m=parse_float("--distance", args.distance))
+        with flag_words({"command.distance_m": "--distance"}):
+            rig = rig.with_command(distance_m=parse_float("--distance", args.distance))
     shaper, label = _shaper(args)
     duration = check_positive("--duration", parse_float("--duration", args.duration), "s")
     dt = check_positive("--dt", parse_float("--dt", args.dt), "s") if args.dt is not None else None
