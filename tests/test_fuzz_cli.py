@@ -820,12 +820,10 @@ PICKED: list[Picked] = [
     Picked(
         "fuzz-si-band-tiny",
         ("shaper", "si", "--zeta", "0.5", "--band", "1e-300:1e-299", "--vtol", "0.05"),
-        xfail="found by fuzz: si on a 1e-300 Hz band runs > 20 s (killed); no limit on the implied duration",
     ),
     Picked(
         "fuzz-si-band-huge",
         ("shaper", "si", "--zeta", "0", "--band", "1e300:1e301", "--vtol", "0.05"),
-        xfail="found by fuzz: si on a 1e300 Hz band runs > 20 s (killed)",
     ),
     Picked(
         "fuzz-rig-zeta-k-huge",
@@ -880,8 +878,6 @@ PICKED: list[Picked] = [
         "fuzz-export-c-out-dot",
         ("export", "s.json", "--format", "c", "--sample-rate", "20", "--out", "."),
         lambda b: {"s.json": b["shaper_text"]},
-        xfail="found by fuzz: ValueError traceback (\"PosixPath('.') has an empty name\") "
-        "in io/_export_cli.py",
     ),
     # --- defect 8: generated text that breaks
     Picked(

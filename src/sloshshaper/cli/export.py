@@ -119,6 +119,11 @@ def _run(args: argparse.Namespace) -> int:
         raise SloshshaperError(f"--numeric applies to --format c or st, not {fmt}")
     if fmt == "c" and not args.out:
         raise SloshshaperError("--format c needs --out PATH (writes PATH.h and PATH.c)")
+    if fmt == "c" and _c_base(args.out).name in ("", ".", ".."):
+        raise SloshshaperError(
+            f"--out {args.out!r} names a directory; --format c needs a file base PATH "
+            "(writes PATH.h and PATH.c)"
+        )
     need = {"c": "--format c", "st": "--format st"}.get(fmt) or ("--profile" if args.profile else None)
     fs = _sample_rate(args, need)
     loaded = load_shaper_file(args.shaper_file)

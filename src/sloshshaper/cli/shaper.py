@@ -132,7 +132,8 @@ def _run_si(args: argparse.Namespace) -> int:
         zr = (z, z)
     vtol = check_in_range("--vtol", _number("--vtol", args.vtol), 0.0, 1.0, lo_open=True, hi_open=True)
     dt = check_positive("--dt", _number("--dt", args.dt), "s") if args.dt is not None else None
-    design = si_design(lo, hi, zr, vtol, dt=dt)
+    with flag_words({"f_lo must": "--band F_LO must", "f_hi must": "--band F_HI must"}):
+        design = si_design(lo, hi, zr, vtol, dt=dt)
     centre = 0.5 * (lo + hi)
     zc = 0.5 * (zr[0] + zr[1])
     d = _summary(design.shaper, "si", centre, zc)

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
+from sloshshaper.shapers.design_mode import DESIGN_FREQ_RANGE_HZ
 from sloshshaper.shapers.residual import residual_vibration
 from sloshshaper.shapers.shaper import Shaper
 
@@ -166,8 +167,9 @@ def _to_shaper(amps: np.ndarray, dt: float) -> Shaper:
 
 def _check_band(f_lo: float, f_hi: float) -> tuple[float, float]:
     """(f_lo, f_hi) in Hz of an SI band, or raise naming the accepted ratio."""
-    lo = check_positive("f_lo", f_lo, "Hz")
-    hi = check_positive("f_hi", f_hi, "Hz")
+    f_min, f_max = DESIGN_FREQ_RANGE_HZ
+    lo = check_in_range("f_lo", f_lo, f_min, f_max, unit="Hz")
+    hi = check_in_range("f_hi", f_hi, f_min, f_max, unit="Hz")
     if not hi > lo:
         raise SloshshaperError(f"band must have f_lo < f_hi, got {lo:.6g}:{hi:.6g} Hz (swapped?)")
     if hi > MAX_SI_BAND_RATIO * lo:
