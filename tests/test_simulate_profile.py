@@ -8,7 +8,7 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from sloshshaper.cli import main
@@ -218,6 +218,7 @@ def test_library_refuses_profile_outside_closed_loop_and_keeps_array_rules():
     a=st.floats(0.5, 5.0),
     delay=st.integers(1, 40),
 )
+@example(distance=0.10000000000000002, v=0.1, a=1.0, delay=1)  # sampled end 1 ulp off (hypothesis)
 def test_profile_command_holds_the_final_setpoint(distance, v, a, delay):
     """Any trapezoid, any two-impulse shaper on the grid: the command ends at Σ A_i·D and the
     metrics refer to the profile's distance."""

@@ -146,7 +146,10 @@ def _profile_input(
     """
     sp = _shaped_profile(profile, shaper, rig.command.time_resolution_s, h, nsteps, duration_s)
     x0 = float(sp.unshaped_m[0])
-    distance = float(sp.unshaped_m[-1]) - x0
+    # the profile's own distance, not last − first sample: the sampled end can be 1 ulp off
+    # (0.10000000000000002 m sampled as …03, found by hypothesis), and the metrics' band and
+    # final error refer to the move the user asked for
+    distance = float(profile.distance_m)
     if distance == 0.0:
         raise SloshshaperError(
             "the profile ends where it starts (distance 0 m); the metrics need a move, give one that "
