@@ -68,7 +68,7 @@ def test_si_on_a_controller_grid_needs_no_rounding():
     ("args", "kwargs", "fragment"),
     [
         ((3.0, 2.0), {}, "f_lo < f_hi"),
-        ((0.0, 2.0), {}, r"f_lo must be in \[0.001, 10000\] Hz, got 0"),
+        ((0.0, 2.0), {}, "f_lo must be > 0"),
         ((1.0, 2.0, 1.2), {}, r"zeta must be in \[0, 1\)"),
         ((1.0, 2.0, (0.1, 0.05)), {}, "zeta_hi must be in"),
         ((1.0, 2.0, 0.0, 0.0), {}, "vtol must be in"),

@@ -97,7 +97,6 @@ FLAG_WORDS = {
     "numeric='double', 'float' or 'int32-q30'": "--numeric double, float or int32-q30",
     "numeric=": "--numeric",
     "sample_rate_hz=": "--sample-rate",
-    "sample rate ": "--sample-rate ",
 }
 
 

@@ -167,9 +167,8 @@ def _to_shaper(amps: np.ndarray, dt: float) -> Shaper:
 
 def _check_band(f_lo: float, f_hi: float) -> tuple[float, float]:
     """(f_lo, f_hi) in Hz of an SI band, or raise naming the accepted ratio."""
-    f_min, f_max = DESIGN_FREQ_RANGE_HZ
-    lo = check_in_range("f_lo", f_lo, f_min, f_max, unit="Hz")
-    hi = check_in_range("f_hi", f_hi, f_min, f_max, unit="Hz")
+    lo = check_positive("f_lo", f_lo, "Hz")
+    hi = check_positive("f_hi", f_hi, "Hz")
     if not hi > lo:
         raise SloshshaperError(f"band must have f_lo < f_hi, got {lo:.6g}:{hi:.6g} Hz (swapped?)")
     if hi > MAX_SI_BAND_RATIO * lo:
@@ -177,7 +176,9 @@ def _check_band(f_lo: float, f_hi: float) -> tuple[float, float]:
             f"band {lo:.6g}:{hi:.6g} Hz is too wide for one LP: f_hi / f_lo = {hi / lo:.6g} must be in "
             f"(1, {MAX_SI_BAND_RATIO:g}]; design for a narrower band"
         )
-    return lo, hi
+    f_min, f_max = DESIGN_FREQ_RANGE_HZ
+    return (check_in_range("f_lo", lo, f_min, f_max, unit="Hz"),
+            check_in_range("f_hi", hi, f_min, f_max, unit="Hz"))
 
 
 def _cutting_planes(

@@ -196,7 +196,7 @@ def round_to_grid(
     t_max = float(t.max()) if t.size else 0.0
     if t_max * fs >= 2.0**53:  # delays are exact integers in float64 (and fit an int64) below 2^53
         raise SloshshaperError(
-            f"sample rate {fs:.6g} Hz is too high for this shaper: its last impulse ({t_max:.6g} s) would "
+            f"sample_rate_hz={fs:.6g} Hz is too high for this shaper: its last impulse ({t_max:.6g} s) would "
             f"be {t_max * fs:.4g} samples late; use a sample rate < {2.0**53 / t_max:.6g} Hz"
         )
     delays = np.round(t / period).astype(np.int64)  # same expression as Shaper.digitized
