@@ -1,8 +1,8 @@
 """Test-suite settings shared by every file.
 
 Hypothesis runs derandomized (the same examples on every run, no example database), so that
-`make test` and CI give one answer for one commit; set SLOSHSHAPER_HYPOTHESIS=explore to draw
-fresh examples when hunting for new counterexamples (the fuzz suite's slow tests draw their own).
+`make test`, `make test-slow` and CI give one answer for one commit; set
+SLOSHSHAPER_HYPOTHESIS=explore to draw fresh examples when hunting for new counterexamples.
 """
 
 import os

@@ -10,7 +10,8 @@ Two parts:
 * property-based: for each of the nine commands, hypothesis draws argument lists from the command's
   options with plausible and edge values, plus rig TOML, shaper JSON and recorded-run CSV files
   broken in many ways (tests/_fuzzinputs.py). The default run is derandomized and bounded
-  (``EXAMPLES``); the ``slow`` variant draws fresh, many more examples (``DEEP_EXAMPLES``).
+  (``EXAMPLES``); the ``slow`` variant draws many more examples (``DEEP_EXAMPLES``; fresh ones with
+SLOSHSHAPER_HYPOTHESIS=explore, see tests/conftest.py).
 * hand-picked: the invocations of issue 16 (defects 3, 4, 7, 8, 9, 10) and what the fuzzing found
   beyond them. Each case that fails today is ``xfail(strict=True)`` with the defect it shows: when a
   fix lands the case passes, the strict mark fails the suite, and the mark (and the matching
