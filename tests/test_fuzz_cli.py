@@ -11,7 +11,7 @@ Two parts:
   options with plausible and edge values, plus rig TOML, shaper JSON and recorded-run CSV files
   broken in many ways (tests/_fuzzinputs.py). The default run is derandomized and bounded
   (``EXAMPLES``); the ``slow`` variant draws many more examples (``DEEP_EXAMPLES``; fresh ones with
-SLOSHSHAPER_HYPOTHESIS=explore, see tests/conftest.py).
+  SLOSHSHAPER_HYPOTHESIS=explore, see tests/conftest.py).
 * hand-picked: the invocations of issue 16 (defects 3, 4, 7, 8, 9, 10) and what the fuzzing found
   beyond them. Each case that fails today is ``xfail(strict=True)`` with the defect it shows: when a
   fix lands the case passes, the strict mark fails the suite, and the mark (and the matching
