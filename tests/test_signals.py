@@ -191,3 +191,14 @@ def test_a_signal_during_the_renames_is_held_back_until_they_are_done():
     assert exc.value.signum == signal.SIGTERM and _signals.exit_code(exc.value) == 143
     assert (signal.getsignal(signal.SIGTERM), signal.getsignal(signal.SIGINT)) == before
     assert _signals.exit_code(KeyboardInterrupt()) == 130
+
+
+def test_a_signal_ends_a_long_batched_design_promptly(tmp_path):
+    """The compiled engine cannot be interrupted inside one call, so run_batch cuts a batch into
+    chunks of bounded work: a SIGTERM during a long GA ends it within LATENCY_S, not after the
+    current population's kernel call (a 1e308 V/m gain once ran in one call for ever)."""
+    argv = ["design", "zvd", "--method", "ga", "--pop", "300", "--generations", "1000", "--seed", "1"]
+    proc = _start(argv, tmp_path)
+    time.sleep(3.0)  # past start-up and the first generations: in the batched kernel most of the time
+    assert proc.poll() is None, "the design ended before the signal"
+    _signal(proc, signal.SIGTERM, "design")

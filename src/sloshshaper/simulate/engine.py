@@ -685,8 +685,8 @@ def _simulate_one(
 
 
 N_OUT = 11
-#: moves per compiled call of :func:`run_batch` (see the comment there)
-CHUNK_MOVES = 2048
+#: time steps (moves × steps per move) per compiled call of :func:`run_batch` (see the comment there)
+CHUNK_STEPS = 2048 * 600
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
@@ -765,11 +765,13 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
     shapes = np.ascontiguousarray(shapes)
     out = np.zeros((cmd_idx.shape[0], N_OUT))
     # A compiled call cannot be interrupted: Python runs a signal handler only between
-    # bytecodes. Cutting a large batch into chunks of CHUNK_MOVES moves (~0.1-0.3 s each on
-    # this machine) lets SIGINT/SIGTERM end a long design or sweep within a second; every
+    # bytecodes. Cutting a large batch into chunks of about CHUNK_STEPS time steps (~0.2-0.3 s
+    # on this machine; 2048 moves of 6 s, fewer of longer moves, at least 4 to keep both
+    # threads busy) lets SIGINT/SIGTERM end a long design or sweep within a second; every
     # candidate is independent, so the results are the same bit for bit.
-    for lo in range(0, cmd_idx.shape[0], CHUNK_MOVES):
-        hi = lo + CHUNK_MOVES
+    chunk = max(4, CHUNK_STEPS // max(int(nsteps), 1))
+    for lo in range(0, cmd_idx.shape[0], chunk):
+        hi = lo + chunk
         _batch_kernel(
             kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
             ctrl_every, cmd_idx[lo:hi], cmd_val[lo:hi], kps[lo:hi], float(distance), out[lo:hi],
