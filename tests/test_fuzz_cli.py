@@ -806,8 +806,6 @@ PICKED: list[Picked] = [
         "fuzz-design-weights-1e308",
         ("design", "zv", "--duration", "3", "--weights", "1e308,1e308,1e308,1e308", "--json"),
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="found by fuzz: the objective overflows to nan; --json ends in a ValueError traceback "
-        "(text output prints 'objective nan')",
     ),
     Picked(
         "fuzz-design-kp-range-astronomic",
@@ -856,24 +854,18 @@ PICKED: list[Picked] = [
         ("fit", "run.csv", "--max-nfev", "2", "--weights", "1e308,1e308", "--json"),
         lambda b: {"run.csv": b["run"]},
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="found by fuzz: the weighted residuals overflow; scipy SVD 'array must not contain "
-        "infs or NaNs' traceback",
     ),
     Picked(
         "fuzz-fit-distance-tiny",
         ("fit", "run.csv", "--max-nfev", "2", "--distance", "1e-300", "--json"),
         lambda b: {"run.csv": b["run"]},
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="found by fuzz: --distance 1e-300 is accepted; RuntimeWarning overflow "
-        "(analysis/fit.py, scipy) on stderr",
     ),
     Picked(
         "fuzz-fit-text-inf",
         ("fit", "run.csv", "--max-nfev", "2"),
         lambda b: {"run.csv": b["run"]},
         time_limit_s=FUZZ_TIME_LIMIT_S,
-        xfail="found by fuzz: the text prints 'inf' for the stderr of an unidentifiable parameter and the "
-        "condition number (--json gives null)",
     ),
     Picked(
         "fuzz-export-c-out-dot",

@@ -94,6 +94,7 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_PARAMS",
     "MAX_NFEV",
+    "MAX_WEIGHT",
     "PARAMETERS",
     "Estimate",
     "FitResult",
@@ -153,6 +154,9 @@ DIFF_STEP = 1e-3
 #: run on a 1 ms grid), each Jacobian P more, so 2 000 evaluations of 6 parameters are
 #: ~2–3 minutes per run on two cores; 10× the default 200 and above scipy's own 100·P.
 MAX_NFEV = 2_000
+#: Largest channel weight: the weights scale residuals normalised to ~1, so (0, 1e6] holds
+#: every useful ratio; 1e308 overflowed the residuals (scipy's SVD then raised on infs).
+MAX_WEIGHT = 1e6
 
 
 def parse_params(text: str | Sequence[str]) -> tuple[str, ...]:
@@ -346,6 +350,11 @@ def fit(
     if channels not in ("both", "x"):
         raise SloshshaperError(f"channels must be 'both' or 'x', got {channels!r}")
     wx, wl = (check_positive("weights[0]", weights[0]), check_positive("weights[1]", weights[1]))
+    if max(wx, wl) > MAX_WEIGHT:
+        raise SloshshaperError(
+            f"weights must each be in (0, {MAX_WEIGHT:g}] (they scale the normalised residuals), "
+            f"got {wx:g},{wl:g}"
+        )
     whole = isinstance(max_nfev, int | np.integer) and not isinstance(max_nfev, bool)
     if not whole or not 1 <= max_nfev <= MAX_NFEV:
         raise SloshshaperError(

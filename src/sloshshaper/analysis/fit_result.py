@@ -200,5 +200,6 @@ class FitResult:
         text = rig_to_toml(self.rig)
         head = ["# " + toml_comment("tuned by `sloshshaper fit` on: " + ", ".join(self.runs))]
         for k, e in self.estimates.items():
-            head.append(f"#   {k} = {e.value:.6g} ± {e.stderr:.2g}")
+            err = f"{e.stderr:.2g}" if math.isfinite(e.stderr) else "n/a (not identifiable)"
+            head.append(f"#   {k} = {e.value:.6g} ± {err}")
         return "\n".join(head) + "\n" + text

@@ -29,6 +29,7 @@ motor on dry runs keeps liquid-model error out of the motor parameters.
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
@@ -99,7 +100,10 @@ def _human(res: Any, decays: dict[str, Any]) -> str:
     ]
     for k, e in res.estimates.items():
         flag = "  (at bound)" if e.at_bound else ""
-        lines.append(f"{k:<12}{e.start:>12.6g}{e.value:>14.6g}{e.stderr:>12.2g}{flag}")
+        err = f"{e.stderr:>12.2g}" if math.isfinite(e.stderr) else f"{'n/a':>12}"
+        if not math.isfinite(e.stderr):
+            flag += "  (not identifiable)"
+        lines.append(f"{k:<12}{e.start:>12.6g}{e.value:>14.6g}{err}{flag}")
     lines.append(f"first slosh frequency of the tuned model: {res.first_frequency_hz():.4f} Hz")
     lines.append(f"cost (½Σρ², normalised): {res.cost_before:.4g} -> {res.cost_after:.4g}")
     for name, after in res.rms_after.items():
@@ -116,7 +120,10 @@ def _human(res: Any, decays: dict[str, Any]) -> str:
         for j in range(i + 1, len(names)):
             if worst is None or abs(corr[i, j]) > abs(worst[2]):
                 worst = (names[i], names[j], float(corr[i, j]))
-    cond = f"condition number {res.condition_number:.3g}"
+    cond = (
+        f"condition number {res.condition_number:.3g}" if math.isfinite(res.condition_number)
+        else "condition number n/a (a parameter is not identifiable)"
+    )
     if worst is not None:
         cond += f", largest correlation {worst[0]}/{worst[1]} {worst[2]:+.2f}"
     lines.append("conditioning: " + cond)
@@ -133,6 +140,7 @@ def _human(res: Any, decays: dict[str, Any]) -> str:
 #: library terms of the fit errors (run files, --params), as the flags of this command
 FLAG_WORDS = {
     **RUN_FLAG_WORDS, " in params": " in --params", "params must": "--params must", "max_nfev=": "--max-nfev",
+    "weights must each": "--weights must each",
 }
 
 

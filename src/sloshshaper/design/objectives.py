@@ -56,6 +56,7 @@ __all__ = [
     "BAND_WEIGHTS",
     "DL_WEIGHTS",
     "HEIGHT_FACTORS",
+    "MAX_WEIGHT",
     "ZVD_WEIGHTS",
     "Objective",
 ]
@@ -72,6 +73,10 @@ DL_WEIGHTS: tuple[float, ...] = (3.0, 1.0, 1.0, 0.5)
 #: on the design fill (k_1 = 3) is kept, the worst case counts twice the mean. Used by
 #: :meth:`Objective.band` and by every family's ``build_problem(fill_range_m=...)``.
 BAND_WEIGHTS: tuple[float, ...] = (3.0, 2.0, 1.0, 1.0)
+
+#: Largest accepted objective weight: weights are ratios between the terms of the objective,
+#: so [0, 1e6] holds every useful one; 1e308 overflowed the objective to nan.
+MAX_WEIGHT = 1e6
 
 _MODES = ("residual", "weighted", "band")
 
@@ -94,7 +99,8 @@ class Objective:
         Eq. 4-1, eq. 4-4, or fill-band robustness.
     weights : sequence of float
         ``"weighted"``: ``len(height_factors) + 1`` weights (the last on the settling-time
-        increase); ``"band"``: 4 weights; ``"residual"``: ignored. All ≥ 0, not all 0.
+        increase); ``"band"``: 4 weights; ``"residual"``: ignored. Each in [0, :data:`MAX_WEIGHT`],
+        not all 0.
     height_factors : sequence of float
         Factors ``c_i`` of the design fill for ``"weighted"``, each > 0.
     fill_range_m : (float, float), optional
@@ -168,8 +174,11 @@ class Objective:
                 f"mean over the band, settling-time increase), got {len(w)}: {','.join(f'{x:g}' for x in w)}"
             )
         if self.mode != "residual":
-            if any(x < 0.0 for x in w):
-                raise SloshshaperError(f"weights must be >= 0, got {','.join(f'{x:g}' for x in w)}")
+            if any(not 0.0 <= x <= MAX_WEIGHT for x in w):
+                raise SloshshaperError(
+                    f"objective weights (weights) must each be in [0, {MAX_WEIGHT:g}], "
+                    f"got {','.join(f'{x:g}' for x in w)}"
+                )
             if not any(x > 0.0 for x in w):
                 raise SloshshaperError("at least one weight must be > 0, got all zeros")
         if self.mode == "band":

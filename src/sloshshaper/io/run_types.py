@@ -22,6 +22,7 @@ __all__ = [
     "LEVEL_CM_PER_COUNT",
     "MAX_GAP_RATIO",
     "MAX_RUN_SAMPLES",
+    "MIN_RUN_DISTANCE_M",
     "UNIFORM_RTOL",
     "Calibration",
     "Run",
@@ -43,6 +44,10 @@ UNIFORM_RTOL = 1e-3
 #: are 33 minutes at 1 kHz, ~16 MB per channel. One corrupt timestamp (1e6 s at the end of
 #: a 6 s run at 1 kHz) asked for 10⁹ samples, 7.45 GiB, before this limit.
 MAX_RUN_SAMPLES = 2_000_000
+
+#: Smallest accepted |move distance| of a run, m (0.1 mm, below the cart encoder's resolution
+#: of a useful move; 1e-300 m overflowed the fit's residuals, normalised by the distance).
+MIN_RUN_DISTANCE_M = 1e-4
 #: Largest time step, as a multiple of the median step, that resampling bridges. A longer
 #: step is a corrupt timestamp or lost data: linear interpolation across more than 100
 #: samples would invent a straight line where the slosh was never recorded.
@@ -142,7 +147,8 @@ class Run:
         If ``t_s`` has fewer than 2 samples, is not strictly increasing or not uniformly
         spaced (steps within 0.1 % of the median); a channel is not 1-dimensional, has a
         length other than ``t_s``'s or a non-finite sample; ``shaper`` is not a
-        :class:`Shaper`; ``distance_m`` is zero or not finite; ``fill_m`` is negative or
+        :class:`Shaper`; ``distance_m`` is not finite or below :data:`MIN_RUN_DISTANCE_M`
+        in magnitude; ``fill_m`` is negative or
         not finite.
 
     Examples
@@ -206,8 +212,10 @@ class Run:
             raise SloshshaperError(f"shaper must be a Shaper or None, got {type(self.shaper).__name__}")
         if self.distance_m is not None:
             d = check_finite("distance_m", self.distance_m)
-            if d == 0.0:
-                raise SloshshaperError("distance_m must be non-zero m, got 0")
+            if abs(d) < MIN_RUN_DISTANCE_M:
+                raise SloshshaperError(
+                    f"distance_m must have |distance| >= {MIN_RUN_DISTANCE_M:g} m, got {d:g}"
+                )
             set_(self, "distance_m", d)
         if self.fill_m is not None:
             set_(self, "fill_m", check_nonnegative("fill_m", self.fill_m, "m"))
