@@ -174,7 +174,9 @@ class Objective:
                 f"mean over the band, settling-time increase), got {len(w)}: {','.join(f'{x:g}' for x in w)}"
             )
         if self.mode != "residual":
-            if any(not 0.0 <= x <= MAX_WEIGHT for x in w):
+            if any(x < 0.0 for x in w):
+                raise SloshshaperError(f"weights must be >= 0, got {','.join(f'{x:g}' for x in w)}")
+            if any(x > MAX_WEIGHT for x in w):
                 raise SloshshaperError(
                     f"objective weights (weights) must each be in [0, {MAX_WEIGHT:g}], "
                     f"got {','.join(f'{x:g}' for x in w)}"
