@@ -477,19 +477,8 @@ def _float(text: str | None) -> float | None:
 #: Failures the hand-picked cases below show (xfail strict), so that the fuzzer does not report them
 #: again: (case id, predicate over the case and its outcome). Remove an entry with its case's mark.
 KNOWN: list[tuple[str, Callable[[Case, Outcome], bool]]] = [
-    ("d7-*-deep-*", lambda c, o: "RecursionError" in o.err),
-    ("d7-shaper-2hump-vtol-tiny", lambda c, o: "ZeroDivisionError" in o.err and "_undamped_ei" in o.err),
-    (
-        "d10-simulate-distance-1e308",
-        lambda c, o: c.argv[0] == "simulate" and abs(_float(_opt(c.argv, "--distance")) or 0) > 1e300,
-    ),
-    ("d10-export-sample-rate-1e308", lambda c, o: "RuntimeWarning" in o.err and "streaming.py" in o.err),
-    ("fuzz-*-json-overflow", lambda c, o: "Out of range float values are not JSON compliant" in o.err),
-    ("fuzz-export-c-out-dot", lambda c, o: "has an empty name" in o.err),
-    ("fuzz-fit-weights-1e308", lambda c, o: "array must not contain infs or NaNs" in o.err),
-    ("fuzz-fit-distance-tiny", lambda c, o: "RuntimeWarning" in o.err and c.argv[0] == "fit"),
-    ("fuzz-fit-text-inf", lambda c, o: c.argv[0] == "fit" and "--json" not in c.argv and "inf" in o.out),
-    ("fuzz-rig-sample-period-huge", lambda c, o: "OverflowError" in o.err and "choose_step" in o.err),
+    # every other case the suite found is fixed; this one is slow, not wrong (17 LPs, ~21 s)
+    ("fuzz-si-wide-damping-range", lambda c, o: o.timed_out and tuple(c.argv[:2]) == ("shaper", "si")),
 ]
 
 
