@@ -81,7 +81,7 @@ def test_a_directory_that_is_not_an_earlier_output_needs_force(tmp_path):
     (out / "sub" / "user2.txt").write_text("mine too")
     for call in (lambda **k: check_directory(out, **k), lambda **k: write_directory(out, _render({}), **k)):
         with pytest.raises(SloshshaperError, match=r"it holds files that sloshshaper did not write "
-                           r"\(sub/, user.txt\); give a new or empty directory, or --force"):
+                           r"\(sub/, user.txt\); give a new or empty directory, or pass force=True"):
             call()
     write_directory(out, _render({"sub2/y.txt": "2"}), force=True)
     assert _names(out) == [MANIFEST, "sub", "sub/user2.txt", "sub2", "sub2/y.txt", "user.txt"]

@@ -14,7 +14,8 @@ and the command line starts fast.
   :class:`BatchMetrics`;
 - design: :func:`design`, :class:`DesignProblem`, :class:`DesignResult`;
 - robustness to the fill level: :func:`robustness`, :class:`RobustnessCurve`;
-- the report: :func:`build_report`, :func:`write_report`;
+- the report: :func:`build_report` (with :class:`ReportSettings`), :func:`render_html`,
+  :func:`write_report`;
 - deployment exports: :func:`export_json`, :func:`export_csv_impulses`, :func:`export_csv_profile`,
   :func:`export_c`, :func:`export_st`, :func:`load_shaper_file`;
 - :class:`SloshshaperError` (a ``ValueError``) for every invalid input.
@@ -96,6 +97,8 @@ _SOURCES: dict[str, str] = {
     "RobustnessCurve": "sloshshaper.analysis",
     # report
     "build_report": "sloshshaper.report",
+    "ReportSettings": "sloshshaper.report",
+    "render_html": "sloshshaper.report",
     "write_report": "sloshshaper.report",
     # deployment exports
     "export_json": "sloshshaper.io",

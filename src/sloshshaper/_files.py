@@ -384,7 +384,7 @@ def _refuse_foreign(target: Path, label: str, owner: str, foreign: list[str]) ->
     raise SloshshaperError(
         f"cannot write {label}: {'it' if label == str(target) else target} holds files that {owner} "
         f"did not write ({shown}); "
-        "give a new or empty directory, or --force to add the outputs beside them (they are kept)"
+        "give a new or empty directory, or pass force=True to add the outputs beside them (they are kept)"
     )
 
 

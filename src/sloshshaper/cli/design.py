@@ -133,6 +133,7 @@ def _problem_kwargs(args: argparse.Namespace) -> dict[str, Any]:
 
 #: library terms of the design errors and messages, as the flags of this command
 FLAG_WORDS = {
+    "pass force=True": "give --force",
     "the 'ga' or 'de' method": "--method ga or de",
     "allow_negative=True": "--negative",
     "n_impulses=": "--impulses",

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli._args import flag_words
 from sloshshaper.liquid.analytic import rectangular_velocity_field
 from sloshshaper.liquid.api import liquid_modes
 from sloshshaper.liquid.fe import cached_fe_model, parse_mesh
@@ -53,6 +54,12 @@ def _velocity_fields(args: argparse.Namespace, mesh: tuple[int, int], count: int
 
 
 def run(args: argparse.Namespace) -> int:
+    """Entry point of ``sloshshaper modes``; the library's model advice is worded as the flag."""
+    with flag_words({'liquid model "analytic"': "--model analytic"}):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from sloshshaper.cli import print_json
 
     if args.plot:

@@ -20,7 +20,10 @@ import time
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
-from sloshshaper.cli._args import add_rig_arguments, rig_from_args
+from sloshshaper.cli._args import add_rig_arguments, flag_words, rig_from_args
+
+#: the library's words for --force, as the flag
+FORCE_WORDS = {"pass force=True": "give --force"}
 
 __all__ = ["add_parser", "run"]
 
@@ -78,7 +81,8 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     sections = _sections(args.sections)
     rig, source = _load_rig(args)
-    check_writable(args.out, force=args.force)
+    with flag_words(FORCE_WORDS):
+        check_writable(args.out, force=args.force)
     settings = ReportSettings.quick() if args.quick else ReportSettings.full()
 
     def say(msg: str) -> None:
@@ -91,7 +95,8 @@ def run(args: argparse.Namespace) -> int:
     data = build_report(
         rig, settings=settings, source=source, progress=say, sections=sections, command=" ".join(cmd)
     )
-    path = write_report(data, render_html(data), args.out, force=args.force)
+    with flag_words(FORCE_WORDS):
+        path = write_report(data, render_html(data), args.out, force=args.force)
     failed = [s for s in data.sections if s.status == "error"]
     missing = [s for s in data.sections if s.status == "unavailable"]
     elapsed = time.perf_counter() - t0

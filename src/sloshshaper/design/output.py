@@ -113,10 +113,10 @@ def write_outputs(result: DesignResult, out_dir: str | os.PathLike[str], *, forc
             (tmp / "robustness.csv").write_text(_robustness_csv(d["robustness"]), encoding="utf-8")
         if result.pareto is not None:
             (tmp / "pareto.csv").write_text(_pareto_csv(result), encoding="utf-8")
-        import matplotlib.pyplot as plt
+        from sloshshaper.plotting.figure import release
 
         for name, fig in result.plot("all").items():
             fig.savefig(tmp / f"{name}.png", dpi=110)
-            plt.close(fig)
+            release(fig)
 
     return write_directory(out_dir, render, owner=_OWNER, force=force, last=("result.json",))

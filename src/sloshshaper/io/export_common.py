@@ -264,7 +264,8 @@ def load_shaper_file(path: str | os.PathLike[str]) -> ShaperFile:
     for key in ("amplitudes", "times"):
         if key not in body:
             raise SloshshaperError(
-                f"shaper file {p} has no {key!r}; expected the JSON of `sloshshaper shaper NAME --json`"
+                f"shaper file {p} has no {key!r}; expected a shaper object (Shaper.to_dict(): "
+                "'amplitudes' and 'times' lists)"
             )
         if not isinstance(body[key], list) or not all(
             isinstance(v, int | float) and not isinstance(v, bool) for v in body[key]

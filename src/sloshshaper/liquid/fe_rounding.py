@@ -64,7 +64,7 @@ def ill_conditioned(what: str, L: float, h: float, nx: int, ny: int) -> Sloshsha
     """
     ny_ok = min(ny, int(_GOOD_SPAN * h / L))
     fix = (f"use a mesh of {nx}x{ny_ok} elements or the analytic model" if ny_ok >= 2
-           else 'use the analytic model (--model analytic; model = "analytic" in a rig file)')
+           else 'use the analytic model (liquid model "analytic")')
     return SloshshaperError(
         f"{what}: length {L:.6g} m with fill {h:.6g} m on a {nx}x{ny} mesh makes elements "
         f"{(L / nx) / (h / ny):.3g} times wider than tall, too flat for double precision; {fix}"

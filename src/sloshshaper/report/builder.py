@@ -52,7 +52,7 @@ def _run_section(
     status, notes, values, prose = "ok", (), None, None
     failed = [inp.shared.failures[n] for n in SHARED_NAMES if n in spec.needs and n in inp.shared.failures]
     if requested is not None and spec.number not in requested:
-        status, notes = "unavailable", ("skipped in this run (--sections)",)
+        status, notes = "unavailable", ("skipped in this run (not among the requested sections)",)
     elif failed:
         status, notes = "error", (failed[0],)
     else:

@@ -19,16 +19,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 from sloshshaper.liquid.modes import SloshModes
 from sloshshaper.rig.rig import Rig
-
-if TYPE_CHECKING:
-    from sloshshaper.shapers.shaper import Shaper
+from sloshshaper.shapers.shaper import Shaper
 
 __all__ = [
     "MAX_NODE_VALUES",
@@ -246,13 +243,10 @@ def shaper_arrays(shaper: Shaper) -> tuple[np.ndarray, np.ndarray]:
     SloshshaperError
         When ``shaper`` is not an impulse train or its arrays differ in length or are empty.
     """
-    try:
-        a = as_float_array("shaper.amplitudes", shaper.amplitudes)
-        t = as_float_array("shaper.times_s", shaper.times_s)
-    except AttributeError:
-        raise SloshshaperError(
-            f"shaper must have .amplitudes and .times_s (a sloshshaper.shapers.Shaper), got {shaper!r}"
-        ) from None
+    if not isinstance(shaper, Shaper):
+        raise SloshshaperError(f"shaper must be a sloshshaper.shapers.Shaper, got {type(shaper).__name__}")
+    a = as_float_array("shaper.amplitudes", shaper.amplitudes)
+    t = as_float_array("shaper.times_s", shaper.times_s)
     if a.size != t.size or a.size == 0:
         raise SloshshaperError(f"shaper has {a.size} amplitudes and {t.size} times; they must match, > 0")
     return a, t
