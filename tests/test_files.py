@@ -146,3 +146,31 @@ def test_a_crafted_manifest_cannot_remove_files_outside_the_directory(tmp_path):
     write_directory(out, _render({"new.txt": "1"}), force=True)
     assert victim.read_text() == "keep me" and (elsewhere / "a.txt").read_text() == "keep me too"
     assert (out / "link").is_symlink() and (out / "new.txt").read_text() == "1"
+
+
+@pytest.mark.parametrize("taken_by", ["directory", "fifo", "symlink"])
+def test_a_rerun_never_stops_half_way_on_an_output_name_taken_by_a_non_file(tmp_path, taken_by):
+    """Review finding (issue 16, defects 1/2/6): a rerun of `design --out` over an earlier output
+    where one output name had become a directory replaced the files before it, then failed — a
+    directory mixing two runs; a named pipe there was replaced by a regular file. Now every name is
+    checked before the first file moves, and nothing of the earlier output changes."""
+    import os
+
+    from sloshshaper._files import write_directory
+
+    out = tmp_path / "out"
+    write_directory(out, _render({"a.json": "old a", "b.png": "old b", "c.csv": "old c"}))
+    (out / "b.png").unlink()
+    if taken_by == "directory":
+        (out / "b.png").mkdir()
+    elif taken_by == "fifo":
+        os.mkfifo(out / "b.png")
+    else:
+        (tmp_path / "elsewhere").write_text("someone's")
+        (out / "b.png").symlink_to(tmp_path / "elsewhere")
+    kind = {"directory": "a directory", "fifo": "a named pipe", "symlink": "a symbolic link"}[taken_by]
+    with pytest.raises(SloshshaperError, match=rf"b.png: it is {kind}, not a regular file"):
+        write_directory(out, _render({"a.json": "new a", "b.png": "new b", "c.csv": "new c"}))
+    assert (out / "a.json").read_text() == "old a" and (out / "c.csv").read_text() == "old c"
+    assert (tmp_path / "elsewhere").read_text() == "someone's" if taken_by == "symlink" else True
+    assert not [p for p in out.iterdir() if p.name.startswith(".") and "outputs" not in p.name]

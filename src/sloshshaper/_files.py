@@ -491,10 +491,24 @@ def _write_manifest(stage: Path, target: Path, text: str) -> None:
     os.replace(tmp, target / MANIFEST)
 
 
+def _check_replaceable(target: Path, files: Sequence[str], dirs: Sequence[str]) -> None:
+    """Before anything moves: refuse an output name taken by other than a regular file (or, for a
+    directory, a real one) — a commit must not stop half-way on a pipe, symlink or directory."""
+    for names, want, what in ((files, stat.S_ISREG, "a regular file"), (dirs, stat.S_ISDIR, "a directory")):
+        for p in (target / rel for rel in names):
+            mode = os.lstat(p).st_mode if os.path.lexists(p) else None
+            if mode is not None and (stat.S_ISLNK(mode) or not want(mode)):
+                kind = "a symbolic link" if stat.S_ISLNK(mode) else next(
+                    (k for test, k in _KINDS if test(mode)), "a regular file")
+                raise SloshshaperError(f"cannot write {p}: it is {kind}, not {what} (it is never "
+                                       "replaced); move it away or give another directory")
+
+
 def _commit_into(stage: Path, target: Path, owner: str, old: tuple[set[str], set[str]],
                  last: Sequence[str]) -> None:
     """Move the staged files into the existing ``target``; remove what an earlier run of ``owner`` left."""
     files, dirs = _listing(stage)
+    _check_replaceable(target, files, dirs)
     old_files, old_dirs = old
     # first claim the union, so an interrupted commit never leaves an unowned output behind
     _write_manifest(stage, target, _manifest_text(owner, old_files | set(files), old_dirs | set(dirs)))
