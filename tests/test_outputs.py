@@ -218,3 +218,23 @@ def test_a_failing_render_leaves_every_earlier_output_as_it_was(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv"]  # no temporaries
     write_files([(a, lambda p: p.write_text("new")), (b, lambda p: p.write_text("png"))])
     assert a.read_text() == "new" and b.read_text() == "png"
+
+
+def test_an_output_that_is_the_commands_input_is_refused(tmp_path, capsys, monkeypatch):
+    """Review finding (issue 16, "a user's files are never lost"): `fit run.csv --out run.csv`
+    replaced the recorded measurement with the tuned TOML, and `export s.json --format json --out
+    s.json` its own input; now both refuse before any work and leave the input as it was."""
+    from sloshshaper.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["shaper", "zv", "--freq", "2.5", "--zeta", "0.02", "--json"]) == 0
+    (tmp_path / "s.json").write_text(capsys.readouterr().out)
+    assert main(["simulate", "--csv", "run.csv", "--duration", "3"]) in (0, 1)
+    capsys.readouterr()
+    before = {p: (tmp_path / p).read_bytes() for p in ("s.json", "run.csv")}
+    for argv in (["fit", "run.csv", "--params", "t1", "--out", "run.csv"],
+                 ["export", "s.json", "--format", "json", "--out", "./s.json"]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "it is an input of this command" in err, err
+    assert {p: (tmp_path / p).read_bytes() for p in before} == before

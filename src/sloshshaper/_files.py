@@ -114,16 +114,16 @@ def check_file(path: str | os.PathLike[str]) -> Path:
     return target
 
 
-def check_files(paths: Sequence[str | os.PathLike[str] | None]) -> list[Path]:
-    """:func:`check_file` for each output of one command (None: not asked for), each file once.
-
-    Commands call this before any work, so a bad output name costs a second, not a run.
+def check_files(paths: Sequence[str | os.PathLike[str] | None], inputs: Sequence[str] = ()) -> list[Path]:
+    """:func:`check_file` for each output (None: not asked for), each once, none an input of the
+    command (a recorded run is never overwritten by its fit); called before any work.
 
     Raises
     ------
     SloshshaperError
-        As :func:`check_file`, or ``cannot write PATH twice (as A and as B)``.
+        As :func:`check_file`, ``cannot write PATH twice (as A and as B)``, or ``... it is an input``.
     """
+    read = {os.path.realpath(i) for i in inputs}
     seen: dict[str, str] = {}
     out = []
     for p in paths:
@@ -131,6 +131,8 @@ def check_files(paths: Sequence[str | os.PathLike[str] | None]) -> list[Path]:
             continue
         target = check_file(p)
         key = os.path.realpath(target)
+        if key in read:
+            raise SloshshaperError(f"cannot write {target}: it is an input of this command (never replaced)")
         if key in seen:
             raise SloshshaperError(f"cannot write {target} twice (as {seen[key]} and as {p})")
         seen[key] = str(p)

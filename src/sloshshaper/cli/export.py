@@ -170,7 +170,7 @@ def _run(args: argparse.Namespace) -> int:
     # Everything is rendered and every path checked before anything is written; the files
     # (PATH.h and PATH.c) appear together or not at all.
     files = [(path, text) for path, text in outputs if path is not None]
-    check_files([path for path, _ in files])
+    check_files([path for path, _ in files], inputs=[args.shaper_file])
     for path, text in outputs:
         if path is None:
             if args.json:

@@ -157,7 +157,7 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.plot:
         check_figure_path(args.plot)  # a bad figure name fails before any work or output
-    check_files([args.out or None, args.plot or None])
+    check_files([args.out or None, args.plot or None], inputs=args.runs)
     if args.max_nfev < 1:
         raise SloshshaperError(f"--max-nfev must be >= 1, got {args.max_nfev}")
     params = parse_params(args.params)
