@@ -166,3 +166,15 @@ def test_offsets_are_refused_with_the_fix(rig, own_run, tmp_path, capsys):
     out = json.loads(capsys.readouterr().out)["runs"][0]
     assert out["closed_loop"]["errors"]["x_rms_m"] < 2 * CART_M_PER_COUNT
     assert any("zeroed" in n for n in out["run"]["notes"])
+
+
+def test_a_level_that_never_moves_has_no_spectral_peak(tmp_path, capsys):
+    """Review finding (issue 16, "metrics that cannot be defined are absent or null"): a run whose
+    level is zero throughout got a 'measured first spectral peak' of 1.816 Hz (a bin of zeros)."""
+    t = np.arange(3000) * 0.001
+    write_run(tmp_path / "still.csv", Run(t_s=t, x_m=np.zeros_like(t), level_m=np.zeros_like(t),
+                                          distance_m=0.6))
+    assert main(["compare", str(tmp_path / "still.csv"), "--json"]) in (0, 1)
+    doc = json.loads(capsys.readouterr().out)
+    peaks = doc["first_peak_hz"] if "first_peak_hz" in doc else doc["runs"][0]["first_peak_hz"]
+    assert peaks["measured"] is None

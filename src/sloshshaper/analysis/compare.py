@@ -413,8 +413,9 @@ class Comparison:
         ``"prescribed"`` (empty without liquid).
     mode_frequencies_hz : (k,) ndarray, optional
         The model's mode frequencies at the run's fill, Hz (empty without liquid).
-    first_peak_hz : dict of str to float, optional
-        The first-mode peak of each spectrum after the measured cart settles, Hz.
+    first_peak_hz : dict of str to float or None, optional
+        The first-mode peak of each spectrum after the measured cart settles, Hz; None for a
+        level that does not move there (no peak to read).
     """
 
     run: Run
@@ -461,7 +462,7 @@ class Comparison:
             "prescribed": None if self.prescribed is None else {
                 "metrics": self.prescribed.metrics.to_dict(), "errors": self.prescribed.errors.to_dict()},
             "mode_frequencies_hz": [float(f) for f in self.mode_frequencies_hz],
-            "first_peak_hz": {k: float(v) for k, v in self.first_peak_hz.items()},
+            "first_peak_hz": {k: None if v is None else float(v) for k, v in self.first_peak_hz.items()},
         }
         return out
 
@@ -551,6 +552,9 @@ def compare(rig: Rig, run: Run, *, prescribed: bool = True, modes: SloshModes | 
             # pulls the whole-record peak away from the natural frequency
             t_set = measured.settling_time_s if measured.settled else 0.0  # not settled: the whole record
             t_res = min(t_set, float(run.t_s[-1]) - 8 * run.dt_s)
-            peaks[key] = first_peak_hz(
+            # a level that does not move has no spectral peak: None (shown as n/a), not the
+            # frequency of a bin of zeros
+            flat = not np.ptp(np.asarray(lvl)[run.t_s >= t_res]) > 0
+            peaks[key] = None if flat else first_peak_hz(
                 level_spectrum(run.t_s, lvl, key, m, t_start_s=t_res), float(freqs[0]))
     return Comparison(run, setup, measured, closed, pres, spectra, freqs, peaks)

@@ -76,7 +76,8 @@ def _human(c: Any) -> str:
         lines.append(f"  prescribed-motion error: level rms {_mm(e['level_rms_m'])} mm, "
                      f"peak {_mm(e['level_peak_m'])} mm")
     if d["first_peak_hz"]:
-        peaks = ", ".join(f"{k} {v:.3f} Hz" for k, v in d["first_peak_hz"].items())
+        peaks = ", ".join(f"{k} n/a (the level does not move)" if v is None else f"{k} {v:.3f} Hz"
+                          for k, v in d["first_peak_hz"].items())
         modes = ", ".join(f"{f:.3f}" for f in d["mode_frequencies_hz"][:3])
         lines.append(f"  first spectral peak: {peaks} (model modes {modes} Hz)")
     return "\n".join(lines)
