@@ -463,17 +463,6 @@ STRATEGIES: dict[str, Callable] = {
 # ---------------------------------------------------------------------------- known failures
 
 
-def _opt(argv: list[str], name: str) -> str | None:
-    return argv[argv.index(name) + 1] if name in argv[:-1] else None
-
-
-def _float(text: str | None) -> float | None:
-    try:
-        return float(text) if text is not None else None
-    except ValueError:
-        return None
-
-
 #: Failures the hand-picked cases below show (xfail strict), so that the fuzzer does not report them
 #: again: (case id, predicate over the case and its outcome). Remove an entry with its case's mark.
 KNOWN: list[tuple[str, Callable[[Case, Outcome], bool]]] = [
