@@ -30,6 +30,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "FIT_RIG_HELP",
+    "FORCE_WORDS",
     "RIG_HELP",
     "RUN_FLAG_WORDS",
     "add_rig_arguments",
@@ -216,6 +217,10 @@ RUN_FLAG_WORDS: Mapping[str, str] = {
     "Run.zeroed()": "--zero-start",
     "pass distance_m to read_run": "pass --distance",
 }
+
+#: how the directory writers' ``force=True`` advice (``sloshshaper._files``) reads for the
+#: commands that write an ``--out`` directory (``design``, ``report``)
+FORCE_WORDS: Mapping[str, str] = {"pass force=True": "give --force"}
 
 _VALUE = re.compile(r"'([^']*)'|([^\s,;()']*)")
 

@@ -18,6 +18,7 @@ from typing import Any
 
 from sloshshaper._errors import check_in_range, check_positive
 from sloshshaper.cli._args import (
+    FORCE_WORDS,
     add_rig_arguments,
     flag_words,
     in_flags,
@@ -133,7 +134,7 @@ def _problem_kwargs(args: argparse.Namespace) -> dict[str, Any]:
 
 #: library terms of the design errors and messages, as the flags of this command
 FLAG_WORDS = {
-    "pass force=True": "give --force",
+    **FORCE_WORDS,
     "the 'ga' or 'de' method": "--method ga or de",
     "allow_negative=True": "--negative",
     "n_impulses=": "--impulses",

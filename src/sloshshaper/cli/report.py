@@ -20,10 +20,7 @@ import time
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
-from sloshshaper.cli._args import add_rig_arguments, flag_words, rig_from_args
-
-#: the library's words for --force, as the flag
-FORCE_WORDS = {"pass force=True": "give --force"}
+from sloshshaper.cli._args import FORCE_WORDS, add_rig_arguments, flag_words, rig_from_args
 
 __all__ = ["add_parser", "run"]
 
