@@ -202,3 +202,25 @@ def test_a_signal_ends_a_long_batched_design_promptly(tmp_path):
     time.sleep(3.0)  # past start-up and the first generations: in the batched kernel most of the time
     assert proc.poll() is None, "the design ended before the signal"
     _signal(proc, signal.SIGTERM, "design")
+
+
+def test_a_signal_that_breaks_an_import_is_still_an_interruption(monkeypatch, capsys):
+    """Found in CI: a SIGTERM landing while matplotlib's C extension `_image` was initializing
+    surfaced as "ImportError: initialization failed" — a traceback and exit 1 instead of one
+    line and 143. The interruption is what counts, whatever exception it turned into."""
+    import sloshshaper.cli.shaper as shaper_cli
+    from sloshshaper.cli import main
+
+    def run(_args):
+        try:
+            signal.raise_signal(signal.SIGTERM)  # what the extension's init was doing
+        except KeyboardInterrupt:
+            raise ImportError("initialization failed") from None
+        return 0
+
+    monkeypatch.setattr(shaper_cli, "run", run)
+    assert main(["shaper", "zv", "--freq", "2.5", "--zeta", "0.02"]) == 143
+    assert capsys.readouterr().err == "sloshshaper shaper: interrupted\n"
+    with pytest.raises(ImportError):  # without a signal, an error is not taken for one
+        monkeypatch.setattr(shaper_cli, "run", lambda _a: (_ for _ in ()).throw(ImportError("x")))
+        main(["shaper", "zv", "--freq", "2.5", "--zeta", "0.02"])

@@ -17,9 +17,12 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from types import FrameType
 
-__all__ = ["Interrupted", "deferred", "exit_code", "handled"]
+__all__ = ["Interrupted", "deferred", "exit_code", "handled", "received"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
+# the signal that arrived inside the current handled() block, if any: a signal that lands in
+# the middle of a C extension's import surfaces as that import's ImportError, not Interrupted
+_received: list[int] = []
 
 
 class Interrupted(KeyboardInterrupt):
@@ -39,7 +42,19 @@ def _main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
+def received() -> int | None:
+    """The signal that arrived in the current :func:`handled` block (None: none did).
+
+    Returns
+    -------
+    int or None
+        SIGINT or SIGTERM, or None.
+    """
+    return _received[0] if _received else None
+
+
 def _raise(signum: int, _frame: FrameType | None) -> None:
+    _received.append(int(signum))
     for s in _SIGNALS:  # one signal is enough: let the clean-up run to its end
         signal.signal(s, signal.SIG_IGN)
     raise Interrupted(signum)
@@ -55,6 +70,7 @@ def handled() -> Iterator[None]:
         yield
         return
     old = {s: signal.getsignal(s) for s in _SIGNALS}
+    _received.clear()
     for s in _SIGNALS:
         signal.signal(s, _raise)
     try:

@@ -124,9 +124,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             return _main(argv)
         except KeyboardInterrupt as exc:  # SIGINT or SIGTERM: temporaries are gone by now
-            name = _command_of(argv)
-            print(f"sloshshaper{' ' + name if name else ''}: interrupted", file=sys.stderr)
-            return _signals.exit_code(exc)
+            return _interrupted(argv, _signals.exit_code(exc))
+        except Exception:
+            # a signal can land inside an import of a C extension (matplotlib's _image), which
+            # then fails with ImportError instead of raising Interrupted: still an interruption
+            signum = _signals.received()
+            if signum is None:
+                raise
+            return _interrupted(argv, 128 + signum)
+
+
+def _interrupted(argv: list[str], code: int) -> int:
+    name = _command_of(argv)
+    print(f"sloshshaper{' ' + name if name else ''}: interrupted", file=sys.stderr)
+    return code
 
 
 def _main(argv: list[str]) -> int:
