@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sloshshaper.analysis import compare_wall_height
 from sloshshaper.liquid import Cylinder, container_modes
 from sloshshaper.simulate.planar import planar_slosh
 
@@ -55,34 +56,19 @@ def predict(modes, traj: np.ndarray, te: float) -> tuple[np.ndarray, np.ndarray]
     return t, slosh.wall_height_m * 1e3
 
 
-def align(t_pred, h_pred, t_meas, h_meas, te: float) -> float:
-    """Lag L (s): measured(t) ~ predicted(t − L), by the best correlation over the motion window."""
-    window = (t_pred >= 1.0) & (t_pred <= 1.0 + te + AFTER_S)
-    tw, hw = t_pred[window], h_pred[window]
-    lags = np.arange(t_meas[0] - tw[0], t_meas[-1] - tw[-1], 1.0 / 120.0)
-    best, best_lag = -np.inf, 0.0
-    for lag in lags:
-        m = np.interp(tw + lag, t_meas, np.abs(h_meas))
-        c = np.corrcoef(m, hw)[0, 1]
-        if c > best:
-            best, best_lag = c, lag
-    return float(best_lag)
-
-
-def errors(t_pred, h_pred, t_meas, h_meas, te: float, lag: float) -> dict:
-    """Peak error (%), RMS error (mm), peaks, and the predicted curve at the measured frames."""
-    tm = t_meas - lag  # measured frames on the trajectory clock
-    win = (tm >= 1.0) & (tm <= 1.0 + te + AFTER_S)
-    meas = np.abs(h_meas[win])
-    pred = np.interp(tm[win], t_pred, h_pred)
+def errors(t_pred, h_pred, t_meas, h_meas, te: float) -> dict:
+    """Peak error (%), RMS error (mm), lag, peaks, and the compared curves (mm), by the library."""
+    c = compare_wall_height(t_pred, h_pred * 1e-3, t_meas, h_meas * 1e-3,
+                            window_s=(1.0, 1.0 + te + AFTER_S), lag_step_s=1.0 / 120.0)
     return {
-        "measured_peak_mm": float(meas.max()),
-        "predicted_peak_mm": float(pred.max()),
-        "peak_error_pct": 100.0 * (pred.max() - meas.max()) / meas.max(),
-        "rms_error_mm": float(np.sqrt(np.mean((pred - meas) ** 2))),
-        "t": tm[win],
-        "meas": meas,
-        "pred": pred,
+        "measured_peak_mm": 1e3 * c.measured_peak_m,
+        "predicted_peak_mm": 1e3 * c.predicted_peak_m,
+        "peak_error_pct": c.peak_error_pct,
+        "rms_error_mm": 1e3 * c.rms_error_m,
+        "lag_s": c.lag_s,
+        "t": c.time_s,
+        "meas": 1e3 * c.measured_m,
+        "pred": 1e3 * c.predicted_m,
     }
 
 
@@ -104,8 +90,8 @@ def main(argv=None) -> None:
     for case, (te, readme_peak, peer_l, peer_pl) in CASES.items():
         traj, height = load(case)
         t_pred, h_pred = predict(modes, traj, te)
-        lag = align(t_pred, h_pred, height[:, 0], height[:, 1], te)
-        e = errors(t_pred, h_pred, height[:, 0], height[:, 1], te, lag)
+        e = errors(t_pred, h_pred, height[:, 0], height[:, 1], te)
+        lag = e["lag_s"]
         rows[case] = e
         print(f"{case:26s} {e['measured_peak_mm']:6.1f}mm {e['predicted_peak_mm']:6.1f}mm "
               f"{e['peak_error_pct']:+8.1f}% {e['rms_error_mm']:5.2f}mm {lag:6.2f}s "

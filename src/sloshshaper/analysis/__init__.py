@@ -10,17 +10,20 @@ from sloshshaper.analysis.robustness import (
     robustness,
 )
 from sloshshaper.analysis.spectra import Spectrum, amplitude_spectrum, residual_spectrum, response_spectrum
+from sloshshaper.analysis.wall_height import HeightComparison, compare_wall_height
 
 __all__ = [
     "Comparison",
     "FillFrequencyCurve",
     "FitResult",
     "FreeDecay",
+    "HeightComparison",
     "RobustnessCurve",
     "SloshAnimation",
     "Spectrum",
     "amplitude_spectrum",
     "compare",
+    "compare_wall_height",
     "fill_frequency_curve",
     "fit",
     "fit_motor",
