@@ -42,7 +42,8 @@ print(result.summary())
 
 # %%
 # The residual slosh of the three over the fill band (0.75 to 1.25 times the design fill).
-curve = ss.robustness(rig, {"unshaped": None, "closed-form ZVD": closed, "designed ZVD (band)": result.shaper},
+shapers = {"unshaped": None, "closed-form ZVD": closed, "designed ZVD (band)": result.shaper}
+curve = ss.robustness(rig, shapers,
                       normalized_fills=[0.75, 0.875, 1.0, 1.125, 1.25])
 for name, row in zip(curve.names, curve.residual_slosh_m, strict=True):
     print(f"{name:20s} residual [mm] at 75..125 % fill: " + " ".join(f"{1e3 * v:6.2f}" for v in row))

@@ -55,7 +55,8 @@ for h in mass_fills:
     m = container_modes(glass, float(h))
     ratios.append(m.sloshing_masses_kg[0] / m.liquid_mass_kg)
     print(f"fill {1e3 * h:5.1f} mm: liquid {1e3 * m.liquid_mass_kg:6.1f} g, first sloshing mass "
-          f"{1e3 * m.sloshing_masses_kg[0]:6.2f} g ({100 * ratios[-1]:5.1f} %), f1 {m.frequencies_hz[0]:.3f} Hz")
+          f"{1e3 * m.sloshing_masses_kg[0]:6.2f} g ({100 * ratios[-1]:5.1f} %), "
+          f"f1 {m.frequencies_hz[0]:.3f} Hz")
 
 fig, (ax_f, ax_m) = new_subplots(2, 1, figsize=(7, 6), sharex=True, layout="constrained")
 ax_f.plot(1e3 * fills, freqs[:, 0], "o-", ms=3, label="mode 1 (FE)")

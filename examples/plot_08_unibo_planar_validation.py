@@ -51,7 +51,8 @@ for case, (te, peer_l, peer_pl) in CASES.items():
                             window_s=(1.0, 1.0 + te + 3.0))
     results[case] = c
     print(f"{case:25s} measured peak {1e3 * c.measured_peak_m:5.1f} mm, "
-          f"predicted {1e3 * c.predicted_peak_m:5.1f} mm: peak error {c.peak_error_pct:+6.1f} % (peers: L {peer_l}, PL {peer_pl}), "
+          f"predicted {1e3 * c.predicted_peak_m:5.1f} mm: peak error {c.peak_error_pct:+6.1f} % "
+          f"(peers: L {peer_l}, PL {peer_pl}), "
           f"RMS {1e3 * c.rms_error_m:4.2f} mm, lag {c.lag_s:.2f} s")
 median = np.median([abs(c.peak_error_pct) for c in results.values()])
 print(f"median |peak error| of this model: {median:.1f} %")
