@@ -26,6 +26,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax 3 shipped in the package, copied into site/_static/mathjax/
     "numpydoc",
     "sphinx_gallery.gen_gallery",
     "apipages",
@@ -85,4 +86,6 @@ html_theme_options = {
 }
 html_sidebars = {"index": []}
 html_last_updated_fmt = None
-# maths: Sphinx's default MathJax renderer (loaded by the browser when online; offline the TeX shows as text)
+# maths: MathJax 3 (CommonHTML output) from the sphinx-mathjax-offline package, served from the site
+# itself (_static/mathjax/), so formulas render with no network; tests/test_docs.py checks it
+mathjax_path = "mathjax/tex-chtml.js"

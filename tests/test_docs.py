@@ -243,13 +243,20 @@ def _chromium() -> str:
     return found
 
 
+# no network for the browser: every host name fails to resolve and any proxied request goes nowhere,
+# so whatever the pages show comes from site/ itself
+OFFLINE = ["--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=http://127.0.0.1:9",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+def _browser(profile: Path, *args: str) -> list[str]:
+    return [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+            *OFFLINE, f"--user-data-dir={profile}", *args]
+
+
 def _screenshot(page: Path, png: Path, profile: Path) -> np.ndarray:
-    cmd = [
-        _chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync",
-        f"--user-data-dir={profile}", f"--screenshot={png}", "--window-size=1400,2400",
-        "--virtual-time-budget=5000", page.resolve().as_uri(),
-    ]
+    cmd = _browser(profile, f"--screenshot={png}", "--window-size=1400,2400", "--virtual-time-budget=5000",
+                   page.resolve().as_uri())
     subprocess.run(cmd, check=True, capture_output=True, timeout=120)
     with Image.open(png) as im:
         return np.asarray(im.convert("RGB")).astype(int)
@@ -318,3 +325,24 @@ def test_browser_renders_the_gallery_figures(site, tmp_path):
     rows = np.flatnonzero(ink.sum(axis=1) > 5)
     assert rows.size > 300, "the figures do not form image regions"
     assert _colourful(only_images).sum() > 2000, "the figures have no coloured curves or surfaces"
+
+
+def test_browser_renders_the_maths_offline(site, tmp_path):
+    # a page with display and inline maths; MathJax must come from the site, not from a CDN
+    page = site / "concepts" / "shapers.html"
+    html = page.read_text(encoding="utf-8")
+    formulas = html.count('class="math')
+    assert formulas >= 2, "the page has no maths to render"
+    scripts = re.findall(r"<script\b[^>]*\bsrc=\"([^\"]+)\"", html)
+    remote = [src for src in scripts if urlsplit(src).scheme or src.startswith("//")]
+    assert not remote, f"scripts loaded from outside the site: {remote}"
+    mathjax = [src for src in scripts if src.endswith("mathjax/tex-chtml.js")]
+    assert mathjax, f"no MathJax script on the page: {scripts}"
+    assert (page.parent / urlsplit(mathjax[0]).path).resolve().is_file()
+    assert list((site / "_static" / "mathjax" / "output" / "chtml" / "fonts" / "woff-v2").glob("*.woff"))
+    cmd = _browser(tmp_path / "p5", "--virtual-time-budget=10000", "--dump-dom", page.resolve().as_uri())
+    dom = subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=120).stdout
+    rendered = re.findall(r'<mjx-container\b[^>]*jax="CHTML"', dom)
+    assert len(rendered) >= formulas, f"MathJax rendered {len(rendered)} of {formulas} formulas"
+    assert "<mjx-c " in dom or "<mjx-c>" in dom, "the formulas have no typeset characters"
+    assert "mjx-merror" not in dom and "<mjx-error" not in dom, "MathJax reported a TeX error"
