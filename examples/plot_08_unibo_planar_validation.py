@@ -58,7 +58,7 @@ median = np.median([abs(c.peak_error_pct) for c in results.values()])
 print(f"median |peak error| of this model: {median:.1f} %")
 
 # %%
-# Measured |h| against the prediction, on the trajectory clock.
+# The measured ``|h|`` against the prediction, on the trajectory clock.
 fig, axes = new_subplots(3, 1, figsize=(8, 7.5), layout="constrained", sharey=True)
 for axis, (case, c) in zip(axes, results.items(), strict=True):
     axis.plot(c.time_s, 1e3 * c.measured_m, lw=1, label="measured |h| (cameras)")
