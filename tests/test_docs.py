@@ -143,6 +143,20 @@ def test_every_example_runs_in_the_gallery_and_has_a_title():
         assert re.match(r'"""\n[^\n]+\n=+\n', text), f"{path.name}: no sphinx-gallery title docstring"
 
 
+def test_the_tutorial_runs_every_step_of_the_pipeline_at_build_time():
+    # each step's output comes from a command-output directive (run at build time), none pasted
+    text = (DOCS / "tutorial" / "index.rst").read_text(encoding="utf-8")
+    commands = []
+    for block in re.split(r"^\.\. command-output::\n", text, flags=re.M)[1:]:
+        body = re.match(r"((?:   :\w+:.*\n)*\n(?:   .*\n|\n)*)", block).group(1)
+        commands += [ln.strip() for ln in body.splitlines() if ln.startswith("   ") and ln[3] != ":"]
+    for step in ("rig show", "modes", "simulate", "compare", "fit", "recommend", "export"):
+        assert any(c.startswith(f"sloshshaper {step} ") for c in commands), f"no `sloshshaper {step}` step"
+    assert not re.search(r"^\.\. code-block:: (console|text)", text, flags=re.M), "pasted output"
+    index = (DOCS / "index.rst").read_text(encoding="utf-8")
+    assert "   tutorial/index\n" in index
+
+
 # --------------------------------------------------------------------------- the built site (make docs)
 @pytest.fixture(scope="module")
 def site() -> Path:
