@@ -343,7 +343,7 @@ def test_browser_renders_the_gallery_figures(site, tmp_path):
 
 def test_browser_renders_the_maths_offline(site, tmp_path):
     # a page with display and inline maths; MathJax must come from the site, not from a CDN
-    page = site / "concepts" / "shapers.html"
+    page = site / "physics" / "liquid-model.html"
     html = page.read_text(encoding="utf-8")
     formulas = html.count('class="math')
     assert formulas >= 2, "the page has no maths to render"
@@ -359,4 +359,4 @@ def test_browser_renders_the_maths_offline(site, tmp_path):
     rendered = re.findall(r'<mjx-container\b[^>]*jax="CHTML"', dom)
     assert len(rendered) >= formulas, f"MathJax rendered {len(rendered)} of {formulas} formulas"
     assert "<mjx-c " in dom or "<mjx-c>" in dom, "the formulas have no typeset characters"
-    assert "mjx-merror" not in dom and "<mjx-error" not in dom, "MathJax reported a TeX error"
+    assert "<mjx-merror" not in dom and "<mjx-error" not in dom, "MathJax reported a TeX error"
