@@ -7,7 +7,8 @@ velocity loop and feedforward behind a position loop, a 0.3 m long tank with 0.1
 water, and a 1.2 m trapezoid move at 1 m/s and 4 m/s². The move is fast: left alone, the
 liquid sloshes by centimetres after it. Here the unshaped move, the closed-form ZVD shaper
 (Singer & Seering 1990) for the first slosh mode, and a ZVD shaper designed by simulation
-over the fill band 0.09–0.15 m are compared on the rig model itself.
+over the fill band 0.09–0.15 m are compared on the rig model itself, with a two-mode
+shaper for what the first-mode shapers leave.
 """
 
 # %%
@@ -21,11 +22,17 @@ f1, zeta1 = float(modes.frequencies_hz[0]), float(modes.damping_ratios[0])
 print(f"first slosh mode at {rig.tank.fill_m:g} m: {f1:.4f} Hz, damping ratio {zeta1:.4f}")
 
 # %%
-# The unshaped move and the closed-form ZVD shaper on the same trapezoid.
+# The unshaped move and the closed-form ZVD shaper on the same trapezoid. The ZVD cancels the
+# first mode; what it leaves rings at the second mode's frequency (the figure: a faster wave
+# after the move), so a ZV shaper for the second mode convolved onto it takes most of the rest.
+f2, zeta2 = float(modes.frequencies_hz[1]), float(modes.damping_ratios[1])
+print(f"second slosh mode: {f2:.4f} Hz, damping ratio {zeta2:.4f}")
 closed = ss.zvd(f1, zeta1)
-moves = {"unshaped": ss.simulate(rig), "closed-form ZVD": ss.simulate(rig, shaper=closed)}
+two_mode = closed.convolved(ss.zv(f2, zeta2))
+moves = {"unshaped": ss.simulate(rig), "closed-form ZVD": ss.simulate(rig, shaper=closed),
+         "ZVD * ZV (mode 2)": ss.simulate(rig, shaper=two_mode)}
 for name, r in moves.items():
-    print(f"{name:16s} residual slosh {1e3 * r.residual_slosh_m:6.2f} mm, "
+    print(f"{name:18s} residual slosh {1e3 * r.residual_slosh_m:6.2f} mm, "
           f"peak {1e3 * r.peak_slosh_m:6.2f} mm, settling time {r.settling_time_s:.3f} s")
 fig_moves = moves["closed-form ZVD"].plot()
 
@@ -41,8 +48,9 @@ print(result.summary())
 # slightly from the plain ``ss.simulate(rig)`` above)
 
 # %%
-# The residual slosh of the three over the fill band (0.75 to 1.25 times the design fill).
-shapers = {"unshaped": None, "closed-form ZVD": closed, "designed ZVD (band)": result.shaper}
+# The residual slosh of each over the fill band (0.75 to 1.25 times the design fill).
+shapers = {"unshaped": None, "closed-form ZVD": closed, "ZVD * ZV (mode 2)": two_mode,
+           "designed ZVD (band)": result.shaper}
 curve = ss.robustness(rig, shapers,
                       normalized_fills=[0.75, 0.875, 1.0, 1.125, 1.25])
 for name, row in zip(curve.names, curve.residual_slosh_m, strict=True):
