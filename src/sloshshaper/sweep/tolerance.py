@@ -16,10 +16,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CONFIDENCE", "PERCENTILES", "spill_probability", "tolerance_summary"]
+__all__ = ["CONFIDENCE", "PERCENTILES", "ROBUST_RULE", "SPEED_AXES", "spill_probability", "tolerance_summary"]
 
 #: level of the spill probability's interval
 CONFIDENCE = 0.95
+#: how the one shaper for the whole family is chosen among the sweep's shapers
+ROBUST_RULE = (
+    "the fewest spills over every cell of the sweep, then every move settled, then the lowest worst "
+    "residual slosh over the cells, then the lowest 95th percentile"
+)
 #: percentiles of residual and peak slosh reported
 PERCENTILES = (5, 50, 95)
 
@@ -75,6 +80,33 @@ def _shaper_stats(name: str, sel: np.ndarray, cols: dict[str, np.ndarray]) -> di
     }
 
 
+#: grid axes along which the summary gives the largest value without a spill (per shaper and format)
+SPEED_AXES = ("command.acceleration_m_per_s2", "command.velocity_m_per_s", "command.jerk_m_per_s3")
+
+
+def _largest_safe(spec: Any, grid: list[dict[str, Any]], names: list[str]) -> list[dict[str, Any]]:
+    """Per speed axis, per shaper, per combination of the other axes ("format"): the largest value
+    of the axis at which no draw spilled (None: it spills at every value)."""
+    out = []
+    for ax in (a for a in spec.axes if a.parameter in SPEED_AXES):
+        others = [a.parameter for a in spec.axes if a.parameter != ax.parameter]
+        formats: dict[tuple, list[dict[str, Any]]] = {}
+        for g in grid:
+            formats.setdefault(tuple(g["axes"][o] for o in others), []).append(g)
+        for fmt, points in formats.items():
+            for i, name in enumerate(names):
+                safe = [p["axes"][ax.parameter] for p in points if p["shapers"][i]["spills"] == 0]
+                out.append(
+                    {
+                        "axis": ax.parameter,
+                        "format": dict(zip(others, fmt, strict=True)),
+                        "shaper": name,
+                        "largest_without_spill": max(safe) if safe else None,
+                    }
+                )
+    return out
+
+
 def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     """Per grid point and shaper: spill probability (with its interval) and slosh percentiles.
 
@@ -91,7 +123,10 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         ``confidence``, ``grid``: one entry per grid point with its axis values and ``shapers``
         (per shaper: ``moves``, ``spills``, ``spill_probability``, ``spill_probability_ci``,
         ``not_settled``, ``residual_slosh`` and ``peak_slosh`` percentiles in m), and
-        ``overall`` (the same per shaper over the whole sweep).
+        ``overall`` (the same per shaper over the whole sweep) and ``robust``: the one shaper for
+        the whole family by :data:`ROBUST_RULE`; ``largest_without_spill``: for each grid axis of
+        :data:`SPEED_AXES` (e.g. the acceleration), per shaper and per combination of the other
+        axes (a format), the largest value of that axis at which no draw spilled.
     """
     spec = plan.spec
     names = [n for n, _ in plan.shapers]
@@ -108,4 +143,23 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
             }
         )
     overall = [_shaper_stats(n, cols["shaper"] == i, cols) for i, n in enumerate(names)]
-    return {"confidence": CONFIDENCE, "percentiles": list(PERCENTILES), "grid": grid, "overall": overall}
+
+    def key(r: dict[str, Any]) -> tuple:
+        inf = float("inf")
+        res = r["residual_slosh"]
+        return (
+            r["spills"],
+            r["not_settled"],
+            res["max_m"] if res["max_m"] is not None else inf,
+            res["p95_m"] if res["p95_m"] is not None else inf,
+        )
+
+    robust = min(overall, key=key)["shaper"] if overall else None
+    return {
+        "confidence": CONFIDENCE,
+        "percentiles": list(PERCENTILES),
+        "grid": grid,
+        "overall": overall,
+        "robust": {"shaper": robust, "rule": ROBUST_RULE},
+        "largest_without_spill": _largest_safe(spec, grid, names),
+    }
