@@ -66,6 +66,11 @@ for point in tolerance["grid"]:
               f"peak p50/p95 {1e3 * peak['p50_m']:.1f}/{1e3 * peak['p95_m']:.1f} mm")
 
 # %%
+# The one shaper for the whole family, and the rule that picked it.
+print(f"for every rig of the sweep: {tolerance['robust']['shaper']}")
+print(f"  ({tolerance['robust']['rule']})")
+
+# %%
 # The spill probability over the grid axis, and over the whole sweep beside the distribution
 # of the peak slosh.
 fig_axis = spill_probability_figure(summary, axis="command.distance_m")
