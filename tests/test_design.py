@@ -288,10 +288,32 @@ def test_encode_rejects_what_is_not_a_shaper_of_the_problem():
         DesignProblem(LinearPlant(), n_impulses=3, amplitude_bounds=(0.0, 1.5))
 
 
+def test_band_worst_term_is_the_absolute_worst_residual():
+    """The band's worst term orders candidates by their worst residual in metres, not by the worst
+    of per-fill ratios: a fill whose unshaped move sloshes more must not hide a larger residual."""
+    obj = Objective.band(0.08, 0.12, band_points=7)
+    h = obj.heights(0.12)
+    ru = np.where(h < 0.1, 143e-3, 95e-3)  # unshaped, m (belt-servo: 143 mm at 0.08 m, 95 at 0.12)
+    a = np.full(h.size, 10e-3)
+    a[np.argmin(h)] = 14e-3  # 14 mm at 0.08 m: ratio 0.098 there
+    b = np.full(h.size, 12e-3)  # 12 mm everywhere: ratio 0.126 at 0.12 m
+    ones = np.ones((2, h.size))
+    metrics = {"residual_slosh_m": np.vstack([a, b]), "settling_time_s": ones, "peak_slosh_m": ones * 0.05,
+               "spill": ones < 0, "settled": ones > 0}
+    unshaped = {"residual_slosh_m": ru, "settling_time_s": np.ones(h.size)}
+    _J, terms, _f = obj.terms(metrics, unshaped, h)
+    worst = terms["worst_residual_band_ratio"][1]
+    assert worst.tolist() == pytest.approx([14e-3 / ru.max(), 12e-3 / ru.max()])
+    assert worst[1] < worst[0]  # b is the better band design, though a's largest per-fill ratio is lower
+    assert np.max(a / ru) < np.max(b / ru)
+    mean = terms["mean_residual_band_ratio"][1]
+    assert mean.tolist() == pytest.approx([a.mean() / ru.mean(), b.mean() / ru.mean()])
+
+
 @pytest.mark.parametrize("kind", ["zv", "zvd", "dl", "custom"])
 def test_band_default_weights_are_one_constant(kind):
-    """Objective.band and build_problem(fill_range_m=...) share BAND_WEIGHTS = (3, 2, 1, 0.5)."""
-    assert BAND_WEIGHTS == (3.0, 2.0, 1.0, 0.5)  # objectives.py: the documented band default
+    """Objective.band and build_problem(fill_range_m=...) share BAND_WEIGHTS = (1, 2, 1, 0.5)."""
+    assert BAND_WEIGHTS == (1.0, 2.0, 1.0, 0.5)  # objectives.py: the documented band default
     assert Objective.band(0.03, 0.05).weights == BAND_WEIGHTS
     p = build_problem(LinearPlant(), kind, fill_m=0.05, fill_range_m=(0.03, 0.05), time_bounds_s=(0.05, 0.8))
     assert p.objective.mode == "band" and p.objective.weights == BAND_WEIGHTS

@@ -21,6 +21,7 @@ from sloshshaper.design.degenerate import DOMINANT_SHARE, degenerate_mask, descr
 from sloshshaper.design.timing import DEFAULT_MAX_DURATION_PERIODS
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper, TrapezoidProfile, residual_vibration, zvd
+from sloshshaper.shapers.profiles import shape_profile
 from sloshshaper.simulate import simulate
 
 LAB = preset("thesis-lab")
@@ -138,11 +139,12 @@ def test_bands_need_seven_fills():
 
 
 def test_belt_servo_designed_zvd_beats_the_closed_form_over_the_band(capsys):
-    """Issue 13: `design zvd --preset belt-servo --fill-range 0.08:0.12` gives a worst residual over
-    the band no larger than the closed-form ZVD's (at the first mode's frequency, fill 0.12 m) and
-    adds at most one period of the first mode to the move — the first mode of the band's lowest
-    fill, the slowest the design cancels (0.75 s; at 0.12 m it is 0.67 s, and the band's ZVD
-    adds 0.70 s, one period at the band's middle)."""
+    """Issue 13: `design zvd --preset belt-servo --fill-range 0.08:0.12` (no other flag) gives a
+    worst residual over the band no larger than the closed-form ZVD's (Singer & Seering 1990, at
+    the first mode's frequency and damping of the rig's own 0.12 m fill) and adds at most one
+    period of the first mode to the move. "The first mode" is the one the closed-form ZVD is
+    tuned to, the rig's at 0.12 m (0.672 s): the shortest first-mode period over the band, so
+    the strictest reading (the band's lowest fill, 0.08 m, has 0.749 s)."""
     assert _engine_has_servo(), "the engine simulates belt-servo's DC motor, not its servo axis"
     rig = preset("belt-servo")
     move = rig.command.profile()
@@ -152,19 +154,42 @@ def test_belt_servo_designed_zvd_beats_the_closed_form_over_the_band(capsys):
     modes = rig.modes()
     f1, z1 = float(modes.frequencies_hz[0]), float(modes.damping_ratios[0])
     closed = zvd(f1, z1)  # Singer & Seering 1990 at the first mode of the 0.12 m fill
-    fills = np.linspace(0.08, 0.12, 9)
+    fills = np.linspace(0.08, 0.12, 9)  # not the design's 11 band fills: a check between them
     dur = d["design_move"]["duration_s"]
 
-    def worst(shaper):
-        return max(simulate(rig.with_fill(float(h)), shaper, command=move, duration_s=dur).residual_slosh_m
-                   for h in fills)
+    def residuals(shaper):
+        return np.array([simulate(rig.with_fill(float(h)), shaper, command=move, duration_s=dur)
+                         .residual_slosh_m for h in fills])
 
-    w_design, w_closed = worst(designed), worst(closed)
+    r_design, r_closed = residuals(designed), residuals(closed)
     un = simulate(rig, command=move, duration_s=dur)
-    print(f"belt-servo unshaped {un.residual_slosh_m * 1e3:.3f} mm; worst over 0.08..0.12 m: designed "
-          f"{w_design * 1e3:.3f} mm, closed-form ZVD {w_closed * 1e3:.3f} mm; added "
-          f"{d['design_move']['added_time_s']:.3f} s, period {1 / f1:.3f} s")
-    assert w_design <= w_closed
-    f_low = float(rig.with_fill(0.08).modes().frequencies_hz[0])
-    assert d["design_move"]["added_time_s"] <= 1.0 / f_low + 1e-9
+    period = 1.0 / f1
+    added = shape_profile(move, designed, 1.0 / rig.command.time_resolution_s).added_move_time_s
+    print(f"belt-servo unshaped {un.residual_slosh_m * 1e3:.3f} mm; worst over 0.08..0.12 m (9 fills): "
+          f"designed {r_design.max() * 1e3:.3f} mm, closed-form ZVD {r_closed.max() * 1e3:.3f} mm; added "
+          f"{d['design_move']['added_time_s']:.3f} s, first-mode period at 0.12 m {period:.4f} s")
+    assert r_closed.max() > 0.5 * r_closed.min()  # the reference is not degenerate (both read)
+    assert r_design.max() <= r_closed.max()
+    assert d["design_move"]["added_time_s"] <= period
+    assert added <= period and added == pytest.approx(d["design_move"]["added_time_s"], abs=1e-9)
+    assert d["design_move"]["max_duration_s"] == pytest.approx(period, rel=1e-9)  # the default rule
+    assert d["design_move"]["max_duration_rule"] == "1 period of the first mode at the design fill 0.12 m"
     assert not d["degenerate"]
+
+
+def test_default_max_duration_of_a_profile_move_is_one_period_at_the_design_fill():
+    """On a profile move the shaper's length is the time it adds: by default at most the first
+    mode's period at the design fill (a closed-form ZVD's length), whatever the band's lowest mode."""
+    belt = preset("belt-servo")
+    p = build_problem(belt, "zvd", fill_range_m=(0.08, 0.12), band_points=7)
+    period = 1.0 / float(belt.modes().frequencies_hz[0])
+    assert p.time_bounds_s[1] == pytest.approx(period, rel=1e-9)
+    assert p.lowest_period_s == pytest.approx(1.0 / float(belt.with_fill(0.08).modes().frequencies_hz[0]))
+    assert p.lowest_period_s > 1.1 * period  # the band's lowest mode would have allowed more
+    # times that round up past the bound (0.6718 s -> 0.68 s on the 0.01 s grid) stay inside it
+    _amps, times, _ = p.decode(np.array([[0.3, 0.5, p.time_bounds_s[1], p.time_bounds_s[1]]]))
+    assert times.max() <= p.time_bounds_s[1] and times.max() == pytest.approx(0.67)
+    q = build_problem(belt, "zvd", fill_m=0.1, fill_range_m=(0.08, 0.12), band_points=7)
+    assert q.time_bounds_s[1] == pytest.approx(1.0 / float(belt.with_fill(0.1).modes().frequencies_hz[0]))
+    s = build_problem(belt, "zvd", fill_range_m=(0.08, 0.12), band_points=7, max_duration_s=1.0)
+    assert s.time_bounds_s[1] == 1.0 and s.max_duration_rule == "given (max_duration_s)"

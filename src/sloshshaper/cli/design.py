@@ -10,8 +10,10 @@
 The impulses are designed for the rig's own move on its axis (``rig.command``: the
 thesis step, belt-servo's trapezoid, ...) or for ``--profile``; the time term of the
 objective is then the time the shaper adds to the end of the move. ``--max-duration``
-bounds the shaper (default: 3 periods of the lowest design mode for 3+ impulses), and
-the horizon, unless given, follows from it.
+bounds the shaper (default for 3+ impulses: on a profile move one period of the first
+mode at the design fill, the closed-form ZVD's length, so the design adds at most that
+to the move; on a step 3 periods of the lowest design mode), and the horizon, unless
+given, follows from it.
 
 Exit codes: 0 designed and every constraint met; 1 designed but a constraint (peak
 limit, spill, settling) could not be met — the result says so and is still printed /
@@ -64,9 +66,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     add_move_arguments(p)
     p.add_argument(
         "--max-duration", metavar="S",
-        help="longest shaper, s (default for zvd, dl, custom: 3 periods of the lowest design mode, "
-        "room for a ZVD and the thesis's saturated-motor ZVD; zv: the thesis window 0.2 s .. the "
-        "unshaped settling time)",
+        help="longest shaper, s (default for zvd, dl, custom: on a profile move (trapezoid, "
+        "S-curve) 1 period of the first mode at the design fill, the length of the closed-form ZVD, "
+        "so the design adds at most that to the move; on a step 3 periods of the lowest design mode, "
+        "room for the thesis's saturated-motor ZVD; zv: the thesis window 0.2 s .. the unshaped "
+        "settling time)",
     )
     p.add_argument("--fill", metavar="H", help="design fill height, m (default: the rig's)")
     p.add_argument(
@@ -79,8 +83,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--weights",
         metavar="K1,K2,..",
         help="objective weights (thesis eq. 4-4): one per height "
-        "factor plus one for the settling-time increase; with --fill-range: design, worst, mean, "
-        "settling",
+        "factor plus one for the settling-time increase; with --fill-range: design fill, worst and "
+        "mean residual over the band, time (default 1,2,1,0.5)",
     )
     hg = p.add_mutually_exclusive_group()
     hg.add_argument("--heights", metavar="C1,C2,..", help="fill factors c_i of eq. 4-4 (default 1,0.75,0.5)")

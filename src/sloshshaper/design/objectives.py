@@ -18,11 +18,20 @@ with ``c = (1, 0.75, 0.5)`` and ``k = (3, 2, 2, 1)`` for ZVD, ``(3, 1, 1, 0.5)``
 
 ``"band"`` — robustness over a fill range ``[h_lo, h_hi]`` sampled at ``band_points``
 equally spaced heights ``h_j`` (a production line whose tank empties over the cycle,
-thesis §4.3.3), four weights (default :data:`BAND_WEIGHTS`, k = (3, 2, 1, 0.5), for every
+thesis §4.3.3), four weights (default :data:`BAND_WEIGHTS`, k = (1, 2, 1, 0.5), for every
 shaper family):
 
-    J = k_1 R(h_d)/R_u(h_d) + k_2 max_j R(h_j)/R_u(h_j) + k_3 mean_j R(h_j)/R_u(h_j)
-        + k_4 (T_s − T_s,u) / T_s,u
+    J = k_1 R(h_d)/R_u(h_d) + k_2 max_j R(h_j) / max_j R_u(h_j)
+        + k_3 mean_j R(h_j) / mean_j R_u(h_j) + k_4 (T_s − T_s,u) / T_s,u
+
+The band's worst and mean are of the residuals themselves, in metres, each divided by
+one constant (the unshaped move's worst and mean over the same fills) only to make the
+weights dimensionless: the worst-case term is minimized where the worst residual over
+the band, in metres, is least. (Dividing each fill by its own unshaped residual, as
+before, weighed the fills unequally: on belt-servo the unshaped trapezoid leaves 143 mm
+at 0.08 m and 95 mm at 0.12 m, so a ratio-optimal design left its largest residual, 14 mm
+at 0.08 m with one period's length, above the closed-form ZVD's — the absolute worst a
+user reads off the band was not what was minimized.)
 
 Time term. For a step (the thesis) it is the settling-time increase above. For a profile
 move (:class:`~sloshshaper.design.RigPlant` with a profile) it is ``ΔT / T_s,u`` with
@@ -76,15 +85,15 @@ HEIGHT_FACTORS: tuple[float, ...] = (1.0, 0.75, 0.5)
 ZVD_WEIGHTS: tuple[float, ...] = (3.0, 2.0, 2.0, 1.0)
 #: Thesis §4.5 weights for the deflection-limiting design, k = (3, 1, 1, 0.5).
 DL_WEIGHTS: tuple[float, ...] = (3.0, 1.0, 1.0, 0.5)
-#: Default weights of the fill-band objective (mode ``"band"``), k = (3, 2, 1, 0.5) on the
-#: design-fill ratio, the worst and the mean ratio over the band, and the time term. Not a
-#: thesis number (the thesis has no band objective): eq. 4-4's emphasis on the design fill
-#: (k_1 = 3) is kept, the worst case counts twice the mean, and time gets the thesis's DL
-#: weight (k_4 = 0.5, §4.5): a band is asked for robustness. With k_4 = 1 the belt-servo
-#: ZVD over 0.08..0.12 m traded robustness for time (0.64 s added, worst 14.9 mm against
-#: the closed-form ZVD's 13.8 mm); with 0.5 it is the ZVD of the band (0.70 s, 11.1 mm).
+#: Default weights of the fill-band objective (mode ``"band"``), k = (1, 2, 1, 0.5) on the
+#: design-fill ratio, the band's worst and mean residual (each over the unshaped one), and
+#: the time term. Not a thesis number (the thesis has no band objective): a band is asked for
+#: robustness, so its worst case counts most (twice the mean), the design fill — one of the
+#: band's fills — counts like the mean, not eq. 4-4's 3 (with k_1 = 3 the belt-servo ZVD over
+#: 0.08..0.12 m was a design-fill shaper, 4.6 mm at 0.12 m but 15.5 mm at 0.08 m, above the
+#: closed-form ZVD's 14.05 mm), and time gets the thesis's DL weight (k_4 = 0.5, §4.5).
 #: Used by :meth:`Objective.band` and by every family's ``build_problem(fill_range_m=...)``.
-BAND_WEIGHTS: tuple[float, ...] = (3.0, 2.0, 1.0, 0.5)
+BAND_WEIGHTS: tuple[float, ...] = (1.0, 2.0, 1.0, 0.5)
 
 #: Fewest fills a band is sampled at. Between two samples a shaper can hide a notch: the
 #: three points of eq. 4-4 let a near-step plus a late nudge score well (issue 13), and a
@@ -291,15 +300,15 @@ class Objective:
     ) -> Objective:
         """Fill-range robustness: design height, worst and mean over ``[lo_m, hi_m]``, settling.
 
-        Default weights :data:`BAND_WEIGHTS` = (3, 2, 1, 0.5).
+        Default weights :data:`BAND_WEIGHTS` = (1, 2, 1, 0.5).
 
         Parameters
         ----------
         lo_m, hi_m : float
             The fill band, m; 0 < ``lo_m`` < ``hi_m``.
         weights : sequence of float, default BAND_WEIGHTS
-            4 weights: design height, worst over the band, mean over the band, settling-time
-            increase.
+            4 weights: design height (ratio to unshaped), worst and mean residual over the
+            band (each over the unshaped move's), time term (module docstring).
         band_points : int, default 11
             Heights sampled in the band (≥ :data:`MIN_BAND_POINTS`).
         **kw
@@ -458,8 +467,9 @@ class Objective:
         else:
             band = self._band_index(np.asarray(heights_m))
             terms["residual_ratio_design"] = (self.weights[0], ratio[:, 0])
-            terms["worst_ratio_band"] = (self.weights[1], ratio[:, band].max(axis=1))
-            terms["mean_ratio_band"] = (self.weights[2], ratio[:, band].mean(axis=1))
+            rb, rub = r[:, band], ru[band]
+            terms["worst_residual_band_ratio"] = (self.weights[1], rb.max(axis=1) / rub.max())
+            terms["mean_residual_band_ratio"] = (self.weights[2], rb.mean(axis=1) / rub.mean())
             terms[time_name] = (self.weights[3], dts)
         v = self.violations(metrics)
         s = self.penalty_scale()

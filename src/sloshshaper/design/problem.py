@@ -49,9 +49,10 @@ from sloshshaper.design.limits import MAX_FILLS, MAX_IMPULSES, check_count
 from sloshshaper.design.objectives import Objective
 from sloshshaper.design.plants import METRIC_KEYS, Plant, as_plant
 from sloshshaper.design.timing import (
-    DEFAULT_MAX_DURATION_PERIODS,
     check_pair,
+    default_max_duration_s,
     lowest_mode_period_s,
+    resolve_time_bounds,
     unshaped_reference,
 )
 
@@ -62,8 +63,6 @@ __all__ = ["MAX_DURATION_S", "DesignProblem", "Evaluation"]
 
 #: Default amplitude bounds of the ZV design (thesis §4.3: "unlikely outside 0.25 to 0.75").
 ZV_AMPLITUDE_BOUNDS = (0.25, 0.75)
-#: Lower bound on the ZV second impulse (thesis §4.3: "from 0.2 [s] to the settling time").
-ZV_T2_MIN_S = 0.2
 #: Longest simulated move, s: a whole population is simulated at once, so the batch
 #: memory grows with the duration (1e9 s ran out of memory); 600 s is 100× the default.
 MAX_DURATION_S = 600.0
@@ -125,8 +124,11 @@ class DesignProblem:
         Impulse-time grid, s; default the plant's (0.01 s on the lab rig); 0 = none.
     max_duration_s : float, optional
         Longest shaper, s (the high time bound at most this). Default for 3 or more
-        impulses: 3 periods of the lowest design mode (``DEFAULT_MAX_DURATION_PERIODS``,
-        :mod:`sloshshaper.design.timing`); none for ZV (thesis §4.3 window).
+        impulses (:func:`~sloshshaper.design.timing.default_max_duration_s`): on a profile
+        move, 1 period of the first mode at the design fill (the closed-form ZVD's length,
+        the most time the design then adds to the move); on a step, 3 periods of the lowest
+        design mode; none for ZV (thesis §4.3 window). The rule used is
+        ``max_duration_rule``.
 
     Raises
     ------
@@ -159,6 +161,7 @@ class DesignProblem:
     max_duration_s: float | None = None
     plant: Plant = field(init=False, repr=False)
     lowest_period_s: float = field(init=False, repr=False)
+    max_duration_rule: str = field(init=False, repr=False)
     heights_m: np.ndarray = field(init=False, repr=False)
     unshaped: dict = field(init=False, repr=False)
 
@@ -221,7 +224,7 @@ class DesignProblem:
         auto = self.duration_s is None
         period = lowest_mode_period_s(plant, heights)
         object.__setattr__(self, "lowest_period_s", period)
-        max_dur = self._max_duration(period)
+        max_dur = self._max_duration(plant, heights)
         known = self.time_bounds_s[1] if self.time_bounds_s is not None else (max_dur or 0.0)
         first = plant.horizon_s(known) if auto else float(self.duration_s)  # type: ignore[arg-type]
         ref = unshaped_reference(plant, heights, first)
@@ -246,19 +249,11 @@ class DesignProblem:
                 f"amplitude bounds reach {self.amplitude_bounds[1]:g} > 1; with {self.n_impulses} "
                 "non-negative impulses they bound fractions of the remaining weight, in [0, 1]"
             )
-        if self.time_bounds_s is None:
-            if self.n_impulses == 2:
-                tb = (ZV_T2_MIN_S, max(tsu, ZV_T2_MIN_S + 10 * max(dt, 0.01)))
-            else:
-                tb = (max(dt, 0.01), 1.5 * tsu)
-            if max_dur is not None:
-                tb = (min(tb[0], 0.5 * max_dur), min(tb[1], max_dur))
-            object.__setattr__(self, "time_bounds_s", tb)
-        elif self.max_duration_s is not None and self.time_bounds_s[1] > max_dur:
-            raise SloshshaperError(
-                f"time bounds reach {self.time_bounds_s[1]:g} s, beyond the longest shaper "
-                f"(max_duration_s) {max_dur:g} s"
-            )
+        tb, rule = resolve_time_bounds(self.time_bounds_s, max_dur, self.max_duration_rule,
+                                       given_max=self.max_duration_s is not None,
+                                       n_impulses=self.n_impulses, dt=dt, tsu_s=tsu)
+        object.__setattr__(self, "time_bounds_s", tb)
+        object.__setattr__(self, "max_duration_rule", rule)
         tlo, thi = self.time_bounds_s  # type: ignore[misc]
         if dt > 0.0 and math.floor(thi / dt + 1e-9) < math.ceil(tlo / dt - 1e-9):
             raise SloshshaperError(
@@ -275,12 +270,15 @@ class DesignProblem:
         if duration != first:
             object.__setattr__(self, "unshaped", unshaped_reference(plant, heights, duration))
 
-    def _max_duration(self, period_s: float) -> float | None:
-        """The longest shaper, s: ``max_duration_s``, else 3 periods for 3+ impulses (:mod:`.timing`)."""
+    def _max_duration(self, plant: Plant, heights: np.ndarray) -> float | None:
+        """The longest shaper, s: ``max_duration_s``, else the default rule (:mod:`.timing`)."""
         if self.max_duration_s is not None:
+            object.__setattr__(self, "max_duration_rule", "given (max_duration_s)")
             return check_in_range("max_duration_s", self.max_duration_s, 0.0, MAX_DURATION_S,
                                   lo_open=True, unit="s")
-        return DEFAULT_MAX_DURATION_PERIODS * period_s if self.n_impulses >= 3 else None
+        value, rule = default_max_duration_s(plant, heights, self.n_impulses)
+        object.__setattr__(self, "max_duration_rule", rule)
+        return value
 
     # ------------------------------------------------------------ variables
     @property
@@ -340,7 +338,9 @@ class DesignProblem:
         """Population ``X (P, n_var)`` → amplitudes (P, n), times (P, n) (grid, ascending), kp (P,).
 
         Amplitudes by the module docstring's rule (stick-breaking for ``n ≥ 3`` without
-        negatives), times rounded to the controller grid, impulses sorted by time.
+        negatives), times rounded to the controller grid (never above the high time
+        bound: a time that would round past it takes the last grid point below it),
+        impulses sorted by time.
 
         Parameters
         ----------
@@ -373,7 +373,10 @@ class DesignProblem:
         times = np.column_stack([np.zeros(X.shape[0]), X[:, m : 2 * m]])
         dt = self.time_resolution_s
         if dt:
-            times = np.round(times / dt) * dt
+            # to the nearest grid point inside the time bounds: a high bound off the grid
+            # (one period, 0.6718 s) must not round up past itself (to 0.68 s)
+            top = math.floor(self.time_bounds_s[1] / dt + 1e-9) * dt  # type: ignore[index]
+            times = np.minimum(np.round(times / dt) * dt, top)
             times = np.round(times, 9)
         order = np.argsort(times, axis=1, kind="stable")
         # t_1 = 0 must stay first: the zero column sorts first (times >= 0, stable sort)

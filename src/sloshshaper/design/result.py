@@ -288,6 +288,8 @@ class DesignResult:
             added = mv.get("added_time_s")
             lines.insert(4, f"  design move     {mv['move']}, {mv['duration_s']:.3g} s simulated"
                          + ("" if added is None else f", the shaper adds {added:+.3g} s to its end"))
+            if "max_duration_s" in mv:
+                lines.insert(5, f"  longest shaper  {mv['max_duration_s']:.4g} s: {mv['max_duration_rule']}")
         if "mode_set" in self.extras:
             lines.append(f"  mode set        {self.extras['mode_set']['text']}")
         if self.message:

@@ -13,7 +13,7 @@ kind          impulses   objective (default)                            method (
 
 A fill range switches any of them to the band-robustness objective
 (:class:`~sloshshaper.design.Objective` mode ``"band"``, default weights
-:data:`~sloshshaper.design.objectives.BAND_WEIGHTS` = (3, 2, 1, 0.5) whatever the family:
+:data:`~sloshshaper.design.objectives.BAND_WEIGHTS` = (1, 2, 1, 0.5) whatever the family:
 its four weights mean design fill, worst, mean, settling, not eq. 4-4's); ``nsga2`` returns the Pareto
 front and picks from it the member with the lowest scalar objective.
 """
@@ -102,8 +102,10 @@ def build_problem(
         As in :class:`DesignProblem` (times and durations s, Kp V/m; ``duration_s`` None:
         automatic, :mod:`sloshshaper.design.timing`).
     max_duration_s : float, optional
-        Longest shaper, s; default 3 periods of the lowest design mode for 3+ impulses
-        (:data:`~sloshshaper.design.timing.DEFAULT_MAX_DURATION_PERIODS`).
+        Longest shaper, s. Default for 3+ impulses
+        (:func:`~sloshshaper.design.timing.default_max_duration_s`): on a profile move 1
+        period of the first mode at the design fill (the closed-form ZVD's length, so the
+        design adds at most that), on a step 3 periods of the lowest design mode.
     profile : Profile, None or "rig", default "rig"
         The move the impulses are applied to on a Rig (:class:`RigPlant`): the rig's own
         (``rig.command.profile()`` or its step), a given motion profile, or None for the step.
@@ -518,6 +520,8 @@ def _design_move(problem: DesignProblem, m: dict[str, np.ndarray]) -> dict[str, 
         "duration_s": float(problem.duration_s),  # type: ignore[arg-type]
         "time_bounds_s": [float(v) for v in problem.time_bounds_s],  # type: ignore[union-attr]
         "lowest_mode_period_s": float(problem.lowest_period_s),
+        "max_duration_s": float(problem.time_bounds_s[1]),  # type: ignore[index]
+        "max_duration_rule": str(problem.max_duration_rule),
         "time_term": "added_time_s" if added is not None else "settling_increase_s",
         "added_time_s": None if added is None else float(added[0]),
     }
