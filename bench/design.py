@@ -15,18 +15,27 @@ minutes").
 
     .venv/bin/python bench/design.py
 
+Then each design quiet and with a competitor (one busy-loop process per core, started and stopped
+by this script), best of 3 each, and the ratio loaded / quiet (issue 18: ≤ 1.5×), beside the
+kernel's own share of the time (``engine.run_batch``, summed over the design's calls) and the
+threading layer (``NUMBA_THREADING_LAYER=omp`` in the environment compares OpenMP).
+
 Prints, never asserts.
 """
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import time
 
+import numba
 import numpy as np
 
 from sloshshaper.design import build_problem, design
 from sloshshaper.rig import preset
-from sloshshaper.simulate import simulate_batch
+from sloshshaper.simulate import engine, simulate_batch
 
 THESIS_S_PER_MOVE = 0.3  # thesis §4.3
 THESIS_ZV_MOVES = 3570  # thesis §4.3
@@ -100,5 +109,80 @@ def main() -> None:
     print(f"ZVD (GA):   {zvd.shaper}  objective {zvd.objective:.3f}")
 
 
+class KernelClock:
+    """Sums the wall time spent inside ``engine.run_batch`` (the compiled kernel calls) while active."""
+
+    def __init__(self) -> None:
+        self.total = 0.0
+        self.calls = 0
+        self._orig = engine.run_batch
+
+    def __enter__(self) -> KernelClock:
+        def timed(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return self._orig(*args, **kwargs)
+            finally:
+                self.total += time.perf_counter() - t0
+                self.calls += 1
+
+        engine.run_batch = timed
+        return self
+
+    def __exit__(self, *exc) -> None:
+        engine.run_batch = self._orig
+
+
+def timed_design(run, repeat: int = 3) -> tuple[float, float, int]:
+    """Best of ``repeat``: (wall s, kernel s, kernel calls) of one design."""
+    best = (float("inf"), 0.0, 0)
+    for _ in range(repeat):
+        with KernelClock() as clock:
+            t0 = time.perf_counter()
+            run()
+            wall = time.perf_counter() - t0
+        if wall < best[0]:
+            best = (wall, clock.total, clock.calls)
+    return best
+
+
+def under_load() -> None:
+    """Each design quiet, then beside 1 and then one-per-core busy-loop processes; ratio loaded / quiet.
+
+    The fair-share floor of the ratio for CPU-bound work with T threads on C cores beside N busy
+    processes is (T + N) / C / (T / C) = (T + N) / T when T + N > C: 1.5x for one competitor on
+    two threads, 2x for two; a ratio above it is time lost waiting (OpenMP's barrier).
+    """
+    rig = preset("thesis-lab")
+    runs = {
+        "design zv, h = 4 cm": lambda: design(rig, "zv", fill_m=0.04, robustness_points=0),
+        "GA ZVD 60x20, 3 heights": lambda: design(rig, "zvd", method="ga", fill_m=0.05, seed=0,
+                                                  robustness_points=0),
+    }
+    quiet = {name: timed_design(run) for name, run in runs.items()}
+    cores = os.cpu_count() or 2
+    threads = numba.get_num_threads()
+    print()
+    print(f"under load: threading layer {numba.threading_layer()}, {threads} threads, {cores} CPUs "
+          f"(best of 3; the machine's own load is not controlled)")
+    for name, (wq, kq, nq) in quiet.items():
+        print(f"  {name:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls)")
+    for n_busy in sorted({1, cores}):
+        busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n_busy)]
+        try:
+            time.sleep(0.5)  # let the competitors reach the run queue
+            loaded = {name: timed_design(run) for name, run in runs.items()}
+        finally:
+            for p in busy:
+                p.kill()
+                p.wait()
+        floor = (threads + n_busy) / threads if threads + n_busy > cores else 1.0
+        for name in runs:
+            (wq, _, _), (wl, kl, _) = quiet[name], loaded[name]
+            print(f"  {name:26s} beside {n_busy} busy process(es): {wl:6.3f} s (kernel {kl:.3f} s)  "
+                  f"ratio {wl / wq:4.2f}x (fair-share floor {floor:.2f}x; target <= 1.5x)")
+
+
 if __name__ == "__main__":
     main()
+    under_load()

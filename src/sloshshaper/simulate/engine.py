@@ -53,7 +53,10 @@ below the maxima already found. The metrics are identical to a full run.
 from __future__ import annotations
 
 import math
+import os
+import threading
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -129,6 +132,21 @@ STATUS_NAMES = {
     STATUS_EVENTS: f"more than {MAX_EVENTS_PER_STEP} switching events in one step",
     STATUS_NONFINITE: "non-finite state",
 }
+
+# Threading layer: numba's workqueue unless the user chose one (NUMBA_THREADING_LAYER). Measured on
+# this 2-core machine under load (5 other busy processes), the GA ZVD design (87 calls of ~60 moves):
+# OpenMP 1.55-2.50 s (each call waits at OpenMP's barrier for a descheduled thread), TBB 1.17 s (and
+# it needs a 20 MB wheel plus LD_LIBRARY_PATH), workqueue 0.57-0.99 s, one thread 0.80 s; the ZV grid
+# (3 876 moves) the same within the noise (0.59-0.98 s). Set before the first parallel launch.
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER = "workqueue"
+#: the workqueue layer aborts the process on concurrent launches from two Python threads (a threaded
+#: Dask scheduler): the batched kernel's launches are serialized (it uses every core already)
+_LAUNCH = threading.Lock()
+#: a batch of fewer time steps (moves × steps per move) runs on one thread: waking the second thread
+#: and joining it cost more than it saves (measured: one thread as fast or faster up to 64 moves of
+#: 6 s; 32 kept as the bound since a quiet machine gains from the second thread sooner)
+SERIAL_STEPS = 32 * 600
 
 # reassociation lets LLVM vectorize the dot products; no assumptions about NaN/inf are made
 _FAST = {"reassoc", "contract"}
@@ -1333,13 +1351,20 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
     # threads busy) lets SIGINT/SIGTERM end a long design or sweep within a second; every
     # candidate is independent, so the results are the same bit for bit.
     chunk = max(4, CHUNK_STEPS // max(int(nsteps), 1))
-    for lo in range(0, cmd_idx.shape[0], chunk):
-        hi = lo + chunk
-        _batch_kernel(
-            kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
-            ctrl_every, cmd_idx[lo:hi], cmd_val[lo:hi], unit, kps[lo:hi], float(distance), band, int(rule),
-            out[lo:hi],
-        )
+    with _LAUNCH:
+        threads = numba.get_num_threads()
+        if cmd_idx.shape[0] * int(nsteps) < SERIAL_STEPS:
+            numba.set_num_threads(1)
+        try:
+            for lo in range(0, cmd_idx.shape[0], chunk):
+                hi = lo + chunk
+                _batch_kernel(
+                    kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
+                    ctrl_every, cmd_idx[lo:hi], cmd_val[lo:hi], unit, kps[lo:hi], float(distance), band,
+                    int(rule), out[lo:hi],
+                )
+        finally:
+            numba.set_num_threads(threads)
     return out
 
 
