@@ -151,6 +151,12 @@ SERIAL_STEPS = 32 * 600
 # reassociation lets LLVM vectorize the dot products; no assumptions about NaN/inf are made
 _FAST = {"reassoc", "contract"}
 
+#: The per-step helpers are compiled without numba's reference counting (``_nrt=False``): each array
+#: argument of a non-inlined call otherwise costs an atomic incref/decref pair, which was 44 % of the
+#: kernel's time (issue 18's profile). Such a function cannot allocate; it works in the arrays it is
+#: given (views of per-thread work arrays), so nothing is created inside the time loop.
+_HOT = dict(cache=True, error_model="numpy", _nrt=False)
+
 
 
 # ---------------------------------------------------------------------------- propagators
@@ -415,17 +421,17 @@ def _sat(x, c, kind, vsat, kp):
     return 0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _voltage(y, kind, prm, kp, vheld, ic):
     return _volt(y[0], y[ic], kind, prm[P_VSAT], kp, vheld)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _sat_state(y, kind, prm, kp, ic):
     return _sat(y[0], y[ic], kind, prm[P_VSAT], kp)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _hold_force(y, kind, prm, kp, vheld, coef, dcoef, n, ic):
     """Force the static friction must hold at ẋ = 0: C1·V − Σ (c_n η_n + d_n η̇_n), N."""
     f = prm[P_C1] * _volt(y[0], y[ic], kind, prm[P_VSAT], kp, vheld)
@@ -434,7 +440,7 @@ def _hold_force(y, kind, prm, kp, vheld, coef, dcoef, n, ic):
     return f
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic, fric):
     """True when the regime (stuck, sigma, sat) no longer holds at state y."""
     if fric:
@@ -459,7 +465,7 @@ def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, c
     return False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric):
     """Apply the regime transitions at state y (may change y: the stick velocity reset)."""
     for _ in range(4):
@@ -496,7 +502,7 @@ def _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld):
     return OPEN, fr
 
 
-@njit(cache=True, error_model="numpy", fastmath=_FAST)
+@njit(**_HOT, fastmath=_FAST)
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
     # (no array views here: each view would cost an atomic reference-count pair per call)
@@ -509,7 +515,7 @@ def _prop(phi, g, regime, lev, y, f, out, d):
     out[d - 1] = y[d - 1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _prop_stuck(phi, lev, y, out, n):
     """Stuck cart: x, ẋ = 0 fixed, the channel ramps, each mode decays freely (2×2 blocks)."""
     out[0] = y[0]
@@ -524,7 +530,7 @@ def _prop_stuck(phi, lev, y, out, n):
     out[ic + 1] = y[ic + 1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _base_cap(
     y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, omega, n, ic, full,
     fric,
@@ -720,7 +726,7 @@ def _servo_inconsistent(y, stuck, sigma, vsat, fsat, prm, ak, coef, dcoef, gamma
     return vs != vsat or fl != fsat
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _servo_switch(y, flags, prm, ak, coef, dcoef, gamma, n, iz, ic, fric, tol_t):
     """Apply the servo's regime transitions at y (the stick velocity reset as for the dc-motor)."""
     for _ in range(4):
@@ -783,7 +789,7 @@ def _servo_regime(stuck, sigma, vsat, fsat, prm, ak):
     return SERVO_LIN, prm[P_MLOAD] * prm[P_KFA] * ak + fr, 0.0
 
 
-@njit(cache=True, error_model="numpy", fastmath=_FAST)
+@njit(**_HOT, fastmath=_FAST)
 def _prop3(phi, g, regime, lev, y, f, u, a, out, d):
     """One (sub-)step with three constant inputs (force f, velocity reference u, ramp rate a).
 
@@ -866,7 +872,7 @@ def _level(cap, full):
     return lev
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _advance_servo(y, flags, prm, ak, phi, g, coef, dcoef, gamma, omega, n, levels, fric, ytmp):
     """The servo's :func:`_advance`: one grid step with located switching; the events (or -1)."""
     d = y.size
@@ -911,7 +917,7 @@ def _advance_servo(y, flags, prm, ak, phi, g, coef, dcoef, gamma, omega, n, leve
 
 
 # ---------------------------------------------------------------------------- ideal axis
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _ideal_jump(y, gamma, omega, zeta, n, ic, samples):
     """The ideal axis at a grid point: x := c; the modes take the command's jumps exactly.
 
@@ -936,7 +942,7 @@ def _ideal_jump(y, gamma, omega, zeta, n, ic, samples):
     y[1] = y[ic + 1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _advance_ideal(phi, y, n, ic):
     """One grid step of the ideal axis: free decay of each mode (STUCK blocks), x = c ramps."""
     for i in range(n):
@@ -957,12 +963,12 @@ def _env(eta, etad, om, ze):
     return math.sqrt(eta * eta + q * q)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _envelope(y, n, omega, zeta, i):
     return _env(y[2 + i], y[2 + n + i], omega[i], zeta[i])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _node_peak(y, n, shapes, smax, peak):
     bound = 0.0
     for i in range(n):
@@ -981,13 +987,16 @@ def _node_peak(y, n, shapes, smax, peak):
 
 
 # ---------------------------------------------------------------------------- one move
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _simulate_one(
     kind, prm, kp, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
     cmd_idx, cmd_val, cmd_samples, last_change, early_exit,
-    x_hist, wall_hist, v_hist, c_hist, volt_hist, nodes_hist, out,
+    x_hist, wall_hist, v_hist, c_hist, volt_hist, nodes_hist, out, work, flags,
 ):
     """Simulate one move on the grid t_k = k·h, k = 0..nsteps.
+
+    ``work`` (at least 2D + 3n floats) and ``flags`` (4 ints) are the caller's scratch arrays: this
+    function allocates nothing (``_HOT``), so a batch reuses one set per thread.
 
     Command: either step changes (``cmd_idx`` ascending grid indices, ``cmd_val`` increments,
     channel piecewise constant) or ``cmd_samples`` (nsteps+1 values, channel piecewise linear).
@@ -1006,10 +1015,15 @@ def _simulate_one(
     fric = prm[P_FC] > 0.0 or prm[P_FS] > 0.0
     record = v_hist.size > 0
     keep_nodes = nodes_hist.size > 0
-    y = np.zeros(d)
-    ytmp = np.zeros(d)
-    flags = np.zeros(4, dtype=np.int64)  # stuck, sigma, sat (servo: velocity clamp), servo force clamp
-    dcoef = np.empty(n)  # the modes' damping force on the cart, N·s/m: d_n = c_n·2ζ_n/ω_n
+    y = work[0:d]
+    ytmp = work[d:2 * d]
+    dcoef = work[2 * d:2 * d + n]  # the modes' damping force on the cart, N·s/m: d_n = c_n·2ζ_n/ω_n
+    env = work[2 * d + n:2 * d + 2 * n]  # the free decay after an early exit
+    decay = work[2 * d + 2 * n:2 * d + 3 * n]
+    for i in range(2 * d):
+        work[i] = 0.0
+    for i in range(4):  # stuck, sigma, sat (servo: velocity clamp), servo force clamp
+        flags[i] = 0
     for i in range(n):
         dcoef[i] = prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i]
     use_samples = cmd_samples.size > 0
@@ -1164,8 +1178,6 @@ def _simulate_one(
     w_m1 = wall_hist[exit_k]
     # ---- closed-form free decay after an early exit
     if exit_k < nsteps and status == STATUS_OK:
-        env = np.zeros(n)
-        decay = np.zeros(n)
         for i in range(n):
             env[i] = _envelope(y, n, omega, zeta, i)
             decay[i] = math.exp(-zeta[i] * omega[i] * h)
@@ -1222,7 +1234,7 @@ N_OUT = 14
 CHUNK_STEPS = 2048 * 600
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _last_change(samples):
     """First grid index from which ``samples`` stay at their final value (the move end)."""
     last = samples.size - 1
@@ -1232,7 +1244,7 @@ def _last_change(samples):
     return last
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _shaped_samples(unit, idx, amp, out):
     """``out[k] = Σ_j amp[j]·unit[k − idx[j]]`` (unit = 0 before its start): a profile shaped by
     whole-sample delays, as :func:`~sloshshaper.shapers.shape_profile` streams it."""
@@ -1246,53 +1258,66 @@ def _shaped_samples(unit, idx, amp, out):
                 out[k] += a * unit[k - d0]
 
 
+def _work_size(n):
+    """Scratch floats per move of :func:`_simulate_one`: 2D + 3n with D ≤ 6 + 2n."""
+    return 2 * (6 + 2 * n) + 3 * n
+
+
 @njit(cache=True, error_model="numpy", parallel=True)
 def _batch_kernel(
     kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
-    cmd_idx, cmd_val, unit, kps, distance, band, rule, out,
+    cmd_idx, cmd_val, unit, kps, distance, band, rule, out, nblk,
 ):
     nb = cmd_idx.shape[0]
-    d = 4 + 2 * omega.size
+    n = omega.size
     empty1 = np.zeros(0)
     empty_i = np.zeros(0, dtype=np.int64)
     empty2 = np.zeros((0, 0))
     profile = unit.size > 0
-    for b in prange(nb):
-        kp = kps[b]
-        if kp != prm[P_KP]:
-            phib = phi.copy()
-            gb = g.copy()
-            _fill_regime(LIN, prm, omega, zeta, gamma, coef, kp, levels, phib, gb)
-        else:
-            phib = phi
-            gb = g
+    # one block of candidates per thread, each with its work arrays allocated once (not per move);
+    # candidates are dealt round-robin (b = blk, blk + nblk, ...) so the costly ones spread out;
+    # nblk = the threads (numba.get_num_threads() in here would make the kernel uncacheable)
+    nblk = min(nb, nblk)
+    for blk in prange(nblk):
         x_hist = np.empty(nsteps + 1)
         wall_hist = np.empty(nsteps + 1)
+        samples = np.empty(nsteps + 1 if profile else 0)
         o = np.zeros(N_OUT)
-        o[10] = distance
-        o[11] = band
-        o[12] = rule
-        if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
-            samples = np.empty(nsteps + 1)
-            _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
-            _simulate_one(
-                kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
-                empty_i, empty1, samples, _last_change(samples), True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o,
-            )
-        else:
-            last = 0
-            for j in range(cmd_idx.shape[1]):
-                if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
-                    last = cmd_idx[b, j]
-            _simulate_one(
-                kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
-                cmd_idx[b], cmd_val[b], empty1, last, True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o,
-            )
-        for j in range(N_OUT):
-            out[b, j] = o[j]
-    _ = d
+        work = np.empty(2 * (6 + 2 * n) + 3 * n)  # _work_size(n)
+        flags = np.zeros(4, dtype=np.int64)
+        for b in range(blk, nb, nblk):
+            kp = kps[b]
+            if kp != prm[P_KP]:
+                phib = phi.copy()
+                gb = g.copy()
+                _fill_regime(LIN, prm, omega, zeta, gamma, coef, kp, levels, phib, gb)
+            else:
+                phib = phi
+                gb = g
+            for j in range(N_OUT):
+                o[j] = 0.0
+            o[10] = distance
+            o[11] = band
+            o[12] = rule
+            if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
+                _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
+                _simulate_one(
+                    kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
+                    ctrl_every, empty_i, empty1, samples, _last_change(samples), True,
+                    x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+                )
+            else:
+                last = 0
+                for j in range(cmd_idx.shape[1]):
+                    if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
+                        last = cmd_idx[b, j]
+                _simulate_one(
+                    kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
+                    ctrl_every, cmd_idx[b], cmd_val[b], empty1, last, True,
+                    x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+                )
+            for j in range(N_OUT):
+                out[b, j] = o[j]
 
 
 def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
@@ -1361,7 +1386,7 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
                 _batch_kernel(
                     kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
                     ctrl_every, cmd_idx[lo:hi], cmd_val[lo:hi], unit, kps[lo:hi], float(distance), band,
-                    int(rule), out[lo:hi],
+                    int(rule), out[lo:hi], numba.get_num_threads(),
                 )
         finally:
             numba.set_num_threads(threads)
@@ -1430,6 +1455,7 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         kind, prm, float(prm[P_KP]), phi, g, omega, zeta, gamma, coef, np.ascontiguousarray(shapes), smax,
         levels, nsteps, ctrl_every, np.ascontiguousarray(cmd_idx, dtype=np.int64),
         np.ascontiguousarray(cmd_val, dtype=np.float64), cmd_samples,
-        last, early_exit, x, wall, v, c, volt, nodes, out,
+        last, early_exit, x, wall, v, c, volt, nodes, out, np.zeros(_work_size(omega.size)),
+        np.zeros(4, dtype=np.int64),
     )
     return out, x, v, c, volt, wall, nodes
