@@ -17,7 +17,7 @@ minutes").
 
 Then each design quiet and with a competitor (one busy-loop process per core, started and stopped
 by this script), best of 3 each, and the ratio loaded / quiet (issue 18: ≤ 1.5×), beside the
-kernel's own share of the time (``engine.run_batch``, summed over the design's calls) and the
+kernel's own share of the time (``engine.run_mixed``, summed over the design's calls) and the
 threading layer (``NUMBA_THREADING_LAYER=omp`` in the environment compares OpenMP).
 
 Prints, never asserts.
@@ -110,12 +110,12 @@ def main() -> None:
 
 
 class KernelClock:
-    """Sums the wall time spent inside ``engine.run_batch`` (the compiled kernel calls) while active."""
+    """Sums the wall time spent inside ``engine.run_mixed`` (the compiled kernel calls) while active."""
 
     def __init__(self) -> None:
         self.total = 0.0
         self.calls = 0
-        self._orig = engine.run_batch
+        self._orig = engine.run_mixed
 
     def __enter__(self) -> KernelClock:
         def timed(*args, **kwargs):
@@ -126,11 +126,11 @@ class KernelClock:
                 self.total += time.perf_counter() - t0
                 self.calls += 1
 
-        engine.run_batch = timed
+        engine.run_mixed = timed
         return self
 
     def __exit__(self, *exc) -> None:
-        engine.run_batch = self._orig
+        engine.run_mixed = self._orig
 
 
 def timed_design(run, repeat: int = 3) -> tuple[float, float, int]:

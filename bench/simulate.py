@@ -11,6 +11,10 @@ automatic horizons) in the batched engine, beside the scipy path of the same mov
 (``simulate_reference``: solve_ivp with events; for the ideal axis ``simulate_prescribed``,
 scipy's expm per mode).
 
+Issue 18's targets are printed beside the figures: the grid's kernel time (the compiled calls
+alone, ``engine.run_mixed``) on two threads ≤ 0.08 s and ≥ 4 000x the plain scipy loop per move;
+issue 13's: each axis model's cost per move ≤ 2x thesis-lab's.
+
     .venv/bin/python bench/simulate.py
 """
 
@@ -19,13 +23,39 @@ from __future__ import annotations
 import os
 import time
 
+import numba
 import numpy as np
 
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
-from sloshshaper.simulate import simulate, simulate_batch, simulate_prescribed, simulate_reference
+from sloshshaper.simulate import engine, simulate, simulate_batch, simulate_prescribed, simulate_reference
 
 N_BASELINE = 20
+KERNEL_TARGET_S = 0.08  # issue 18: the ZV grid's kernel time on two threads
+RATIO_TARGET = 4000  # issue 18: batched / plain per-move solve_ivp
+AXIS_TARGET = 2.0  # issue 13: each axis model's cost per move / thesis-lab's
+
+
+class KernelClock:
+    """Sums the wall time inside the compiled batch calls (``engine.run_mixed``) while active."""
+
+    def __init__(self) -> None:
+        self.total = 0.0
+        self._orig = engine.run_mixed
+
+    def __enter__(self) -> KernelClock:
+        def timed(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return self._orig(*args, **kwargs)
+            finally:
+                self.total += time.perf_counter() - t0
+
+        engine.run_mixed = timed
+        return self
+
+    def __exit__(self, *exc) -> None:
+        engine.run_mixed = self._orig
 #: (label, method, rtol, atol): scipy's defaults (as the thesis's ode45 defaults) and a tight setting
 BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-9))
 
@@ -53,14 +83,20 @@ def main() -> None:
     simulate_batch(rig, amps[:4], times[:4])
     t_warm = time.perf_counter() - t0
     runs = []
-    for _ in range(3):
-        t0 = time.perf_counter()
-        m = simulate_batch(rig, amps, times)
-        runs.append(time.perf_counter() - t0)
+    kernel = []
+    for _ in range(5):
+        with KernelClock() as clock:
+            t0 = time.perf_counter()
+            m = simulate_batch(rig, amps, times)
+            runs.append(time.perf_counter() - t0)
+        kernel.append(clock.total)
     t_batch = min(runs)
     rate_batch = nb / t_batch
-    print(f"batched engine: {t_batch:.3f} s for the grid (best of 3: {', '.join(f'{r:.3f}' for r in runs)}; "
+    print(f"batched engine: {t_batch:.3f} s for the grid (best of 5: {', '.join(f'{r:.3f}' for r in runs)}; "
           f"first small batch {t_warm:.2f} s) -> {rate_batch:,.0f} moves/s")
+    print(f"kernel time (compiled calls only, {numba.threading_layer()}, {numba.get_num_threads()} threads): "
+          f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
+          f"threads, quiet machine)")
 
     rng = np.random.default_rng(4)
     pick = rng.choice(nb, N_BASELINE, replace=False)
@@ -77,7 +113,7 @@ def main() -> None:
               f"{t_ref:.2f} s for {N_BASELINE} moves -> {rates[label]:,.1f} moves/s; residual slosh within "
               f"{max(dev) * 100:.2f} % of the engine's")
     for label, rate in rates.items():
-        print(f"ratio batched / per-move ({label}): {rate_batch / rate:,.0f}x")
+        print(f"ratio batched / per-move ({label}): {rate_batch / rate:,.0f}x (target >= {RATIO_TARGET:,}x)")
     best = int(np.argmin(m.residual_slosh_m))
     print(f"grid optimum (min residual): A1 = {amps[best, 0]:.3f}, t2 = {times[best, 1]:.2f} s, residual "
           f"{m.residual_slosh_m[best] * 1e3:.2f} mm, settling {m.settling_time_s[best]:.3f} s "
@@ -132,7 +168,8 @@ def axis_costs() -> None:
         move = "step" if prof is None else type(prof).__name__
         print(f"  {name:12s} {rig.axis.model:8s} {move:16s} {modes.count:2d} modes, {round(dur / h)} steps "
               f"of {h * 1e3:g} ms: batched {per * 1e3:.3f} ms/move ({nb} moves in {t_b:.2f} s; "
-              f"{per / base:.2f}x thesis-lab), scipy {per_ref * 1e3:.0f} ms/move, "
+              f"{per / base:.2f}x thesis-lab, target <= {AXIS_TARGET:g}x), "
+              f"scipy {per_ref * 1e3:.0f} ms/move, "
               f"ratio {per_ref / per:,.0f}x")
 
 

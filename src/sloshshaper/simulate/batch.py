@@ -4,7 +4,8 @@ Each candidate is an impulse train; with a step move its command is the shaped s
 a motion profile it is the profile shaped by the impulses (whole-sample delays on the
 command resolution, exactly as :func:`~sloshshaper.simulate.simulate` shapes one),
 synthesized inside the compiled loop from one shared sample array of the unshaped profile
-and the candidate's (delay, amplitude) pairs: one kernel call per fill, no loop over
+and the candidate's (delay, amplitude) pairs: one kernel call for the whole batch, whatever
+its fills and gains (each candidate indexes its fill's propagator tables), no loop over
 candidates in Python.
 """
 
@@ -183,26 +184,33 @@ def simulate_batch(
 
 
 def _run_fills(rig, rigs, modes, fills, distinct, kps, idx, val, unit, h, nsteps, X) -> np.ndarray:
-    """One compiled call (in interruptible chunks) per fill: the (B, N_OUT + 1) outputs, the gains last."""
+    """One compiled call (in interruptible chunks) for every fill and gain: the (B, N_OUT + 1) outputs,
+    the gains last. Each candidate indexes its fill's tables (``engine.run_mixed``), so a robustness
+    sweep over 22 fills or a GA generation over 3 is one kernel launch, not one per fill."""
     nb = idx.shape[0]
     band, code = rule_args(rig, X)
     ts = rig.controller.sample_period_s
     ctrl_every = round(ts / h) if ts is not None else 1
     out = np.zeros((nb, engine.N_OUT + 1))
-    for f in distinct:
+    systems = []
+    sys_idx = np.zeros(nb, dtype=np.int64)
+    k_all = np.zeros(nb) if kps is None else kps
+    kind = None
+    for j, f in enumerate(distinct):
         sel = np.flatnonzero(fills == f)
-        rf = rigs[float(f)]
-        sys_ = CoupledSystem.from_rig(rf, modes[float(f)])
-        kind = sys_.kind
+        sys_ = CoupledSystem.from_rig(rigs[float(f)], modes[float(f)])
+        kind = sys_.kind  # one axis model for the rig: the same kind at every fill
         prm = sys_.params(h)
-        k_sel = np.full(sel.size, sys_.kp) if kps is None else kps[sel]
         phi, g = engine.build_tables(prm, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, SUBSTEP_LEVELS)
-        out[sel, :-1] = engine.run_batch(
-            kind, prm, phi, g, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, sys_.shapes, SUBSTEP_LEVELS,
-            nsteps, ctrl_every if kind == KIND_DISCRETE else 1, idx[sel], val[sel], k_sel, X, band=band,
-            rule=code, unit=unit,
-        )
-        out[sel, -1] = k_sel
+        systems.append((prm, phi, g, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, sys_.shapes))
+        sys_idx[sel] = j
+        if kps is None:
+            k_all[sel] = sys_.kp
+    out[:, :-1] = engine.run_mixed(
+        kind, systems, SUBSTEP_LEVELS, nsteps, ctrl_every if kind == KIND_DISCRETE else 1, sys_idx, idx, val,
+        k_all, X, band=band, rule=code, unit=unit,
+    )
+    out[:, -1] = k_all
     check_status(out, "simulate_batch")
     return out
 

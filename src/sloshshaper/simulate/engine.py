@@ -55,6 +55,7 @@ from __future__ import annotations
 import math
 import os
 import threading
+from collections import OrderedDict
 
 import numba
 import numpy as np
@@ -118,6 +119,7 @@ __all__ = [
     "STATUS_NAMES",
     "build_tables",
     "run_batch",
+    "run_mixed",
     "run_single",
 ]
 
@@ -377,8 +379,16 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
     Returns
     -------
     tuple of numpy.ndarray
-        ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``.
+        ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``; cached by the
+        bytes of the inputs (the last 64), so do not modify them.
     """
+    key = (np.asarray(prm, dtype=np.float64).tobytes(), np.asarray(omega, dtype=np.float64).tobytes(),
+           np.asarray(zeta, dtype=np.float64).tobytes(), np.asarray(gamma, dtype=np.float64).tobytes(),
+           np.asarray(coef, dtype=np.float64).tobytes(), int(levels))
+    hit = _TABLES.get(key)
+    if hit is not None:  # a design or sweep asks for the same (rig, fill) again: ~0.2 ms saved per call
+        _TABLES.move_to_end(key)
+        return hit
     if prm[P_AXIS] == AXIS_SERVO:
         d, nreg, ncol = 6 + 2 * omega.size, N_SERVO_REGIMES, 3
     else:
@@ -386,7 +396,16 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
     phi = np.zeros((nreg, levels + 1, d, d))
     g = np.zeros((nreg, levels + 1, ncol * d))
     _build_tables(prm, omega, zeta, gamma, coef, prm[P_KP], levels, phi, g)
+    _TABLES[key] = (phi, g)
+    if len(_TABLES) > TABLE_CACHE_SIZE:
+        _TABLES.popitem(last=False)
     return phi, g
+
+
+#: propagator tables by the exact bytes of everything they are built from (parameters, modes, levels):
+#: a changed rig or fill is a new key, never a stale table. The cached arrays are shared: read only.
+TABLE_CACHE_SIZE = 64
+_TABLES: OrderedDict = OrderedDict()
 
 
 # ---------------------------------------------------------------------------- dynamics helpers
@@ -1265,11 +1284,13 @@ def _work_size(n):
 
 @njit(cache=True, error_model="numpy", parallel=True)
 def _batch_kernel(
-    kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
-    cmd_idx, cmd_val, unit, kps, distance, band, rule, out, nblk,
+    kind, prms, phis, gs, omegas, zetas, gammas, coefs, shapes_all, smaxs, nmodes, kts, levels, nsteps,
+    ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out, nblk,
 ):
+    """Candidate b runs with table tab[b]: its parameters, propagators, modes (the first nmodes[t] of
+    the padded rows) and gain kts[t]; so one call covers a batch mixing fills and gains."""
     nb = cmd_idx.shape[0]
-    n = omega.size
+    nmax = omegas.shape[1]
     empty1 = np.zeros(0)
     empty_i = np.zeros(0, dtype=np.int64)
     empty2 = np.zeros((0, 0))
@@ -1283,17 +1304,11 @@ def _batch_kernel(
         wall_hist = np.empty(nsteps + 1)
         samples = np.empty(nsteps + 1 if profile else 0)
         o = np.zeros(N_OUT)
-        work = np.empty(2 * (6 + 2 * n) + 3 * n)  # _work_size(n)
+        work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
         flags = np.zeros(4, dtype=np.int64)
         for b in range(blk, nb, nblk):
-            kp = kps[b]
-            if kp != prm[P_KP]:
-                phib = phi.copy()
-                gb = g.copy()
-                _fill_regime(LIN, prm, omega, zeta, gamma, coef, kp, levels, phib, gb)
-            else:
-                phib = phi
-                gb = g
+            t = tab[b]
+            n = nmodes[t]
             for j in range(N_OUT):
                 o[j] = 0.0
             o[10] = distance
@@ -1302,7 +1317,8 @@ def _batch_kernel(
             if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
                 _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
                 _simulate_one(
-                    kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
+                    kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
+                    coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
                     ctrl_every, empty_i, empty1, samples, _last_change(samples), True,
                     x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
                 )
@@ -1312,12 +1328,26 @@ def _batch_kernel(
                     if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
                         last = cmd_idx[b, j]
                 _simulate_one(
-                    kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
+                    kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
+                    coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
                     ctrl_every, cmd_idx[b], cmd_val[b], empty1, last, True,
                     x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
                 )
             for j in range(N_OUT):
                 out[b, j] = o[j]
+
+
+@njit(cache=True, error_model="numpy")
+def _gain_table(prm, omega, zeta, gamma, coef, kp, levels, phi, g, phi_out, g_out):
+    """The tables of gain kp: phi/g with the LIN regime rebuilt (the others do not depend on it)."""
+    phi_out[:] = phi
+    g_out[:] = g
+    _fill_regime(LIN, prm, omega, zeta, gamma, coef, kp, levels, phi_out, g_out)
+
+
+#: at most this many tables (fills × gains) per kernel call; more are run in groups (memory: a
+#: table is R·(levels+1)·D² floats, ~0.2 MB for 10 modes)
+MAX_TABLES = 64
 
 
 def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
@@ -1362,14 +1392,97 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
         (B, N_OUT): settling time, residual, peak, final position, settled, saturation time,
         status, exit time, events, stuck, then the inputs target, band, rule, and the move end, s.
     """
-    smax = np.abs(shapes).max(axis=1) if shapes.size else np.zeros(omega.size)
+    system = (prm, phi, g, omega, zeta, gamma, coef, shapes)
+    return run_mixed(kind, [system], levels, nsteps, ctrl_every, np.zeros(len(kps), dtype=np.int64),
+                     cmd_idx, cmd_val, kps, distance, band=band, rule=rule, unit=unit)
+
+
+def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_val, kps, distance,
+              band=None, rule=RULE_FRACTION, unit=None):
+    """:func:`run_batch` for a batch mixing systems (fills, axis parameters) and gains, in one call.
+
+    Parameters
+    ----------
+    kind : int
+        The engine kind, one for the whole batch.
+    systems : sequence of tuple
+        ``(prm, phi, g, omega, zeta, gamma, coef, shapes)`` per system, as :func:`run_batch` takes
+        them (one step ``prm[P_H]`` and one axis model for all).
+    levels, nsteps, ctrl_every : int
+        As :func:`run_batch`.
+    sys_idx : (B,) int array
+        The system of each candidate (an index into ``systems``).
+    cmd_idx, cmd_val, kps, distance, band, rule, unit
+        As :func:`run_batch`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (B, N_OUT), as :func:`run_batch`; each candidate's row equals the one :func:`run_batch`
+        gives with its own system (bit for bit).
+    """
     cmd_idx = np.ascontiguousarray(cmd_idx, dtype=np.int64)
-    cmd_val = np.ascontiguousarray(cmd_val)
+    cmd_val = np.ascontiguousarray(cmd_val, dtype=np.float64)
     kps = np.ascontiguousarray(kps, dtype=np.float64)
-    shapes = np.ascontiguousarray(shapes)
-    out = np.zeros((cmd_idx.shape[0], N_OUT))
+    sys_idx = np.asarray(sys_idx, dtype=np.int64)
+    nb = cmd_idx.shape[0]
+    out = np.zeros((nb, N_OUT))
     band = 0.02 * abs(float(distance)) if band is None else float(band)
     unit = np.zeros(0) if unit is None else np.ascontiguousarray(unit, dtype=np.float64)
+    # the tables: one per distinct (system, gain); a gain other than the system's own rebuilds LIN only
+    pairs, tab = np.unique(np.stack([sys_idx.astype(np.float64), kps], axis=1), axis=0, return_inverse=True)
+    tab = np.ascontiguousarray(tab.ravel(), dtype=np.int64)
+    for t0 in range(0, pairs.shape[0], MAX_TABLES):
+        group = pairs[t0:t0 + MAX_TABLES]
+        sel = np.flatnonzero((tab >= t0) & (tab < t0 + group.shape[0]))
+        stack = _stack_tables(systems, group)
+        _launch(kind, stack, levels, nsteps, ctrl_every, tab[sel] - t0, cmd_idx[sel], cmd_val[sel], unit,
+                float(distance), band, int(rule), out, sel)
+    return out
+
+
+def _stack_tables(systems, group):
+    """The padded (T, ...) arrays of the kernel for the (system, gain) pairs of ``group``."""
+    nt = group.shape[0]
+    chosen = [systems[int(s)] for s in group[:, 0]]
+    nmax = max(int(np.asarray(c[3]).size) for c in chosen)
+    mmax = max(int(np.asarray(c[7]).shape[1]) for c in chosen)
+    ph0, g0 = np.asarray(chosen[0][1]), np.asarray(chosen[0][2])
+    dmax = ph0.shape[2] - 2 * np.asarray(chosen[0][3]).size + 2 * nmax
+    ncol = g0.shape[2] // ph0.shape[2]
+    prms = np.zeros((nt, np.asarray(chosen[0][0]).size))
+    phis = np.zeros((nt, ph0.shape[0], ph0.shape[1], dmax, dmax))
+    gs = np.zeros((nt, g0.shape[0], g0.shape[1], ncol * dmax))
+    modal = np.zeros((4, nt, nmax))  # omega, zeta, gamma, coef (padding never read: n = nmodes[t])
+    modal[0] = 1.0
+    shapes = np.zeros((nt, nmax, mmax))  # zero columns add nothing to a node's maximum
+    smax = np.zeros((nt, nmax))
+    nmodes = np.zeros(nt, dtype=np.int64)
+    kts = np.ascontiguousarray(group[:, 1])
+    for t, (prm, phi, g, omega, zeta, gamma, coef, sh) in enumerate(chosen):
+        n = np.asarray(omega).size
+        d = np.asarray(phi).shape[2]
+        prms[t] = prm
+        if kts[t] != prm[P_KP]:
+            phi_k, g_k = np.empty_like(phi), np.empty_like(g)
+            _gain_table(prm, omega, zeta, gamma, coef, kts[t], phi.shape[1] - 1, phi, g, phi_k, g_k)
+            phi, g = phi_k, g_k
+        phis[t, :, :, :d, :d] = phi
+        gs[t, :, :, :ncol * d] = g  # input column c at [c·D, (c+1)·D) of this system's own D
+        for row, a in enumerate((omega, zeta, gamma, coef)):
+            modal[row, t, :n] = a
+        sh = np.asarray(sh)
+        shapes[t, :n, :sh.shape[1]] = sh
+        smax[t, :n] = np.abs(sh).max(axis=1) if sh.size else 0.0
+        nmodes[t] = n
+    return prms, phis, gs, modal, shapes, smax, nmodes, kts
+
+
+def _launch(kind, stack, levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out,
+            rows):
+    """The kernel over the candidates ``rows`` of ``out`` (their tables ``tab`` in ``stack``)."""
+    prms, phis, gs, modal, shapes, smax, nmodes, kts = stack
+    part = np.zeros((rows.size, N_OUT))
     # A compiled call cannot be interrupted: Python runs a signal handler only between
     # bytecodes. Cutting a large batch into chunks of about CHUNK_STEPS time steps (~0.2-0.3 s
     # on this machine; 2048 moves of 6 s, fewer of longer moves, at least 4 to keep both
@@ -1378,19 +1491,19 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
     chunk = max(4, CHUNK_STEPS // max(int(nsteps), 1))
     with _LAUNCH:
         threads = numba.get_num_threads()
-        if cmd_idx.shape[0] * int(nsteps) < SERIAL_STEPS:
+        if rows.size * int(nsteps) < SERIAL_STEPS:
             numba.set_num_threads(1)
         try:
-            for lo in range(0, cmd_idx.shape[0], chunk):
+            for lo in range(0, rows.size, chunk):
                 hi = lo + chunk
                 _batch_kernel(
-                    kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
-                    ctrl_every, cmd_idx[lo:hi], cmd_val[lo:hi], unit, kps[lo:hi], float(distance), band,
-                    int(rule), out[lo:hi], numba.get_num_threads(),
+                    kind, prms, phis, gs, modal[0], modal[1], modal[2], modal[3], shapes, smax, nmodes, kts,
+                    levels, nsteps, ctrl_every, tab[lo:hi], cmd_idx[lo:hi], cmd_val[lo:hi], unit, distance,
+                    band, rule, part[lo:hi], numba.get_num_threads(),
                 )
         finally:
             numba.set_num_threads(threads)
-    return out
+    out[rows] = part
 
 
 def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
