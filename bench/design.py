@@ -40,6 +40,7 @@ from sloshshaper.simulate import engine, simulate_batch
 THESIS_S_PER_MOVE = 0.3  # thesis §4.3
 THESIS_ZV_MOVES = 3570  # thesis §4.3
 SAMPLE = 40
+GA_COMPUTE_TARGET_S = 0.3  # issue 18: GA ZVD 60 x 20 at three fills, compute
 
 
 def one_at_a_time_s_per_move(rig, problem, X: np.ndarray) -> float:
@@ -66,18 +67,20 @@ def main() -> None:
     rng = np.random.default_rng(0)
     rows = []
 
-    t0 = time.perf_counter()
-    zv = design(rig, "zv", fill_m=0.04, robustness_points=0)
-    t_zv = time.perf_counter() - t0
+    with KernelClock() as zv_clock:
+        t0 = time.perf_counter()
+        zv = design(rig, "zv", fill_m=0.04, robustness_points=0)
+        t_zv = time.perf_counter() - t0
     pz = build_problem(rig, "zv", fill_m=0.04)
     per_zv = one_at_a_time_s_per_move(
         rig, pz, pz.lower + rng.random((SAMPLE, pz.n_var)) * (pz.upper - pz.lower)
     )
     rows.append(("ZV enumeration, h = 4 cm", zv.evaluations, t_zv, per_zv, 1.0))
 
-    t0 = time.perf_counter()
-    zvd = design(rig, "zvd", method="ga", fill_m=0.05, seed=0, robustness_points=0)
-    t_ga = time.perf_counter() - t0
+    with KernelClock() as ga_clock:
+        t0 = time.perf_counter()
+        zvd = design(rig, "zvd", method="ga", fill_m=0.05, seed=0, robustness_points=0)
+        t_ga = time.perf_counter() - t0
     pg = build_problem(rig, "zvd", fill_m=0.05)
     per_ga = one_at_a_time_s_per_move(
         rig, pg, pg.lower + rng.random((SAMPLE // 3, pg.n_var)) * (pg.upper - pg.lower)
@@ -98,6 +101,10 @@ def main() -> None:
             f"{thesis / 60:7.1f}min {thesis / t:7.0f} {tgt:>7s}"
         )
     print()
+    print(f"compute (the compiled kernel calls): ZV enumeration {zv_clock.total:.3f} s in {zv_clock.calls} "
+          f"calls; "
+          f"GA ZVD {ga_clock.total:.3f} s in {ga_clock.calls} calls (issue 18: <= {GA_COMPUTE_TARGET_S} s, "
+          f"quiet machine), whole design {t_ga:.3f} s")
     print(
         f"thesis §4.3: {THESIS_ZV_MOVES} moves × {THESIS_S_PER_MOVE} s = "
         f"{THESIS_ZV_MOVES * THESIS_S_PER_MOVE / 60:.1f} min ('18 to 20 minutes')"
