@@ -123,3 +123,36 @@ def test_cached_tables_are_keyed_by_their_inputs():
     sys5, prm5 = _system(0.05)
     phi5, _ = engine.build_tables(prm5, sys5.omega, sys5.zeta, sys5.gamma, sys5.coef, SUBSTEP_LEVELS)
     assert not np.array_equal(phi5[:, :, :phi.shape[2], :phi.shape[2]], phi)  # a changed fill too
+
+
+def test_a_batch_mixing_servo_axes_row_equals_that_axis_alone():
+    from dataclasses import replace
+
+    from sloshshaper.simulate.modeset import with_mode_set
+
+    belt = with_mode_set(preset("belt-servo"))
+    axes = [belt.axis, replace(belt.axis, kv_per_s=belt.axis.kv_per_s * 0.6),
+            replace(belt.axis, max_acceleration_m_per_s2=2.5)]
+    amps, times = _candidates(6, 5)
+    axis_of = [axes[b % 3] for b in range(6)]
+    fills = np.array([0.10, 0.12] * 3)
+    dur = 5.0
+    mixed = simulate_batch(belt, amps, times, fills_m=fills, axes=axis_of, duration_s=dur)
+    for b in range(6):
+        alone = simulate_batch(belt.with_axis(axis_of[b]), amps[b:b + 1], times[b:b + 1],
+                               fills_m=fills[b:b + 1], duration_s=dur)
+        assert _same(_row(mixed, b), _row(alone, 0)), b
+    assert len({float(r) for r in mixed.residual_slosh_m}) > 1  # the axes do differ
+
+
+def test_axes_of_another_model_or_count_are_refused():
+    import pytest
+
+    from sloshshaper._errors import SloshshaperError
+    from sloshshaper.rig import IdealAxis
+
+    amps, times = _candidates(2, 0)
+    with pytest.raises(SloshshaperError, match="axis model"):
+        simulate_batch(RIG, amps, times, axes=[RIG.axis, IdealAxis()])
+    with pytest.raises(SloshshaperError, match="one axis per candidate"):
+        simulate_batch(RIG, amps, times, axes=[RIG.axis])

@@ -11,6 +11,7 @@ candidates in Python.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -27,6 +28,7 @@ from sloshshaper.simulate.simulator import SUBSTEP_LEVELS, check_status, rule_ar
 from sloshshaper.simulate.system import CoupledSystem
 
 if TYPE_CHECKING:
+    from sloshshaper.rig.axis import Axis
     from sloshshaper.shapers.profiles import Profile
 
 __all__ = ["simulate_batch"]
@@ -94,6 +96,7 @@ def simulate_batch(
     kp: np.ndarray | None = None,
     duration_s: float | None = None,
     dt_s: float | None = None,
+    axes: Sequence[Axis] | None = None,
 ) -> BatchMetrics:
     """Metrics of B candidate shapers on ``rig`` (compiled, parallel over candidates).
 
@@ -124,6 +127,10 @@ def simulate_batch(
     dt_s : float, optional
         Fixed step, s (:func:`~sloshshaper.simulate.grid.choose_step`; with several fills the
         step is chosen from the highest retained mode over all of them).
+    axes : sequence of B axes, optional
+        The axis of each candidate (``rig.with_axis(axes[b])``), all of ``rig.axis``'s model: a
+        sweep over axis parameters (a servo's gains, limits, masses) in the same single call.
+        Default: the rig's axis for every candidate.
 
     Returns
     -------
@@ -138,8 +145,9 @@ def simulate_batch(
         If ``amplitudes`` and ``times`` are not one (B, K) shape or B is 0, if ``fills_m`` or
         ``kp`` is not of shape (B,) or a gain is ≤ 0 V/m, if a fill is not valid for the tank,
         on a bad step or run length, a horizon shorter than the longest shaped move, a
-        command that is not a Profile, or when the integration of a candidate fails
-        (non-finite state or too many events; a smaller ``dt_s`` may help).
+        command that is not a Profile, ``axes`` that are not B axes of the rig's axis model, or
+        when the integration of a candidate fails (non-finite state or too many events; a
+        smaller ``dt_s`` may help).
 
     Examples
     --------
@@ -165,45 +173,66 @@ def simulate_batch(
     kps = _per_candidate("kp", kp, nb)
     if kps is not None and np.any(kps <= 0):
         raise SloshshaperError(f"kp must be > 0 V/m, got min {kps.min():.6g}")
-    distinct = np.unique(fills)
-    rigs = {float(f): rig.with_fill(float(f)) for f in distinct}
-    modes = {f: r.modes() for f, r in rigs.items()}
+    axis_of = _axes(rig, axes, nb)
+    # one system per distinct (axis, fill): its modes, then its propagator tables (engine.build_tables)
+    keys = list(dict.fromkeys(zip(axis_of, fills.tolist(), strict=True)))
+    rigs = {key: rig.with_axis(key[0]).with_fill(key[1]) for key in keys}
+    modes = {key: r.modes() for key, r in rigs.items()}
     # one step for the whole batch: from the highest retained mode over all fills
     top = max(modes.values(), key=lambda mm: float(mm.frequencies_hz.max()))
     h = choose_step(rig, top, dt_s)
     X = rig.command.distance_m if profile is None else float(profile.distance_m)
-    if fixed is None:
-        fixed = horizon_after_s(rig, p_end + longest, distance_m=X, modes=list(modes.values()))
+    if fixed is None:  # the longest over the candidates' axes (an axis's allowance depends on its limits)
+        all_modes = list(modes.values())
+        fixed = max(horizon_after_s(rig.with_axis(a), p_end + longest, distance_m=X, modes=all_modes)
+                    for a in dict.fromkeys(axis_of))
     nsteps = n_steps(fixed, h)
     idx = impulse_indices(tim.ravel(), res, h).reshape(amp.shape)
     last_idx = np.where(amp != 0.0, idx, 0).max(axis=1)
     unit, u_end = (None, 0) if profile is None else _unit(profile, h, nsteps, int(last_idx.max()))
-    out = _run_fills(rig, rigs, modes, fills, distinct, kps, idx, amp if unit is not None else amp * X,
+    of_key = {key: j for j, key in enumerate(keys)}
+    sys_idx = np.array([of_key[key] for key in zip(axis_of, fills.tolist(), strict=True)], dtype=np.int64)
+    out = _run_fills(rig, rigs, modes, keys, sys_idx, kps, idx, amp if unit is not None else amp * X,
                      unit, h, nsteps, X)
     return _metrics(rig, out, fills, X, last_idx <= nsteps, h, nsteps, u_end * h)
 
 
-def _run_fills(rig, rigs, modes, fills, distinct, kps, idx, val, unit, h, nsteps, X) -> np.ndarray:
-    """One compiled call (in interruptible chunks) for every fill and gain: the (B, N_OUT + 1) outputs,
-    the gains last. Each candidate indexes its fill's tables (``engine.run_mixed``), so a robustness
-    sweep over 22 fills or a GA generation over 3 is one kernel launch, not one per fill."""
+def _axes(rig: Rig, axes: Sequence[Axis] | None, nb: int) -> list[Axis]:
+    """Each candidate's axis: ``axes`` checked (B of them, the rig's axis model), or the rig's."""
+    if axes is None:
+        return [rig.axis] * nb
+    got = list(axes)
+    if len(got) != nb:
+        raise SloshshaperError(f"axes must give one axis per candidate ({nb}), got {len(got)}")
+    for a in got:
+        model = getattr(a, "model", None)
+        if model != rig.axis.model:
+            raise SloshshaperError(
+                f"axes must all be of the rig's axis model {rig.axis.model!r} (one engine kind per "
+                f"batch), got {model if model is not None else type(a).__name__!r}"
+            )
+    return got
+
+
+def _run_fills(rig, rigs, modes, keys, sys_idx, kps, idx, val, unit, h, nsteps, X) -> np.ndarray:
+    """One compiled call (in interruptible chunks) for every fill, axis and gain: the (B, N_OUT + 1)
+    outputs, the gains last. Each candidate indexes its system's tables (``engine.run_mixed``), so a
+    robustness sweep over 22 fills or a GA generation over 3 is one kernel launch, not one per fill."""
     nb = idx.shape[0]
     band, code = rule_args(rig, X)
     ts = rig.controller.sample_period_s
     ctrl_every = round(ts / h) if ts is not None else 1
     out = np.zeros((nb, engine.N_OUT + 1))
     systems = []
-    sys_idx = np.zeros(nb, dtype=np.int64)
     k_all = np.zeros(nb) if kps is None else kps
     kind = None
-    for j, f in enumerate(distinct):
-        sel = np.flatnonzero(fills == f)
-        sys_ = CoupledSystem.from_rig(rigs[float(f)], modes[float(f)])
-        kind = sys_.kind  # one axis model for the rig: the same kind at every fill
+    for j, key in enumerate(keys):
+        sel = np.flatnonzero(sys_idx == j)
+        sys_ = CoupledSystem.from_rig(rigs[key], modes[key])
+        kind = sys_.kind  # one axis model (checked) and one controller: the same kind for every system
         prm = sys_.params(h)
         phi, g = engine.build_tables(prm, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, SUBSTEP_LEVELS)
         systems.append((prm, phi, g, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, sys_.shapes))
-        sys_idx[sel] = j
         if kps is None:
             k_all[sel] = sys_.kp
     out[:, :-1] = engine.run_mixed(
