@@ -121,37 +121,41 @@ def main() -> None:
           f"all settled: {bool(m.settled.all())}")
 
 
-def _best(fn, repeat=3):
-    runs = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        runs.append(time.perf_counter() - t0)
-    return min(runs), out
-
-
 def axis_costs() -> None:
-    """Per-move cost of each axis model, batched engine beside the scipy path, in one run."""
+    """Per-move cost of each axis model, batched engine beside the scipy path, in one run.
+
+    The batched timings are interleaved (one round over the three presets, best of 7 rounds), so
+    a change in the machine's load hits every model alike and the ratio to thesis-lab holds.
+    """
     print("\ncost per move by axis model (two-impulse ZV grid on each preset's own move and horizon):")
-    base = None
     from sloshshaper.simulate.modeset import with_mode_set
 
+    cases = []
     for name in ("thesis-lab", "belt-servo", "gantry-ideal"):
         # each preset's default mode set (the converged one; thesis-lab keeps its 10 Hz cut-off), the same
         # for the batched engine and the reference path
         rig = with_mode_set(preset(name))
-        modes = rig.modes()
-        f1 = float(modes.frequencies_hz[0])
+        f1 = float(rig.modes().frequencies_hz[0])
         a1 = np.linspace(0.25, 0.75, 21)
         t2 = np.round(np.linspace(0.2, 0.2 + 1.0 / f1, 24), 2)
         a, t = np.meshgrid(a1, t2, indexing="ij")
         amps = np.stack([a.ravel(), 1.0 - a.ravel()], axis=1)
         times = np.stack([np.zeros(a.size), t.ravel()], axis=1)
-        nb = amps.shape[0]
         simulate_batch(rig, amps[:4], times[:4])  # load the compiled code
-        t_b, m = _best(lambda rig=rig, amps=amps, times=times: simulate_batch(rig, amps, times))
+        cases.append((name, rig, amps, times))
+    best = {name: float("inf") for name, *_ in cases}
+    result = {}
+    for _ in range(7):
+        for name, rig, amps, times in cases:
+            t0 = time.perf_counter()
+            result[name] = simulate_batch(rig, amps, times)
+            best[name] = min(best[name], time.perf_counter() - t0)
+    base = best["thesis-lab"] / cases[0][2].shape[0]
+    for name, rig, amps, times in cases:
+        modes = rig.modes()
+        nb = amps.shape[0]
+        t_b, m = best[name], result[name]
         per = t_b / nb
-        base = per if base is None else base
         h, dur = m.dt_s, m.duration_s
         prof = rig.command.profile()
         pick = np.random.default_rng(1).choice(nb, 5, replace=False)
