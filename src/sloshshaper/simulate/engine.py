@@ -53,7 +53,11 @@ below the maxima already found. The metrics are identical to a full run.
 from __future__ import annotations
 
 import math
+import os
+import threading
+from collections import OrderedDict
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -115,6 +119,7 @@ __all__ = [
     "STATUS_NAMES",
     "build_tables",
     "run_batch",
+    "run_mixed",
     "run_single",
 ]
 
@@ -130,8 +135,29 @@ STATUS_NAMES = {
     STATUS_NONFINITE: "non-finite state",
 }
 
+# Threading layer: numba's workqueue unless the user chose one (NUMBA_THREADING_LAYER). Measured on
+# this 2-core machine under load (5 other busy processes), the GA ZVD design (87 calls of ~60 moves):
+# OpenMP 1.55-2.50 s (each call waits at OpenMP's barrier for a descheduled thread), TBB 1.17 s (and
+# it needs a 20 MB wheel plus LD_LIBRARY_PATH), workqueue 0.57-0.99 s, one thread 0.80 s; the ZV grid
+# (3 876 moves) the same within the noise (0.59-0.98 s). Set before the first parallel launch.
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER = "workqueue"
+#: the workqueue layer aborts the process on concurrent launches from two Python threads (a threaded
+#: Dask scheduler): the batched kernel's launches are serialized (it uses every core already)
+_LAUNCH = threading.Lock()
+#: a batch of fewer time steps (moves × steps per move) runs on one thread: waking the second thread
+#: and joining it cost more than it saves (measured: one thread as fast or faster up to 64 moves of
+#: 6 s; 32 kept as the bound since a quiet machine gains from the second thread sooner)
+SERIAL_STEPS = 32 * 600
+
 # reassociation lets LLVM vectorize the dot products; no assumptions about NaN/inf are made
 _FAST = {"reassoc", "contract"}
+
+#: The per-step helpers are compiled without numba's reference counting (``_nrt=False``): each array
+#: argument of a non-inlined call otherwise costs an atomic incref/decref pair, which was 44 % of the
+#: kernel's time (issue 18's profile). Such a function cannot allocate; it works in the arrays it is
+#: given (views of per-thread work arrays), so nothing is created inside the time loop.
+_HOT = dict(cache=True, error_model="numpy", _nrt=False)
 
 
 
@@ -353,8 +379,16 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
     Returns
     -------
     tuple of numpy.ndarray
-        ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``.
+        ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``; cached by the
+        bytes of the inputs (the last 64), so do not modify them.
     """
+    key = (np.asarray(prm, dtype=np.float64).tobytes(), np.asarray(omega, dtype=np.float64).tobytes(),
+           np.asarray(zeta, dtype=np.float64).tobytes(), np.asarray(gamma, dtype=np.float64).tobytes(),
+           np.asarray(coef, dtype=np.float64).tobytes(), int(levels))
+    hit = _TABLES.get(key)
+    if hit is not None:  # a design or sweep asks for the same (rig, fill) again: ~0.2 ms saved per call
+        _TABLES.move_to_end(key)
+        return hit
     if prm[P_AXIS] == AXIS_SERVO:
         d, nreg, ncol = 6 + 2 * omega.size, N_SERVO_REGIMES, 3
     else:
@@ -362,7 +396,16 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
     phi = np.zeros((nreg, levels + 1, d, d))
     g = np.zeros((nreg, levels + 1, ncol * d))
     _build_tables(prm, omega, zeta, gamma, coef, prm[P_KP], levels, phi, g)
+    _TABLES[key] = (phi, g)
+    if len(_TABLES) > TABLE_CACHE_SIZE:
+        _TABLES.popitem(last=False)
     return phi, g
+
+
+#: propagator tables by the exact bytes of everything they are built from (parameters, modes, levels):
+#: a changed rig or fill is a new key, never a stale table. The cached arrays are shared: read only.
+TABLE_CACHE_SIZE = 64
+_TABLES: OrderedDict = OrderedDict()
 
 
 # ---------------------------------------------------------------------------- dynamics helpers
@@ -397,17 +440,17 @@ def _sat(x, c, kind, vsat, kp):
     return 0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _voltage(y, kind, prm, kp, vheld, ic):
     return _volt(y[0], y[ic], kind, prm[P_VSAT], kp, vheld)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _sat_state(y, kind, prm, kp, ic):
     return _sat(y[0], y[ic], kind, prm[P_VSAT], kp)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _hold_force(y, kind, prm, kp, vheld, coef, dcoef, n, ic):
     """Force the static friction must hold at ẋ = 0: C1·V − Σ (c_n η_n + d_n η̇_n), N."""
     f = prm[P_C1] * _volt(y[0], y[ic], kind, prm[P_VSAT], kp, vheld)
@@ -416,7 +459,7 @@ def _hold_force(y, kind, prm, kp, vheld, coef, dcoef, n, ic):
     return f
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic, fric):
     """True when the regime (stuck, sigma, sat) no longer holds at state y."""
     if fric:
@@ -441,7 +484,7 @@ def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, c
     return False
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric):
     """Apply the regime transitions at state y (may change y: the stick velocity reset)."""
     for _ in range(4):
@@ -478,7 +521,7 @@ def _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld):
     return OPEN, fr
 
 
-@njit(cache=True, error_model="numpy", fastmath=_FAST)
+@njit(**_HOT, fastmath=_FAST)
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
     # (no array views here: each view would cost an atomic reference-count pair per call)
@@ -491,7 +534,7 @@ def _prop(phi, g, regime, lev, y, f, out, d):
     out[d - 1] = y[d - 1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _prop_stuck(phi, lev, y, out, n):
     """Stuck cart: x, ẋ = 0 fixed, the channel ramps, each mode decays freely (2×2 blocks)."""
     out[0] = y[0]
@@ -506,7 +549,7 @@ def _prop_stuck(phi, lev, y, out, n):
     out[ic + 1] = y[ic + 1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _base_cap(
     y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, omega, n, ic, full,
     fric,
@@ -702,7 +745,7 @@ def _servo_inconsistent(y, stuck, sigma, vsat, fsat, prm, ak, coef, dcoef, gamma
     return vs != vsat or fl != fsat
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _servo_switch(y, flags, prm, ak, coef, dcoef, gamma, n, iz, ic, fric, tol_t):
     """Apply the servo's regime transitions at y (the stick velocity reset as for the dc-motor)."""
     for _ in range(4):
@@ -765,7 +808,7 @@ def _servo_regime(stuck, sigma, vsat, fsat, prm, ak):
     return SERVO_LIN, prm[P_MLOAD] * prm[P_KFA] * ak + fr, 0.0
 
 
-@njit(cache=True, error_model="numpy", fastmath=_FAST)
+@njit(**_HOT, fastmath=_FAST)
 def _prop3(phi, g, regime, lev, y, f, u, a, out, d):
     """One (sub-)step with three constant inputs (force f, velocity reference u, ramp rate a).
 
@@ -848,7 +891,7 @@ def _level(cap, full):
     return lev
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _advance_servo(y, flags, prm, ak, phi, g, coef, dcoef, gamma, omega, n, levels, fric, ytmp):
     """The servo's :func:`_advance`: one grid step with located switching; the events (or -1)."""
     d = y.size
@@ -893,7 +936,7 @@ def _advance_servo(y, flags, prm, ak, phi, g, coef, dcoef, gamma, omega, n, leve
 
 
 # ---------------------------------------------------------------------------- ideal axis
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _ideal_jump(y, gamma, omega, zeta, n, ic, samples):
     """The ideal axis at a grid point: x := c; the modes take the command's jumps exactly.
 
@@ -918,7 +961,7 @@ def _ideal_jump(y, gamma, omega, zeta, n, ic, samples):
     y[1] = y[ic + 1]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _advance_ideal(phi, y, n, ic):
     """One grid step of the ideal axis: free decay of each mode (STUCK blocks), x = c ramps."""
     for i in range(n):
@@ -939,12 +982,12 @@ def _env(eta, etad, om, ze):
     return math.sqrt(eta * eta + q * q)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _envelope(y, n, omega, zeta, i):
     return _env(y[2 + i], y[2 + n + i], omega[i], zeta[i])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _node_peak(y, n, shapes, smax, peak):
     bound = 0.0
     for i in range(n):
@@ -963,13 +1006,16 @@ def _node_peak(y, n, shapes, smax, peak):
 
 
 # ---------------------------------------------------------------------------- one move
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _simulate_one(
     kind, prm, kp, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
     cmd_idx, cmd_val, cmd_samples, last_change, early_exit,
-    x_hist, wall_hist, v_hist, c_hist, volt_hist, nodes_hist, out,
+    x_hist, wall_hist, v_hist, c_hist, volt_hist, nodes_hist, out, work, flags,
 ):
     """Simulate one move on the grid t_k = k·h, k = 0..nsteps.
+
+    ``work`` (at least 2D + 3n floats) and ``flags`` (4 ints) are the caller's scratch arrays: this
+    function allocates nothing (``_HOT``), so a batch reuses one set per thread.
 
     Command: either step changes (``cmd_idx`` ascending grid indices, ``cmd_val`` increments,
     channel piecewise constant) or ``cmd_samples`` (nsteps+1 values, channel piecewise linear).
@@ -988,10 +1034,15 @@ def _simulate_one(
     fric = prm[P_FC] > 0.0 or prm[P_FS] > 0.0
     record = v_hist.size > 0
     keep_nodes = nodes_hist.size > 0
-    y = np.zeros(d)
-    ytmp = np.zeros(d)
-    flags = np.zeros(4, dtype=np.int64)  # stuck, sigma, sat (servo: velocity clamp), servo force clamp
-    dcoef = np.empty(n)  # the modes' damping force on the cart, N·s/m: d_n = c_n·2ζ_n/ω_n
+    y = work[0:d]
+    ytmp = work[d:2 * d]
+    dcoef = work[2 * d:2 * d + n]  # the modes' damping force on the cart, N·s/m: d_n = c_n·2ζ_n/ω_n
+    env = work[2 * d + n:2 * d + 2 * n]  # the free decay after an early exit
+    decay = work[2 * d + 2 * n:2 * d + 3 * n]
+    for i in range(2 * d):
+        work[i] = 0.0
+    for i in range(4):  # stuck, sigma, sat (servo: velocity clamp), servo force clamp
+        flags[i] = 0
     for i in range(n):
         dcoef[i] = prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i]
     use_samples = cmd_samples.size > 0
@@ -1146,8 +1197,6 @@ def _simulate_one(
     w_m1 = wall_hist[exit_k]
     # ---- closed-form free decay after an early exit
     if exit_k < nsteps and status == STATUS_OK:
-        env = np.zeros(n)
-        decay = np.zeros(n)
         for i in range(n):
             env[i] = _envelope(y, n, omega, zeta, i)
             decay[i] = math.exp(-zeta[i] * omega[i] * h)
@@ -1204,7 +1253,7 @@ N_OUT = 14
 CHUNK_STEPS = 2048 * 600
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _last_change(samples):
     """First grid index from which ``samples`` stay at their final value (the move end)."""
     last = samples.size - 1
@@ -1214,7 +1263,7 @@ def _last_change(samples):
     return last
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_HOT)
 def _shaped_samples(unit, idx, amp, out):
     """``out[k] = Σ_j amp[j]·unit[k − idx[j]]`` (unit = 0 before its start): a profile shaped by
     whole-sample delays, as :func:`~sloshshaper.shapers.shape_profile` streams it."""
@@ -1228,53 +1277,77 @@ def _shaped_samples(unit, idx, amp, out):
                 out[k] += a * unit[k - d0]
 
 
+def _work_size(n):
+    """Scratch floats per move of :func:`_simulate_one`: 2D + 3n with D ≤ 6 + 2n."""
+    return 2 * (6 + 2 * n) + 3 * n
+
+
 @njit(cache=True, error_model="numpy", parallel=True)
 def _batch_kernel(
-    kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
-    cmd_idx, cmd_val, unit, kps, distance, band, rule, out,
+    kind, prms, phis, gs, omegas, zetas, gammas, coefs, shapes_all, smaxs, nmodes, kts, levels, nsteps,
+    ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out, nblk,
 ):
+    """Candidate b runs with table tab[b]: its parameters, propagators, modes (the first nmodes[t] of
+    the padded rows) and gain kts[t]; so one call covers a batch mixing fills and gains."""
     nb = cmd_idx.shape[0]
-    d = 4 + 2 * omega.size
+    nmax = omegas.shape[1]
     empty1 = np.zeros(0)
     empty_i = np.zeros(0, dtype=np.int64)
     empty2 = np.zeros((0, 0))
     profile = unit.size > 0
-    for b in prange(nb):
-        kp = kps[b]
-        if kp != prm[P_KP]:
-            phib = phi.copy()
-            gb = g.copy()
-            _fill_regime(LIN, prm, omega, zeta, gamma, coef, kp, levels, phib, gb)
-        else:
-            phib = phi
-            gb = g
+    # one block of candidates per thread, each with its work arrays allocated once (not per move);
+    # candidates are dealt round-robin (b = blk, blk + nblk, ...) so the costly ones spread out;
+    # nblk = the threads (numba.get_num_threads() in here would make the kernel uncacheable)
+    nblk = min(nb, nblk)
+    for blk in prange(nblk):
         x_hist = np.empty(nsteps + 1)
         wall_hist = np.empty(nsteps + 1)
+        samples = np.empty(nsteps + 1 if profile else 0)
         o = np.zeros(N_OUT)
-        o[10] = distance
-        o[11] = band
-        o[12] = rule
-        if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
-            samples = np.empty(nsteps + 1)
-            _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
-            _simulate_one(
-                kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
-                empty_i, empty1, samples, _last_change(samples), True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o,
-            )
-        else:
-            last = 0
-            for j in range(cmd_idx.shape[1]):
-                if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
-                    last = cmd_idx[b, j]
-            _simulate_one(
-                kind, prm, kp, phib, gb, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
-                cmd_idx[b], cmd_val[b], empty1, last, True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o,
-            )
-        for j in range(N_OUT):
-            out[b, j] = o[j]
-    _ = d
+        work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
+        flags = np.zeros(4, dtype=np.int64)
+        for b in range(blk, nb, nblk):
+            t = tab[b]
+            n = nmodes[t]
+            for j in range(N_OUT):
+                o[j] = 0.0
+            o[10] = distance
+            o[11] = band
+            o[12] = rule
+            if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
+                _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
+                _simulate_one(
+                    kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
+                    coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
+                    ctrl_every, empty_i, empty1, samples, _last_change(samples), True,
+                    x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+                )
+            else:
+                last = 0
+                for j in range(cmd_idx.shape[1]):
+                    if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
+                        last = cmd_idx[b, j]
+                _simulate_one(
+                    kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
+                    coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
+                    ctrl_every, cmd_idx[b], cmd_val[b], empty1, last, True,
+                    x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+                )
+            for j in range(N_OUT):
+                out[b, j] = o[j]
+
+
+@njit(cache=True, error_model="numpy")
+def _gain_table(prm, omega, zeta, gamma, coef, kp, levels, phi, g, phi_out, g_out):
+    """The tables of gain kp: phi/g with the LIN regime rebuilt (the others do not depend on it)."""
+    phi_out[:] = phi
+    g_out[:] = g
+    _fill_regime(LIN, prm, omega, zeta, gamma, coef, kp, levels, phi_out, g_out)
+
+
+#: at most this many tables (fills × gains) per kernel call; more are run in groups (memory: a
+#: table is R·(levels+1)·D² floats, ~0.2 MB for 10 modes)
+MAX_TABLES = 64
 
 
 def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
@@ -1319,28 +1392,118 @@ def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nstep
         (B, N_OUT): settling time, residual, peak, final position, settled, saturation time,
         status, exit time, events, stuck, then the inputs target, band, rule, and the move end, s.
     """
-    smax = np.abs(shapes).max(axis=1) if shapes.size else np.zeros(omega.size)
+    system = (prm, phi, g, omega, zeta, gamma, coef, shapes)
+    return run_mixed(kind, [system], levels, nsteps, ctrl_every, np.zeros(len(kps), dtype=np.int64),
+                     cmd_idx, cmd_val, kps, distance, band=band, rule=rule, unit=unit)
+
+
+def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_val, kps, distance,
+              band=None, rule=RULE_FRACTION, unit=None):
+    """:func:`run_batch` for a batch mixing systems (fills, axis parameters) and gains, in one call.
+
+    Parameters
+    ----------
+    kind : int
+        The engine kind, one for the whole batch.
+    systems : sequence of tuple
+        ``(prm, phi, g, omega, zeta, gamma, coef, shapes)`` per system, as :func:`run_batch` takes
+        them (one step ``prm[P_H]`` and one axis model for all).
+    levels, nsteps, ctrl_every : int
+        As :func:`run_batch`.
+    sys_idx : (B,) int array
+        The system of each candidate (an index into ``systems``).
+    cmd_idx, cmd_val, kps, distance, band, rule, unit
+        As :func:`run_batch`.
+
+    Returns
+    -------
+    numpy.ndarray
+        (B, N_OUT), as :func:`run_batch`; each candidate's row equals the one :func:`run_batch`
+        gives with its own system (bit for bit).
+    """
     cmd_idx = np.ascontiguousarray(cmd_idx, dtype=np.int64)
-    cmd_val = np.ascontiguousarray(cmd_val)
+    cmd_val = np.ascontiguousarray(cmd_val, dtype=np.float64)
     kps = np.ascontiguousarray(kps, dtype=np.float64)
-    shapes = np.ascontiguousarray(shapes)
-    out = np.zeros((cmd_idx.shape[0], N_OUT))
+    sys_idx = np.asarray(sys_idx, dtype=np.int64)
+    nb = cmd_idx.shape[0]
+    out = np.zeros((nb, N_OUT))
     band = 0.02 * abs(float(distance)) if band is None else float(band)
     unit = np.zeros(0) if unit is None else np.ascontiguousarray(unit, dtype=np.float64)
+    # the tables: one per distinct (system, gain); a gain other than the system's own rebuilds LIN only
+    pairs, tab = np.unique(np.stack([sys_idx.astype(np.float64), kps], axis=1), axis=0, return_inverse=True)
+    tab = np.ascontiguousarray(tab.ravel(), dtype=np.int64)
+    for t0 in range(0, pairs.shape[0], MAX_TABLES):
+        group = pairs[t0:t0 + MAX_TABLES]
+        sel = np.flatnonzero((tab >= t0) & (tab < t0 + group.shape[0]))
+        stack = _stack_tables(systems, group)
+        _launch(kind, stack, levels, nsteps, ctrl_every, tab[sel] - t0, cmd_idx[sel], cmd_val[sel], unit,
+                float(distance), band, int(rule), out, sel)
+    return out
+
+
+def _stack_tables(systems, group):
+    """The padded (T, ...) arrays of the kernel for the (system, gain) pairs of ``group``."""
+    nt = group.shape[0]
+    chosen = [systems[int(s)] for s in group[:, 0]]
+    nmax = max(int(np.asarray(c[3]).size) for c in chosen)
+    mmax = max(int(np.asarray(c[7]).shape[1]) for c in chosen)
+    ph0, g0 = np.asarray(chosen[0][1]), np.asarray(chosen[0][2])
+    dmax = ph0.shape[2] - 2 * np.asarray(chosen[0][3]).size + 2 * nmax
+    ncol = g0.shape[2] // ph0.shape[2]
+    prms = np.zeros((nt, np.asarray(chosen[0][0]).size))
+    phis = np.zeros((nt, ph0.shape[0], ph0.shape[1], dmax, dmax))
+    gs = np.zeros((nt, g0.shape[0], g0.shape[1], ncol * dmax))
+    modal = np.zeros((4, nt, nmax))  # omega, zeta, gamma, coef (padding never read: n = nmodes[t])
+    modal[0] = 1.0
+    shapes = np.zeros((nt, nmax, mmax))  # zero columns add nothing to a node's maximum
+    smax = np.zeros((nt, nmax))
+    nmodes = np.zeros(nt, dtype=np.int64)
+    kts = np.ascontiguousarray(group[:, 1])
+    for t, (prm, phi, g, omega, zeta, gamma, coef, sh) in enumerate(chosen):
+        n = np.asarray(omega).size
+        d = np.asarray(phi).shape[2]
+        prms[t] = prm
+        if kts[t] != prm[P_KP]:
+            phi_k, g_k = np.empty_like(phi), np.empty_like(g)
+            _gain_table(prm, omega, zeta, gamma, coef, kts[t], phi.shape[1] - 1, phi, g, phi_k, g_k)
+            phi, g = phi_k, g_k
+        phis[t, :, :, :d, :d] = phi
+        gs[t, :, :, :ncol * d] = g  # input column c at [c·D, (c+1)·D) of this system's own D
+        for row, a in enumerate((omega, zeta, gamma, coef)):
+            modal[row, t, :n] = a
+        sh = np.asarray(sh)
+        shapes[t, :n, :sh.shape[1]] = sh
+        smax[t, :n] = np.abs(sh).max(axis=1) if sh.size else 0.0
+        nmodes[t] = n
+    return prms, phis, gs, modal, shapes, smax, nmodes, kts
+
+
+def _launch(kind, stack, levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out,
+            rows):
+    """The kernel over the candidates ``rows`` of ``out`` (their tables ``tab`` in ``stack``)."""
+    prms, phis, gs, modal, shapes, smax, nmodes, kts = stack
+    part = np.zeros((rows.size, N_OUT))
     # A compiled call cannot be interrupted: Python runs a signal handler only between
     # bytecodes. Cutting a large batch into chunks of about CHUNK_STEPS time steps (~0.2-0.3 s
     # on this machine; 2048 moves of 6 s, fewer of longer moves, at least 4 to keep both
     # threads busy) lets SIGINT/SIGTERM end a long design or sweep within a second; every
     # candidate is independent, so the results are the same bit for bit.
     chunk = max(4, CHUNK_STEPS // max(int(nsteps), 1))
-    for lo in range(0, cmd_idx.shape[0], chunk):
-        hi = lo + chunk
-        _batch_kernel(
-            kind, prm, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps,
-            ctrl_every, cmd_idx[lo:hi], cmd_val[lo:hi], unit, kps[lo:hi], float(distance), band, int(rule),
-            out[lo:hi],
-        )
-    return out
+    with _LAUNCH:
+        threads = numba.get_num_threads()
+        if rows.size * int(nsteps) < SERIAL_STEPS:
+            numba.set_num_threads(1)
+        try:
+            for lo in range(0, rows.size, chunk):
+                hi = lo + chunk
+                _batch_kernel(
+                    kind, prms, phis, gs, modal[0], modal[1], modal[2], modal[3], shapes, smax, nmodes, kts,
+                    levels, nsteps, ctrl_every, tab[lo:hi], cmd_idx[lo:hi], cmd_val[lo:hi], unit, distance,
+                    band, rule, part[lo:hi], numba.get_num_threads(),
+                )
+        finally:
+            numba.set_num_threads(threads)
+    out[rows] = part
 
 
 def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
@@ -1405,6 +1568,7 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         kind, prm, float(prm[P_KP]), phi, g, omega, zeta, gamma, coef, np.ascontiguousarray(shapes), smax,
         levels, nsteps, ctrl_every, np.ascontiguousarray(cmd_idx, dtype=np.int64),
         np.ascontiguousarray(cmd_val, dtype=np.float64), cmd_samples,
-        last, early_exit, x, wall, v, c, volt, nodes, out,
+        last, early_exit, x, wall, v, c, volt, nodes, out, np.zeros(_work_size(omega.size)),
+        np.zeros(4, dtype=np.int64),
     )
     return out, x, v, c, volt, wall, nodes
