@@ -110,7 +110,7 @@ def add_rig_arguments(
     config_help: str = "rig file (see `sloshshaper rig show`)",
     fill_help: str | None = None,
 ) -> None:
-    """Add ``--preset NAME | --config FILE`` (mutually exclusive) and, with ``fill_help``, ``--fill H``.
+    """Add ``--preset NAME | --config FILE`` (mutually exclusive), ``--container`` and, with ``fill_help``, ``--fill H``.
 
     The help texts are parameters only so that each command keeps the wording it had;
     :func:`rig_from_args` reads what these options set.
@@ -118,12 +118,15 @@ def add_rig_arguments(
     g = p.add_mutually_exclusive_group()
     g.add_argument("--preset", metavar=preset_metavar, help=preset_help)
     g.add_argument("--config", metavar=config_metavar, help=config_help)
+    from sloshshaper.cli._container import CONTAINER_HELP
+
+    p.add_argument("--container", metavar="SHAPE:KEY=VALUE,...", help=CONTAINER_HELP)
     if fill_help is not None:
         p.add_argument("--fill", metavar="H", help=fill_help)
 
 
 def rig_from_args(args: argparse.Namespace, *, apply_fill: bool = False) -> Any:
-    """The Rig of ``--config`` or ``--preset`` (default preset thesis-lab).
+    """The Rig of ``--config`` or ``--preset`` (default preset thesis-lab), with ``--container`` applied.
 
     With ``apply_fill`` a given ``--fill H`` replaces the rig's liquid depth
     (``rig show``, ``simulate``); commands whose ``--fill`` means something else leave it.
@@ -140,6 +143,10 @@ def rig_from_args(args: argparse.Namespace, *, apply_fill: bool = False) -> Any:
         from sloshshaper.rig import preset
 
         rig = preset("thesis-lab" if name is None else name)
+    if getattr(args, "container", None) is not None:
+        from sloshshaper.cli._container import apply_container
+
+        rig = apply_container(rig, args.container)
     if apply_fill and getattr(args, "fill", None) is not None:
         rig = rig.with_fill(parse_float("--fill", args.fill))
     return rig

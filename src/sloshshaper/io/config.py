@@ -22,6 +22,14 @@ table existed still load. A servo or ideal rig has no motor tables: given, they 
 refused (``[motor] is used only by model = "dc-motor"``), and the rig keeps the thesis-lab
 values of those fields.
 
+The ``[tank]`` table describes a rectangular tank (``length_m``, ``width_m``,
+``wall_height_m``, ``fill_m``, ``density_kg_per_m3``) unless it has a ``shape`` key:
+``"cylinder"``, ``"axisymmetric"`` (a profile or a named beaker, bottle, flask or cone) or
+``"prismatic"`` (a trough's section), with lengths in ``_m`` or ``_mm``
+(:mod:`sloshshaper.io.config_tank`). The liquid in a shaped tank is damped by the laminar
+boundary-layer estimate for water unless ``[liquid]`` gives ``zeta_k_s``, ``damping_ratio``
+or ``viscosity_m2_s`` (then ``zeta_k_s`` may be left out).
+
 ``sloshshaper rig show --preset thesis-lab`` (or ``belt-servo``, ``gantry-ideal``) prints a
 working file to start from.
 
@@ -45,6 +53,7 @@ from typing import Any
 from sloshshaper._errors import SloshshaperError
 from sloshshaper._nesting import check_toml_nesting
 from sloshshaper.io.config_axis import AXIS_KEYS, MOTOR_TABLES, axis_from_table, axis_notes
+from sloshshaper.io.config_tank import SHAPE_KEY_COMMENTS, is_shaped, tank_from_table, tank_table
 from sloshshaper.rig import Cart, Command, Controller, Friction, Liquid, Motor, Rig, Tank
 from sloshshaper.rig.axis import DcMotorAxis
 from sloshshaper.rig.rig import FORMER_NAMES
@@ -93,6 +102,8 @@ SECTIONS: dict[str, tuple[type, dict[str, str]]] = {
                            "(1 = the model as computed)",
         "damping_on_cart": "the modes' damping force acts on the cart too (true: momentum conserved; "
                            "false: thesis eq. 2-15)",
+        "viscosity_m2_s": "kinematic viscosity ν for the laminar boundary-layer damping, m²/s "
+                          "(leave out: zeta_k_s; water 1.0e-6)",
     }),
     "command": (Command, {
         "distance_m": "move distance, m",
@@ -112,6 +123,7 @@ SECTIONS: dict[str, tuple[type, dict[str, str]]] = {
 _OPTIONAL = {
     ("friction", "mu_static"), ("controller", "sample_period_s"),
     ("liquid", "damping_ratio"), ("liquid", "max_modes"), ("liquid", "max_frequency_hz"),
+    ("liquid", "viscosity_m2_s"),
     ("command", "velocity_m_per_s"), ("command", "acceleration_m_per_s2"), ("command", "jerk_m_per_s3"),
     ("command", "settle_fraction"), ("command", "duration_s"),
 }
@@ -258,10 +270,29 @@ def rig_from_dict(data: dict[str, Any], source: str = "") -> Rig:
                     f"[axis] model is {axis.model!r}); leave the table out"
                 )
             parts[section] = getattr(lab, section)
+    tank_table_ = data.get("tank")
+    if is_shaped(tank_table_):
+        parts["tank"] = tank_from_table(tank_table_, source)
+        data = {**data, "liquid": _shaped_liquid_table(data.get("liquid"))}
+    elif isinstance(tank_table_, dict) and "shape" in tank_table_:
+        data = {**data, "tank": {k: v for k, v in tank_table_.items() if k != "shape"}}
     for section in SECTIONS:
         if section not in parts:
             parts[section] = _table_from_dict(data, source, section)
     return Rig(name=name, axis=axis, **parts)
+
+
+def _shaped_liquid_table(table: Any) -> Any:
+    """The [liquid] table of a shaped tank: water's boundary-layer damping unless the file says otherwise."""
+    if not isinstance(table, dict):
+        return table
+    if not ({"zeta_k_s", "damping_ratio", "viscosity_m2_s"} & set(table)):
+        from sloshshaper.liquid.viscous import WATER_KINEMATIC_VISCOSITY_M2_S
+
+        table = {**table, "viscosity_m2_s": WATER_KINEMATIC_VISCOSITY_M2_S}
+    if "zeta_k_s" not in table:
+        table = {**table, "zeta_k_s": Liquid().zeta_k_s}  # not used: the damping is given otherwise
+    return table
 
 
 def rig_from_toml(text: str, source: str = "") -> Rig:
@@ -358,12 +389,15 @@ def rig_to_dict(rig: Rig, *, json_safe: bool = False) -> dict[str, Any]:
     }
     for section in _used_sections(rig):
         obj = getattr(rig, section)
+        if section == "tank" and rig.tank.container is not None:
+            out[section] = tank_table(rig.tank)
+            continue
         former = FORMER_NAMES.get(section, {}) if json_safe else {}
         table = {}
         for f in dataclasses.fields(obj):
             v = getattr(obj, f.name)
             if v is None:
-                continue
+                continue  # also a rectangular tank's container
             if isinstance(v, tuple):
                 v = list(v)
             if json_safe and isinstance(v, float) and math.isinf(v):
@@ -481,6 +515,10 @@ def rig_to_toml(rig: Rig, *, ascii_only: bool = False) -> str:
     for section in _used_sections(rig):
         lines.append("")
         lines.append(f"[{section}]")
+        if section == "tank" and rig.tank.container is not None:
+            keys = {k: SHAPE_KEY_COMMENTS.get(k, "") for k in d[section]}
+            lines += _table_lines(d[section], keys, ascii_only)
+            continue
         lines += _table_lines(d[section], SECTIONS[section][1], ascii_only)
     return "\n".join(lines) + "\n"
 

@@ -1,9 +1,18 @@
-"""`Tank`: an upright rectangular open container partly filled with liquid.
+"""`Tank`: an upright open container partly filled with liquid (rectangular, or any container shape).
 
 The tank moves along its ``length_m`` (x); ``width_m`` is the out-of-plane size (y) and
 ``wall_height_m`` the inside height of the walls. The liquid stands ``fill_m`` deep and must
 stay below the wall top (``fill_m < wall_height_m``); ``freeboard_m = wall_height_m - fill_m``
 is the height the free surface may rise at a wall before it spills (DESIGN.md "Metrics").
+
+A tank of another shape carries its ``container`` (:class:`~sloshshaper.liquid.containers.Cylinder`,
+:class:`~sloshshaper.liquid.containers.Axisymmetric` or :class:`~sloshshaper.liquid.prismatic.Prismatic`;
+build it with :meth:`Tank.of`): its sizes are then the container's extent (``length_m`` along
+the motion: the largest diameter, or the section's width for a trough moved across it;
+``width_m`` across: the diameter, or the trough's length; ``wall_height_m``: its inside height),
+so the freeboard and every size-based check downstream read the same fields; its liquid mass
+is ρ·V(fill) of the container and its modes those of
+:func:`sloshshaper.liquid.container_fe.container_modes`.
 """
 
 from __future__ import annotations
@@ -11,9 +20,16 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
+import numpy as np
 
-__all__ = ["TANK_SIZE_RANGE_M", "Tank", "check_tank_size"]
+from sloshshaper._errors import SloshshaperError, check_in_range, check_positive
+from sloshshaper.liquid.containers import Axisymmetric, Cylinder
+from sloshshaper.liquid.prismatic import Prismatic
+
+__all__ = ["SHAPES", "TANK_SIZE_RANGE_M", "Tank", "check_tank_size", "container_extent_m"]
+
+#: The container shapes a tank may have (the rig file's ``[tank] shape``).
+SHAPES = ("rectangular", "cylinder", "axisymmetric", "prismatic")
 
 #: Accepted tank sizes (length, width, wall height, fill), m: 0.1 mm to 1 km. Far outside
 #: the liquid models' validity (capillarity below mm, no rigid tank of km), and beyond it
@@ -28,6 +44,37 @@ def check_tank_size(name: str, value: float) -> float:
     """Return ``value`` (m) or raise unless 0 < value and it lies in :data:`TANK_SIZE_RANGE_M`."""
     check_positive(name, value, "m")
     return check_in_range(name, value, *TANK_SIZE_RANGE_M, unit="m")
+
+
+def container_extent_m(container: Cylinder | Axisymmetric | Prismatic) -> tuple[float, float, float]:
+    """``(length along the motion, width across, inside height)`` of a container, m.
+
+    Parameters
+    ----------
+    container : Cylinder, Axisymmetric or Prismatic
+        The container.
+
+    Returns
+    -------
+    tuple of float
+        Revolution: (2·r_max, 2·r_max, height); trough: (section width, trough length, height).
+
+    Raises
+    ------
+    SloshshaperError
+        If ``container`` is of another type.
+    """
+    if isinstance(container, Cylinder):
+        d = 2.0 * container.radius_m
+        return d, d, container.height_m
+    if isinstance(container, Axisymmetric):
+        d = 2.0 * float(container.profile_rz_m[:, 0].max())
+        return d, d, container.height_m
+    if isinstance(container, Prismatic):
+        return float(np.ptp(container.section_yz_m[:, 0])), container.length_m, container.height_m
+    raise SloshshaperError(
+        f"tank container must be a Cylinder, Axisymmetric or Prismatic, got {type(container).__name__}"
+    )
 
 
 @dataclass(frozen=True)
@@ -47,12 +94,16 @@ class Tank:
         :data:`TANK_SIZE_RANGE_M` = [1e-4, 1e3] m.
     density_kg_per_m3 : float
         Liquid density, kg/m³ (water: 1000).
+    container : Cylinder, Axisymmetric or Prismatic, optional
+        The container's shape when it is not a rectangular box (build with :meth:`of`); the
+        sizes must then be its extent (:func:`container_extent_m`).
 
     Raises
     ------
     SloshshaperError
         If a size is outside :data:`TANK_SIZE_RANGE_M`, ``density_kg_per_m3`` is not finite and
-        > 0, or ``fill_m >= wall_height_m``.
+        > 0, ``fill_m >= wall_height_m``, or, with a container, the sizes are not its extent or
+        the container refuses the fill.
 
     Examples
     --------
@@ -70,6 +121,7 @@ class Tank:
     wall_height_m: float
     fill_m: float
     density_kg_per_m3: float = 1000.0
+    container: Cylinder | Axisymmetric | Prismatic | None = None
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -84,6 +136,60 @@ class Tank:
                 f"fill_m must be below the wall height: 0 < fill_m < {self.wall_height_m:.6g} m, "
                 f"got {self.fill_m:.6g} m"
             )
+        if self.container is not None:
+            extent = container_extent_m(self.container)
+            given = (self.length_m, self.width_m, self.wall_height_m)
+            for name, want, got in zip(("length_m", "width_m", "wall_height_m"), extent, given, strict=True):
+                if abs(got - want) > 1e-12 * max(1.0, want):
+                    raise SloshshaperError(
+                        f"{name} = {got:.6g} m is set by the {self.shape} container ({want:.6g} m); "
+                        "change the container instead"
+                    )
+            self.container.check_fill(self.fill_m)
+
+    @classmethod
+    def of(
+        cls, container: Cylinder | Axisymmetric | Prismatic, fill_m: float, density_kg_per_m3: float = 1000.0
+    ) -> Tank:
+        """A tank of this container shape at a fill, its sizes the container's extent.
+
+        Parameters
+        ----------
+        container : Cylinder, Axisymmetric or Prismatic
+            The container.
+        fill_m : float
+            Liquid depth above its lowest point, m, in (0, height).
+        density_kg_per_m3 : float
+            Liquid density, kg/m³.
+
+        Returns
+        -------
+        Tank
+            With ``container`` set.
+
+        Raises
+        ------
+        SloshshaperError
+            If the container is of another type or refuses the fill.
+
+        Examples
+        --------
+        >>> from sloshshaper.liquid.containers import Cylinder
+        >>> t = Tank.of(Cylinder(0.049, 0.15), 0.08)
+        >>> round(t.length_m, 6), t.shape, round(t.liquid_mass_kg, 4)
+        (0.098, 'cylinder', 0.6034)
+        """
+        length, width, height = container_extent_m(container)
+        return cls(length, width, height, fill_m, density_kg_per_m3, container)
+
+    @property
+    def shape(self) -> str:
+        """One of :data:`SHAPES`: ``"rectangular"`` without a container."""
+        if self.container is None:
+            return "rectangular"
+        if isinstance(self.container, Cylinder):
+            return "cylinder"
+        return self.container.kind
 
     @classmethod
     def lab(cls) -> Tank:
@@ -98,7 +204,9 @@ class Tank:
 
     @property
     def liquid_mass_kg(self) -> float:
-        """ρ·L·B·h, kg."""
+        """ρ·V(fill), kg: ρ·L·B·h for a rectangular tank, else the container's volume."""
+        if self.container is not None:
+            return self.container.liquid_mass_kg(self.fill_m, self.density_kg_per_m3)
         return self.density_kg_per_m3 * self.length_m * self.width_m * self.fill_m
 
     @property

@@ -295,6 +295,12 @@ class Liquid:
         is the thesis's model (eq. 2-15: the cart feels the free-surface pressure states only;
         the artificial damping C = ζ_K·K of eq. 2-19 stays inside the liquid), which the
         ``thesis-lab`` preset keeps so that its numbers stay the thesis's.
+    viscosity_m2_s : None (default: ``zeta_k_s``) or the kinematic viscosity ν, m²/s: damp each mode with the
+        laminar boundary-layer (Stokes-layer) estimate for this viscosity instead of ``zeta_k_s``
+        (water at 20 °C: 1.0e-6; :func:`sloshshaper.liquid.liquid_modes`), unless
+        ``damping_ratio`` is given. The default of a rig whose tank has another shape
+        (:meth:`sloshshaper.rig.Rig.with_container`, a rig file's ``[tank] shape``). The ratios
+        are those of the model's frequencies (``frequency_scale`` leaves them as they are).
 
     Raises
     ------
@@ -320,6 +326,7 @@ class Liquid:
     max_modes: int | None = None
     frequency_scale: float = 1.0
     damping_on_cart: bool = True
+    viscosity_m2_s: float | None = None
 
     def __post_init__(self) -> None:
         # [0, 1e3] s: far past the point where every mode is at the 0.999 damping cap; 1e308 overflowed
@@ -358,9 +365,17 @@ class Liquid:
         if not isinstance(self.damping_on_cart, bool):
             raise SloshshaperError(
                 f"liquid.damping_on_cart must be true or false, got {self.damping_on_cart!r}")
+        if self.viscosity_m2_s is not None:
+            # (0, 1] m²/s: honey is ~1e-2; beyond, the boundary layer is no longer thin
+            _set(self, "viscosity_m2_s", check_in_range(
+                "liquid.viscosity_m2_s", self.viscosity_m2_s, 0.0, 1.0, lo_open=True,
+                unit="m^2/s"))
 
     def damped(self, modes: SloshModes) -> SloshModes:
         """``modes`` with this liquid's damping: ``damping_ratio`` if set, else ζ_n = ζ_K·ω_n/2.
+
+        With ``viscosity_m2_s`` (and no ``damping_ratio``) the modes keep their ratios:
+        the boundary-layer estimate the liquid model computed for them.
 
         Stiffness-proportional ratios are capped at
         :data:`sloshshaper.liquid.modes.MAX_DAMPING_RATIO`, the one rule every model uses.
@@ -377,6 +392,8 @@ class Liquid:
         """
         if self.damping_ratio is not None:
             return modes.with_damping(self.damping_ratio)
+        if self.viscosity_m2_s is not None:
+            return modes
         return modes.with_stiffness_damping(self.zeta_k_s)
 
     def apply_to(self, modes: SloshModes) -> SloshModes:

@@ -94,6 +94,7 @@ def liquid_modes_for(tank: Tank, liquid: Liquid) -> SloshModes:
         zeta_k_s=liquid.zeta_k_s,
         damping_ratio=liquid.damping_ratio,
         gravity=GRAVITY,
+        kinematic_viscosity_m2_s=liquid.viscosity_m2_s,
     )
     if kept.count == 0:
         raise SloshshaperError(
@@ -177,7 +178,7 @@ class Rig:
     # --------------------------------------------------------------- derived
     @property
     def liquid_mass_kg(self) -> float:
-        """ρ·L·B·h, kg."""
+        """ρ·V(fill), kg (ρ·L·B·h for a rectangular tank)."""
         return self.tank.liquid_mass_kg
 
     @property
@@ -242,6 +243,49 @@ class Rig:
             The copy.
         """
         return dataclasses.replace(self, axis=axis)
+
+    def with_container(self, container, fill_m: float | None = None) -> Rig:
+        """Return a copy carrying another container (a cylinder, a shape of revolution, a trough).
+
+        The tank becomes ``Tank.of(container, fill, density)`` (its sizes the container's
+        extent: :class:`~sloshshaper.liquid.tank.Tank`); the liquid is damped by the laminar
+        boundary-layer estimate for water (``viscosity_m2_s = 1.0e-6``) unless it
+        already has a viscosity or a ``damping_ratio``. ``None`` goes back to no container
+        only through ``dataclasses.replace(rig, tank=Tank(...))``.
+
+        Parameters
+        ----------
+        container : Cylinder, Axisymmetric or Prismatic
+            The new container.
+        fill_m : float, optional
+            Liquid depth above its lowest point, m; default the rig's fill.
+
+        Returns
+        -------
+        Rig
+            The copy.
+
+        Raises
+        ------
+        SloshshaperError
+            If the container is of another type or the fill does not fit it (naming the fill).
+
+        Examples
+        --------
+        >>> from sloshshaper.rig import preset
+        >>> from sloshshaper.liquid import Cylinder
+        >>> rig = preset("gantry-ideal").with_container(Cylinder.from_mm(49, 150), 0.08)
+        >>> rig.tank.shape, round(rig.liquid_mass_kg, 4), rig.liquid.viscosity_m2_s
+        ('cylinder', 0.6034, 1e-06)
+        """
+        from sloshshaper.liquid.viscous import WATER_KINEMATIC_VISCOSITY_M2_S
+
+        fill = self.tank.fill_m if fill_m is None else fill_m
+        tank = Tank.of(container, fill, self.tank.density_kg_per_m3)
+        liquid = self.liquid
+        if liquid.damping_ratio is None and liquid.viscosity_m2_s is None:
+            liquid = dataclasses.replace(liquid, viscosity_m2_s=WATER_KINEMATIC_VISCOSITY_M2_S)
+        return dataclasses.replace(self, tank=tank, liquid=liquid)
 
     def with_fill(self, fill_m: float) -> Rig:
         """Return a copy with another fill height, m.
@@ -355,6 +399,12 @@ class Rig:
                 former.get(g.name, g.name): (list(v) if isinstance(v := getattr(obj, g.name), tuple) else v)
                 for g in dataclasses.fields(obj)
             }
+            if f.name == "tank":  # a rectangular tank's table is as it always was
+                container = out["tank"].pop("container")
+                if container is not None:
+                    from sloshshaper.liquid.container_spec import container_table
+
+                    out["tank"]["container"] = container_table(container)
         return out
 
 

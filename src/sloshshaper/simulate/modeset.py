@@ -212,7 +212,7 @@ MESH_REFINEMENTS = 2
 def _meshes(rig: Rig) -> list[Rig]:
     """The rig, then (FE only) with the elements along L doubled, :data:`MESH_REFINEMENTS` times."""
     out = [rig]
-    if rig.liquid.model == "fe":
+    if rig.liquid.model == "fe" and rig.tank.container is None:  # a container has its own section mesh
         nx, ny = rig.liquid.mesh
         out += [rig.with_liquid(mesh=(nx * 2 ** k, ny)) for k in range(1, MESH_REFINEMENTS + 1)]
     return out
@@ -228,7 +228,8 @@ def _result(
         count=int(n), available=int(total), rule=rule, cutoff_hz=None if cutoff is None else float(cutoff),
         top_frequency_hz=float(modes.frequencies_hz[-1]), residual_m=metrics[0], peak_m=metrics[1],
         residual_change=dr, peak_change=dp, tol=float(tol), converged=bool(converged),
-        mesh=tuple(rig.liquid.mesh) if rig.liquid.model == "fe" else None,  # type: ignore[arg-type]
+        mesh=tuple(rig.liquid.mesh)  # type: ignore[arg-type]
+        if rig.liquid.model == "fe" and rig.tank.container is None else None,
     )
 
 
