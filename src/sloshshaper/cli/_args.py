@@ -110,7 +110,7 @@ def add_rig_arguments(
     config_help: str = "rig file (see `sloshshaper rig show`)",
     fill_help: str | None = None,
 ) -> None:
-    """Add ``--preset NAME | --config FILE`` (mutually exclusive), ``--container`` and, with ``fill_help``, ``--fill H``.
+    """Add ``--preset NAME | --config FILE``, ``--container`` and, with ``fill_help``, ``--fill H``.
 
     The help texts are parameters only so that each command keeps the wording it had;
     :func:`rig_from_args` reads what these options set.

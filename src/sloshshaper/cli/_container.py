@@ -5,7 +5,8 @@ each length with its unit, ``_mm`` or ``_m``; points (a profile or a section) ar
 ``a b;a b;...`` (one point per ``;``, its two numbers apart by a space)::
 
     --container cylinder:radius_mm=49,height_mm=150,fill_mm=80
-    --container bottle:body_radius_mm=40,body_height_mm=120,shoulder_height_mm=30,neck_radius_mm=12,neck_height_mm=40
+    --container bottle:body_radius_mm=40,body_height_mm=120,shoulder_height_mm=30,\
+                       neck_radius_mm=12,neck_height_mm=40   (one argument, no spaces)
     --container "axisymmetric:profile_mm=0 0;40 0;40 100"
     --container "prismatic:section_mm=0 0;200 0;200 100;0 100,length_mm=500"
     --container rectangular:length_mm=300,width_mm=150,height_mm=200
@@ -50,7 +51,8 @@ def _value(where: str, key: str, text: str) -> Any:
             except ValueError:
                 points.append(None)
             if points[-1] is None:
-                raise SloshshaperError(f"{where} {key} point {k} must be two numbers 'a b', got {item.strip()!r}")
+                raise SloshshaperError(
+                    f"{where} {key} point {k} must be two numbers 'a b', got {item.strip()!r}")
         return points
     try:
         return float(text)
@@ -164,8 +166,8 @@ def apply_container(rig: Any, text: str) -> Any:
         container = container_from_table(shape, table, where)
         if fill is None and rig.tank.fill_m >= container.height_m:
             raise SloshshaperError(
-                f"the rig's fill {rig.tank.fill_m:.6g} m does not fit below the top of this {shape} container "
-                f"(height {container.height_m:.6g} m); give fill_mm"
+                f"the rig's fill {rig.tank.fill_m:.6g} m does not fit below the top of this {shape} "
+                f"container (height {container.height_m:.6g} m); give fill_mm"
             )
         return rig.with_container(container, fill)
     except SloshshaperError as exc:

@@ -108,7 +108,8 @@ def tank_from_table(table: dict[str, Any], source: str = "") -> Tank:
     keys = {k: v for k, v in table.items() if k not in ("shape", "fill_m", "fill_mm", "density_kg_per_m3")}
     container = container_from_table(shape, keys, where)
     if ("fill_m" in table) == ("fill_mm" in table):
-        what = "give fill_m or fill_mm, not both" if "fill_m" in table else "missing key fill_mm (mm) or fill_m (m)"
+        what = ("give fill_m or fill_mm, not both" if "fill_m" in table
+                else "missing key fill_mm (mm) or fill_m (m)")
         raise SloshshaperError(f"{where} {what}")
     if "fill_m" in table:
         fill = _number(where, "fill_m", table["fill_m"], "m")
@@ -140,5 +141,6 @@ def tank_table(tank: Tank) -> dict[str, Any]:
         If the tank has no container.
     """
     if tank.container is None:
-        raise SloshshaperError("tank_table is for a tank with a container; a rectangular tank has its own keys")
-    return {**container_table(tank.container), "fill_m": tank.fill_m, "density_kg_per_m3": tank.density_kg_per_m3}
+        raise SloshshaperError("tank_table is for a tank with a container; a box has its own keys")
+    return {**container_table(tank.container), "fill_m": tank.fill_m,
+            "density_kg_per_m3": tank.density_kg_per_m3}

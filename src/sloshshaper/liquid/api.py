@@ -17,11 +17,10 @@ rectangular tank); ``zeta_k_s``.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
-
-import functools
 
 from sloshshaper._errors import SloshshaperError, check_positive
 from sloshshaper.liquid.analytic import GRAVITY, rectangular_modes

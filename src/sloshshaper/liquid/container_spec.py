@@ -106,7 +106,8 @@ def length_key(where: str, table: dict[str, Any], base: str, *, points: bool = F
     return float(value) * scale
 
 
-def _refuse_unknown(where: str, table: dict[str, Any], bases: tuple[str, ...], extra: tuple[str, ...]) -> None:
+def _refuse_unknown(where: str, table: dict[str, Any], bases: tuple[str, ...], extra: tuple[str, ...]
+                    ) -> None:
     accepted = [b + s for b in bases for s in _SCALE] + list(extra)
     bad = sorted(k for k in table if k not in accepted)
     if bad:
@@ -155,7 +156,8 @@ def _build(shape: str, table: dict[str, Any], where: str) -> Any:
         _refuse_unknown(where, table, ("section", "length", "baffles"), ())
         section = length_key(where, table, "section", points=True)
         baffles = length_key(where, table, "baffles", points=True, required=False)
-        return Prismatic(section, length_key(where, table, "length"), baffles_yz_m=() if baffles is None else baffles)
+        return Prismatic(section, length_key(where, table, "length"),
+                         baffles_yz_m=() if baffles is None else baffles)
     if shape != "axisymmetric":
         raise SloshshaperError(f"{where} shape must be one of rectangular, {', '.join(CONTAINER_SHAPES)}, "
                                f"got {shape!r}")
@@ -197,7 +199,8 @@ def container_table(container: Any) -> dict[str, Any]:
     if isinstance(container, Axisymmetric):
         return {"shape": "axisymmetric", "profile_m": container.profile_rz_m.tolist()}
     if isinstance(container, Prismatic):
-        out = {"shape": "prismatic", "section_m": container.section_yz_m.tolist(), "length_m": container.length_m}
+        out = {"shape": "prismatic", "section_m": container.section_yz_m.tolist(),
+               "length_m": container.length_m}
         if len(container.baffles_yz_m):
             out["baffles_m"] = np.asarray(container.baffles_yz_m).tolist()
         return out

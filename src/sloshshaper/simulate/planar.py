@@ -30,7 +30,10 @@ from sloshshaper._errors import SloshshaperError, as_float_array
 from sloshshaper.liquid.modes import SloshModes
 from sloshshaper.simulate.prescribed import modal_response
 
-__all__ = ["PathSlosh", "PlanarPath", "PlanarSlosh", "check_path_times", "load_path_csv", "planar_slosh", "simulate_path"]
+__all__ = [
+    "PathSlosh", "PlanarPath", "PlanarSlosh", "check_path_times", "load_path_csv", "planar_slosh",
+    "simulate_path",
+]
 
 #: Relative spread of the sample intervals accepted as "uniform" (CSV rounding of the times).
 _UNIFORM_RTOL = 1e-3
@@ -207,7 +210,8 @@ class PlanarPath:
         y = as_float_array("path y_m", self.y_m)
         where = f"{self.source}: " if self.source else ""
         if not (t.size == x.size == y.size):
-            raise SloshshaperError(f"{where}path time_s, x_m and y_m differ in length: {t.size}, {x.size}, {y.size}")
+            raise SloshshaperError(
+                f"{where}path time_s, x_m and y_m differ in length: {t.size}, {x.size}, {y.size}")
         if t.size < 2:
             raise SloshshaperError(f"{where}a path needs at least 2 rows, got {t.size}")
         bad = np.flatnonzero(np.diff(t) <= 0)
@@ -277,7 +281,8 @@ def load_path_csv(path) -> PlanarPath:
     cols = {}
     for name in ("time_s", "x_m", "y_m"):
         if name not in head:
-            raise SloshshaperError(f"{p}: missing column {name} (header {','.join(head)}; expected time_s,x_m,y_m)")
+            raise SloshshaperError(
+                f"{p}: missing column {name} (header {','.join(head)}; expected time_s,x_m,y_m)")
         cols[name] = head.index(name)
     data = np.empty((len(rows) - 1, 3))
     for k, row in enumerate(rows[1:], start=1):
@@ -348,7 +353,8 @@ def _y_rig(rig):
                 "has modes across its section only"
             )
         return rig  # a container of revolution: the y family is the x family turned
-    return dataclasses.replace(rig, tank=dataclasses.replace(tank, length_m=tank.width_m, width_m=tank.length_m))
+    turned = dataclasses.replace(tank, length_m=tank.width_m, width_m=tank.length_m)
+    return dataclasses.replace(rig, tank=turned)
 
 
 def _perimeter_max(rx, ry, revolution: bool, n: int) -> np.ndarray:
@@ -428,7 +434,8 @@ def simulate_path(rig, path: PlanarPath, *, dt_s: float | None = None) -> PathSl
         duration = max(max(horizon_s(rigs[a], None, profiles[a]) for a in moving), float(path.time_s[-1]))
     runs = {a: None for a in ("x", "y")}
     for a in moving:
-        runs[a] = simulate(rigs[a], command=profiles[a], duration_s=duration, dt_s=h, keep_nodes=not revolution)
+        runs[a] = simulate(rigs[a], command=profiles[a], duration_s=duration, dt_s=h,
+                           keep_nodes=not revolution)
     n = runs[moving[0]].t_s.size
     height = _perimeter_max(runs["x"], runs["y"], revolution, n)
     rule = ("container of revolution: sqrt(A^2 + B^2) of the x and y runs' rear-wall elevations"
