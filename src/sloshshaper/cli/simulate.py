@@ -7,6 +7,7 @@
                          [--shaper NAME --freq HZ --zeta Z | --impulses "0.4@0,0.6@0.52" |
                           --shaper-file shaper.json] [--profile SPEC] [--settle-tolerance M]
                          [--duration S] [--dt S] [--json] [--csv FILE] [--plot FILE]
+    sloshshaper simulate --path PATH.csv [--container ...] [--axis ...] [shaper options] ...
 
 The move is the rig's ``[command]`` (the thesis step of thesis-lab, the trapezoid of
 belt-servo); ``--profile`` replaces it by a motion profile, the unshaped setpoint x_d(t):
@@ -16,7 +17,8 @@ it (impulse times rounded to the rig's command resolution, as for a step); the o
 adds the profile's peak velocity and acceleration before and after shaping and the
 added move time. ``--axis`` replaces the rig's axis (:func:`sloshshaper.cli._args.parse_axis`).
 The output names the axis model and the definitions of its metrics; exit code 1 when
-the move did not settle within the horizon.
+the move did not settle within the horizon. ``--path`` moves the container along a planar
+x–y path instead (:mod:`sloshshaper.cli._path`).
 """
 
 from __future__ import annotations
@@ -66,6 +68,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                    "modes` lists them (default 1; auto = every excited mode whose quasi-static wall rise "
                    "|Gamma|/omega^2 is >= 10 %% of the first's)")
     add_move_arguments(p)
+    p.add_argument("--path", metavar="PATH.csv",
+                   help="move along a planar path (CSV columns time_s,x_m,y_m): one run per direction on the "
+                   "rig's axis, the largest wall elevation over the perimeter")
     p.add_argument("--dt", metavar="S", help="fixed step, s (default from the highest retained mode)")
     p.add_argument("--json", action="store_true", help="print one JSON object with the metrics")
     p.add_argument("--csv", metavar="FILE", help="write the time series (units in the header)")
@@ -297,6 +302,10 @@ def run(args: argparse.Namespace) -> int:
     shaper, label, notes = _shaper(args, rig)
     dt = check_positive("--dt", parse_float("--dt", args.dt), "s") if args.dt is not None else None
     spec = _move_spec(args, rig) if profile is not None else ""
+    if getattr(args, "path", None) is not None:
+        from sloshshaper.cli._path import run_path
+
+        return run_path(args, rig, shaper, "unshaped" if shaper is None else f"shaped by {label}", dt)
     if profile is not None:
         label = f"profile {spec}" + ("" if shaper is None else f", shaped by {label}")
     rig, mode_set, res = _simulate(args, rig, shaper, profile, dt)

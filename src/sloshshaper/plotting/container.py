@@ -14,7 +14,7 @@ import numpy as np
 from sloshshaper._files import atomic_write
 from sloshshaper.plotting.figure import new_subplots, release
 
-__all__ = ["fill_curve_plot", "save_fill_curve_plot", "save_section_plot", "section_plot"]
+__all__ = ["fill_curve_plot", "save_fill_curve_plot", "save_path_plot", "save_section_plot", "section_plot"]
 
 
 def section_plot(model, container=None, count: int = 3, title: str = ""):
@@ -178,6 +178,55 @@ def save_fill_curve_plot(path: str | os.PathLike[str], fills_m, frequencies_hz, 
     """
     ax = fill_curve_plot(fills_m, frequencies_hz, title)
     fig = ax.figure
+    fig.tight_layout()
+    try:
+        return atomic_write(path, lambda q: fig.savefig(q, dpi=dpi))
+    finally:
+        release(fig)
+
+
+def save_path_plot(path: str | os.PathLike[str], planar_path, slosh, title: str = "", dpi: int = 120):
+    """Write a figure of a planar path (x–y, mm) and the perimeter's largest wall elevation (mm) against time.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The figure file.
+    planar_path : PlanarPath
+        The commanded path (:class:`sloshshaper.simulate.planar.PlanarPath`).
+    slosh : PathSlosh
+        Its result (:func:`sloshshaper.simulate.planar.simulate_path`).
+    title : str
+        Figure title.
+    dpi : int
+        Resolution, dots per inch.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is a directory or its directory does not exist or cannot be written.
+    """
+    fig, axes = new_subplots(1, 2, figsize=(11, 4.0), squeeze=False)
+    a, b = axes[0]
+    a.plot(planar_path.x_m * 1e3, planar_path.y_m * 1e3, color="tab:blue")
+    a.plot(planar_path.x_m[:1] * 1e3, planar_path.y_m[:1] * 1e3, "o", color="tab:green", label="start")
+    a.set_xlabel("x [mm]")
+    a.set_ylabel("y [mm]")
+    a.set_aspect("equal", adjustable="datalim")
+    a.legend(fontsize="small")
+    a.set_title("commanded path", fontsize="medium")
+    b.plot(slosh.time_s, slosh.wall_height_m * 1e3, color="tab:red", lw=1.0)
+    b.set_xlabel("time t [s]")
+    b.set_ylabel("largest wall elevation [mm]")
+    b.grid(True, alpha=0.3)
+    b.set_title("wall slosh over the perimeter", fontsize="medium")
+    if title:
+        fig.suptitle(title, fontsize="medium")
     fig.tight_layout()
     try:
         return atomic_write(path, lambda q: fig.savefig(q, dpi=dpi))

@@ -379,7 +379,7 @@ def _perimeter_max(rx, ry, revolution: bool, n: int) -> np.ndarray:
     return np.max(parts, axis=0)
 
 
-def simulate_path(rig, path: PlanarPath, *, dt_s: float | None = None) -> PathSlosh:
+def simulate_path(rig, path: PlanarPath, shaper=None, *, dt_s: float | None = None) -> PathSlosh:
     """The rig's container following a planar x–y path on the rig's axis: one 1-D run per direction.
 
     Linear superposition: the x axis carries the container along x(t) and couples with the
@@ -404,6 +404,9 @@ def simulate_path(rig, path: PlanarPath, *, dt_s: float | None = None) -> PathSl
         The set-up: its tank (rectangular or of revolution), liquid, axis and settle rule.
     path : PlanarPath
         The commanded path.
+    shaper : Shaper, optional
+        Filters each coordinate of the path (the same impulse train on both axes keeps the path's
+        geometry: a linear filter commutes with the rotation).
     dt_s : float, optional
         Fixed step, s (default: :func:`sloshshaper.simulate.grid.choose_step` of both runs).
 
@@ -431,10 +434,10 @@ def simulate_path(rig, path: PlanarPath, *, dt_s: float | None = None) -> PathSl
     h = dt_s if dt_s is not None else min(choose_step(rigs[a], rigs[a].modes()) for a in moving)
     duration = rig.command.duration_s
     if duration is None:
-        duration = max(max(horizon_s(rigs[a], None, profiles[a]) for a in moving), float(path.time_s[-1]))
+        duration = max(max(horizon_s(rigs[a], shaper, profiles[a]) for a in moving), float(path.time_s[-1]))
     runs = {a: None for a in ("x", "y")}
     for a in moving:
-        runs[a] = simulate(rigs[a], command=profiles[a], duration_s=duration, dt_s=h,
+        runs[a] = simulate(rigs[a], shaper, command=profiles[a], duration_s=duration, dt_s=h,
                            keep_nodes=not revolution)
     n = runs[moving[0]].t_s.size
     height = _perimeter_max(runs["x"], runs["y"], revolution, n)
