@@ -163,6 +163,7 @@ def run(args: argparse.Namespace) -> int:
 
     cmd = ["sloshshaper", "report"]
     cmd += ["--config", args.config] if args.config else ["--preset", args.preset or "thesis-lab"]
+    cmd += ["--container", args.container] if getattr(args, "container", None) else []
     cmd += [word for pair in _move_flags(args) + _study_flags(args) for word in pair]
     cmd += ["--out", str(args.out)] + (["--quick"] if args.quick else [])
     cmd += ["--sections", args.sections] if args.sections else []

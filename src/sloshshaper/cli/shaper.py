@@ -60,6 +60,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     g.add_argument("--preset", metavar="NAME",
                    help="built-in rig for --from-rig or the damping (see `rig list`)")
     g.add_argument("--config", metavar="FILE", help="TOML rig file for --from-rig or the damping")
+    from sloshshaper.cli._container import CONTAINER_HELP
+
+    p.add_argument("--container", metavar="SHAPE:KEY=VALUE,...", help=CONTAINER_HELP + " (with --from-rig)")
     p.add_argument("--from-rig", action="store_true",
                    help="design at the rig's sloshing modes (needs --fill or --fill-range; "
                    "default rig thesis-lab)")
@@ -120,6 +123,11 @@ def _rig_damping(rig: Any, freqs: tuple[float, ...]) -> list[float]:
 
     if rig.liquid.damping_ratio is not None:
         return [float(rig.liquid.damping_ratio)] * len(freqs)
+    if rig.liquid.viscosity_m2_s is not None:
+        raise SloshshaperError(
+            "the rig's liquid is damped by its boundary layer, mode by mode, not at any --freq: give --zeta, "
+            "or --from-rig to design at the rig's modes"
+        )
     return stiffness_damping_ratios(2 * np.pi * np.asarray(freqs), rig.liquid.zeta_k_s).tolist()
 
 
@@ -142,7 +150,7 @@ def _modes_given(args: argparse.Namespace) -> tuple[list[float], list[float], li
             )
         for z in zetas:
             check_in_range("--zeta", z, 0.0, 1.0, hi_open=True)
-    elif args.preset is not None or args.config is not None:
+    elif args.preset is not None or args.config is not None or args.container is not None:
         rig = _rig(args)
         zetas = tuple(_rig_damping(rig, freqs))
         notes.append(f"damping       from the rig {rig.name}'s liquid at each frequency")

@@ -144,8 +144,28 @@ def container_from_table(shape: str, table: dict[str, Any], where: str = "[tank]
     try:
         return _build(shape, table, where)
     except SloshshaperError as exc:
-        text = str(exc)
+        text = _as_given(str(exc), table)
         raise SloshshaperError(text if text.startswith(where) else f"{where} {text}") from None
+
+
+_FIELDS = {"profile_rz_m": "profile", "section_yz_m": "section"}
+
+
+def _as_given(text: str, table: dict[str, Any]) -> str:
+    """A container's message in the user's words: the key as given and the named point in its unit."""
+    import re
+
+    for field, base in _FIELDS.items():
+        key = next((base + s for s in _SCALE if base + s in table), None)
+        if key is None or field not in text:
+            continue
+        text = text.replace(field, key if key.endswith("_m") else f"{key} (points shown in m)")
+        m = re.search(r"point (\d+)", text)
+        pts = table[key]
+        if m and key.endswith("_mm") and int(m.group(1)) < len(pts):
+            a, b = pts[int(m.group(1))]
+            text += f" (point {m.group(1)} as given: ({float(a):g}, {float(b):g}) mm)"
+    return text
 
 
 def _build(shape: str, table: dict[str, Any], where: str) -> Any:
