@@ -1,4 +1,4 @@
-"""Containers on every command: the rig file's [tank] shape, --container, the same answer from CLI and library."""
+"""Containers on every command: the rig file's [tank] shape, --container, CLI and library alike."""
 
 import dataclasses
 import json
@@ -57,7 +57,7 @@ def test_liquid_mass_is_the_containers_volume():
     # a V trough of 45° walls: area h² (half-width h at depth h), times its length
     v = Tank.of(Prismatic([(-0.1, 0.1), (0.0, 0.0), (0.1, 0.1)], 0.5), 0.05)
     assert v.liquid_mass_kg == pytest.approx(1000 * 0.05**2 * 0.5, rel=1e-12)
-    with pytest.raises(SloshshaperError, match="length_m .* is set by the cylinder container"):
+    with pytest.raises(SloshshaperError, match=r"length_m .* is set by the cylinder container"):
         dataclasses.replace(t, length_m=0.2)
     with pytest.raises(SloshshaperError, match="fill_m"):
         t.with_fill(0.2)
