@@ -40,7 +40,8 @@ interpreter-wide state (gmsh needs initialize/finalize around a global model, ab
 section and an 89 MB shared library), and it refines by per-element area, which gives the
 surface grading. Caveat: Triangle's own licence is free for private, research and institutional
 use, but its inclusion in a commercial product needs an arrangement with its author (gmsh is
-GPL-2+); the mesher is used only in :mod:`sloshshaper.liquid.section_mesh`.
+GPL-2+); the mesher is used only in :mod:`sloshshaper.liquid.section_mesh`, whose docstring
+states the consequence for commercial users.
 
 References
 ----------

@@ -11,6 +11,24 @@ surface is
 capped at ``max_size``: the sloshing modes decay like exp(−k d) below the surface, so the
 mesh is fine where they live (n elements across the surface) and coarse below. γ = 0 gives a
 quasi-uniform mesh (used by the convergence tests).
+
+Mesher and licence
+------------------
+The mesher is Shewchuk's Triangle, through the ``triangle`` wheel (a Cython binding, itself
+LGPL-3.0, that compiles Triangle's C code in): quality constrained Delaunay triangulation with
+a minimum angle and per-element area refinement (which gives the surface grading), a
+sub-second mesh of a section with no global state and a wheel of a few hundred kB. gmsh's
+Python package was the alternative: a far larger shared library, an initialize/finalize
+global model around each mesh, and the GPL (2 or later), which would bind a program that
+distributes it with sloshshaper. Triangle's own licence is not open source in that sense:
+it may be redistributed only without compensation, private, research and institutional use
+is free, and "distribution of this code as part of a commercial system is permissible only by
+direct arrangement with the author" (the header of ``triangle.c``). sloshshaper itself is MIT
+and contains no Triangle code; it only imports the separately installed ``triangle``
+package, here and nowhere else. Consequence: a company may use sloshshaper in-house as it
+is, but one that ships sloshshaper *with* ``triangle`` inside a commercial product (an
+installer, an appliance, a bundled environment) needs J. R. Shewchuk's permission, or must
+replace this module's mesher.
 """
 
 from __future__ import annotations
