@@ -11,6 +11,13 @@ Default mesh (measured, tests/test_axisym_fe.py): 96 elements across the free-su
 (or half-width of a trough),
 size growing by 5 % of the depth: the first three cylinder frequencies within 0.1 % of the
 Bessel-root theory and the sloshing masses within 0.5 %, in well under a second.
+
+Meshers (``mesher``): ``"mapped"`` (:mod:`sloshshaper.liquid.section_mapped`, a tensor grid
+mapped onto the half-section of a container of revolution, built with scikit-fem) and
+``"triangle"`` (:mod:`sloshshaper.liquid.section_mesh`, Shewchuk's Triangle, for any section:
+troughs, baffles). ``"auto"`` (the default) takes the mapped mesh for containers of
+revolution — so cylinders, beakers, bottles, flasks and cones never import Triangle, whose
+licence restricts commercial distribution — and Triangle for troughs.
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ from sloshshaper.liquid.containers import Axisymmetric, Cylinder
 from sloshshaper.liquid.modes import SloshModes
 from sloshshaper.liquid.prismatic import Prismatic
 from sloshshaper.liquid.section_fe import SectionFEModel, solve_section
+from sloshshaper.liquid.section_mapped import mapped_section_mesh
 from sloshshaper.liquid.section_mesh import mesh_section
 from sloshshaper.liquid.viscous import WATER_KINEMATIC_VISCOSITY_M2_S, stokes_layer_damping_ratios
 
@@ -30,6 +38,7 @@ __all__ = [
     "DEFAULT_GRADING",
     "DEFAULT_SURFACE_ELEMENTS",
     "FILL_CURVE_SURFACE_ELEMENTS",
+    "MESHERS",
     "container_model",
     "container_modes",
     "frequencies_against_fill",
@@ -41,6 +50,9 @@ DEFAULT_SURFACE_ELEMENTS = 96
 DEFAULT_GRADING = 0.05
 #: Elements across the surface for fill curves (first frequencies only: within ~0.03 %).
 FILL_CURVE_SURFACE_ELEMENTS = 48
+
+#: ``mesher`` values (module docstring).
+MESHERS = ("auto", "mapped", "triangle")
 
 Container = Cylinder | Axisymmetric | Prismatic
 
@@ -66,6 +78,7 @@ def container_model(
     density_kg_per_m3: float = 1000.0,
     gravity_m_per_s2: float = GRAVITY,
     mode_count: int | None = None,
+    mesher: str = "auto",
 ) -> SectionFEModel:
     """Mesh the liquid section at ``fill_m`` and solve its condensed finite element model.
 
@@ -84,6 +97,8 @@ def container_model(
         Liquid density, kg/m³, and gravity, m/s².
     mode_count : int, optional
         Solve only the lowest this many sloshing modes; default all.
+    mesher : {"auto", "mapped", "triangle"}
+        The mesher (module docstring); ``"mapped"`` only for a container of revolution.
 
     Returns
     -------
@@ -101,7 +116,14 @@ def container_model(
     level = float(section[:, 1].max())
     across = surface_elements if axisym else 2 * surface_elements  # per radius or half-width
     slits = None if axisym else shape.baffles_yz_m
-    mesh = mesh_section(section, level, across, grading=grading, slits=slits)
+    if mesher not in MESHERS:
+        raise SloshshaperError(f"mesher must be one of {', '.join(MESHERS)}, got {mesher!r}")
+    if mesher == "mapped" and not axisym:
+        raise SloshshaperError("the mapped mesher is for containers of revolution; mesh a trough with Triangle")
+    if mesher == "triangle" or not axisym:
+        mesh = mesh_section(section, level, across, grading=grading, slits=slits)
+    else:
+        mesh = mapped_section_mesh(section, level, across, grading=grading)
     width = np.pi if axisym else shape.length_m
     return solve_section(
         mesh,
@@ -124,6 +146,7 @@ def container_modes(
     gravity_m_per_s2: float = GRAVITY,
     kinematic_viscosity_m2_s: float = WATER_KINEMATIC_VISCOSITY_M2_S,
     damping_ratio=None,
+    mesher: str = "auto",
 ) -> SloshModes:
     """All sloshing modes of a container at a fill, as `SloshModes`.
 
@@ -144,6 +167,8 @@ def container_modes(
         ν for the default boundary-layer damping, m²/s.
     damping_ratio : float or (n,) array, optional
         Modal damping ratio(s) instead of the boundary-layer estimate.
+    mesher : {"auto", "mapped", "triangle"}
+        The mesher (module docstring).
 
     Returns
     -------
@@ -169,6 +194,7 @@ def container_modes(
         grading=grading,
         density_kg_per_m3=density_kg_per_m3,
         gravity_m_per_s2=gravity_m_per_s2,
+        mesher=mesher,
     )
     if damping_ratio is None:
         damping_ratio = stokes_layer_damping_ratios(model, kinematic_viscosity_m2_s)
@@ -183,6 +209,7 @@ def frequencies_against_fill(
     surface_elements: int = FILL_CURVE_SURFACE_ELEMENTS,
     grading: float = DEFAULT_GRADING,
     gravity_m_per_s2: float = GRAVITY,
+    mesher: str = "auto",
 ) -> np.ndarray:
     """The first ``count`` sloshing frequencies (excited modes) at each fill, Hz.
 
@@ -198,6 +225,8 @@ def frequencies_against_fill(
         Mesh (see :func:`container_model`); coarser by default than a single modes call.
     gravity_m_per_s2 : float
         Gravity, m/s².
+    mesher : {"auto", "mapped", "triangle"}
+        The mesher (module docstring).
 
     Returns
     -------
@@ -221,6 +250,7 @@ def frequencies_against_fill(
             grading=grading,
             gravity_m_per_s2=gravity_m_per_s2,
             mode_count=2 * int(count) + 2,  # enough for the symmetric, unexcited ones of a trough
+            mesher=mesher,
         )
         modes = model.modes()
         f = modes.frequencies_hz[modes.excited][: int(count)]
