@@ -25,10 +25,13 @@ it may be redistributed only without compensation, private, research and institu
 is free, and "distribution of this code as part of a commercial system is permissible only by
 direct arrangement with the author" (the header of ``triangle.c``). sloshshaper itself is MIT
 and contains no Triangle code; it only imports the separately installed ``triangle``
-package, here and nowhere else. Consequence: a company may use sloshshaper in-house as it
-is, but one that ships sloshshaper *with* ``triangle`` inside a commercial product (an
-installer, an appliance, a bundled environment) needs J. R. Shewchuk's permission, or must
-replace this module's mesher.
+package, here and nowhere else, and only to mesh a trough (a prismatic section, baffles
+included): containers of revolution (cylinders, the named beaker, bottle, flask and cone, any
+wall profile) get the mapped mesh of :mod:`sloshshaper.liquid.section_mapped` by default and
+never import it. Consequence: a company may use sloshshaper in-house as it is; one that ships
+sloshshaper *with* ``triangle`` inside a commercial product (an installer, an appliance, a
+bundled environment) needs J. R. Shewchuk's permission, or must leave the ``triangle``
+package out of the bundle, which only troughs need.
 """
 
 from __future__ import annotations
