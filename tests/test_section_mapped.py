@@ -1,4 +1,4 @@
-"""The mapped (tensor-grid) mesh of containers of revolution against the Triangle mesh, and without Triangle."""
+"""The mapped (tensor-grid) mesh of containers of revolution: against Triangle, and without it."""
 
 import subprocess
 import sys

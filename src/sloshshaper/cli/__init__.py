@@ -49,7 +49,8 @@ class Command(NamedTuple):
 COMMANDS: tuple[Command, ...] = (
     Command("shaper", "sloshshaper.cli.shaper",
             "list shaper families, build one, or design a specified-insensitivity shaper"),
-    Command("modes", "sloshshaper.cli.modes", "sloshing modes of a rectangular tank (FE or analytic)"),
+    Command("modes", "sloshshaper.cli.modes",
+            "sloshing modes of a tank or container (FE or analytic), or frequencies against fill"),
     Command("rig", "sloshshaper.cli.rig",
             "show a rig (motor, cart, friction, controller, tank, liquid, command) as TOML"),
     Command("simulate", "sloshshaper.cli.simulate",

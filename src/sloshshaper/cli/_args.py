@@ -32,6 +32,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "AXIS_KEYS",
+    "CONTAINER_HELP",
     "FIT_RIG_HELP",
     "FORCE_WORDS",
     "MOVE_FLAG_WORDS",
@@ -101,6 +102,18 @@ def parse_range(flag: str, text: str) -> tuple[float, float]:
     return lo, hi
 
 
+#: help of ``--container`` (read by :func:`rig_from_args`, :mod:`sloshshaper.cli._container`)
+CONTAINER_HELP = (
+    "move another container: SHAPE:key=value,... with lengths in _mm or _m, e.g. "
+    "cylinder:radius_mm=49,height_mm=150,fill_mm=80; bottle:body_radius_mm=..,body_height_mm=..,"
+    "shoulder_height_mm=..,neck_radius_mm=..,neck_height_mm=..; beaker:radius_mm=..,height_mm=..; "
+    "flask:base_radius_mm=..,cone_height_mm=..,neck_radius_mm=..,neck_height_mm=..; "
+    "cone:top_radius_mm=..,height_mm=..; 'axisymmetric:profile_mm=0 0;40 0;40 100' (r z points); "
+    "'prismatic:section_mm=0 0;200 0;200 100;0 100,length_mm=500' (y z corners, moved along y); "
+    "rectangular:length_mm=..,width_mm=..,height_mm=.. (fill_mm: default the rig's fill)"
+)
+
+
 def add_rig_arguments(
     p: argparse.ArgumentParser,
     *,
@@ -118,8 +131,6 @@ def add_rig_arguments(
     g = p.add_mutually_exclusive_group()
     g.add_argument("--preset", metavar=preset_metavar, help=preset_help)
     g.add_argument("--config", metavar=config_metavar, help=config_help)
-    from sloshshaper.cli._container import CONTAINER_HELP
-
     p.add_argument("--container", metavar="SHAPE:KEY=VALUE,...", help=CONTAINER_HELP)
     if fill_help is not None:
         p.add_argument("--fill", metavar="H", help=fill_help)

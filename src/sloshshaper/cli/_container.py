@@ -25,17 +25,8 @@ from typing import Any
 
 from sloshshaper._errors import SloshshaperError
 
-__all__ = ["CONTAINER_HELP", "apply_container", "parse_container_items"]
+__all__ = ["apply_container", "parse_container_items"]
 
-CONTAINER_HELP = (
-    "move another container: SHAPE:key=value,... with lengths in _mm or _m, e.g. "
-    "cylinder:radius_mm=49,height_mm=150,fill_mm=80; bottle:body_radius_mm=..,body_height_mm=..,"
-    "shoulder_height_mm=..,neck_radius_mm=..,neck_height_mm=..; beaker:radius_mm=..,height_mm=..; "
-    "flask:base_radius_mm=..,cone_height_mm=..,neck_radius_mm=..,neck_height_mm=..; "
-    "cone:top_radius_mm=..,height_mm=..; 'axisymmetric:profile_mm=0 0;40 0;40 100' (r z points); "
-    "'prismatic:section_mm=0 0;200 0;200 100;0 100,length_mm=500' (y z corners, moved along y); "
-    "rectangular:length_mm=..,width_mm=..,height_mm=.. (fill_mm: default the rig's fill)"
-)
 _NAMED = ("beaker", "bottle", "flask", "cone")
 _POINT_KEYS = ("profile", "section")
 

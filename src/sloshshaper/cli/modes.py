@@ -50,7 +50,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     g.add_argument("--preset", metavar="NAME",
                    help="take the tank, fill and liquid model of a built-in rig (see `rig list`)")
     g.add_argument("--config", metavar="FILE", help="take the tank, fill and liquid model of a TOML rig file")
-    from sloshshaper.cli._container import CONTAINER_HELP
+    from sloshshaper.cli._args import CONTAINER_HELP
 
     p.add_argument("--container", metavar="SHAPE:KEY=VALUE,...", help=CONTAINER_HELP)
     p.add_argument("--length", type=float, default=None,

@@ -60,7 +60,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     g.add_argument("--preset", metavar="NAME",
                    help="built-in rig for --from-rig or the damping (see `rig list`)")
     g.add_argument("--config", metavar="FILE", help="TOML rig file for --from-rig or the damping")
-    from sloshshaper.cli._container import CONTAINER_HELP
+    from sloshshaper.cli._args import CONTAINER_HELP
 
     p.add_argument("--container", metavar="SHAPE:KEY=VALUE,...", help=CONTAINER_HELP + " (with --from-rig)")
     p.add_argument("--from-rig", action="store_true",

@@ -119,7 +119,8 @@ def container_model(
     if mesher not in MESHERS:
         raise SloshshaperError(f"mesher must be one of {', '.join(MESHERS)}, got {mesher!r}")
     if mesher == "mapped" and not axisym:
-        raise SloshshaperError("the mapped mesher is for containers of revolution; mesh a trough with Triangle")
+        raise SloshshaperError(
+            "the mapped mesher is for containers of revolution; mesh a trough with Triangle")
     if mesher == "triangle" or not axisym:
         mesh = mesh_section(section, level, across, grading=grading, slits=slits)
     else:

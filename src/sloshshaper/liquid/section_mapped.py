@@ -9,7 +9,8 @@ square under
 and a tensor grid of the square (scikit-fem's ``MeshTri.init_tensor``, each cell split into two
 triangles) maps onto it: ``n`` columns in ξ (n elements across the surface radius, as the
 unstructured mesh), and rows in z graded from the surface down with the size function
-s(d) = 0.7 s₀ + γ d (s₀ = R_s/n, :data:`ROW_FACTOR`), every corner of the wall profile a row so the wall is exact. A
+s(d) = 0.7 s₀ + γ d (s₀ = R_s/n, :data:`ROW_FACTOR`), every corner of the wall profile a
+row so the wall is exact. A
 pointed bottom (R = 0 at the lowest point, a cone) collapses the last row to one node. The
 result is a :class:`~sloshshaper.liquid.section_mesh.SectionMesh`, solved like the Triangle
 mesh; with it the containers of revolution (the named beaker, bottle, flask and cone among
@@ -77,7 +78,8 @@ def mapped_section_mesh(section: np.ndarray, level_m: float, surface_elements: i
     n = surface_elements
     if isinstance(n, bool) or int(n) != n or not 2 <= n <= MAX_SURFACE_ELEMENTS:
         raise SloshshaperError(
-            f"surface_elements must be a whole number in [2, {MAX_SURFACE_ELEMENTS}], got {surface_elements!r}"
+            f"surface_elements must be a whole number in [2, {MAX_SURFACE_ELEMENTS}], "
+            f"got {surface_elements!r}"
         )
     if not np.isfinite(grading) or grading < 0:
         raise SloshshaperError(f"grading must be >= 0, got {grading!r}")
@@ -88,7 +90,8 @@ def mapped_section_mesh(section: np.ndarray, level_m: float, surface_elements: i
     wall = wall[keep]
     z0, level = float(pts[0, 1]), float(level_m)
     if wall[-1, 1] != level or np.any(np.diff(wall[:, 1]) <= 0):
-        raise SloshshaperError("the section is not a container of revolution's: its radius is not a function of z")
+        raise SloshshaperError(
+            "the section is not a container of revolution's: its radius is not a function of z")
     if wall[0, 1] != z0:  # a pointed bottom: the wall starts on the axis
         wall = np.vstack([[0.0, z0], wall])
     rs = float(wall[-1, 0])
