@@ -4,6 +4,8 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sloshshaper import SloshshaperError
 from sloshshaper.cli import main
@@ -138,3 +140,17 @@ def test_simulate_path_cli_bad_time_is_one_line(capsys, tmp_path):
     out, err = capsys.readouterr()
     assert out == "" and len(err.strip().splitlines()) == 1
     assert "row 3" in err and "Traceback" not in err
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.floats(-np.pi, np.pi), st.floats(0.2, 1.0))
+def test_rotating_any_path_leaves_the_cylinders_slosh_unchanged(phi, ratio):
+    # an L-shaped path (x then y): rotated about the start by φ, the perimeter maximum √(A² + B²)
+    # of a container of revolution is the same at every instant (linear theory, isotropic axes)
+    rig = _cup()
+    x = np.interp(T, [0, 0.6, 1.5], [0, 0.3, 0.3])
+    y = np.interp(T, [0, 0.6, 1.2, 1.5], [0, 0, 0.3 * ratio, 0.3 * ratio])
+    base = simulate_path(rig, PlanarPath(T, x, y), dt_s=0.005)
+    c, s = np.cos(phi), np.sin(phi)
+    turned = simulate_path(rig, PlanarPath(T, c * x - s * y, s * x + c * y), dt_s=0.005)
+    assert turned.wall_height_m == pytest.approx(base.wall_height_m, rel=1e-9, abs=1e-12)

@@ -5,6 +5,8 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sloshshaper import SloshshaperError
 from sloshshaper.cli import main
@@ -198,3 +200,21 @@ def test_plot_mesh_writes_a_figure(capsys, tmp_path):
                  "--count", "2"]) == 0
     assert f"wrote {fig}" in capsys.readouterr().out
     assert fig.stat().st_size > 10_000
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(st.floats(1.0, 200.0), st.floats(0.5, 100.0)), min_size=1, max_size=6),
+       st.floats(1.0, 100.0))
+def test_profile_in_mm_reads_back_equal(steps, bottom_mm):
+    # a monotonic profile drawn in mm: read as a [tank] table it equals the metre profile, and the
+    # writer's table (in m) reads back to the same container
+    from sloshshaper.liquid.container_spec import container_from_table, container_table
+
+    pts, z = [[0.0, 0.0], [bottom_mm, 0.0]], 0.0
+    for r, dz in steps:
+        z += dz
+        pts.append([r, z])
+    c = container_from_table("axisymmetric", {"profile_mm": pts})
+    assert c == Axisymmetric(np.array(pts) * 1e-3)
+    table = container_table(c)
+    assert container_from_table(table.pop("shape"), table) == c
