@@ -266,8 +266,8 @@ def _run(args: argparse.Namespace) -> int:
             "sloshing_masses_kg": shown.sloshing_masses_kg.tolist(),
             "impulsive_mass_kg": shown.impulsive_mass_kg,
             "liquid_mass_kg": shown.liquid_mass_kg,
-            "damping_ratios": shown.damping_ratios.tolist(),
-            **({"container": _container_table(container)} if container is not None else {}),
+            **({"damping_ratios": shown.damping_ratios.tolist(), "container": _container_table(container)}
+               if container is not None else {}),
         })
         return 0
     rig = f"rig {args.rig_name}, " if liquid is not None else ""
