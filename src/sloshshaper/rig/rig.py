@@ -250,8 +250,8 @@ class Rig:
         The tank becomes ``Tank.of(container, fill, density)`` (its sizes the container's
         extent: :class:`~sloshshaper.liquid.tank.Tank`); the liquid is damped by the laminar
         boundary-layer estimate for water (``viscosity_m2_s = 1.0e-6``) unless it
-        already has a viscosity or a ``damping_ratio``. ``None`` goes back to no container
-        only through ``dataclasses.replace(rig, tank=Tank(...))``.
+        already has a viscosity or a ``damping_ratio``. Back to a box: replace the tank,
+        ``dataclasses.replace(rig, tank=Tank(...))``.
 
         Parameters
         ----------
