@@ -249,7 +249,7 @@ def test_no_private_names_imported_across_modules():
 #: The packages in the order data flows (README "Architecture"): a package imports only packages
 #: before it in this list, plus ``plotting`` (which results' ``.plot()`` reach lazily, and which
 #: itself reads only the shapers' style table) and the private helpers (``_errors``, ``_files``, …).
-LAYERS = ("liquid", "shapers", "rig", "io", "simulate", "analysis", "design", "report", "cli")
+LAYERS = ("liquid", "shapers", "rig", "io", "simulate", "analysis", "design", "sweep", "report", "cli")
 
 
 def _package_of(module: str) -> str:

@@ -1,0 +1,98 @@
+"""A finished sweep's outputs: ``summary.json`` and the atlas figures (``atlas/*.png``).
+
+The summary of a ``simulate`` sweep is :func:`~sloshshaper.sweep.tolerance.tolerance_summary`
+(spill probability with its interval, residual and peak percentiles, per grid point and
+shaper); of a ``recommend`` sweep, per grid point the recommended shapers and how often each
+was chosen, with the percentiles of their worst residual. The figures are drawn by
+:mod:`sloshshaper.plotting.sweep`, imported only here.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sloshshaper.sweep.tolerance import tolerance_summary
+
+__all__ = ["summarize", "write_outputs"]
+
+
+def _recommend_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
+    spec = plan.spec
+    grid_of_row = plan.grid_index[cols["cell"]]
+    out = []
+    for g in range(spec.n_grid):
+        first = g * spec.n_samples
+        at = grid_of_row == g
+        res = cols["best_residual_m"][at]
+        ok = res[np.isfinite(res)]
+        out.append({
+            "axes": {a.parameter: float(plan.values[a.parameter][first]) for a in spec.axes},
+            "cells": int(at.sum()), "feasible": int(cols["feasible"][at].sum()),
+            "best": dict(Counter(str(b) for b in cols["best"][at] if b).most_common()),
+            "best_residual_p50_m": float(np.median(ok)) if ok.size else None,
+            "best_residual_max_m": float(ok.max()) if ok.size else None,
+            "first_mode_hz": float(np.median(cols["first_mode_hz"][at])),
+        })
+    return {"grid": out}
+
+
+def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
+    """The summary of a complete sweep (what ``summary.json`` holds).
+
+    Parameters
+    ----------
+    plan : SweepPlan
+    cols : dict
+        Every stored row.
+
+    Returns
+    -------
+    dict
+        ``name``, ``spec_sha256``, ``task``, ``cells``, ``moves``, ``shapers`` and ``tolerance``
+        (``simulate``) or ``recommend`` (``recommend``); SI units, the unit in each name.
+    """
+    spec = plan.spec
+    base = {"name": spec.name, "spec_sha256": spec.sha256(), "task": spec.task, "rig": spec.rig.name,
+            "cells": spec.n_cells, "moves": plan.n_moves, "rows": int(cols["cell"].size),
+            "spill_limit_m": spec.spill_limit_m,
+            "spill_rule": "a move spills when its peak slosh is at or above the spill limit "
+                          + ("(the cell's freeboard: wall height - fill)" if spec.spill_limit_m is None
+                             else f"({spec.spill_limit_m:g} m, given by the spec)"),
+            "shapers": [n for n, _ in plan.shapers]}
+    if spec.task == "simulate":
+        return {**base, "tolerance": tolerance_summary(plan, cols)}
+    return {**base, "recommend": _recommend_summary(plan, cols)}
+
+
+def write_outputs(plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], root: Path,
+                  figures: bool) -> tuple[Path, ...]:
+    """Write ``summary.json`` and (``figures``) the atlas into ``root``.
+
+    Parameters
+    ----------
+    plan : SweepPlan
+    cols : dict
+    summary : dict
+    root : pathlib.Path
+        The store directory.
+    figures : bool
+        Draw the atlas figures into ``root / "atlas"``.
+
+    Returns
+    -------
+    tuple of pathlib.Path
+        The files written.
+    """
+    from sloshshaper._files import write_json
+
+    paths = [write_json(root / "summary.json", summary)]
+    if figures:
+        from sloshshaper.plotting.sweep import atlas
+
+        (root / "atlas").mkdir(exist_ok=True)
+        paths += atlas(plan, cols, summary, root / "atlas")
+    return tuple(paths)

@@ -1,0 +1,539 @@
+"""The sweep spec: what varies, what is uncertain, and what each cell computes (TOML, validated).
+
+A spec file has a ``[sweep]`` table, an optional ``[axes]`` table (the grid) and an optional
+``[uncertain]`` table (the scatter), e.g. ``examples/sweeps/thesis_tolerance.toml``::
+
+    [sweep]
+    name = "thesis-lab tolerance"
+    rig = "thesis-lab"                  # a preset, or a rig TOML file (relative to the spec)
+    task = "simulate"                   # "simulate" or "recommend" (one recommendation per cell)
+    shapers = ["unshaped", "recommended", "zvd"]
+    chunk_size = 32                     # cells per chunk: one task, one batched engine call per rig
+    spill_limit_m = 0.015               # leave out: the freeboard (wall height - fill) of each cell
+
+    [axes]                              # the grid; a list, or {start, stop, num}
+    "command.distance_m" = [0.3, 0.6]
+
+    [uncertain]
+    samples = 256
+    method = "lhs"                      # "lhs" (Latin hypercube) or "sobol" (a power of 2 samples)
+    seed = 0
+
+    [uncertain.parameters."tank.fill_m"]
+    distribution = "uniform"            # "uniform" (low, high), "normal" (mean, std),
+    low = -0.005                        # "truncnorm" (mean, std, low, high)
+    high = 0.005
+    apply = "add"                       # "set" (the value itself), "add" (to the cell's), "scale" (factor)
+
+A parameter is ``"TABLE.FIELD"`` of the rig file (``tank.fill_m``, ``liquid.zeta_k_s``,
+``command.acceleration_m_per_s2``, ``controller.kp_v_per_m``, ``axis.kv_per_s``, ...): any
+numeric field of the rig's components (:data:`TABLES`). Shapers are ``"unshaped"``,
+``"recommended"`` (the first feasible candidate of :func:`~sloshshaper.design.recommend` on the
+base rig, without the GA-designed candidate), a family of the registry (designed once at the
+base rig's first mode, e.g. ``"zvd"``) or an inline table ``{name, amplitudes, times_s}``. The
+shapers are fixed over the sweep: a tolerance study asks how one shaper fares on the scattered
+plants. Unknown tables or keys, an empty axis, a distribution with invalid parameters and a
+parameter that is not a numeric rig field are refused with a message naming them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sloshshaper._errors import SloshshaperError
+from sloshshaper._nesting import check_toml_nesting
+
+__all__ = [
+    "DISTRIBUTIONS",
+    "METHODS",
+    "TABLES",
+    "TASKS",
+    "Distribution",
+    "SweepAxis",
+    "SweepSpec",
+    "UncertainParameter",
+    "load_sweep_spec",
+    "sweep_spec_from_toml",
+]
+
+#: the rig tables a parameter may name (``"TABLE.FIELD"``)
+TABLES = ("tank", "liquid", "command", "controller", "friction", "cart", "motor", "axis")
+#: what each cell computes
+TASKS = ("simulate", "recommend")
+#: the quasi-Monte-Carlo samplers of :mod:`scipy.stats.qmc`
+METHODS = ("lhs", "sobol")
+#: distribution → its parameters
+DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"),
+                 "truncnorm": ("mean", "std", "low", "high")}
+_APPLY = ("set", "add", "scale")
+_SWEEP_KEYS = ("name", "rig", "task", "shapers", "chunk_size", "spill_limit_m")
+_UNCERTAIN_KEYS = ("samples", "method", "seed", "parameters")
+#: most cells of a spec (grid points × samples) before the plan is refused outright
+MAX_CELLS = 50_000_000
+
+
+def _numeric_fields(obj: Any) -> tuple[str, ...]:
+    return tuple(f.name for f in dataclasses.fields(obj)
+                 if isinstance(getattr(obj, f.name), float) and not isinstance(getattr(obj, f.name), bool))
+
+
+def check_parameter(name: str, rig: Any, where: str) -> str:
+    """Refuse ``name`` unless it is ``"TABLE.FIELD"`` naming a numeric field of ``rig``."""
+    if not isinstance(name, str) or name.count(".") != 1:
+        raise SloshshaperError(f"{where}parameter {name!r} must be \"TABLE.FIELD\", e.g. \"tank.fill_m\"")
+    table, field = name.split(".")
+    if table not in TABLES:
+        raise SloshshaperError(f"{where}parameter {name!r}: unknown table {table!r}; accepted: {', '.join(TABLES)}")
+    fields = _numeric_fields(getattr(rig, table))
+    if field not in fields:
+        raise SloshshaperError(
+            f"{where}parameter {name!r}: [{table}] of this rig has no numeric field {field!r}; "
+            f"accepted: {', '.join(fields)}")
+    return name
+
+
+@dataclass(frozen=True)
+class SweepAxis:
+    """One axis of the grid: a rig parameter and its values (in its own unit).
+
+    Parameters
+    ----------
+    parameter : str
+        ``"TABLE.FIELD"`` (e.g. ``"tank.fill_m"``, m).
+    values : tuple of float
+        At least one finite value, in the field's unit.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``values`` is empty or holds a value that is not a finite number.
+    """
+
+    parameter: str
+    values: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.values) == 0:
+            raise SloshshaperError(f"axis {self.parameter!r} is empty: give at least one value")
+        for v in self.values:
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise SloshshaperError(f"axis {self.parameter!r}: {v!r} is not a finite number")
+        object.__setattr__(self, "values", tuple(float(v) for v in self.values))
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """A distribution of :data:`DISTRIBUTIONS` with its parameters (in the parameter's unit).
+
+    Parameters
+    ----------
+    kind : str
+        ``"uniform"`` (low, high), ``"normal"`` (mean, std) or ``"truncnorm"`` (mean, std, low, high).
+    params : tuple of float
+        The values of ``DISTRIBUTIONS[kind]``, in that order.
+
+    Raises
+    ------
+    SloshshaperError
+        For an unknown kind, a value that is not finite, ``low >= high``, ``std <= 0``.
+    """
+
+    kind: str
+    params: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if self.kind not in DISTRIBUTIONS:
+            raise SloshshaperError(f"unknown distribution {self.kind!r}; accepted: {', '.join(DISTRIBUTIONS)}")
+        names = DISTRIBUTIONS[self.kind]
+        if len(self.params) != len(names):
+            raise SloshshaperError(f"{self.kind} takes {', '.join(names)}, got {len(self.params)} value(s)")
+        p = dict(zip(names, self.params, strict=True))
+        for k, v in p.items():
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise SloshshaperError(f"{self.kind} {k} must be a finite number, got {v!r}")
+        if "low" in p and not p["low"] < p["high"]:
+            raise SloshshaperError(f"{self.kind}: low {p['low']:g} must be below high {p['high']:g}")
+        if "std" in p and not p["std"] > 0:
+            raise SloshshaperError(f"{self.kind}: std must be > 0, got {p['std']:g}")
+        object.__setattr__(self, "params", tuple(float(v) for v in self.params))
+
+    def ppf(self, u: np.ndarray) -> np.ndarray:
+        """The quantiles of ``u`` in (0, 1) (inverse CDF).
+
+        Parameters
+        ----------
+        u : ndarray
+            Uniform samples in [0, 1) (clipped to (1e-12, 1 - 1e-12) for the unbounded ones).
+
+        Returns
+        -------
+        ndarray
+            Samples of the distribution, same shape.
+        """
+        p = dict(zip(DISTRIBUTIONS[self.kind], self.params, strict=True))
+        if self.kind == "uniform":
+            return p["low"] + u * (p["high"] - p["low"])
+        from scipy import stats
+
+        uc = np.clip(u, 1e-12, 1.0 - 1e-12)
+        if self.kind == "normal":
+            return stats.norm.ppf(uc, loc=p["mean"], scale=p["std"])
+        a, b = (p["low"] - p["mean"]) / p["std"], (p["high"] - p["mean"]) / p["std"]
+        return stats.truncnorm.ppf(uc, a, b, loc=p["mean"], scale=p["std"])
+
+
+@dataclass(frozen=True)
+class UncertainParameter:
+    """A rig parameter that scatters: its distribution and how a sample meets the cell's value.
+
+    Parameters
+    ----------
+    parameter : str
+        ``"TABLE.FIELD"``.
+    distribution : Distribution
+        In the parameter's unit (``apply`` "set" or "add") or dimensionless (``apply`` "scale").
+    apply : str
+        ``"set"`` (the sample is the value), ``"add"`` (added to the cell's value) or ``"scale"``
+        (multiplies it).
+
+    Raises
+    ------
+    SloshshaperError
+        For an unknown ``apply``.
+    """
+
+    parameter: str
+    distribution: Distribution
+    apply: str = "set"
+
+    def __post_init__(self) -> None:
+        if self.apply not in _APPLY:
+            raise SloshshaperError(f"uncertain {self.parameter!r}: apply must be one of {_APPLY}, got {self.apply!r}")
+
+    def applied(self, base: np.ndarray, sample: np.ndarray) -> np.ndarray:
+        """The parameter's values where the cells' values are ``base`` and the draws ``sample``.
+
+        Parameters
+        ----------
+        base, sample : ndarray
+            Same shape.
+
+        Returns
+        -------
+        ndarray
+        """
+        if self.apply == "set":
+            return np.array(sample, dtype=float)
+        return base + sample if self.apply == "add" else base * sample
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep: base rig, grid axes, uncertain parameters, the task per cell.
+
+    Parameters
+    ----------
+    name : str
+        Title of the study.
+    rig : Rig
+        The base rig every cell starts from.
+    task : str
+        One of :data:`TASKS`.
+    shapers : tuple
+        ``"unshaped"``, ``"recommended"``, a registry family name, or a dict ``{name, amplitudes,
+        times_s}`` (the ``simulate`` task; the ``recommend`` task takes none).
+    axes : tuple of SweepAxis
+        The grid (its points are the Cartesian product, the first axis slowest).
+    uncertain : tuple of UncertainParameter
+        The scattered parameters (sampled jointly, ``samples`` draws per grid point).
+    samples : int
+        Draws per grid point (1 when nothing is uncertain).
+    method : str
+        ``"lhs"`` or ``"sobol"`` (:mod:`scipy.stats.qmc`).
+    seed : int
+        Seed of the sampler: the same seed, the same draws, on any number of workers.
+    chunk_size : int
+        Cells per task.
+    spill_limit_m : float or None
+        A move spills when its peak slosh is at or above this, m; None: the cell's freeboard
+        (wall height − fill: the wave reaches the rim).
+    rig_source : str
+        Where the rig came from (a preset name or a file), for messages.
+
+    Raises
+    ------
+    SloshshaperError
+        For an unknown task or method, a task without shapers (or ``recommend`` with some),
+        a parameter that is not a numeric rig field or given twice, ``samples`` or
+        ``chunk_size`` < 1, Sobol without a power of 2 samples, a spill limit not > 0, or more
+        than :data:`MAX_CELLS` cells.
+    """
+
+    name: str
+    rig: Any
+    task: str
+    shapers: tuple
+    axes: tuple[SweepAxis, ...] = ()
+    uncertain: tuple[UncertainParameter, ...] = ()
+    samples: int = 1
+    method: str = "lhs"
+    seed: int = 0
+    chunk_size: int = 64
+    spill_limit_m: float | None = None
+    rig_source: str = ""
+
+    def __post_init__(self) -> None:
+        if self.task not in TASKS:
+            raise SloshshaperError(f"unknown task {self.task!r}; accepted: {', '.join(TASKS)}")
+        if self.task == "simulate" and not self.shapers:
+            raise SloshshaperError("task \"simulate\" needs at least one shaper (e.g. shapers = [\"unshaped\"])")
+        if self.task == "recommend" and self.shapers:
+            raise SloshshaperError("task \"recommend\" chooses its own shapers: leave shapers out")
+        if self.method not in METHODS:
+            raise SloshshaperError(f"unknown sampling method {self.method!r}; accepted: {', '.join(METHODS)}")
+        for key in ("samples", "chunk_size", "seed"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not isinstance(v, int) or v < (0 if key == "seed" else 1):
+                raise SloshshaperError(f"{key} must be a whole number >= {0 if key == 'seed' else 1}, got {v!r}")
+        if self.method == "sobol" and self.uncertain and self.samples & (self.samples - 1):
+            p = 1 << (self.samples - 1).bit_length()
+            raise SloshshaperError(f"sobol needs a power of 2 samples, got {self.samples}; use {p // 2} or {p}")
+        names = [a.parameter for a in self.axes] + [u.parameter for u in self.uncertain]
+        for n in names:
+            check_parameter(n, self.rig, "")
+        for group in ([a.parameter for a in self.axes], [u.parameter for u in self.uncertain]):
+            if len(set(group)) != len(group):
+                raise SloshshaperError(f"a parameter is given twice: {sorted(group)}")
+        if self.spill_limit_m is not None and not (math.isfinite(self.spill_limit_m) and self.spill_limit_m > 0):
+            raise SloshshaperError(f"spill_limit_m must be a finite number > 0 m, got {self.spill_limit_m!r}")
+        if self.n_cells > MAX_CELLS:
+            raise SloshshaperError(f"{self.n_cells} cells is more than one spec may hold ({MAX_CELLS}); split it")
+
+    @property
+    def n_grid(self) -> int:
+        """Grid points (product of the axis lengths; 1 without axes)."""
+        return int(np.prod([len(a.values) for a in self.axes])) if self.axes else 1
+
+    @property
+    def n_samples(self) -> int:
+        """Draws per grid point (1 without uncertain parameters)."""
+        return self.samples if self.uncertain else 1
+
+    @property
+    def n_cells(self) -> int:
+        """Grid points × draws."""
+        return self.n_grid * self.n_samples
+
+    @property
+    def moves_per_cell(self) -> int:
+        """Simulated moves per cell: one per shaper (``simulate``)."""
+        return len(self.shapers) if self.task == "simulate" else 1
+
+    def to_dict(self) -> dict[str, Any]:
+        """The spec as JSON-ready data (the resolved rig as its TOML tables).
+
+        Returns
+        -------
+        dict
+        """
+        from sloshshaper.io.config import rig_to_dict
+
+        return {
+            "name": self.name, "rig": rig_to_dict(self.rig, json_safe=True), "task": self.task,
+            "shapers": [s if isinstance(s, str) else dict(s) for s in self.shapers],
+            "axes": {a.parameter: list(a.values) for a in self.axes},
+            "uncertain": [{"parameter": u.parameter, "distribution": u.distribution.kind,
+                           "params": list(u.distribution.params), "apply": u.apply} for u in self.uncertain],
+            "samples": self.n_samples, "method": self.method, "seed": self.seed, "chunk_size": self.chunk_size,
+            "spill_limit_m": self.spill_limit_m,
+        }
+
+    def sha256(self) -> str:
+        """The hash of :meth:`to_dict` (canonical JSON): what a result store is tied to.
+
+        Returns
+        -------
+        str
+            64 hex digits.
+        """
+        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"), allow_nan=False)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+# ----------------------------------------------------------------------------- TOML
+
+
+def _table(data: Any, where: str, name: str, keys: tuple[str, ...]) -> dict[str, Any]:
+    if not isinstance(data, dict):
+        raise SloshshaperError(f"{where}[{name}] must be a table, got {data!r}")
+    bad = sorted(set(data) - set(keys))
+    if bad:
+        raise SloshshaperError(f"{where}[{name}] unknown key(s) {bad}; accepted: {', '.join(keys)}")
+    return data
+
+
+def _axis(where: str, param: str, value: Any) -> SweepAxis:
+    if isinstance(value, dict):
+        _table(value, where, f"axes] [{param!r}", ("start", "stop", "num"))
+        try:
+            start, stop, num = value["start"], value["stop"], value["num"]
+        except KeyError as exc:
+            raise SloshshaperError(f"{where}axis {param!r} needs start, stop and num; missing {exc}") from None
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            raise SloshshaperError(f"{where}axis {param!r}: num must be a whole number >= 1, got {num!r}")
+        for k, v in (("start", start), ("stop", stop)):
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise SloshshaperError(f"{where}axis {param!r}: {k} must be a finite number, got {v!r}")
+        value = np.linspace(float(start), float(stop), num).tolist()
+    if not isinstance(value, list):
+        raise SloshshaperError(f"{where}axis {param!r} must be a list of values or {{start, stop, num}}, got {value!r}")
+    try:
+        return SweepAxis(param, tuple(value))
+    except SloshshaperError as exc:
+        raise SloshshaperError(f"{where}{exc}") from None
+
+
+def _uncertain(where: str, param: str, table: Any) -> UncertainParameter:
+    kind = table.get("distribution") if isinstance(table, dict) else None
+    if kind not in DISTRIBUTIONS:
+        raise SloshshaperError(f"{where}uncertain {param!r}: distribution must be one of "
+                               f"{', '.join(DISTRIBUTIONS)}, got {kind!r}")
+    names = DISTRIBUTIONS[kind]
+    _table(table, where, f"uncertain.parameters.{param!r}", ("distribution", "apply", *names))
+    missing = [n for n in names if n not in table]
+    if missing:
+        raise SloshshaperError(f"{where}uncertain {param!r}: {kind} needs {', '.join(names)}; missing {missing}")
+    try:
+        return UncertainParameter(param, Distribution(kind, tuple(table[n] for n in names)),
+                                  table.get("apply", "set"))
+    except SloshshaperError as exc:
+        raise SloshshaperError(f"{where}uncertain {param!r}: {exc}") from None
+
+
+def _rig(where: str, ref: Any, base_dir: Path | None) -> tuple[Any, str]:
+    from sloshshaper.io.config import load_rig
+    from sloshshaper.rig import PRESETS, preset
+
+    if not isinstance(ref, str):
+        raise SloshshaperError(f"{where}[sweep] rig must be a preset name or a rig file, got {ref!r}")
+    if ref in PRESETS:
+        return preset(ref), ref
+    path = Path(ref) if base_dir is None or Path(ref).is_absolute() else base_dir / ref
+    if path.suffix.lower() != ".toml":
+        raise SloshshaperError(f"{where}[sweep] rig {ref!r} is neither a preset ({', '.join(PRESETS)}) "
+                               f"nor a .toml rig file")
+    return load_rig(path), str(path)
+
+
+def _shaper_entry(where: str, s: Any) -> Any:
+    if isinstance(s, str):
+        return s
+    if isinstance(s, dict):
+        _table(s, where, "sweep] shapers [..", ("name", "amplitudes", "times_s"))
+        from sloshshaper.shapers.shaper import Shaper
+
+        try:
+            Shaper(s["amplitudes"], s["times_s"])
+        except KeyError as exc:
+            raise SloshshaperError(f"{where}an inline shaper needs amplitudes and times_s; missing {exc}") from None
+        return {"name": str(s.get("name", "custom")), "amplitudes": list(s["amplitudes"]),
+                "times_s": list(s["times_s"])}
+    raise SloshshaperError(f"{where}a shaper is a name or {{name, amplitudes, times_s}}, got {s!r}")
+
+
+def sweep_spec_from_toml(text: str, source: str = "", base_dir: Path | None = None) -> SweepSpec:
+    """Parse and validate a sweep spec (see the module docstring).
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    source : str
+        Where it came from (a file name), prefixed to every message.
+    base_dir : pathlib.Path, optional
+        Directory a relative rig file is read from (default: the working directory).
+
+    Returns
+    -------
+    SweepSpec
+
+    Raises
+    ------
+    SloshshaperError
+        Invalid TOML, an unknown table or key, a missing ``[sweep]`` or ``rig``, or anything
+        :class:`SweepSpec` and its parts refuse; the message names the key.
+    """
+    where = f"{source}: " if source else ""
+    try:
+        data = tomllib.loads(check_toml_nesting(text, f"{where}the TOML"))
+    except tomllib.TOMLDecodeError as exc:
+        raise SloshshaperError(f"{where}invalid TOML: {exc}") from None
+    _table(data, where, "top level", ("sweep", "axes", "uncertain"))
+    if "sweep" not in data:
+        raise SloshshaperError(f"{where}missing table [sweep] (keys: {', '.join(_SWEEP_KEYS)})")
+    sw = _table(data["sweep"], where, "sweep", _SWEEP_KEYS)
+    if "rig" not in sw:
+        raise SloshshaperError(f"{where}[sweep] missing key rig (a preset name or a rig file)")
+    rig, rig_source = _rig(where, sw["rig"], base_dir)
+    axes_t = _table(data.get("axes", {}), where, "axes", tuple(data.get("axes", {})))
+    unc = _table(data.get("uncertain", {}), where, "uncertain", _UNCERTAIN_KEYS)
+    params = _table(unc.get("parameters", {}), where, "uncertain.parameters", tuple(unc.get("parameters", {})))
+    if unc and not params:
+        raise SloshshaperError(f"{where}[uncertain] has no parameters: add [uncertain.parameters.\"TABLE.FIELD\"]")
+    for p in [*axes_t, *params]:
+        check_parameter(p, rig, where)
+    shapers = sw.get("shapers", [])
+    if not isinstance(shapers, list):
+        raise SloshshaperError(f"{where}[sweep] shapers must be a list, got {shapers!r}")
+    spill = sw.get("spill_limit_m")
+    if spill is not None and (isinstance(spill, bool) or not isinstance(spill, int | float)):
+        raise SloshshaperError(f"{where}[sweep] spill_limit_m must be a number (m), got {spill!r}")
+    try:
+        return SweepSpec(
+            name=str(sw.get("name", "sweep")), rig=rig, task=sw.get("task", "simulate"),
+            shapers=tuple(_shaper_entry(where, s) for s in shapers),
+            axes=tuple(_axis(where, p, v) for p, v in axes_t.items()),
+            uncertain=tuple(_uncertain(where, p, t) for p, t in params.items()),
+            samples=unc.get("samples", 1), method=unc.get("method", "lhs"), seed=unc.get("seed", 0),
+            chunk_size=sw.get("chunk_size", 64), spill_limit_m=None if spill is None else float(spill),
+            rig_source=rig_source,
+        )
+    except SloshshaperError as exc:
+        msg = str(exc)
+        raise SloshshaperError(msg if msg.startswith(where) else f"{where}{msg}") from None
+
+
+def load_sweep_spec(path: str | Path) -> SweepSpec:
+    """Read a sweep spec file; a relative rig file is read beside it.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The TOML spec.
+
+    Returns
+    -------
+    SweepSpec
+
+    Raises
+    ------
+    SloshshaperError
+        If the file cannot be read, or for anything :func:`sweep_spec_from_toml` refuses.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SloshshaperError(f"sweep spec {p} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SloshshaperError(f"cannot read sweep spec {p}: {exc}") from None
+    return sweep_spec_from_toml(text, str(p), p.parent)

@@ -1,0 +1,180 @@
+"""What one chunk computes, in whatever process runs it (a Dask worker or this one).
+
+A chunk's cells are grouped by rig: cells that differ only in the DC motor's gain share one
+batched engine call (:func:`~sloshshaper.simulate.simulate_batch`, the gain per candidate),
+every other parameter makes its own rig (its own liquid modes and step). Each call holds all
+the shapers of its cells, so a move's numbers depend only on its own rig and the spec's
+shapers, never on which other cells share its chunk or worker. numba runs one thread per task
+(:func:`one_numba_thread`): the workers are the parallelism, and a Dask nanny does not cap
+numba's own thread pool.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from sloshshaper.sweep.plan import Chunk, rig_with
+
+__all__ = ["COLUMNS", "ChunkContext", "one_numba_thread", "run_chunk"]
+
+#: result columns of each task (besides the varied parameters), with their meaning
+COLUMNS = {
+    "simulate": {
+        "cell": "cell index", "shaper": "shaper index (the manifest names them)",
+        "residual_slosh_m": "largest wall elevation after the move ended and the axis settled, m (NaN: not settled)",
+        "peak_slosh_m": "largest surface elevation over the run, m",
+        "settling_time_s": "settling time, s (NaN: not settled)", "settled": "the axis settled in the run",
+        "added_time_s": "time the shaper adds to the move, s", "freeboard_m": "wall height - fill, m",
+        "spill_limit_m": "the spill limit of the cell, m", "spill": "peak slosh >= spill limit",
+        "first_mode_hz": "first sloshing mode of the cell's rig, Hz",
+    },
+    "recommend": {
+        "cell": "cell index", "best": "the recommended shaper's name ('' when none is feasible)",
+        "feasible": "some candidate is feasible", "best_residual_m": "its worst residual over the band, m",
+        "best_peak_m": "its worst peak over the band, m", "added_time_s": "time it adds to the move, s",
+        "unshaped_residual_m": "the unshaped move's worst residual over the band, m",
+        "unshaped_peak_m": "the unshaped move's worst peak over the band, m",
+        "first_mode_hz": "first sloshing mode of the cell's rig, Hz",
+    },
+}
+
+
+@dataclass(frozen=True)
+class ChunkContext:
+    """What every chunk of a sweep shares (sent with each task; small).
+
+    Parameters
+    ----------
+    rig : Rig
+        The base rig.
+    task : str
+        ``"simulate"`` or ``"recommend"``.
+    shapers : tuple of (str, Shaper)
+        The shapers of ``simulate``.
+    spill_limit_m : float or None
+        The spill limit, m (None: each cell's freeboard).
+    delay_s : float
+        Extra time each chunk sleeps before it returns, s (0; the fault-tolerance tests use it
+        to hold chunks in flight).
+    """
+
+    rig: Any
+    task: str
+    shapers: tuple
+    spill_limit_m: float | None
+    delay_s: float = 0.0
+
+
+def one_numba_thread() -> None:
+    """Cap numba's thread pool to one thread in this task's thread (the worker is the parallelism)."""
+    import numba
+
+    if numba.get_num_threads() != 1:
+        numba.set_num_threads(1)
+
+
+def _groups(rig: Any, chunk: Chunk) -> list[tuple[dict[str, float], np.ndarray]]:
+    """(rig values, positions in the chunk) per distinct rig; the DC motor's gain stays per cell."""
+    keys = [p for p in chunk.values if not (p == "controller.kp_v_per_m" and rig.axis.model == "dc-motor")]
+    n = chunk.cells.size
+    if not keys:
+        return [({}, np.arange(n))]
+    rows = np.column_stack([chunk.values[p] for p in keys])
+    uniq, inv = np.unique(rows, axis=0, return_inverse=True)
+    inv = inv.ravel()
+    return [(dict(zip(keys, uniq[i], strict=True)), np.flatnonzero(inv == i)) for i in range(uniq.shape[0])]
+
+
+def _padded(shapers: tuple) -> tuple[np.ndarray, np.ndarray]:
+    k = max(len(s) for _, s in shapers)
+    amp, tim = np.zeros((len(shapers), k)), np.zeros((len(shapers), k))
+    for i, (_, s) in enumerate(shapers):
+        amp[i, : len(s)] = s.amplitudes
+        tim[i, : len(s)] = s.times_s
+    return amp, tim
+
+
+def _simulate(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
+    from sloshshaper.simulate import simulate_batch
+
+    ns, n = len(ctx.shapers), chunk.cells.size
+    amp, tim = _padded(ctx.shapers)
+    out = {k: np.full(n * ns, np.nan) for k in ("residual_slosh_m", "peak_slosh_m", "settling_time_s",
+                                                 "added_time_s", "freeboard_m", "spill_limit_m", "first_mode_hz")}
+    settled = np.zeros(n * ns, bool)
+    kp_all = chunk.values.get("controller.kp_v_per_m")
+    for vals, pos in _groups(ctx.rig, chunk):
+        rig = rig_with(ctx.rig, vals)
+        kp = None
+        if kp_all is not None and rig.axis.model == "dc-motor":
+            kp = np.repeat(kp_all[pos], ns)
+        m = simulate_batch(rig, np.tile(amp, (pos.size, 1)), np.tile(tim, (pos.size, 1)), kp=kp)
+        rows = (pos[:, None] * ns + np.arange(ns)[None, :]).ravel()
+        out["residual_slosh_m"][rows] = m.residual_slosh_m
+        out["peak_slosh_m"][rows] = m.peak_slosh_m
+        out["settling_time_s"][rows] = m.settling_time_s
+        out["added_time_s"][rows] = m.added_time_s
+        board = rig.tank.wall_height_m - rig.tank.fill_m
+        out["freeboard_m"][rows] = board
+        out["spill_limit_m"][rows] = board if ctx.spill_limit_m is None else ctx.spill_limit_m
+        out["first_mode_hz"][rows] = float(rig.modes().frequencies_hz[0])
+        settled[rows] = m.settled
+    not_settled = ~settled
+    out["residual_slosh_m"][not_settled] = np.nan
+    out["settling_time_s"][not_settled] = np.nan
+    cols: dict[str, np.ndarray] = {
+        "cell": np.repeat(chunk.cells, ns), "shaper": np.tile(np.arange(ns, dtype=np.int16), n), **out,
+        "settled": settled, "spill": out["peak_slosh_m"] >= out["spill_limit_m"],
+    }
+    for p, v in chunk.values.items():
+        cols[p] = np.repeat(v, ns)
+    return cols
+
+
+def _recommend(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
+    from sloshshaper.design.recommend import recommend
+
+    n = chunk.cells.size
+    num = {k: np.full(n, np.nan) for k in ("best_residual_m", "best_peak_m", "added_time_s",
+                                            "unshaped_residual_m", "unshaped_peak_m", "first_mode_hz")}
+    best, feasible = np.empty(n, dtype=object), np.zeros(n, bool)
+    for i in range(n):
+        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()})
+        rec = recommend(rig, designed=False, progress=False)
+        top = rec.best
+        best[i], feasible[i] = ("", False) if top is None else (top.name, True)
+        if top is not None:
+            num["best_residual_m"][i], num["best_peak_m"][i] = top.worst_residual_m, top.worst_peak_m
+            num["added_time_s"][i] = top.added_time_s
+        num["unshaped_residual_m"][i] = rec.unshaped.worst_residual_m
+        num["unshaped_peak_m"][i] = rec.unshaped.worst_peak_m
+        num["first_mode_hz"][i] = float(rig.modes().frequencies_hz[0])
+    return {"cell": chunk.cells.copy(), "best": best.astype(str), "feasible": feasible, **num,
+            **{p: v.copy() for p, v in chunk.values.items()}}
+
+
+def run_chunk(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
+    """Compute one chunk; the function a Dask worker runs.
+
+    Parameters
+    ----------
+    ctx : ChunkContext
+    chunk : Chunk
+
+    Returns
+    -------
+    dict
+        ``index`` (the chunk), ``columns`` (``{name: (rows,) ndarray}``, :data:`COLUMNS` and the
+        varied parameters), ``task_s`` (time spent in the task, s), ``pid`` (the process).
+    """
+    t0 = time.perf_counter()
+    one_numba_thread()
+    cols = _simulate(ctx, chunk) if ctx.task == "simulate" else _recommend(ctx, chunk)
+    if ctx.delay_s > 0:
+        time.sleep(ctx.delay_s)
+    return {"index": chunk.index, "columns": cols, "task_s": time.perf_counter() - t0, "pid": os.getpid()}
