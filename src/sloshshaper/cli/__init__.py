@@ -65,6 +65,8 @@ COMMANDS: tuple[Command, ...] = (
     Command("compare", "sloshshaper.cli.compare",
             "model vs measurement for recorded runs (errors, metrics, spectra, overlay plot)"),
     Command("fit", "sloshshaper.cli.fit", "tune the rig model to recorded runs (nonlinear least squares)"),
+    Command("sweep", "sloshshaper.cli.sweep",
+            "run a product-family or tolerance sweep (many rigs and moves) on Dask, resumable"),
 )
 
 

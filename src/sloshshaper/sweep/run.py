@@ -233,7 +233,7 @@ def _open(spec: SweepSpec, out: Path | None, resume: bool) -> tuple[SweepStore |
         return store, plan, set()
     from sloshshaper.shapers.shaper import Shaper
 
-    shapers = tuple((d["name"], Shaper(d["amplitudes"], d["times_s"])) for d in manifest.get("shapers", []))
+    shapers = tuple((d["name"], Shaper.from_dict(d, allow_negative=True)) for d in manifest.get("shapers", []))
     plan = plan_sweep(spec, shapers=shapers)
     done = store.done()
     if done and len(done) < plan.n_chunks and not resume:
@@ -253,6 +253,7 @@ def run_sweep(
     progress: bool | None = None,
     figures: bool = True,
     on_chunk: Callable[[int, int], None] | None = None,
+    on_cost: Callable[[SweepCost], None] | None = None,
     delay_s: float = 0.0,
 ) -> SweepResult:
     """Run ``spec``: chunks on Dask workers, each stored as it comes back; then the summary.
@@ -279,6 +280,8 @@ def run_sweep(
         Write the atlas figures into ``out/atlas/`` when the sweep is complete (default True).
     on_chunk : callable, optional
         Called as ``on_chunk(done, total)`` after each chunk is stored.
+    on_cost : callable, optional
+        Called with the :class:`SweepCost` once the store is read, before any work.
     delay_s : float
         Extra seconds each task waits before returning (0; for tests that need chunks in flight).
 
@@ -295,18 +298,21 @@ def run_sweep(
     n_workers = workers if isinstance(workers, int) and not isinstance(workers, bool) else 0
     if n_workers < 1:
         raise SloshshaperError(f"workers must be a whole number >= 1, got {workers!r}")
+    used = 1 if scheduler == "serial" else n_workers
+    moves = spec.n_cells * spec.moves_per_cell
+    if moves > LIMIT_MOVES and not yes:  # before the plan: its draws and rig checks take time too
+        rough = moves * MOVE_COST_S / used
+        raise SloshshaperError(f"this sweep is large: {spec.n_cells} cells, {moves} moves, roughly {rough:.3g} s "
+                               f"on {used} worker(s); more than {LIMIT_MOVES} moves runs only with --yes")
     outp = None if out is None else Path(out)
     store, plan, done = _open(spec, outp, resume)
     todo = [k for k in range(plan.n_chunks) if k not in done]
-    cost = estimate_cost(plan, 1 if scheduler == "serial" else n_workers, len(todo))
-    if todo and plan.n_moves > LIMIT_MOVES and not yes:
-        raise SloshshaperError(f"this sweep is large ({cost.text()}); more than {LIMIT_MOVES} moves runs only "
-                               f"with --yes")
+    if on_cost is not None:
+        on_cost(estimate_cost(plan, used, len(todo)))
     runner = _Runner(plan, store, _bar(progress, spec.n_cells, sum(plan.chunk(k).cells.size for k in done)),
                      on_chunk, len(done))
     runner.results = {}
     ctx = ChunkContext(spec.rig, spec.task, plan.shapers, spec.spill_limit_m, float(delay_s))
-    used = 1
     t0 = time.perf_counter()
     try:
         if todo and scheduler == "serial":
