@@ -63,8 +63,12 @@ def test_cells_are_the_grid_times_the_draws_with_the_qmc_values():
 
 @settings(max_examples=30, deadline=None)
 @given(chunk=st.integers(1, 12), samples=st.integers(1, 9), seed=st.integers(0, 2**31))
-def test_every_cell_is_in_exactly_one_chunk_and_its_values_do_not_depend_on_the_chunking(chunk, samples, seed):
-    text = SPEC.replace("chunk_size = 3", f"chunk_size = {chunk}").replace("samples = 4", f"samples = {samples}")
+def test_every_cell_is_in_exactly_one_chunk_and_its_values_do_not_depend_on_the_chunking(
+    chunk, samples, seed
+):
+    text = SPEC.replace("chunk_size = 3", f"chunk_size = {chunk}").replace(
+        "samples = 4", f"samples = {samples}"
+    )
     spec = sweep_spec_from_toml(text.replace("seed = 7", f"seed = {seed}"))
     ref = plan_sweep(dataclasses.replace(spec, chunk_size=1), shapers=())
     plan = plan_sweep(spec, shapers=())
@@ -83,9 +87,11 @@ def test_a_stored_row_is_simulate_batch_on_that_cell_s_rig(tmp_path):
     cell = 5
     base = preset("gantry-ideal")
     rig = dataclasses.replace(
-        base, tank=dataclasses.replace(base.tank, fill_m=float(plan.values["tank.fill_m"][cell])),
+        base,
+        tank=dataclasses.replace(base.tank, fill_m=float(plan.values["tank.fill_m"][cell])),
         liquid=dataclasses.replace(base.liquid, zeta_k_s=float(plan.values["liquid.zeta_k_s"][cell])),
-        command=dataclasses.replace(base.command, distance_m=float(plan.values["command.distance_m"][cell])))
+        command=dataclasses.replace(base.command, distance_m=float(plan.values["command.distance_m"][cell])),
+    )
     shapers = [s for _, s in plan.shapers]
     k = max(len(s) for s in shapers)
     amp = np.array([np.pad(s.amplitudes, (0, k - len(s))) for s in shapers])
@@ -122,17 +128,23 @@ def test_the_store_is_parquet_with_the_spec_hash_and_refuses_another_spec(tmp_pa
     assert SweepStore(out, spec.sha256()).done() == {0, 1, 2}
 
 
-@pytest.mark.parametrize(("edit", "message"), [
-    (("[axes]", "[axes]\nbogus_key = 1\n[sweep2]"), "unknown key"),
-    (('"command.distance_m" = [0.4, 0.8]', '"command.distance_m" = []'), "axis 'command.distance_m' is empty"),
-    (("std = 0.2", "std = -0.2"), "std must be > 0"),
-    (("low = -0.004\nhigh = 0.004", "low = 0.004\nhigh = -0.004"), "low 0.004 must be below high -0.004"),
-    (('distribution = "uniform"', 'distribution = "weibull"'), "distribution must be one of"),
-    (("chunk_size = 3", "chunk_size = 3\ncolour = 1"), r"\[sweep\] unknown key\(s\) \['colour'\]"),
-    (('"tank.fill_m"]', '"tank.fil_m"]'), "no numeric field 'fil_m'"),
-    (('shapers = [', 'shapers = ["nonsense", '), "nonsense"),
-    (('low = 0.6\nhigh = 1.4', 'low = 0.6'), "truncnorm needs mean, std, low, high"),
-])
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (("[axes]", "[axes]\nbogus_key = 1\n[sweep2]"), "unknown key"),
+        (
+            ('"command.distance_m" = [0.4, 0.8]', '"command.distance_m" = []'),
+            "axis 'command.distance_m' is empty",
+        ),
+        (("std = 0.2", "std = -0.2"), "std must be > 0"),
+        (("low = -0.004\nhigh = 0.004", "low = 0.004\nhigh = -0.004"), "low 0.004 must be below high -0.004"),
+        (('distribution = "uniform"', 'distribution = "weibull"'), "distribution must be one of"),
+        (("chunk_size = 3", "chunk_size = 3\ncolour = 1"), r"\[sweep\] unknown key\(s\) \['colour'\]"),
+        (('"tank.fill_m"]', '"tank.fil_m"]'), "no numeric field 'fil_m'"),
+        (("shapers = [", 'shapers = ["nonsense", '), "nonsense"),
+        (("low = 0.6\nhigh = 1.4", "low = 0.6"), "truncnorm needs mean, std, low, high"),
+    ],
+)
 def test_bad_specs_are_refused_naming_the_key(edit, message):
     with pytest.raises(SloshshaperError, match=message):
         plan_sweep(sweep_spec_from_toml(SPEC.replace(*edit)))
@@ -146,7 +158,7 @@ def test_a_cell_that_is_not_a_valid_rig_is_refused_before_any_work():
 
 def test_sobol_needs_a_power_of_two():
     with pytest.raises(SloshshaperError, match="power of 2 samples, got 6; use 4 or 8"):
-        sweep_spec_from_toml(SPEC.replace("samples = 4", "samples = 6\nmethod = \"sobol\""))
+        sweep_spec_from_toml(SPEC.replace("samples = 4", 'samples = 6\nmethod = "sobol"'))
 
 
 def test_a_sweep_over_the_limit_needs_yes(tmp_path):
@@ -162,8 +174,12 @@ def test_wilson_interval_matches_newcombe():
     # R. G. Newcombe, "Two-sided confidence intervals for the single proportion", Statistics in
     # Medicine 17 (1998) 857-872, table II, method 3 (Wilson score): 81/263 -> 0.2553, 0.3662;
     # 15/148 -> 0.0624, 0.1605; 0/20 -> 0.0000, 0.1611; 1/29 -> 0.0061, 0.1718
-    for (k, n), (lo, hi) in {(81, 263): (0.2553, 0.3662), (15, 148): (0.0624, 0.1605),
-                             (0, 20): (0.0, 0.1611), (1, 29): (0.0061, 0.1718)}.items():
+    for (k, n), (lo, hi) in {
+        (81, 263): (0.2553, 0.3662),
+        (15, 148): (0.0624, 0.1605),
+        (0, 20): (0.0, 0.1611),
+        (1, 29): (0.0061, 0.1718),
+    }.items():
         p, a, b = spill_probability(k, n)
         assert p == k / n
         assert (a, b) == pytest.approx((lo, hi), abs=6e-5)

@@ -32,8 +32,14 @@ std = 0.002
 
 @pytest.fixture(scope="module")
 def client():
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                       silence_logs=logging.ERROR, env={"NUMBA_NUM_THREADS": "1"})
+    cluster = distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+        env={"NUMBA_NUM_THREADS": "1"},
+    )
     c = distributed.Client(cluster)
     yield c
     c.close()
@@ -71,8 +77,9 @@ def test_a_worker_killed_mid_sweep_loses_no_cell(client, tmp_path):
             os.kill(pid, signal.SIGKILL)
             killed.append(pid)
 
-    res = run_sweep(spec, tmp_path / "k", scheduler=client, progress=False, figures=False, on_chunk=kill_one,
-                    delay_s=0.4)
+    res = run_sweep(
+        spec, tmp_path / "k", scheduler=client, progress=False, figures=False, on_chunk=kill_one, delay_s=0.4
+    )
     assert killed, "the worker was never killed: the sweep ended too soon"
     assert killed[0] not in client.run(os.getpid).values()  # the nanny started a new process
     cells, counts = np.unique(res.columns["cell"], return_counts=True)

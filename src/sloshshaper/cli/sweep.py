@@ -41,11 +41,16 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         epilog="exit codes: 0 done, 2 bad input",
     )
     p.add_argument("spec", metavar="SPEC.toml", help="the sweep spec (see sloshshaper.sweep.spec)")
-    p.add_argument("--scheduler", default="local", metavar="local|serial|ADDRESS",
-                   help="'local' (default: an embedded cluster of --workers processes), 'serial' (this "
-                        "process), or a scheduler address tcp://HOST:8786")
-    p.add_argument("--workers", default=None, metavar="N",
-                   help="workers of the local cluster (default: the CPU count)")
+    p.add_argument(
+        "--scheduler",
+        default="local",
+        metavar="local|serial|ADDRESS",
+        help="'local' (default: an embedded cluster of --workers processes), 'serial' (this "
+        "process), or a scheduler address tcp://HOST:8786",
+    )
+    p.add_argument(
+        "--workers", default=None, metavar="N", help="workers of the local cluster (default: the CPU count)"
+    )
     p.add_argument("--out", default=None, metavar="DIR", help="result store (default out/<spec file name>)")
     p.add_argument("--resume", action="store_true", help="complete a store that holds part of this sweep")
     p.add_argument("--yes", action="store_true", help="run a sweep larger than the stated limit")
@@ -76,19 +81,25 @@ def _print_tolerance(summary: dict[str, Any]) -> None:
     print(f"{summary['name']}: {summary['cells']} cells, {summary['moves']} moves; {summary['spill_rule']}")
     points = tol["grid"] if len(tol["grid"]) <= 20 else []
     blocks = [("all cells", tol["overall"])] + [
-        (", ".join(f"{k} = {v:.4g}" for k, v in g["axes"].items()), g["shapers"]) for g in points
-        if len(tol["grid"]) > 1]
+        (", ".join(f"{k} = {v:.4g}" for k, v in g["axes"].items()), g["shapers"])
+        for g in points
+        if len(tol["grid"]) > 1
+    ]
     for title, rows in blocks:
         print(f"{title}:")
-        print(f"  {'shaper':<50} {'P(spill)':>8} {'95% interval':>15} {'residual p50/p95':>17} "
-              f"{'peak p50/p95/max':>18}  (mm)")
+        print(
+            f"  {'shaper':<50} {'P(spill)':>8} {'95% interval':>15} {'residual p50/p95':>17} "
+            f"{'peak p50/p95/max':>18}  (mm)"
+        )
         for r in rows:
             lo, hi = r["spill_probability_ci"]
             res, pk = r["residual_slosh"], r["peak_slosh"]
             ns = f"  ({r['not_settled']} not settled)" if r["not_settled"] else ""
-            print(f"  {r['shaper']:<50} {r['spill_probability']:>8.3f} {f'[{lo:.3f}, {hi:.3f}]':>15} "
-                  f"{_mm(res['p50_m']) + '/' + _mm(res['p95_m']):>17} "
-                  f"{'/'.join(_mm(pk[k]) for k in ('p50_m', 'p95_m', 'max_m')):>18}{ns}")
+            print(
+                f"  {r['shaper']:<50} {r['spill_probability']:>8.3f} {f'[{lo:.3f}, {hi:.3f}]':>15} "
+                f"{_mm(res['p50_m']) + '/' + _mm(res['p95_m']):>17} "
+                f"{'/'.join(_mm(pk[k]) for k in ('p50_m', 'p95_m', 'max_m')):>18}{ns}"
+            )
 
 
 def _print_recommend(summary: dict[str, Any]) -> None:
@@ -96,8 +107,10 @@ def _print_recommend(summary: dict[str, Any]) -> None:
     for g in summary["recommend"]["grid"][:50]:
         where = ", ".join(f"{k} = {v:.4g}" for k, v in g["axes"].items()) or "all cells"
         best = "; ".join(f"{n} ({c})" for n, c in g["best"].items()) or "none feasible"
-        print(f"  {where}: first mode {g['first_mode_hz']:.3g} Hz, feasible {g['feasible']}/{g['cells']}, "
-              f"best residual p50 {_mm(g['best_residual_p50_m'])} mm: {best}")
+        print(
+            f"  {where}: first mode {g['first_mode_hz']:.3g} Hz, feasible {g['feasible']}/{g['cells']}, "
+            f"best residual p50 {_mm(g['best_residual_p50_m'])} mm: {best}"
+        )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -110,18 +123,37 @@ def run(args: argparse.Namespace) -> int:
     def announce(cost: Any) -> None:  # before any work
         print(f"sloshshaper sweep: {cost.text()}", file=sys.stderr, flush=True)
 
-    res = run_sweep(spec, out, scheduler=args.scheduler, workers=workers, resume=args.resume, yes=args.yes,
-                    figures=not args.no_figures, on_cost=announce)
+    res = run_sweep(
+        spec,
+        out,
+        scheduler=args.scheduler,
+        workers=workers,
+        resume=args.resume,
+        yes=args.yes,
+        figures=not args.no_figures,
+        on_cost=announce,
+    )
     if res.computed_chunks == 0:
-        print(f"sloshshaper sweep: nothing to do, all {res.plan.n_chunks} chunks are in {out}", file=sys.stderr)
+        print(
+            f"sloshshaper sweep: nothing to do, all {res.plan.n_chunks} chunks are in {out}", file=sys.stderr
+        )
     else:
-        print(f"sloshshaper sweep: {res.computed_chunks} chunk(s) in {res.elapsed_s:.3g} s on {res.workers} "
-              f"worker(s), {res.task_s:.3g} s in tasks; results in {out}", file=sys.stderr)
+        print(
+            f"sloshshaper sweep: {res.computed_chunks} chunk(s) in {res.elapsed_s:.3g} s on {res.workers} "
+            f"worker(s), {res.task_s:.3g} s in tasks; results in {out}",
+            file=sys.stderr,
+        )
     if args.json:
         from sloshshaper.cli import print_json
 
-        print_json({**res.summary, "out": str(out), "computed_chunks": res.computed_chunks,
-                    "figures": [str(p) for p in res.figures if p.suffix == ".png"]})
+        print_json(
+            {
+                **res.summary,
+                "out": str(out),
+                "computed_chunks": res.computed_chunks,
+                "figures": [str(p) for p in res.figures if p.suffix == ".png"],
+            }
+        )
     elif res.summary["task"] == "simulate":
         _print_tolerance(res.summary)
     else:

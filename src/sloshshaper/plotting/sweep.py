@@ -48,11 +48,24 @@ def spill_probability_figure(summary: dict[str, Any], axis: str | None = None) -
         ci = np.array([r["spill_probability_ci"] for r in rows])
         x = np.arange(len(rows))
         ax.bar(x, p, color="C0", alpha=0.7)
-        ax.errorbar(x, p, yerr=[p - ci[:, 0], ci[:, 1] - p], fmt="none", ecolor="k", capsize=4,
-                    label=f"{tol['confidence']:.0%} Wilson interval")
+        ax.errorbar(
+            x,
+            p,
+            yerr=[p - ci[:, 0], ci[:, 1] - p],
+            fmt="none",
+            ecolor="k",
+            capsize=4,
+            label=f"{tol['confidence']:.0%} Wilson interval",
+        )
         for xi, r in zip(x, rows, strict=True):
-            ax.annotate(f"{r['spills']}/{r['moves']}", (xi, r["spill_probability"]), textcoords="offset points",
-                        xytext=(0, 4), ha="center", fontsize=8)
+            ax.annotate(
+                f"{r['spills']}/{r['moves']}",
+                (xi, r["spill_probability"]),
+                textcoords="offset points",
+                xytext=(0, 4),
+                ha="center",
+                fontsize=8,
+            )
         ax.set_xticks(x, [r["shaper"] for r in rows], fontsize=7, rotation=8)
         ax.legend(fontsize=8)
     else:
@@ -98,7 +111,9 @@ def peak_distribution_figure(summary: dict[str, Any], cols: dict[str, np.ndarray
     return fig
 
 
-def grid_map_figure(plan: Any, cols: dict[str, np.ndarray], column: str, label: str, scale: float = 1.0) -> Any:
+def grid_map_figure(
+    plan: Any, cols: dict[str, np.ndarray], column: str, label: str, scale: float = 1.0
+) -> Any:
     """A map of ``column`` (median over draws, best over shapers) over the first two grid axes.
 
     Parameters
@@ -124,8 +139,12 @@ def grid_map_figure(plan: Any, cols: dict[str, np.ndarray], column: str, label: 
     value = np.full(plan.spec.n_grid, np.nan)
     for g in range(plan.spec.n_grid):
         at = grid == g
-        per_shaper = [np.nanmedian(cols[column][at & (cols["shaper"] == s)]) if "shaper" in cols
-                      else np.nanmedian(cols[column][at]) for s in np.unique(cols.get("shaper", [0]))]
+        per_shaper = [
+            np.nanmedian(cols[column][at & (cols["shaper"] == s)])
+            if "shaper" in cols
+            else np.nanmedian(cols[column][at])
+            for s in np.unique(cols.get("shaper", [0]))
+        ]
         value[g] = np.nanmin(per_shaper) if np.any(np.isfinite(per_shaper)) else np.nan
     z = value.reshape(len(a0.values), len(a1.values), rest)[:, :, 0] * scale
     fig, ax = new_subplots(figsize=(6.0, 4.2), layout="constrained")
@@ -162,11 +181,18 @@ def atlas(plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], out: 
         paths.append(_save(spill_probability_figure(summary), out / "spill_probability.png"))
         for a in plan.spec.axes:
             if len(a.values) > 1:
-                paths.append(_save(spill_probability_figure(summary, a.parameter), out / f"spill_vs_{a.parameter}.png"))
+                paths.append(
+                    _save(spill_probability_figure(summary, a.parameter), out / f"spill_vs_{a.parameter}.png")
+                )
         paths.append(_save(peak_distribution_figure(summary, cols), out / "peak_slosh.png"))
     if len(plan.spec.axes) >= 2:
-        paths.append(_save(grid_map_figure(plan, cols, "first_mode_hz", "first mode (Hz)"), out / "first_mode.png"))
+        paths.append(
+            _save(grid_map_figure(plan, cols, "first_mode_hz", "first mode (Hz)"), out / "first_mode.png")
+        )
         res = "residual_slosh_m" if summary["task"] == "simulate" else "best_residual_m"
-        paths.append(_save(grid_map_figure(plan, cols, res, "best median residual (mm)", 1e3),
-                           out / "best_residual.png"))
+        paths.append(
+            _save(
+                grid_map_figure(plan, cols, res, "best median residual (mm)", 1e3), out / "best_residual.png"
+            )
+        )
     return paths

@@ -29,14 +29,17 @@ def _recommend_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]
         at = grid_of_row == g
         res = cols["best_residual_m"][at]
         ok = res[np.isfinite(res)]
-        out.append({
-            "axes": {a.parameter: float(plan.values[a.parameter][first]) for a in spec.axes},
-            "cells": int(at.sum()), "feasible": int(cols["feasible"][at].sum()),
-            "best": dict(Counter(str(b) for b in cols["best"][at] if b).most_common()),
-            "best_residual_p50_m": float(np.median(ok)) if ok.size else None,
-            "best_residual_max_m": float(ok.max()) if ok.size else None,
-            "first_mode_hz": float(np.median(cols["first_mode_hz"][at])),
-        })
+        out.append(
+            {
+                "axes": {a.parameter: float(plan.values[a.parameter][first]) for a in spec.axes},
+                "cells": int(at.sum()),
+                "feasible": int(cols["feasible"][at].sum()),
+                "best": dict(Counter(str(b) for b in cols["best"][at] if b).most_common()),
+                "best_residual_p50_m": float(np.median(ok)) if ok.size else None,
+                "best_residual_max_m": float(ok.max()) if ok.size else None,
+                "first_mode_hz": float(np.median(cols["first_mode_hz"][at])),
+            }
+        )
     return {"grid": out}
 
 
@@ -56,20 +59,31 @@ def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         (``simulate``) or ``recommend`` (``recommend``); SI units, the unit in each name.
     """
     spec = plan.spec
-    base = {"name": spec.name, "spec_sha256": spec.sha256(), "task": spec.task, "rig": spec.rig.name,
-            "cells": spec.n_cells, "moves": plan.n_moves, "rows": int(cols["cell"].size),
-            "spill_limit_m": spec.spill_limit_m,
-            "spill_rule": "a move spills when its peak slosh is at or above the spill limit "
-                          + ("(the cell's freeboard: wall height - fill)" if spec.spill_limit_m is None
-                             else f"({spec.spill_limit_m:g} m, given by the spec)"),
-            "shapers": [n for n, _ in plan.shapers]}
+    base = {
+        "name": spec.name,
+        "spec_sha256": spec.sha256(),
+        "task": spec.task,
+        "rig": spec.rig.name,
+        "cells": spec.n_cells,
+        "moves": plan.n_moves,
+        "rows": int(cols["cell"].size),
+        "spill_limit_m": spec.spill_limit_m,
+        "spill_rule": "a move spills when its peak slosh is at or above the spill limit "
+        + (
+            "(the cell's freeboard: wall height - fill)"
+            if spec.spill_limit_m is None
+            else f"({spec.spill_limit_m:g} m, given by the spec)"
+        ),
+        "shapers": [n for n, _ in plan.shapers],
+    }
     if spec.task == "simulate":
         return {**base, "tolerance": tolerance_summary(plan, cols)}
     return {**base, "recommend": _recommend_summary(plan, cols)}
 
 
-def write_outputs(plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], root: Path,
-                  figures: bool) -> tuple[Path, ...]:
+def write_outputs(
+    plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], root: Path, figures: bool
+) -> tuple[Path, ...]:
     """Write ``summary.json`` and (``figures``) the atlas into ``root``.
 
     Parameters

@@ -120,7 +120,9 @@ class SweepPlan:
         """
         lo = k * self.spec.chunk_size
         hi = min(lo + self.spec.chunk_size, self.spec.n_cells)
-        return Chunk(k, np.arange(lo, hi, dtype=np.int64), {p: v[lo:hi].copy() for p, v in self.values.items()})
+        return Chunk(
+            k, np.arange(lo, hi, dtype=np.int64), {p: v[lo:hi].copy() for p, v in self.values.items()}
+        )
 
     def n_rigs(self) -> int:
         """Distinct rigs (each needs its own liquid modes; the costly part of a small batch).
@@ -204,7 +206,9 @@ def resolve_shapers(spec: SweepSpec) -> tuple:
 
             rec = recommend(spec.rig, designed=False, progress=False)
             if rec.best is None:
-                raise SloshshaperError(f"no candidate is feasible on the base rig {spec.rig.name!r}: {rec.reason}")
+                raise SloshshaperError(
+                    f"no candidate is feasible on the base rig {spec.rig.name!r}: {rec.reason}"
+                )
             out.append((f"recommended: {rec.best.name}", rec.best.shaper))
         else:
             out.append((f"{s.upper()} @ {f1:.3g} Hz", make_shaper(s, f1, z1)))

@@ -70,8 +70,10 @@ class SweepCost:
         -------
         str
         """
-        return (f"{self.cells} cells, {self.moves} moves in {self.chunks} chunks ({self.todo_chunks} to run), "
-                f"{self.rigs} distinct rigs; roughly {self.estimate_s:.3g} s on {self.workers} worker(s)")
+        return (
+            f"{self.cells} cells, {self.moves} moves in {self.chunks} chunks ({self.todo_chunks} to run), "
+            f"{self.rigs} distinct rigs; roughly {self.estimate_s:.3g} s on {self.workers} worker(s)"
+        )
 
 
 def estimate_cost(plan: SweepPlan, workers: int, todo_chunks: int | None = None) -> SweepCost:
@@ -140,17 +142,26 @@ def _connect(scheduler: Any, workers: int) -> tuple[Any, Any, int]:
     if scheduler == "local":
         from distributed import LocalCluster
 
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR, env={"NUMBA_NUM_THREADS": "1"})
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+            env={"NUMBA_NUM_THREADS": "1"},
+        )
         return Client(cluster), cluster, workers
     if "://" not in scheduler:
-        raise SloshshaperError(f"scheduler {scheduler!r} must be \"local\", \"serial\" or an address like "
-                               f"tcp://host:8786")
+        raise SloshshaperError(
+            f'scheduler {scheduler!r} must be "local", "serial" or an address like tcp://host:8786'
+        )
     try:
         client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
     except (OSError, TimeoutError, ValueError) as exc:
-        raise SloshshaperError(f"cannot reach the Dask scheduler at {scheduler} within {CONNECT_TIMEOUT_S:g} s "
-                               f"({type(exc).__name__})") from None
+        raise SloshshaperError(
+            f"cannot reach the Dask scheduler at {scheduler} within {CONNECT_TIMEOUT_S:g} s "
+            f"({type(exc).__name__})"
+        ) from None
     return client, None, max(len(client.scheduler_info().get("workers", {})), 1)
 
 
@@ -160,8 +171,15 @@ def _bar(progress: bool | None, total: int, initial: int):
     from tqdm.auto import tqdm
 
     enabled = sys.stderr.isatty() if progress is None else bool(progress)
-    return tqdm(total=total, initial=initial, unit="cell", disable=not enabled, dynamic_ncols=True,
-                desc="sweep", smoothing=0.1)
+    return tqdm(
+        total=total,
+        initial=initial,
+        unit="cell",
+        disable=not enabled,
+        dynamic_ncols=True,
+        desc="sweep",
+        smoothing=0.1,
+    )
 
 
 class _Runner:
@@ -170,6 +188,7 @@ class _Runner:
     def __init__(self, plan, store, bar, on_chunk, total_done):
         self.plan, self.store, self.bar, self.on_chunk = plan, store, bar, on_chunk
         self.done, self.task_s, self.moves, self.t0 = total_done, 0.0, 0, time.perf_counter()
+        self.results: dict[int, dict[str, np.ndarray]] = {}
 
     def stored(self, res: dict[str, Any]) -> None:
         k = res["index"]
@@ -187,8 +206,6 @@ class _Runner:
         if self.on_chunk is not None:
             self.on_chunk(self.done, self.plan.n_chunks)
 
-    results: dict[int, dict[str, np.ndarray]]
-
 
 def _serial(ctx: ChunkContext, plan: SweepPlan, todo: list[int], runner: _Runner) -> None:
     import numba
@@ -201,12 +218,15 @@ def _serial(ctx: ChunkContext, plan: SweepPlan, todo: list[int], runner: _Runner
         numba.set_num_threads(threads)
 
 
-def _distributed(client: Any, ctx: ChunkContext, plan: SweepPlan, todo: list[int], runner: _Runner,
-                 tag: str) -> None:
+def _distributed(
+    client: Any, ctx: ChunkContext, plan: SweepPlan, todo: list[int], runner: _Runner, tag: str
+) -> None:
     from distributed import as_completed
 
-    futures = [client.submit(run_chunk, ctx, plan.chunk(k), key=f"sloshshaper-sweep-{tag}-{k}", pure=False)
-               for k in todo]
+    futures = [
+        client.submit(run_chunk, ctx, plan.chunk(k), key=f"sloshshaper-sweep-{tag}-{k}", pure=False)
+        for k in todo
+    ]
     try:
         for fut in as_completed(futures):
             runner.stored(fut.result())
@@ -216,9 +236,16 @@ def _distributed(client: Any, ctx: ChunkContext, plan: SweepPlan, todo: list[int
 
 def _manifest(spec: SweepSpec, plan: SweepPlan) -> dict[str, Any]:
     return {
-        "spec": spec.to_dict(), "rig_source": spec.rig_source, "cells": spec.n_cells, "moves": plan.n_moves,
-        "chunks": plan.n_chunks, "shapers": [{"name": n, **s.to_dict()} for n, s in plan.shapers],
-        "columns": {**COLUMNS[spec.task], **{p: "varied parameter, its unit in the name" for p in plan.values}},
+        "spec": spec.to_dict(),
+        "rig_source": spec.rig_source,
+        "cells": spec.n_cells,
+        "moves": plan.n_moves,
+        "chunks": plan.n_chunks,
+        "shapers": [{"name": n, **s.to_dict()} for n, s in plan.shapers],
+        "columns": {
+            **COLUMNS[spec.task],
+            **{p: "varied parameter, its unit in the name" for p in plan.values},
+        },
     }
 
 
@@ -233,12 +260,16 @@ def _open(spec: SweepSpec, out: Path | None, resume: bool) -> tuple[SweepStore |
         return store, plan, set()
     from sloshshaper.shapers.shaper import Shaper
 
-    shapers = tuple((d["name"], Shaper.from_dict(d, allow_negative=True)) for d in manifest.get("shapers", []))
+    shapers = tuple(
+        (d["name"], Shaper.from_dict(d, allow_negative=True)) for d in manifest.get("shapers", [])
+    )
     plan = plan_sweep(spec, shapers=shapers)
     done = store.done()
     if done and len(done) < plan.n_chunks and not resume:
-        raise SloshshaperError(f"{out} holds {len(done)} of the {plan.n_chunks} chunks of this sweep: "
-                               f"--resume to complete it (or delete it to start over)")
+        raise SloshshaperError(
+            f"{out} holds {len(done)} of the {plan.n_chunks} chunks of this sweep: "
+            f"--resume to complete it (or delete it to start over)"
+        )
     return store, plan, done
 
 
@@ -302,37 +333,78 @@ def run_sweep(
     moves = spec.n_cells * spec.moves_per_cell
     if moves > LIMIT_MOVES and not yes:  # before the plan: its draws and rig checks take time too
         rough = moves * MOVE_COST_S / used
-        raise SloshshaperError(f"this sweep is large: {spec.n_cells} cells, {moves} moves, roughly {rough:.3g} s "
-                               f"on {used} worker(s); more than {LIMIT_MOVES} moves runs only with --yes")
-    outp = None if out is None else Path(out)
-    store, plan, done = _open(spec, outp, resume)
-    todo = [k for k in range(plan.n_chunks) if k not in done]
-    if on_cost is not None:
-        on_cost(estimate_cost(plan, used, len(todo)))
-    runner = _Runner(plan, store, _bar(progress, spec.n_cells, sum(plan.chunk(k).cells.size for k in done)),
-                     on_chunk, len(done))
-    runner.results = {}
-    ctx = ChunkContext(spec.rig, spec.task, plan.shapers, spec.spill_limit_m, float(delay_s))
-    t0 = time.perf_counter()
+        raise SloshshaperError(
+            f"this sweep is large: {spec.n_cells} cells, {moves} moves, roughly {rough:.3g} s "
+            f"on {used} worker(s); more than {LIMIT_MOVES} moves runs only with --yes"
+        )
+    remote = None
+    if isinstance(scheduler, str) and scheduler not in ("local", "serial"):
+        remote = _connect(scheduler, n_workers)  # an unreachable address is the only message
+        used = remote[2]
     try:
-        if todo and scheduler == "serial":
-            _serial(ctx, plan, todo, runner)
-        elif todo:
-            client, cluster, used = _connect(scheduler, n_workers)
-            try:
-                _distributed(client, ctx, plan, todo, runner, spec.sha256()[:12])
-            finally:
-                if cluster is not None:
-                    client.close(timeout=5)
-                    cluster.close(timeout=5)
+        store, plan, done = _open(spec, None if out is None else Path(out), resume)
+        todo = [k for k in range(plan.n_chunks) if k not in done]
+        if on_cost is not None:
+            on_cost(estimate_cost(plan, used, len(todo)))
+        runner = _Runner(
+            plan,
+            store,
+            _bar(progress, spec.n_cells, sum(plan.chunk(k).cells.size for k in done)),
+            on_chunk,
+            len(done),
+        )
+        ctx = ChunkContext(spec.rig, spec.task, plan.shapers, spec.spill_limit_m, float(delay_s))
+        t0 = time.perf_counter()
+        used = _execute(scheduler, n_workers, remote, ctx, plan, todo, runner)
+        elapsed = time.perf_counter() - t0
     finally:
-        runner.bar.close()
-    elapsed = time.perf_counter() - t0
+        if remote is not None:
+            remote[0].close(timeout=5)
     return _finish(plan, store, runner, len(todo), elapsed, used, figures)
 
 
-def _finish(plan: SweepPlan, store: SweepStore | None, runner: _Runner, computed: int, elapsed: float,
-            used: int, figures: bool) -> SweepResult:
+def _execute(
+    scheduler: Any,
+    n_workers: int,
+    remote: tuple | None,
+    ctx: ChunkContext,
+    plan: SweepPlan,
+    todo: list[int],
+    runner: _Runner,
+) -> int:
+    """Run the chunks ``todo``; the number of workers that shared them."""
+    try:
+        if not todo:
+            return 0
+        if scheduler == "serial":
+            _serial(ctx, plan, todo, runner)
+            return 1
+        client, cluster, used = remote if remote is not None else _connect(scheduler, n_workers)
+        try:
+            _distributed(client, ctx, plan, todo, runner, ctx_tag(plan))
+        finally:
+            if cluster is not None:
+                client.close(timeout=5)
+                cluster.close(timeout=5)
+        return used
+    finally:
+        runner.bar.close()
+
+
+def ctx_tag(plan: SweepPlan) -> str:
+    """The prefix of the sweep's task keys (the spec's hash)."""
+    return plan.spec.sha256()[:12]
+
+
+def _finish(
+    plan: SweepPlan,
+    store: SweepStore | None,
+    runner: _Runner,
+    computed: int,
+    elapsed: float,
+    used: int,
+    figures: bool,
+) -> SweepResult:
     from sloshshaper.sweep.outputs import summarize, write_outputs
 
     if store is None:
@@ -344,5 +416,14 @@ def _finish(plan: SweepPlan, store: SweepStore | None, runner: _Runner, computed
     paths: tuple[Path, ...] = ()
     if store is not None and (computed or not (store.root / "summary.json").exists()):
         paths = write_outputs(plan, cols, summary, store.root, figures)
-    return SweepResult(plan, cols, summary, None if store is None else store.root, computed, elapsed,
-                       runner.task_s, used, paths)
+    return SweepResult(
+        plan,
+        cols,
+        summary,
+        None if store is None else store.root,
+        computed,
+        elapsed,
+        runner.task_s,
+        used,
+        paths,
+    )

@@ -72,8 +72,11 @@ TASKS = ("simulate", "recommend")
 #: the quasi-Monte-Carlo samplers of :mod:`scipy.stats.qmc`
 METHODS = ("lhs", "sobol")
 #: distribution → its parameters
-DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"),
-                 "truncnorm": ("mean", "std", "low", "high")}
+DISTRIBUTIONS = {
+    "uniform": ("low", "high"),
+    "normal": ("mean", "std"),
+    "truncnorm": ("mean", "std", "low", "high"),
+}
 _APPLY = ("set", "add", "scale")
 _SWEEP_KEYS = ("name", "rig", "task", "shapers", "chunk_size", "spill_limit_m")
 _UNCERTAIN_KEYS = ("samples", "method", "seed", "parameters")
@@ -82,22 +85,28 @@ MAX_CELLS = 50_000_000
 
 
 def _numeric_fields(obj: Any) -> tuple[str, ...]:
-    return tuple(f.name for f in dataclasses.fields(obj)
-                 if isinstance(getattr(obj, f.name), float) and not isinstance(getattr(obj, f.name), bool))
+    return tuple(
+        f.name
+        for f in dataclasses.fields(obj)
+        if isinstance(getattr(obj, f.name), float) and not isinstance(getattr(obj, f.name), bool)
+    )
 
 
 def check_parameter(name: str, rig: Any, where: str) -> str:
     """Refuse ``name`` unless it is ``"TABLE.FIELD"`` naming a numeric field of ``rig``."""
     if not isinstance(name, str) or name.count(".") != 1:
-        raise SloshshaperError(f"{where}parameter {name!r} must be \"TABLE.FIELD\", e.g. \"tank.fill_m\"")
+        raise SloshshaperError(f'{where}parameter {name!r} must be "TABLE.FIELD", e.g. "tank.fill_m"')
     table, field = name.split(".")
     if table not in TABLES:
-        raise SloshshaperError(f"{where}parameter {name!r}: unknown table {table!r}; accepted: {', '.join(TABLES)}")
+        raise SloshshaperError(
+            f"{where}parameter {name!r}: unknown table {table!r}; accepted: {', '.join(TABLES)}"
+        )
     fields = _numeric_fields(getattr(rig, table))
     if field not in fields:
         raise SloshshaperError(
             f"{where}parameter {name!r}: [{table}] of this rig has no numeric field {field!r}; "
-            f"accepted: {', '.join(fields)}")
+            f"accepted: {', '.join(fields)}"
+        )
     return name
 
 
@@ -152,7 +161,9 @@ class Distribution:
 
     def __post_init__(self) -> None:
         if self.kind not in DISTRIBUTIONS:
-            raise SloshshaperError(f"unknown distribution {self.kind!r}; accepted: {', '.join(DISTRIBUTIONS)}")
+            raise SloshshaperError(
+                f"unknown distribution {self.kind!r}; accepted: {', '.join(DISTRIBUTIONS)}"
+            )
         names = DISTRIBUTIONS[self.kind]
         if len(self.params) != len(names):
             raise SloshshaperError(f"{self.kind} takes {', '.join(names)}, got {len(self.params)} value(s)")
@@ -217,7 +228,9 @@ class UncertainParameter:
 
     def __post_init__(self) -> None:
         if self.apply not in _APPLY:
-            raise SloshshaperError(f"uncertain {self.parameter!r}: apply must be one of {_APPLY}, got {self.apply!r}")
+            raise SloshshaperError(
+                f"uncertain {self.parameter!r}: apply must be one of {_APPLY}, got {self.apply!r}"
+            )
 
     def applied(self, base: np.ndarray, sample: np.ndarray) -> np.ndarray:
         """The parameter's values where the cells' values are ``base`` and the draws ``sample``.
@@ -295,28 +308,36 @@ class SweepSpec:
         if self.task not in TASKS:
             raise SloshshaperError(f"unknown task {self.task!r}; accepted: {', '.join(TASKS)}")
         if self.task == "simulate" and not self.shapers:
-            raise SloshshaperError("task \"simulate\" needs at least one shaper (e.g. shapers = [\"unshaped\"])")
+            raise SloshshaperError('task "simulate" needs at least one shaper (e.g. shapers = ["unshaped"])')
         if self.task == "recommend" and self.shapers:
-            raise SloshshaperError("task \"recommend\" chooses its own shapers: leave shapers out")
+            raise SloshshaperError('task "recommend" chooses its own shapers: leave shapers out')
         if self.method not in METHODS:
             raise SloshshaperError(f"unknown sampling method {self.method!r}; accepted: {', '.join(METHODS)}")
         for key in ("samples", "chunk_size", "seed"):
             v = getattr(self, key)
             if isinstance(v, bool) or not isinstance(v, int) or v < (0 if key == "seed" else 1):
-                raise SloshshaperError(f"{key} must be a whole number >= {0 if key == 'seed' else 1}, got {v!r}")
+                raise SloshshaperError(
+                    f"{key} must be a whole number >= {0 if key == 'seed' else 1}, got {v!r}"
+                )
         if self.method == "sobol" and self.uncertain and self.samples & (self.samples - 1):
             p = 1 << (self.samples - 1).bit_length()
-            raise SloshshaperError(f"sobol needs a power of 2 samples, got {self.samples}; use {p // 2} or {p}")
+            raise SloshshaperError(
+                f"sobol needs a power of 2 samples, got {self.samples}; use {p // 2} or {p}"
+            )
         names = [a.parameter for a in self.axes] + [u.parameter for u in self.uncertain]
         for n in names:
             check_parameter(n, self.rig, "")
         for group in ([a.parameter for a in self.axes], [u.parameter for u in self.uncertain]):
             if len(set(group)) != len(group):
                 raise SloshshaperError(f"a parameter is given twice: {sorted(group)}")
-        if self.spill_limit_m is not None and not (math.isfinite(self.spill_limit_m) and self.spill_limit_m > 0):
+        if self.spill_limit_m is not None and not (
+            math.isfinite(self.spill_limit_m) and self.spill_limit_m > 0
+        ):
             raise SloshshaperError(f"spill_limit_m must be a finite number > 0 m, got {self.spill_limit_m!r}")
         if self.n_cells > MAX_CELLS:
-            raise SloshshaperError(f"{self.n_cells} cells is more than one spec may hold ({MAX_CELLS}); split it")
+            raise SloshshaperError(
+                f"{self.n_cells} cells is more than one spec may hold ({MAX_CELLS}); split it"
+            )
 
     @property
     def n_grid(self) -> int:
@@ -348,12 +369,24 @@ class SweepSpec:
         from sloshshaper.io.config import rig_to_dict
 
         return {
-            "name": self.name, "rig": rig_to_dict(self.rig, json_safe=True), "task": self.task,
+            "name": self.name,
+            "rig": rig_to_dict(self.rig, json_safe=True),
+            "task": self.task,
             "shapers": [s if isinstance(s, str) else dict(s) for s in self.shapers],
             "axes": {a.parameter: list(a.values) for a in self.axes},
-            "uncertain": [{"parameter": u.parameter, "distribution": u.distribution.kind,
-                           "params": list(u.distribution.params), "apply": u.apply} for u in self.uncertain],
-            "samples": self.n_samples, "method": self.method, "seed": self.seed, "chunk_size": self.chunk_size,
+            "uncertain": [
+                {
+                    "parameter": u.parameter,
+                    "distribution": u.distribution.kind,
+                    "params": list(u.distribution.params),
+                    "apply": u.apply,
+                }
+                for u in self.uncertain
+            ],
+            "samples": self.n_samples,
+            "method": self.method,
+            "seed": self.seed,
+            "chunk_size": self.chunk_size,
             "spill_limit_m": self.spill_limit_m,
         }
 
@@ -387,7 +420,9 @@ def _axis(where: str, param: str, value: Any) -> SweepAxis:
         try:
             start, stop, num = value["start"], value["stop"], value["num"]
         except KeyError as exc:
-            raise SloshshaperError(f"{where}axis {param!r} needs start, stop and num; missing {exc}") from None
+            raise SloshshaperError(
+                f"{where}axis {param!r} needs start, stop and num; missing {exc}"
+            ) from None
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise SloshshaperError(f"{where}axis {param!r}: num must be a whole number >= 1, got {num!r}")
         for k, v in (("start", start), ("stop", stop)):
@@ -395,7 +430,9 @@ def _axis(where: str, param: str, value: Any) -> SweepAxis:
                 raise SloshshaperError(f"{where}axis {param!r}: {k} must be a finite number, got {v!r}")
         value = np.linspace(float(start), float(stop), num).tolist()
     if not isinstance(value, list):
-        raise SloshshaperError(f"{where}axis {param!r} must be a list of values or {{start, stop, num}}, got {value!r}")
+        raise SloshshaperError(
+            f"{where}axis {param!r} must be a list of values or {{start, stop, num}}, got {value!r}"
+        )
     try:
         return SweepAxis(param, tuple(value))
     except SloshshaperError as exc:
@@ -405,16 +442,21 @@ def _axis(where: str, param: str, value: Any) -> SweepAxis:
 def _uncertain(where: str, param: str, table: Any) -> UncertainParameter:
     kind = table.get("distribution") if isinstance(table, dict) else None
     if kind not in DISTRIBUTIONS:
-        raise SloshshaperError(f"{where}uncertain {param!r}: distribution must be one of "
-                               f"{', '.join(DISTRIBUTIONS)}, got {kind!r}")
+        raise SloshshaperError(
+            f"{where}uncertain {param!r}: distribution must be one of "
+            f"{', '.join(DISTRIBUTIONS)}, got {kind!r}"
+        )
     names = DISTRIBUTIONS[kind]
     _table(table, where, f"uncertain.parameters.{param!r}", ("distribution", "apply", *names))
     missing = [n for n in names if n not in table]
     if missing:
-        raise SloshshaperError(f"{where}uncertain {param!r}: {kind} needs {', '.join(names)}; missing {missing}")
+        raise SloshshaperError(
+            f"{where}uncertain {param!r}: {kind} needs {', '.join(names)}; missing {missing}"
+        )
     try:
-        return UncertainParameter(param, Distribution(kind, tuple(table[n] for n in names)),
-                                  table.get("apply", "set"))
+        return UncertainParameter(
+            param, Distribution(kind, tuple(table[n] for n in names)), table.get("apply", "set")
+        )
     except SloshshaperError as exc:
         raise SloshshaperError(f"{where}uncertain {param!r}: {exc}") from None
 
@@ -429,8 +471,9 @@ def _rig(where: str, ref: Any, base_dir: Path | None) -> tuple[Any, str]:
         return preset(ref), ref
     path = Path(ref) if base_dir is None or Path(ref).is_absolute() else base_dir / ref
     if path.suffix.lower() != ".toml":
-        raise SloshshaperError(f"{where}[sweep] rig {ref!r} is neither a preset ({', '.join(PRESETS)}) "
-                               f"nor a .toml rig file")
+        raise SloshshaperError(
+            f"{where}[sweep] rig {ref!r} is neither a preset ({', '.join(PRESETS)}) nor a .toml rig file"
+        )
     return load_rig(path), str(path)
 
 
@@ -444,9 +487,14 @@ def _shaper_entry(where: str, s: Any) -> Any:
         try:
             Shaper(s["amplitudes"], s["times_s"])
         except KeyError as exc:
-            raise SloshshaperError(f"{where}an inline shaper needs amplitudes and times_s; missing {exc}") from None
-        return {"name": str(s.get("name", "custom")), "amplitudes": list(s["amplitudes"]),
-                "times_s": list(s["times_s"])}
+            raise SloshshaperError(
+                f"{where}an inline shaper needs amplitudes and times_s; missing {exc}"
+            ) from None
+        return {
+            "name": str(s.get("name", "custom")),
+            "amplitudes": list(s["amplitudes"]),
+            "times_s": list(s["times_s"]),
+        }
     raise SloshshaperError(f"{where}a shaper is a name or {{name, amplitudes, times_s}}, got {s!r}")
 
 
@@ -486,9 +534,13 @@ def sweep_spec_from_toml(text: str, source: str = "", base_dir: Path | None = No
     rig, rig_source = _rig(where, sw["rig"], base_dir)
     axes_t = _table(data.get("axes", {}), where, "axes", tuple(data.get("axes", {})))
     unc = _table(data.get("uncertain", {}), where, "uncertain", _UNCERTAIN_KEYS)
-    params = _table(unc.get("parameters", {}), where, "uncertain.parameters", tuple(unc.get("parameters", {})))
+    params = _table(
+        unc.get("parameters", {}), where, "uncertain.parameters", tuple(unc.get("parameters", {}))
+    )
     if unc and not params:
-        raise SloshshaperError(f"{where}[uncertain] has no parameters: add [uncertain.parameters.\"TABLE.FIELD\"]")
+        raise SloshshaperError(
+            f'{where}[uncertain] has no parameters: add [uncertain.parameters."TABLE.FIELD"]'
+        )
     for p in [*axes_t, *params]:
         check_parameter(p, rig, where)
     shapers = sw.get("shapers", [])
@@ -499,12 +551,17 @@ def sweep_spec_from_toml(text: str, source: str = "", base_dir: Path | None = No
         raise SloshshaperError(f"{where}[sweep] spill_limit_m must be a number (m), got {spill!r}")
     try:
         return SweepSpec(
-            name=str(sw.get("name", "sweep")), rig=rig, task=sw.get("task", "simulate"),
+            name=str(sw.get("name", "sweep")),
+            rig=rig,
+            task=sw.get("task", "simulate"),
             shapers=tuple(_shaper_entry(where, s) for s in shapers),
             axes=tuple(_axis(where, p, v) for p, v in axes_t.items()),
             uncertain=tuple(_uncertain(where, p, t) for p, t in params.items()),
-            samples=unc.get("samples", 1), method=unc.get("method", "lhs"), seed=unc.get("seed", 0),
-            chunk_size=sw.get("chunk_size", 64), spill_limit_m=None if spill is None else float(spill),
+            samples=unc.get("samples", 1),
+            method=unc.get("method", "lhs"),
+            seed=unc.get("seed", 0),
+            chunk_size=sw.get("chunk_size", 64),
+            spill_limit_m=None if spill is None else float(spill),
             rig_source=rig_source,
         )
     except SloshshaperError as exc:

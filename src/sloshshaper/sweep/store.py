@@ -71,7 +71,9 @@ class SweepStore:
         path = self.root / MANIFEST_NAME
         if not path.exists():
             if self.root.exists() and any(self.root.iterdir()):
-                raise SloshshaperError(f"{self.root} is not empty and holds no sweep manifest: give another --out")
+                raise SloshshaperError(
+                    f"{self.root} is not empty and holds no sweep manifest: give another --out"
+                )
             return None
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
@@ -81,7 +83,8 @@ class SweepStore:
         if other != self.spec_sha256:
             raise SloshshaperError(
                 f"{self.root} holds the results of another sweep spec (sha256 {str(other)[:12]}…, this spec "
-                f"{self.spec_sha256[:12]}…): give another --out, or delete that directory to start over")
+                f"{self.spec_sha256[:12]}…): give another --out, or delete that directory to start over"
+            )
         return data
 
     def create(self, manifest: dict[str, Any]) -> None:
@@ -95,7 +98,9 @@ class SweepStore:
         from sloshshaper._files import write_json
 
         self.chunks_dir.mkdir(parents=True, exist_ok=True)
-        write_json(self.root / MANIFEST_NAME, {"format": _FORMAT, "spec_sha256": self.spec_sha256, **manifest})
+        write_json(
+            self.root / MANIFEST_NAME, {"format": _FORMAT, "spec_sha256": self.spec_sha256, **manifest}
+        )
 
     # ------------------------------------------------------------------ chunks
     def done(self) -> set[int]:
@@ -123,7 +128,9 @@ class SweepStore:
                 continue
             meta = pq.read_schema(p).metadata or {}
             if meta.get(_HASH_KEY, b"").decode() != self.spec_sha256:
-                raise SloshshaperError(f"{p} was written by another sweep spec: delete {self.root} to start over")
+                raise SloshshaperError(
+                    f"{p} was written by another sweep spec: delete {self.root} to start over"
+                )
             out.add(int(meta[_CHUNK_KEY]))
         return out
 
@@ -145,7 +152,9 @@ class SweepStore:
         import pyarrow.parquet as pq
 
         table = pa.table({n: pa.array(v) for n, v in columns.items()})
-        table = table.replace_schema_metadata({_HASH_KEY: self.spec_sha256.encode(), _CHUNK_KEY: str(k).encode()})
+        table = table.replace_schema_metadata(
+            {_HASH_KEY: self.spec_sha256.encode(), _CHUNK_KEY: str(k).encode()}
+        )
         target = self.chunks_dir / _chunk_name(k)
         tmp = self.chunks_dir / f".tmp-{os.getpid()}-{_chunk_name(k)}"
         try:

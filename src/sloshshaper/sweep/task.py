@@ -25,18 +25,25 @@ __all__ = ["COLUMNS", "ChunkContext", "one_numba_thread", "run_chunk"]
 #: result columns of each task (besides the varied parameters), with their meaning
 COLUMNS = {
     "simulate": {
-        "cell": "cell index", "shaper": "shaper index (the manifest names them)",
-        "residual_slosh_m": "largest wall elevation after the move ended and the axis settled, m (NaN: not settled)",
+        "cell": "cell index",
+        "shaper": "shaper index (the manifest names them)",
+        "residual_slosh_m": "largest wall elevation after the move ended and settled, m (NaN: unsettled)",
         "peak_slosh_m": "largest surface elevation over the run, m",
-        "settling_time_s": "settling time, s (NaN: not settled)", "settled": "the axis settled in the run",
-        "added_time_s": "time the shaper adds to the move, s", "freeboard_m": "wall height - fill, m",
-        "spill_limit_m": "the spill limit of the cell, m", "spill": "peak slosh >= spill limit",
+        "settling_time_s": "settling time, s (NaN: not settled)",
+        "settled": "the axis settled in the run",
+        "added_time_s": "time the shaper adds to the move, s",
+        "freeboard_m": "wall height - fill, m",
+        "spill_limit_m": "the spill limit of the cell, m",
+        "spill": "peak slosh >= spill limit",
         "first_mode_hz": "first sloshing mode of the cell's rig, Hz",
     },
     "recommend": {
-        "cell": "cell index", "best": "the recommended shaper's name ('' when none is feasible)",
-        "feasible": "some candidate is feasible", "best_residual_m": "its worst residual over the band, m",
-        "best_peak_m": "its worst peak over the band, m", "added_time_s": "time it adds to the move, s",
+        "cell": "cell index",
+        "best": "the recommended shaper's name ('' when none is feasible)",
+        "feasible": "some candidate is feasible",
+        "best_residual_m": "its worst residual over the band, m",
+        "best_peak_m": "its worst peak over the band, m",
+        "added_time_s": "time it adds to the move, s",
         "unshaped_residual_m": "the unshaped move's worst residual over the band, m",
         "unshaped_peak_m": "the unshaped move's worst peak over the band, m",
         "first_mode_hz": "first sloshing mode of the cell's rig, Hz",
@@ -104,8 +111,18 @@ def _simulate(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
 
     ns, n = len(ctx.shapers), chunk.cells.size
     amp, tim = _padded(ctx.shapers)
-    out = {k: np.full(n * ns, np.nan) for k in ("residual_slosh_m", "peak_slosh_m", "settling_time_s",
-                                                 "added_time_s", "freeboard_m", "spill_limit_m", "first_mode_hz")}
+    out = {
+        k: np.full(n * ns, np.nan)
+        for k in (
+            "residual_slosh_m",
+            "peak_slosh_m",
+            "settling_time_s",
+            "added_time_s",
+            "freeboard_m",
+            "spill_limit_m",
+            "first_mode_hz",
+        )
+    }
     settled = np.zeros(n * ns, bool)
     kp_all = chunk.values.get("controller.kp_v_per_m")
     for vals, pos in _groups(ctx.rig, chunk):
@@ -128,8 +145,11 @@ def _simulate(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
     out["residual_slosh_m"][not_settled] = np.nan
     out["settling_time_s"][not_settled] = np.nan
     cols: dict[str, np.ndarray] = {
-        "cell": np.repeat(chunk.cells, ns), "shaper": np.tile(np.arange(ns, dtype=np.int16), n), **out,
-        "settled": settled, "spill": out["peak_slosh_m"] >= out["spill_limit_m"],
+        "cell": np.repeat(chunk.cells, ns),
+        "shaper": np.tile(np.arange(ns, dtype=np.int16), n),
+        **out,
+        "settled": settled,
+        "spill": out["peak_slosh_m"] >= out["spill_limit_m"],
     }
     for p, v in chunk.values.items():
         cols[p] = np.repeat(v, ns)
@@ -140,8 +160,17 @@ def _recommend(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
     from sloshshaper.design.recommend import recommend
 
     n = chunk.cells.size
-    num = {k: np.full(n, np.nan) for k in ("best_residual_m", "best_peak_m", "added_time_s",
-                                            "unshaped_residual_m", "unshaped_peak_m", "first_mode_hz")}
+    num = {
+        k: np.full(n, np.nan)
+        for k in (
+            "best_residual_m",
+            "best_peak_m",
+            "added_time_s",
+            "unshaped_residual_m",
+            "unshaped_peak_m",
+            "first_mode_hz",
+        )
+    }
     best, feasible = np.empty(n, dtype=object), np.zeros(n, bool)
     for i in range(n):
         rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()})
@@ -154,8 +183,13 @@ def _recommend(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
         num["unshaped_residual_m"][i] = rec.unshaped.worst_residual_m
         num["unshaped_peak_m"][i] = rec.unshaped.worst_peak_m
         num["first_mode_hz"][i] = float(rig.modes().frequencies_hz[0])
-    return {"cell": chunk.cells.copy(), "best": best.astype(str), "feasible": feasible, **num,
-            **{p: v.copy() for p, v in chunk.values.items()}}
+    return {
+        "cell": chunk.cells.copy(),
+        "best": best.astype(str),
+        "feasible": feasible,
+        **num,
+        **{p: v.copy() for p, v in chunk.values.items()},
+    }
 
 
 def run_chunk(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:

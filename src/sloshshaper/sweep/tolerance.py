@@ -63,9 +63,14 @@ def _shaper_stats(name: str, sel: np.ndarray, cols: dict[str, np.ndarray]) -> di
     k = int(cols["spill"][sel].sum())
     p, lo, hi = spill_probability(k, n)
     return {
-        "shaper": name, "moves": n, "spills": k, "spill_probability": p,
-        "spill_probability_ci": [lo, hi], "not_settled": int((~cols["settled"][sel]).sum()),
-        "residual_slosh": _stats(cols["residual_slosh_m"][sel]), "peak_slosh": _stats(cols["peak_slosh_m"][sel]),
+        "shaper": name,
+        "moves": n,
+        "spills": k,
+        "spill_probability": p,
+        "spill_probability_ci": [lo, hi],
+        "not_settled": int((~cols["settled"][sel]).sum()),
+        "residual_slosh": _stats(cols["residual_slosh_m"][sel]),
+        "peak_slosh": _stats(cols["peak_slosh_m"][sel]),
         "spill_limit_m": _stats(cols["spill_limit_m"][sel])["p50_m"],
     }
 
@@ -96,7 +101,11 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         first = g * spec.n_samples
         point = {a.parameter: float(plan.values[a.parameter][first]) for a in spec.axes}
         at = grid_of_row == g
-        grid.append({"axes": point, "shapers": [_shaper_stats(n, at & (cols["shaper"] == i), cols)
-                                                  for i, n in enumerate(names)]})
+        grid.append(
+            {
+                "axes": point,
+                "shapers": [_shaper_stats(n, at & (cols["shaper"] == i), cols) for i, n in enumerate(names)],
+            }
+        )
     overall = [_shaper_stats(n, cols["shaper"] == i, cols) for i, n in enumerate(names)]
     return {"confidence": CONFIDENCE, "percentiles": list(PERCENTILES), "grid": grid, "overall": overall}
