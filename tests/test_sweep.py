@@ -186,6 +186,50 @@ def test_wilson_interval_matches_newcombe():
 
 
 def test_the_readme_example_spec_loads():
-    spec = load_sweep_spec("examples/sweeps/thesis_tolerance.toml")
+    spec = load_sweep_spec("sweeps/thesis_tolerance.toml")
     assert spec.rig.name == "thesis-lab" and spec.spill_limit_m == 0.015
     assert [u.parameter for u in spec.uncertain] == ["tank.fill_m", "liquid.zeta_k_s"]
+
+
+def test_a_two_axis_grid_writes_the_atlas_and_the_summary(tmp_path):
+    import json
+
+    text = """
+[sweep]
+rig = "gantry-ideal"
+shapers = ["unshaped", "zv"]
+[axes]
+"tank.fill_m" = [0.06, 0.09]
+"tank.length_m" = {start = 0.15, stop = 0.25, num = 3}
+"""
+    res = run_sweep(sweep_spec_from_toml(text), tmp_path / "a", scheduler="serial", progress=False)
+    names = sorted(p.name for p in (tmp_path / "a" / "atlas").iterdir())
+    assert names == [
+        "best_residual.png",
+        "first_mode.png",
+        "peak_slosh.png",
+        "spill_probability.png",
+        "spill_vs_tank.fill_m.png",
+        "spill_vs_tank.length_m.png",
+        "tolerance.png",
+    ]
+    summary = json.loads((tmp_path / "a" / "summary.json").read_text())
+    assert len(summary["tolerance"]["grid"]) == 6
+    # the first mode falls with the tank length (thesis eq. 2-19: w^2 = (pi g/L) tanh(pi h/L))
+    f = res.columns["first_mode_hz"].reshape(2, 3, 2)[:, :, 0]
+    assert np.all(np.diff(f, axis=1) < 0)
+
+
+def test_the_recommend_task_gives_one_recommendation_per_cell():
+    text = """
+[sweep]
+rig = "gantry-ideal"
+task = "recommend"
+[axes]
+"command.distance_m" = [0.4, 0.8]
+"""
+    res = run_sweep(sweep_spec_from_toml(text), scheduler="serial", progress=False)
+    assert res.columns["cell"].tolist() == [0, 1]
+    assert res.columns["feasible"].all()
+    assert np.all(res.columns["best_residual_m"] < res.columns["unshaped_residual_m"])
+    assert res.summary["recommend"]["grid"][0]["feasible"] == 1

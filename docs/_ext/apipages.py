@@ -13,7 +13,7 @@ import importlib
 import inspect
 from pathlib import Path
 
-SUBPACKAGES = ("rig", "liquid", "shapers", "simulate", "design", "analysis", "io", "report", "plotting")
+SUBPACKAGES = ("rig", "liquid", "shapers", "simulate", "design", "analysis", "io", "report", "sweep", "plotting")
 TOP = "sloshshaper"
 
 

@@ -13,9 +13,15 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._files import atomic_write
-from sloshshaper.plotting.figure import new_subplots, release
+from sloshshaper.plotting.figure import new_axes, new_subplots, release
 
-__all__ = ["atlas", "grid_map_figure", "peak_distribution_figure", "spill_probability_figure"]
+__all__ = [
+    "atlas",
+    "grid_map_figure",
+    "peak_distribution_figure",
+    "spill_probability_figure",
+    "tolerance_figure",
+]
 
 
 def _save(fig: Any, path: Path) -> Path:
@@ -25,7 +31,7 @@ def _save(fig: Any, path: Path) -> Path:
         release(fig)
 
 
-def spill_probability_figure(summary: dict[str, Any], axis: str | None = None) -> Any:
+def spill_probability_figure(summary: dict[str, Any], axis: str | None = None, ax: Any = None) -> Any:
     """Spill probability per shaper with its Wilson interval: bars, or curves over ``axis``.
 
     Parameters
@@ -35,13 +41,15 @@ def spill_probability_figure(summary: dict[str, Any], axis: str | None = None) -
     axis : str, optional
         A grid axis (``"TABLE.FIELD"``) to draw the probability against; None: bars of the
         whole sweep per shaper.
+    ax : matplotlib Axes, optional
+        Draw into this axes (default a new figure).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     tol = summary["tolerance"]
-    fig, ax = new_subplots(figsize=(6.4, 3.8), layout="constrained")
+    fig, ax = new_axes(ax)
     if axis is None:
         rows = tol["overall"]
         p = np.array([r["spill_probability"] for r in rows])
@@ -84,7 +92,7 @@ def spill_probability_figure(summary: dict[str, Any], axis: str | None = None) -
     return fig
 
 
-def peak_distribution_figure(summary: dict[str, Any], cols: dict[str, np.ndarray]) -> Any:
+def peak_distribution_figure(summary: dict[str, Any], cols: dict[str, np.ndarray], ax: Any = None) -> Any:
     """Empirical distribution of the peak slosh per shaper, with the spill limit.
 
     Parameters
@@ -93,12 +101,14 @@ def peak_distribution_figure(summary: dict[str, Any], cols: dict[str, np.ndarray
         The sweep's summary (shaper names).
     cols : dict
         The stored columns (``shaper``, ``peak_slosh_m``, ``spill_limit_m``).
+    ax : matplotlib Axes, optional
+        Draw into this axes (default a new figure).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    fig, ax = new_subplots(figsize=(6.4, 3.8), layout="constrained")
+    fig, ax = new_axes(ax)
     for i, name in enumerate(summary["shapers"]):
         peak = np.sort(cols["peak_slosh_m"][cols["shaper"] == i]) * 1e3
         ax.step(peak, np.arange(1, peak.size + 1) / peak.size, where="post", color=f"C{i}", label=name)
@@ -108,6 +118,26 @@ def peak_distribution_figure(summary: dict[str, Any], cols: dict[str, np.ndarray
     ax.set_xlabel("peak slosh (mm)")
     ax.set_ylabel("share of moves at or below")
     ax.legend(fontsize=7)
+    return fig
+
+
+def tolerance_figure(summary: dict[str, Any], cols: dict[str, np.ndarray]) -> Any:
+    """Spill probability per shaper (left) beside the distribution of the peak slosh (right).
+
+    Parameters
+    ----------
+    summary : dict
+        A ``simulate`` sweep's summary.
+    cols : dict
+        The stored columns.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, (left, right) = new_subplots(1, 2, figsize=(11.0, 4.0), layout="constrained")
+    spill_probability_figure(summary, ax=left)
+    peak_distribution_figure(summary, cols, ax=right)
     return fig
 
 
@@ -161,8 +191,9 @@ def atlas(plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], out: 
     """Write the atlas figures of a finished sweep into ``out`` (PNG).
 
     ``simulate``: ``spill_probability.png`` (bars per shaper), ``spill_vs_<axis>.png`` per grid
-    axis with more than one value, ``peak_slosh.png``; with two axes or more, maps of the first
-    mode and of the best median residual over the first two. ``recommend``: the maps.
+    axis with more than one value, ``peak_slosh.png``, ``tolerance.png`` (the two side by side);
+    with two axes or more, maps of the first mode and of the best median residual over the first
+    two. ``recommend``: the maps.
 
     Parameters
     ----------
@@ -185,6 +216,7 @@ def atlas(plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], out: 
                     _save(spill_probability_figure(summary, a.parameter), out / f"spill_vs_{a.parameter}.png")
                 )
         paths.append(_save(peak_distribution_figure(summary, cols), out / "peak_slosh.png"))
+        paths.append(_save(tolerance_figure(summary, cols), out / "tolerance.png"))
     if len(plan.spec.axes) >= 2:
         paths.append(
             _save(grid_map_figure(plan, cols, "first_mode_hz", "first mode (Hz)"), out / "first_mode.png")

@@ -1,7 +1,7 @@
 """The sweep spec: what varies, what is uncertain, and what each cell computes (TOML, validated).
 
 A spec file has a ``[sweep]`` table, an optional ``[axes]`` table (the grid) and an optional
-``[uncertain]`` table (the scatter), e.g. ``examples/sweeps/thesis_tolerance.toml``::
+``[uncertain]`` table (the scatter), e.g. ``sweeps/thesis_tolerance.toml``::
 
     [sweep]
     name = "thesis-lab tolerance"
