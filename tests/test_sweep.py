@@ -233,3 +233,35 @@ task = "recommend"
     assert res.columns["feasible"].all()
     assert np.all(res.columns["best_residual_m"] < res.columns["unshaped_residual_m"])
     assert res.summary["recommend"]["grid"][0]["feasible"] == 1
+
+
+def test_the_design_task_designs_one_shaper_per_cell_at_the_cell_s_mode():
+    text = """
+[sweep]
+rig = "gantry-ideal"
+task = "design"
+design = "zv"
+[axes]
+"tank.length_m" = [0.15, 0.25]
+"""
+    res = run_sweep(sweep_spec_from_toml(text), scheduler="serial", progress=False)
+    c = res.columns
+    assert c["feasible"].all() and np.all(c["residual_slosh_m"] < 0.2 * c["unshaped_residual_slosh_m"])
+    # a two-impulse train cancels a mode when its second impulse sits an odd number of half periods
+    # after the first (Singer & Seering 1990, ZV): so does each cell's design, at its own first mode
+    half = [float(t[-1]) * 2.0 * f for t, f in zip(c["times_s"], c["first_mode_hz"], strict=True)]
+    assert [round(h) % 2 for h in half] == [1, 1]
+    assert half == pytest.approx([round(h) for h in half], abs=0.1)
+
+
+def test_the_robust_choice_is_the_shaper_with_no_spill_and_the_lowest_worst_residual(tmp_path):
+    spec = sweep_spec_from_toml(
+        SPEC.replace('shapers = ["unshaped", "zv", ', 'shapers = ["unshaped", "zv", "ei", ')
+    )
+    res = run_sweep(spec, scheduler="serial", progress=False)
+    overall = res.summary["tolerance"]["overall"]
+    best = min(
+        (r for r in overall if r["spills"] == 0 and r["not_settled"] == 0),
+        key=lambda r: r["residual_slosh"]["max_m"],
+    )
+    assert res.summary["tolerance"]["robust"]["shaper"] == best["shaper"]

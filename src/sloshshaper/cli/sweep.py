@@ -100,6 +100,19 @@ def _print_tolerance(summary: dict[str, Any]) -> None:
                 f"{_mm(res['p50_m']) + '/' + _mm(res['p95_m']):>17} "
                 f"{'/'.join(_mm(pk[k]) for k in ('p50_m', 'p95_m', 'max_m')):>18}{ns}"
             )
+    rob = tol["robust"]
+    print(f"one shaper for the whole family: {rob['shaper']} ({rob['rule']})")
+
+
+def _print_design(summary: dict[str, Any]) -> None:
+    d = summary["design"]
+    print(f"{summary['name']}: {summary['cells']} cells (one {d['design'].upper()} design each)")
+    for g in d["grid"][:50]:
+        where = ", ".join(f"{k} = {v:.4g}" for k, v in g["axes"].items()) or "all cells"
+        print(
+            f"  {where}: first mode {g['first_mode_hz']:.3g} Hz, feasible {g['feasible']}/{g['cells']}, "
+            f"residual p50 {_mm(g['residual_p50_m'])} mm (unshaped {_mm(g['unshaped_residual_p50_m'])} mm)"
+        )
 
 
 def _print_recommend(summary: dict[str, Any]) -> None:
@@ -154,8 +167,8 @@ def run(args: argparse.Namespace) -> int:
                 "figures": [str(p) for p in res.figures if p.suffix == ".png"],
             }
         )
-    elif res.summary["task"] == "simulate":
-        _print_tolerance(res.summary)
     else:
-        _print_recommend(res.summary)
+        {"simulate": _print_tolerance, "design": _print_design, "recommend": _print_recommend}[
+            res.summary["task"]
+        ](res.summary)
     return 0

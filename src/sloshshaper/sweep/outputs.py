@@ -43,6 +43,29 @@ def _recommend_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]
     return {"grid": out}
 
 
+def _design_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
+    spec = plan.spec
+    grid_of_row = plan.grid_index[cols["cell"]]
+    out = []
+    for g in range(spec.n_grid):
+        at = grid_of_row == g
+        res = cols["residual_slosh_m"][at]
+        ok = res[np.isfinite(res)]
+        un = cols["unshaped_residual_slosh_m"][at]
+        out.append(
+            {
+                "axes": {a.parameter: float(plan.values[a.parameter][g * spec.n_samples]) for a in spec.axes},
+                "cells": int(at.sum()),
+                "feasible": int(cols["feasible"][at].sum()),
+                "residual_p50_m": float(np.median(ok)) if ok.size else None,
+                "residual_max_m": float(ok.max()) if ok.size else None,
+                "unshaped_residual_p50_m": float(np.nanmedian(un)) if np.any(np.isfinite(un)) else None,
+                "first_mode_hz": float(np.median(cols["first_mode_hz"][at])),
+            }
+        )
+    return {"design": spec.design, "grid": out}
+
+
 def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     """The summary of a complete sweep (what ``summary.json`` holds).
 
@@ -56,7 +79,7 @@ def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     -------
     dict
         ``name``, ``spec_sha256``, ``task``, ``cells``, ``moves``, ``shapers`` and ``tolerance``
-        (``simulate``) or ``recommend`` (``recommend``); SI units, the unit in each name.
+        (``simulate``), ``recommend`` or ``design`` (those tasks); SI units, the unit in each name.
     """
     spec = plan.spec
     base = {
@@ -78,6 +101,8 @@ def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     }
     if spec.task == "simulate":
         return {**base, "tolerance": tolerance_summary(plan, cols)}
+    if spec.task == "design":
+        return {**base, "design": _design_summary(plan, cols)}
     return {**base, "recommend": _recommend_summary(plan, cols)}
 
 

@@ -37,6 +37,9 @@ CONNECT_TIMEOUT_S = 5.0
 #: the cost model of :func:`estimate_cost` (one worker, thesis-lab-sized moves, this project's
 #: 2-core machine): liquid modes per distinct rig, s; engine time per move, s
 RIG_COST_S, MOVE_COST_S = 0.04, 3.0e-4
+#: moves one cell of each task simulates, roughly (a recommendation: ~12 candidates x 7 fills and
+#: its speed search; a ZV design: the thesis grid of 3 876 moves)
+TASK_MOVES = {"simulate": 1.0, "recommend": 200.0, "design": 4000.0}
 
 
 @dataclass(frozen=True)
@@ -94,7 +97,7 @@ def estimate_cost(plan: SweepPlan, workers: int, todo_chunks: int | None = None)
     todo = plan.n_chunks if todo_chunks is None else todo_chunks
     share = todo / plan.n_chunks if plan.n_chunks else 0.0
     rigs = plan.n_rigs()
-    per_move = MOVE_COST_S * (25.0 if plan.spec.task == "recommend" else 1.0)
+    per_move = MOVE_COST_S * TASK_MOVES[plan.spec.task]
     est = share * (rigs * RIG_COST_S + plan.n_moves * per_move) / max(workers, 1)
     return SweepCost(plan.spec.n_cells, plan.n_moves, plan.n_chunks, rigs, todo, est, workers)
 
@@ -353,7 +356,9 @@ def run_sweep(
             on_chunk,
             len(done),
         )
-        ctx = ChunkContext(spec.rig, spec.task, plan.shapers, spec.spill_limit_m, float(delay_s))
+        ctx = ChunkContext(
+            spec.rig, spec.task, plan.shapers, spec.spill_limit_m, spec.design, spec.seed, float(delay_s)
+        )
         t0 = time.perf_counter()
         used = _execute(scheduler, n_workers, remote, ctx, plan, todo, runner)
         elapsed = time.perf_counter() - t0

@@ -6,7 +6,7 @@ A spec file has a ``[sweep]`` table, an optional ``[axes]`` table (the grid) and
     [sweep]
     name = "thesis-lab tolerance"
     rig = "thesis-lab"                  # a preset, or a rig TOML file (relative to the spec)
-    task = "simulate"                   # "simulate" or "recommend" (one recommendation per cell)
+    task = "simulate"                   # "simulate", "recommend" or "design" (one per cell)
     shapers = ["unshaped", "recommended", "zvd"]
     chunk_size = 32                     # cells per chunk: one task, one batched engine call per rig
     spill_limit_m = 0.015               # leave out: the freeboard (wall height - fill) of each cell
@@ -53,6 +53,7 @@ from sloshshaper._errors import SloshshaperError
 from sloshshaper._nesting import check_toml_nesting
 
 __all__ = [
+    "DESIGN_KINDS",
     "DISTRIBUTIONS",
     "METHODS",
     "TABLES",
@@ -68,7 +69,9 @@ __all__ = [
 #: the rig tables a parameter may name (``"TABLE.FIELD"``)
 TABLES = ("tank", "liquid", "command", "controller", "friction", "cart", "motor", "axis")
 #: what each cell computes
-TASKS = ("simulate", "recommend")
+TASKS = ("simulate", "recommend", "design")
+#: the families the ``design`` task may design per cell (:func:`sloshshaper.design`)
+DESIGN_KINDS = ("zv", "zvd", "dl")
 #: the quasi-Monte-Carlo samplers of :mod:`scipy.stats.qmc`
 METHODS = ("lhs", "sobol")
 #: distribution → its parameters
@@ -78,7 +81,7 @@ DISTRIBUTIONS = {
     "truncnorm": ("mean", "std", "low", "high"),
 }
 _APPLY = ("set", "add", "scale")
-_SWEEP_KEYS = ("name", "rig", "task", "shapers", "chunk_size", "spill_limit_m")
+_SWEEP_KEYS = ("name", "rig", "task", "shapers", "chunk_size", "spill_limit_m", "design")
 _UNCERTAIN_KEYS = ("samples", "method", "seed", "parameters")
 #: most cells of a spec (grid points × samples) before the plan is refused outright
 MAX_CELLS = 50_000_000
@@ -281,6 +284,9 @@ class SweepSpec:
         (wall height − fill: the wave reaches the rim).
     rig_source : str
         Where the rig came from (a preset name or a file), for messages.
+    design : str
+        The family the ``design`` task designs per cell (:data:`DESIGN_KINDS`; default ``"zv"``,
+        the thesis's enumeration), with :func:`~sloshshaper.design` at the spec's seed.
 
     Raises
     ------
@@ -303,14 +309,17 @@ class SweepSpec:
     chunk_size: int = 64
     spill_limit_m: float | None = None
     rig_source: str = ""
+    design: str = "zv"
 
     def __post_init__(self) -> None:
         if self.task not in TASKS:
             raise SloshshaperError(f"unknown task {self.task!r}; accepted: {', '.join(TASKS)}")
         if self.task == "simulate" and not self.shapers:
             raise SloshshaperError('task "simulate" needs at least one shaper (e.g. shapers = ["unshaped"])')
-        if self.task == "recommend" and self.shapers:
-            raise SloshshaperError('task "recommend" chooses its own shapers: leave shapers out')
+        if self.task != "simulate" and self.shapers:
+            raise SloshshaperError(f'task "{self.task}" chooses its own shapers: leave shapers out')
+        if self.design not in DESIGN_KINDS:
+            raise SloshshaperError(f"design must be one of {', '.join(DESIGN_KINDS)}, got {self.design!r}")
         if self.method not in METHODS:
             raise SloshshaperError(f"unknown sampling method {self.method!r}; accepted: {', '.join(METHODS)}")
         for key in ("samples", "chunk_size", "seed"):
@@ -388,6 +397,7 @@ class SweepSpec:
             "seed": self.seed,
             "chunk_size": self.chunk_size,
             "spill_limit_m": self.spill_limit_m,
+            **({"design": self.design} if self.task == "design" else {}),
         }
 
     def sha256(self) -> str:
@@ -563,6 +573,7 @@ def sweep_spec_from_toml(text: str, source: str = "", base_dir: Path | None = No
             chunk_size=sw.get("chunk_size", 64),
             spill_limit_m=None if spill is None else float(spill),
             rig_source=rig_source,
+            design=sw.get("design", "zv"),
         )
     except SloshshaperError as exc:
         msg = str(exc)

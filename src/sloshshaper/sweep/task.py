@@ -48,6 +48,17 @@ COLUMNS = {
         "unshaped_peak_m": "the unshaped move's worst peak over the band, m",
         "first_mode_hz": "first sloshing mode of the cell's rig, Hz",
     },
+    "design": {
+        "cell": "cell index",
+        "feasible": "the design meets its constraints",
+        "objective": "the design's objective value",
+        "amplitudes": "the designed impulse amplitudes",
+        "times_s": "the designed impulse times, s",
+        "residual_slosh_m": "its residual slosh at the cell's fill, m (NaN: unsettled)",
+        "peak_slosh_m": "its peak slosh at the cell's fill, m",
+        "unshaped_residual_slosh_m": "the unshaped move's residual slosh, m",
+        "first_mode_hz": "first sloshing mode of the cell's rig, Hz",
+    },
 }
 
 
@@ -60,11 +71,15 @@ class ChunkContext:
     rig : Rig
         The base rig.
     task : str
-        ``"simulate"`` or ``"recommend"``.
+        ``"simulate"``, ``"recommend"`` or ``"design"``.
     shapers : tuple of (str, Shaper)
         The shapers of ``simulate``.
     spill_limit_m : float or None
         The spill limit, m (None: each cell's freeboard).
+    design : str
+        The family of the ``design`` task (``"zv"``, ``"zvd"``, ``"dl"``).
+    seed : int
+        The seed of the ``design`` task's optimizer (the same for every cell).
     delay_s : float
         Extra time each chunk sleeps before it returns, s (0; the fault-tolerance tests use it
         to hold chunks in flight).
@@ -74,6 +89,8 @@ class ChunkContext:
     task: str
     shapers: tuple
     spill_limit_m: float | None
+    design: str = "zv"
+    seed: int = 0
     delay_s: float = 0.0
 
 
@@ -192,6 +209,51 @@ def _recommend(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
     }
 
 
+def _num(v: Any) -> float:
+    return float("nan") if v is None else float(v)
+
+
+def _design(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
+    from sloshshaper.design import design
+
+    n = chunk.cells.size
+    num = {
+        k: np.full(n, np.nan)
+        for k in (
+            "objective",
+            "residual_slosh_m",
+            "peak_slosh_m",
+            "unshaped_residual_slosh_m",
+            "first_mode_hz",
+        )
+    }
+    feasible, amps, times = np.zeros(n, bool), [], []
+    for i in range(n):
+        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()})
+        res = design(rig, ctx.design, seed=ctx.seed, progress=False, robustness_points=0)
+        feasible[i], num["objective"][i] = res.feasible, res.objective
+        num["residual_slosh_m"][i] = _num(res.metrics.get("residual_slosh_m"))
+        num["peak_slosh_m"][i] = _num(res.metrics.get("peak_slosh_m"))
+        num["unshaped_residual_slosh_m"][i] = _num(res.unshaped.get("residual_slosh_m"))
+        num["first_mode_hz"][i] = float(rig.modes().frequencies_hz[0])
+        amps.append(res.shaper.amplitudes.tolist())
+        times.append(res.shaper.times_s.tolist())
+    obj = np.empty(n, dtype=object)
+    obj2 = np.empty(n, dtype=object)
+    obj[:], obj2[:] = amps, times
+    return {
+        "cell": chunk.cells.copy(),
+        "feasible": feasible,
+        "amplitudes": obj,
+        "times_s": obj2,
+        **num,
+        **{p: v.copy() for p, v in chunk.values.items()},
+    }
+
+
+_TASKS = {"simulate": _simulate, "recommend": _recommend, "design": _design}
+
+
 def run_chunk(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
     """Compute one chunk; the function a Dask worker runs.
 
@@ -208,7 +270,7 @@ def run_chunk(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
     """
     t0 = time.perf_counter()
     one_numba_thread()
-    cols = _simulate(ctx, chunk) if ctx.task == "simulate" else _recommend(ctx, chunk)
+    cols = _TASKS[ctx.task](ctx, chunk)
     if ctx.delay_s > 0:
         time.sleep(ctx.delay_s)
     return {"index": chunk.index, "columns": cols, "task_s": time.perf_counter() - t0, "pid": os.getpid()}

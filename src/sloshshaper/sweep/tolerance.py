@@ -16,10 +16,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CONFIDENCE", "PERCENTILES", "spill_probability", "tolerance_summary"]
+__all__ = ["CONFIDENCE", "PERCENTILES", "ROBUST_RULE", "spill_probability", "tolerance_summary"]
 
 #: level of the spill probability's interval
 CONFIDENCE = 0.95
+#: how the one shaper for the whole family is chosen among the sweep's shapers
+ROBUST_RULE = (
+    "the fewest spills over every cell of the sweep, then every move settled, then the lowest worst "
+    "residual slosh over the cells, then the lowest 95th percentile"
+)
 #: percentiles of residual and peak slosh reported
 PERCENTILES = (5, 50, 95)
 
@@ -91,7 +96,8 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         ``confidence``, ``grid``: one entry per grid point with its axis values and ``shapers``
         (per shaper: ``moves``, ``spills``, ``spill_probability``, ``spill_probability_ci``,
         ``not_settled``, ``residual_slosh`` and ``peak_slosh`` percentiles in m), and
-        ``overall`` (the same per shaper over the whole sweep).
+        ``overall`` (the same per shaper over the whole sweep) and ``robust``: the one shaper for
+        the whole family by :data:`ROBUST_RULE`.
     """
     spec = plan.spec
     names = [n for n, _ in plan.shapers]
@@ -108,4 +114,22 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
             }
         )
     overall = [_shaper_stats(n, cols["shaper"] == i, cols) for i, n in enumerate(names)]
-    return {"confidence": CONFIDENCE, "percentiles": list(PERCENTILES), "grid": grid, "overall": overall}
+
+    def key(r: dict[str, Any]) -> tuple:
+        inf = float("inf")
+        res = r["residual_slosh"]
+        return (
+            r["spills"],
+            r["not_settled"],
+            res["max_m"] if res["max_m"] is not None else inf,
+            res["p95_m"] if res["p95_m"] is not None else inf,
+        )
+
+    robust = min(overall, key=key)["shaper"] if overall else None
+    return {
+        "confidence": CONFIDENCE,
+        "percentiles": list(PERCENTILES),
+        "grid": grid,
+        "overall": overall,
+        "robust": {"shaper": robust, "rule": ROBUST_RULE},
+    }
