@@ -20,7 +20,6 @@ Prints, never asserts. On a machine shared with other jobs the figures are lower
 from __future__ import annotations
 
 import argparse
-import logging
 import os
 import tempfile
 import time
@@ -29,6 +28,7 @@ import numpy as np
 
 from sloshshaper.simulate import simulate_batch
 from sloshshaper.sweep import plan_sweep, run_sweep, sweep_spec_from_toml
+from sloshshaper.sweep.run import LOCAL_CLUSTER
 
 SHAPERS = ["unshaped", "zv", "zvd", "zvdd", "zvddd", "mzv", "ei", "ei2hump", "ei3hump", "zvd5"]
 FILLS = [0.035, 0.0383, 0.0417, 0.045]
@@ -58,14 +58,7 @@ std = 2.5
 def _cluster(n: int):
     from distributed import Client, LocalCluster
 
-    cluster = LocalCluster(
-        n_workers=n,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-        env={"NUMBA_NUM_THREADS": "1"},
-    )
+    cluster = LocalCluster(**LOCAL_CLUSTER, n_workers=n)  # the sweep's embedded cluster
     return cluster, Client(cluster)
 
 

@@ -265,3 +265,28 @@ def test_the_robust_choice_is_the_shaper_with_no_spill_and_the_lowest_worst_resi
         key=lambda r: r["residual_slosh"]["max_m"],
     )
     assert res.summary["tolerance"]["robust"]["shaper"] == best["shaper"]
+
+
+def test_the_largest_acceleration_without_a_spill_per_format():
+    text = """
+[sweep]
+rig = "gantry-ideal"
+shapers = ["unshaped", "zvd"]
+spill_limit_m = 0.01
+[axes]
+"tank.fill_m" = [0.06, 0.08]
+"command.acceleration_m_per_s2" = [0.5, 1.5, 3.0, 6.0]
+"""
+    res = run_sweep(sweep_spec_from_toml(text), scheduler="serial", progress=False)
+    tol = res.summary["tolerance"]
+    rows = tol["largest_without_spill"]
+    assert len(rows) == 4  # 2 fills x 2 shapers
+    for row in rows:
+        i = res.summary["shapers"].index(row["shaper"])
+        points = [g for g in tol["grid"] if g["axes"]["tank.fill_m"] == row["format"]["tank.fill_m"]]
+        safe = [g["axes"]["command.acceleration_m_per_s2"] for g in points if g["shapers"][i]["spills"] == 0]
+        assert row["largest_without_spill"] == (max(safe) if safe else None)
+    # the shaped move takes a higher acceleration than the bare one at every fill
+    by = {(r["format"]["tank.fill_m"], r["shaper"]): r["largest_without_spill"] or 0.0 for r in rows}
+    names = res.summary["shapers"]
+    assert all(by[f, names[1]] > by[f, names[0]] for f in (0.06, 0.08))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import logging
 import os
 import signal
 
@@ -10,6 +9,7 @@ import numpy as np
 import pytest
 
 from sloshshaper.sweep import SweepStore, run_sweep, sweep_spec_from_toml
+from sloshshaper.sweep.run import LOCAL_CLUSTER
 
 distributed = pytest.importorskip("distributed")
 
@@ -32,14 +32,7 @@ std = 0.002
 
 @pytest.fixture(scope="module")
 def client():
-    cluster = distributed.LocalCluster(
-        n_workers=2,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-        env={"NUMBA_NUM_THREADS": "1"},
-    )
+    cluster = distributed.LocalCluster(**LOCAL_CLUSTER, n_workers=2)
     c = distributed.Client(cluster)
     yield c
     c.close()

@@ -100,6 +100,11 @@ def _print_tolerance(summary: dict[str, Any]) -> None:
                 f"{_mm(res['p50_m']) + '/' + _mm(res['p95_m']):>17} "
                 f"{'/'.join(_mm(pk[k]) for k in ('p50_m', 'p95_m', 'max_m')):>18}{ns}"
             )
+    for row in tol["largest_without_spill"][:60]:
+        fmt = ", ".join(f"{k} = {v:.4g}" for k, v in row["format"].items()) or "the rig"
+        v = row["largest_without_spill"]
+        shown = "none" if v is None else f"{v:.4g}"
+        print(f"largest {row['axis']} without a spill, {fmt}, {row['shaper']}: {shown}")
     rob = tol["robust"]
     print(f"one shaper for the whole family: {rob['shaper']} ({rob['rule']})")
 

@@ -32,6 +32,16 @@ __all__ = ["CONNECT_TIMEOUT_S", "LIMIT_MOVES", "SweepCost", "SweepResult", "esti
 
 #: a sweep of more simulated moves than this runs only when confirmed (``--yes``, ``yes=True``)
 LIMIT_MOVES = 2_000_000
+#: the embedded cluster: process workers, one thread and one numba thread each, no dashboard (its
+#: HTTP routes on a free port, so several sweeps on one machine do not compete for 8787)
+LOCAL_CLUSTER = {
+    "threads_per_worker": 1,
+    "processes": True,
+    "dashboard_address": None,
+    "scheduler_kwargs": {"dashboard_address": ":0"},
+    "silence_logs": logging.ERROR,
+    "env": {"NUMBA_NUM_THREADS": "1"},
+}
 #: how long connecting to a scheduler may take before the address is called unreachable, s
 CONNECT_TIMEOUT_S = 5.0
 #: the cost model of :func:`estimate_cost` (one worker, thesis-lab-sized moves, this project's
@@ -136,6 +146,22 @@ class SweepResult:
     figures: tuple[Path, ...] = field(default=())
 
 
+def _quiet_resource_tracker() -> None:
+    """Keep multiprocessing's resource tracker from warning about the workers' semaphores.
+
+    A run stopped by Ctrl-C closes the embedded cluster within a second instead of waiting for
+    the chunks in flight; the worker processes then end with this one, and the tracker (a
+    separate process, started with this interpreter's ``-W`` options) frees the semaphores they
+    held, warning about each. It still frees them; only the warning, which would follow the
+    one "interrupted" line, is silenced.
+    """
+    import sys
+
+    rule = "ignore::UserWarning:multiprocessing.resource_tracker"
+    if rule not in sys.warnoptions:
+        sys.warnoptions.append(rule)
+
+
 def _connect(scheduler: Any, workers: int) -> tuple[Any, Any, int]:
     """(client, cluster to close or None, worker count)."""
     from distributed import Client
@@ -145,14 +171,8 @@ def _connect(scheduler: Any, workers: int) -> tuple[Any, Any, int]:
     if scheduler == "local":
         from distributed import LocalCluster
 
-        cluster = LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-            env={"NUMBA_NUM_THREADS": "1"},
-        )
+        _quiet_resource_tracker()
+        cluster = LocalCluster(**LOCAL_CLUSTER, n_workers=workers)
         return Client(cluster), cluster, workers
     if "://" not in scheduler:
         raise SloshshaperError(
@@ -387,13 +407,24 @@ def _execute(
         client, cluster, used = remote if remote is not None else _connect(scheduler, n_workers)
         try:
             _distributed(client, ctx, plan, todo, runner, ctx_tag(plan))
-        finally:
-            if cluster is not None:
-                client.close(timeout=5)
-                cluster.close(timeout=5)
+        except BaseException:  # Ctrl-C, a task's error: the stored chunks stay, end quickly
+            _shutdown(client, cluster, 1.0)
+            raise
+        _shutdown(client, cluster, 5.0)
         return used
     finally:
         runner.bar.close()
+
+
+def _shutdown(client: Any, cluster: Any, timeout_s: float) -> None:
+    """Close the embedded cluster (a cluster given by the caller stays up)."""
+    if cluster is None:
+        return
+    try:
+        client.close(timeout=timeout_s)
+        cluster.close(timeout=timeout_s)
+    except (TimeoutError, OSError):
+        pass  # a worker still inside a task: its process ends with this one (distributed's parent pipe)
 
 
 def ctx_tag(plan: SweepPlan) -> str:

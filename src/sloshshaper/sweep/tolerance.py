@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["CONFIDENCE", "PERCENTILES", "ROBUST_RULE", "spill_probability", "tolerance_summary"]
+__all__ = ["CONFIDENCE", "PERCENTILES", "ROBUST_RULE", "SPEED_AXES", "spill_probability", "tolerance_summary"]
 
 #: level of the spill probability's interval
 CONFIDENCE = 0.95
@@ -80,6 +80,33 @@ def _shaper_stats(name: str, sel: np.ndarray, cols: dict[str, np.ndarray]) -> di
     }
 
 
+#: grid axes along which the summary gives the largest value without a spill (per shaper and format)
+SPEED_AXES = ("command.acceleration_m_per_s2", "command.velocity_m_per_s", "command.jerk_m_per_s3")
+
+
+def _largest_safe(spec: Any, grid: list[dict[str, Any]], names: list[str]) -> list[dict[str, Any]]:
+    """Per speed axis, per shaper, per combination of the other axes ("format"): the largest value
+    of the axis at which no draw spilled (None: it spills at every value)."""
+    out = []
+    for ax in (a for a in spec.axes if a.parameter in SPEED_AXES):
+        others = [a.parameter for a in spec.axes if a.parameter != ax.parameter]
+        formats: dict[tuple, list[dict[str, Any]]] = {}
+        for g in grid:
+            formats.setdefault(tuple(g["axes"][o] for o in others), []).append(g)
+        for fmt, points in formats.items():
+            for i, name in enumerate(names):
+                safe = [p["axes"][ax.parameter] for p in points if p["shapers"][i]["spills"] == 0]
+                out.append(
+                    {
+                        "axis": ax.parameter,
+                        "format": dict(zip(others, fmt, strict=True)),
+                        "shaper": name,
+                        "largest_without_spill": max(safe) if safe else None,
+                    }
+                )
+    return out
+
+
 def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     """Per grid point and shaper: spill probability (with its interval) and slosh percentiles.
 
@@ -97,7 +124,9 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         (per shaper: ``moves``, ``spills``, ``spill_probability``, ``spill_probability_ci``,
         ``not_settled``, ``residual_slosh`` and ``peak_slosh`` percentiles in m), and
         ``overall`` (the same per shaper over the whole sweep) and ``robust``: the one shaper for
-        the whole family by :data:`ROBUST_RULE`.
+        the whole family by :data:`ROBUST_RULE`; ``largest_without_spill``: for each grid axis of
+        :data:`SPEED_AXES` (e.g. the acceleration), per shaper and per combination of the other
+        axes (a format), the largest value of that axis at which no draw spilled.
     """
     spec = plan.spec
     names = [n for n, _ in plan.shapers]
@@ -132,4 +161,5 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         "grid": grid,
         "overall": overall,
         "robust": {"shaper": robust, "rule": ROBUST_RULE},
+        "largest_without_spill": _largest_safe(spec, grid, names),
     }
