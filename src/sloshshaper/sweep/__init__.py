@@ -33,9 +33,8 @@ from sloshshaper.sweep.spec import (
     SweepAxis,
     SweepSpec,
     UncertainParameter,
-    load_sweep_spec,
-    sweep_spec_from_toml,
 )
+from sloshshaper.sweep.spec_toml import load_sweep_spec, sweep_spec_from_toml
 from sloshshaper.sweep.store import SweepStore
 from sloshshaper.sweep.tolerance import spill_probability, tolerance_summary
 
