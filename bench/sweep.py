@@ -88,7 +88,14 @@ def _in_process(spec) -> tuple[float, float]:
     fills = plan.values["tank.fill_m"]
     kp = plan.values["controller.kp_v_per_m"]
     rig = spec.rig
-    simulate_batch(rig.with_fill(FILLS[0]), amp, tim)  # warm
+    sel0 = fills == FILLS[0]
+    n0 = min(int(sel0.sum()), 500)  # warm: a batch big enough for the parallel path, loaded from cache
+    simulate_batch(
+        rig.with_fill(FILLS[0]),
+        np.tile(amp, (n0, 1)),
+        np.tile(tim, (n0, 1)),
+        kp=np.repeat(kp[sel0][:n0], len(amp)),
+    )
     t0 = time.perf_counter()
     for f in FILLS:
         sel = fills == f
