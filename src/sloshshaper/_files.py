@@ -461,13 +461,18 @@ def check_directory(
     label = str(target) if what is None else what
     if target.is_dir():
         _check_existing(target, label, owner, force, names)
-    stage = _make_stage(target, label)
-    try:
-        (stage / "probe").write_bytes(b"ok")
-    except OSError as exc:
-        raise SloshshaperError(f"cannot write {label}: {exc.strerror or exc}") from None
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
+    from sloshshaper._signals import deferred
+
+    # the whole probe, its removal included, holds signals back: a signal that landed inside
+    # the removal (rmtree) would abandon the stage with its probe in the user's directory
+    with deferred():
+        stage = _make_stage(target, label)
+        try:
+            (stage / "probe").write_bytes(b"ok")
+        except OSError as exc:
+            raise SloshshaperError(f"cannot write {label}: {exc.strerror or exc}") from None
+        finally:
+            shutil.rmtree(stage, ignore_errors=True)
     return target
 
 
@@ -596,5 +601,6 @@ def write_directory(
     except OSError as exc:
         raise SloshshaperError(f"cannot write {label}: {exc.strerror or exc}") from None
     finally:
-        shutil.rmtree(stage, ignore_errors=True)
+        with deferred():  # a signal inside the removal would abandon the stage half-removed
+            shutil.rmtree(stage, ignore_errors=True)
     return target
