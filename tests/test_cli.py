@@ -36,8 +36,9 @@ def test_static_command_table_says_what_each_module_says():
         assert build_parser(cmd.name).format_help() == listed, cmd.name
 
 
-def _loaded_after(argv: list[str]) -> dict:
-    """Run ``main(argv)`` in a fresh interpreter; the exit code and which heavy modules it imported."""
+def _loaded_after(argv: list[str], also: tuple[str, ...] = ()) -> dict:
+    """Run ``main(argv)`` in a fresh interpreter; the exit code and which heavy modules (and ``also``)
+    it imported."""
     code = (
         "import json, sys\n"
         "from sloshshaper.cli import main\n"
@@ -46,7 +47,7 @@ def _loaded_after(argv: list[str]) -> dict:
         "except SystemExit as exc:\n"
         "    rc = exc.code\n"
         "heavy = ('scipy.optimize', 'scipy.integrate', 'scipy.signal', 'scipy.linalg', 'numba', 'pymoo',\n"
-        "         'matplotlib')\n"
+        f"         'matplotlib', *{also!r})\n"
         "mods = sorted(m for m in sys.modules if m.startswith('sloshshaper.cli.') or m in heavy)\n"
         "sys.stderr.write(json.dumps({'rc': rc, 'modules': mods}))\n"
     )
@@ -56,7 +57,7 @@ def _loaded_after(argv: list[str]) -> dict:
 
 
 def test_help_imports_no_command_module_and_nothing_heavy():
-    got = _loaded_after(["--help"])
+    got = _loaded_after(["--help"], also=("numpy", "scipy"))
     assert got == {"rc": 0, "modules": []}
 
 

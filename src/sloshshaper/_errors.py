@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported where an array is checked: `sloshshaper --help` never loads it
+    import numpy as np
 
 __all__ = [
     "SloshshaperError",
@@ -201,6 +203,8 @@ def as_float_array(name: str, values: Sequence[float] | np.ndarray, ndim: int = 
         If ``values`` is not an array of real numbers, has another number of dimensions,
         or holds NaN or infinity.
     """
+    import numpy as np
+
     try:
         arr = np.array(values, dtype=np.float64)
     except (TypeError, ValueError):
