@@ -15,6 +15,7 @@ Bad input never ends in a traceback: a :class:`~sloshshaper.SloshshaperError`
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import json
 import os
@@ -191,7 +192,14 @@ def console_main() -> NoReturn:
     sloshshaper needs (everything it writes is written and closed before ``main``
     returns; files are renamed into place, not cleaned up at exit). Tests call
     :func:`main`, which returns normally.
+
+    Before :func:`main` it raises the garbage collector's thresholds: importing numpy,
+    scipy, numba and the library allocates ~10^6 long-lived objects, and the default
+    thresholds (700, 10, 10) scan them again and again (~280 collections, 0.08-0.25 s of a
+    1-2 s ``design zv``). Young generations are still collected (every 100 000
+    allocations), so cyclic garbage of a long command (the report, a GA) stays bounded.
     """
+    gc.set_threshold(100_000, 50, 1000)
     try:
         code = main()
     except SystemExit as exc:  # --help, --version, usage errors
