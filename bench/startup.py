@@ -1,22 +1,26 @@
 """Benchmark: start-up wall time of the command line, against ``python -c "import numpy"``.
 
-Timed in one run, each as a fresh process started with ``subprocess`` (median of
-``--runs`` runs, after one untimed warm-up run that fills the OS file cache and numba's
+Timed in one run, each as a fresh process started with ``subprocess`` (best of and median
+of ``--runs`` runs, after one untimed warm-up run that fills the OS file cache and numba's
 cache):
 
-- baseline: ``python -c "import numpy"`` (the floor: every command imports numpy);
-- ``sloshshaper --help`` (lists the commands from a static table, imports no command);
-- ``sloshshaper shaper zv --freq 2.5 --zeta 0.02`` (builds and prints one shaper).
+- floor: ``python -c "import numpy"`` (every command that computes imports numpy);
+- ``sloshshaper --help`` (lists the commands from a static table, imports no command, no numpy);
+- ``sloshshaper shaper zv --freq 2.5 --zeta 0.02`` (builds and prints one shaper);
+- ``sloshshaper simulate`` (one thesis-lab move: numba's cached kernel is loaded);
+- ``sloshshaper design zv --fill 0.04`` (the thesis §4.3 grid and its 22-fill robustness sweep).
 
 The interpreter is this one (``sys.executable``); ``sloshshaper`` is the console script
 next to it (the venv's ``bin/``), so the timing includes the script's own exit path
-(``os._exit`` after flushing, no garbage collection at shutdown).
+(``os._exit`` after flushing, no garbage collection at shutdown). With
+``--baseline DIR`` the same commands also run with ``DIR/.venv/bin/sloshshaper`` (another
+checkout, e.g. main) in the same run, interleaved, and the ratio baseline / this is printed.
 
-    .venv/bin/python bench/startup.py [--runs N]
+    .venv/bin/python bench/startup.py [--runs N] [--baseline ../main]
 
-Prints each median beside its target (issue 12, 2-core machine: ``--help`` <= 0.3 s,
-``shaper zv`` <= 0.45 s) and the ratio to ``import numpy`` (less sensitive to how loaded
-the machine is); never asserts.
+Prints each figure beside its target (issue 12 and 18, 2-core machine, quiet: ``--help``
+<= 0.3 s, ``shaper zv`` <= 0.45 s, ``design zv`` <= 0.6 s) and the ratio to
+``import numpy`` (less sensitive to how loaded the machine is); never asserts.
 """
 
 from __future__ import annotations
@@ -40,36 +44,54 @@ def _script() -> list[str]:
     return [found] if found else [sys.executable, "-m", "sloshshaper"]
 
 
-def median_wall_s(argv: list[str], runs: int) -> float:
-    """Median wall time of ``runs`` runs of ``argv`` (stdout and stderr discarded), s."""
-    subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)  # warm-up
-    times = []
+def _wall_s(argv: list[str]) -> float:
+    t0 = time.perf_counter()
+    subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+    return time.perf_counter() - t0
+
+
+def timings(argvs: list[list[str]], runs: int) -> list[list[float]]:
+    """Wall times, s, of ``runs`` runs of each of ``argvs``, interleaved (one warm-up run each first)."""
+    for argv in argvs:
+        _wall_s(argv)
+    times: list[list[float]] = [[] for _ in argvs]
     for _ in range(runs):
-        t0 = time.perf_counter()
-        subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+        for i, argv in enumerate(argvs):
+            times[i].append(_wall_s(argv))
+    return times
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=7, help="timed runs per command (default 7)")
+    ap.add_argument("--baseline", type=Path, default=None,
+                    help="another checkout whose .venv/bin/sloshshaper runs the same commands")
     args = ap.parse_args()
     cli = _script()
+    base_cli = None
+    if args.baseline is not None:
+        base_cli = [str(args.baseline / ".venv" / "bin" / "sloshshaper")]
     cases = [
-        ('python -c "import numpy"', [sys.executable, "-c", "import numpy"], None),
-        ("sloshshaper --help", [*cli, "--help"], 0.3),
-        ("sloshshaper shaper zv --freq 2.5 --zeta 0.02",
-         [*cli, "shaper", "zv", "--freq", "2.5", "--zeta", "0.02"], 0.45),
+        ("--help", ["--help"], 0.3),
+        ("shaper zv --freq 2.5 --zeta 0.02", ["shaper", "zv", "--freq", "2.5", "--zeta", "0.02"], 0.45),
+        ("simulate", ["simulate"], None),
+        ("design zv --fill 0.04", ["design", "zv", "--fill", "0.04"], 0.6),
     ]
-    print(f"start-up, median of {args.runs} runs ({' '.join(cli)})")
-    base = None
+    floor = min(timings([[sys.executable, "-c", "import numpy"]], args.runs)[0])
+    print(f"start-up, best (median) of {args.runs} runs ({' '.join(cli)})"
+          + (f" vs baseline {base_cli[0]}" if base_cli else ""))
+    floor_label = 'python -c "import numpy"'
+    print(f"  {floor_label:<36} {floor:6.3f} s  (floor)")
     for label, argv, target in cases:
-        t = median_wall_s(argv, args.runs)
-        base = t if base is None else base
-        met = target is not None and t <= target
-        goal = "baseline" if target is None else f"target <= {target:.2f} s: {'met' if met else 'NOT met'}"
-        print(f"  {label:<46} {t:6.3f} s  {t / base:5.2f} x import numpy   ({goal})")
+        argvs = [[*cli, *argv]] + ([[*base_cli, *argv]] if base_cli else [])
+        got = timings(argvs, args.runs)
+        best, med = min(got[0]), statistics.median(got[0])
+        goal = "" if target is None else f"  target <= {target:.2f} s: {'met' if best <= target else 'NOT met'}"
+        line = f"  {label:<36} {best:6.3f} s ({med:6.3f})  {best / floor:5.2f} x import numpy{goal}"
+        if base_cli:
+            b_best, b_med = min(got[1]), statistics.median(got[1])
+            line += f"\n  {'  baseline':<36} {b_best:6.3f} s ({b_med:6.3f})  baseline / this {b_best / best:5.2f} x"
+        print(line)
 
 
 if __name__ == "__main__":
