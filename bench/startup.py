@@ -86,11 +86,13 @@ def main() -> None:
         argvs = [[*cli, *argv]] + ([[*base_cli, *argv]] if base_cli else [])
         got = timings(argvs, args.runs)
         best, med = min(got[0]), statistics.median(got[0])
-        goal = "" if target is None else f"  target <= {target:.2f} s: {'met' if best <= target else 'NOT met'}"
+        met = target is not None and best <= target
+        goal = "" if target is None else f"  target <= {target:.2f} s: {'met' if met else 'NOT met'}"
         line = f"  {label:<36} {best:6.3f} s ({med:6.3f})  {best / floor:5.2f} x import numpy{goal}"
         if base_cli:
             b_best, b_med = min(got[1]), statistics.median(got[1])
-            line += f"\n  {'  baseline':<36} {b_best:6.3f} s ({b_med:6.3f})  baseline / this {b_best / best:5.2f} x"
+            line += (f"\n  {'  baseline':<36} {b_best:6.3f} s ({b_med:6.3f})  "
+                     f"baseline / this {b_best / best:5.2f} x")
         print(line)
 
 
