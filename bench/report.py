@@ -1,17 +1,26 @@
-"""Benchmark: the one-command report against its time budget (issue 6).
+"""Benchmark: the one-command report, whole process, against its time budget (issues 6 and 18).
 
-Runs ``sloshshaper report`` as a user does — a fresh process, imports and the cached
-numba compilation included — once with ``--quick`` (budget 15 s) and once in full
-(budget 60 s, ``make demo``) on the thesis-lab preset, and prints the wall-clock time,
-the ratio to the budget and the per-section times from ``report.json``.
+Runs ``sloshshaper report`` as a user does — a fresh process, imports and the cached numba
+kernels included — with ``--quick`` (issue 18: <= 2 s) and in full (``make demo``, <= 4 s) on
+the thesis-lab preset: best of ``--runs`` wall times each. With ``--baseline DIR`` the same
+runs use ``DIR/.venv/bin/python`` too (another checkout, e.g. main), interleaved with this
+tree's, and the ratio baseline / this is printed, so both see the same machine load.
 
-    .venv/bin/python bench/report.py
+Then one instrumented run each (``--split``, default on): the same command in a fresh
+process whose engine entry points (``engine.run_batch``, ``run_single``, ``build_tables``,
+whichever exist) and PNG encoder (``plotting.report.figure_png``) are wrapped with timers,
+so each step the report prints (shared designs, each section, the recommendation) is split
+into kernel time, PNG encoding and the rest (Python: set-up, optimizer, matplotlib figure
+building, prose). The instrumented run is slower than a plain one by the timers only.
 
-Prints, never asserts. The machine is shared: run it when nothing else is busy.
+    .venv/bin/python bench/report.py [--runs N] [--baseline ../main] [--no-split]
+
+Prints, never asserts. The machine is shared: say "under load" beside any figure from it.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -19,33 +28,105 @@ import tempfile
 import time
 from pathlib import Path
 
-BUDGET_S = {"quick": 15.0, "full": 60.0}  # issue 6: --quick <= 15 s, full <= 60 s on 2 cores
+BUDGET_S = {"quick": 2.0, "full": 4.0}  # issue 18: whole process, 2-core machine, quiet
+
+#: runs in the measured interpreter: cli.main with timers around the kernels and the PNG encoder;
+#: prints one JSON line on stdout: the steps the report names on stderr, each with its split
+_INSTRUMENTED = r"""
+import json, sys, time
+T = {"kernel": 0.0, "png": 0.0, "kernel_calls": 0}
+def timed(fn, key):
+    def wrapper(*a, **k):
+        t = time.perf_counter()
+        try:
+            return fn(*a, **k)
+        finally:
+            T[key] += time.perf_counter() - t
+            if key == "kernel":
+                T["kernel_calls"] += 1
+    return wrapper
+t_start = time.perf_counter()
+from sloshshaper.simulate import engine
+import sloshshaper.plotting.report as plotting_report
+for name in ("run_batch", "run_single", "build_tables"):
+    if hasattr(engine, name):
+        setattr(engine, name, timed(getattr(engine, name), "kernel"))
+plotting_report.figure_png = timed(plotting_report.figure_png, "png")
+steps, mark = [], {"t": time.perf_counter(), "kernel": 0.0, "png": 0.0, "kernel_calls": 0}
+class Steps:
+    def write(self, text):
+        for line in text.splitlines():
+            if line and not line.startswith(" ") and (" s" in line or "ok in" in line):
+                now = time.perf_counter()
+                steps.append({"step": line.strip()[:60], "wall_s": now - mark["t"],
+                              **{k: T[k] - mark[k] for k in ("kernel", "png", "kernel_calls")}})
+                mark.update(t=now, **{k: T[k] for k in ("kernel", "png", "kernel_calls")})
+        return len(text)
+    def flush(self):
+        pass
+sys.stderr = Steps()
+from sloshshaper.cli import main
+rc = main(sys.argv[1:])
+print(json.dumps({"rc": rc, "total_s": time.perf_counter() - t_start, "steps": steps, **T}))
+"""
 
 
-def run(mode: str, out: Path) -> tuple[float, dict]:
-    cmd = [sys.executable, "-m", "sloshshaper", "report", "--out", str(out)]
-    if mode == "quick":
-        cmd.append("--quick")
+def _python(tree: Path | None) -> str:
+    return sys.executable if tree is None else str(tree / ".venv" / "bin" / "python")
+
+
+def plain(python: str, mode: str, out: Path) -> float:
+    """Wall time, s, of one ``sloshshaper report`` process (``--quick`` when ``mode`` is quick)."""
+    quick = ["--quick"] if mode == "quick" else []
+    cmd = [python, "-m", "sloshshaper", "report", "--out", str(out), *quick]
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True)
-    wall = time.perf_counter() - t0
-    return wall, json.loads((out / "report.json").read_text(encoding="utf-8"))
+    return time.perf_counter() - t0
+
+
+def split(python: str, mode: str, out: Path) -> dict:
+    """The instrumented run's JSON (see the module docstring)."""
+    argv = ["report", "--out", str(out), *(["--quick"] if mode == "quick" else [])]
+    res = subprocess.run([python, "-c", _INSTRUMENTED, *argv], check=True, capture_output=True, text=True)
+    return json.loads(res.stdout.splitlines()[-1])
+
+
+def _print_split(label: str, doc: dict) -> None:
+    k, p, tot = doc["kernel"], doc["png"], doc["total_s"]
+    print(f"  {label}: {tot:5.1f} s in process = kernel {k:5.1f} s ({doc['kernel_calls']} calls) "
+          f"+ PNG {p:4.1f} s + rest {tot - k - p:5.1f} s")
+    for s in doc["steps"]:
+        rest = s["wall_s"] - s["kernel"] - s["png"]
+        print(f"      {s['step']:<46} {s['wall_s']:5.1f} s: kernel {s['kernel']:5.1f} "
+              f"({s['kernel_calls']:4d}), PNG {s['png']:4.1f}, rest {rest:5.1f}")
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=1, help="plain runs per mode and tree (default 1)")
+    ap.add_argument("--baseline", type=Path, default=None, help="another checkout with a .venv")
+    ap.add_argument("--no-split", action="store_true", help="skip the instrumented runs")
+    args = ap.parse_args()
+    trees = {"this": None, **({"baseline": args.baseline} if args.baseline else {})}
     with tempfile.TemporaryDirectory() as tmp:
-        results = {}
         for mode in ("quick", "full"):
-            wall, doc = run(mode, Path(tmp) / mode)
-            results[mode] = wall
-            size_mb = (Path(tmp) / mode / "report.html").stat().st_size / 1e6
-            print(
-                f"{mode:5s}: {wall:6.1f} s wall ({doc['elapsed_s']:.1f} s computing), budget "
-                f"{BUDGET_S[mode]:.0f} s -> {wall / BUDGET_S[mode]:.2f} of budget; html {size_mb:.1f} MB"
-            )
-            for s in doc["sections"]:
-                print(f"         section {s['number']} {s['key']:12s} {s['elapsed_s']:5.1f} s  {s['status']}")
-        print(f"full / quick: {results['full'] / results['quick']:.1f}x")
+            best: dict[str, float] = {}
+            for i in range(args.runs):
+                for name, tree in trees.items():
+                    t = plain(_python(tree), mode, Path(tmp) / f"{mode}-{name}-{i}")
+                    best[name] = min(best.get(name, t), t)
+            doc = json.loads((Path(tmp) / f"{mode}-this-0" / "report.json").read_text(encoding="utf-8"))
+            this, budget = best["this"], BUDGET_S[mode]
+            line = (f"{mode:5s}: {this:6.1f} s wall, best of {args.runs} "
+                    f"({doc['elapsed_s']:.1f} s computing), budget {budget:.0f} s -> "
+                    f"{this / budget:.2f} of budget")
+            if "baseline" in best:
+                base = best["baseline"]
+                line += f"; baseline {base:.1f} s, baseline / this {base / this:.2f} x"
+            print(line)
+            if not args.no_split:
+                for name, tree in trees.items():
+                    _print_split(name, split(_python(tree), mode, Path(tmp) / f"{mode}-{name}-split"))
 
 
 if __name__ == "__main__":
