@@ -40,3 +40,35 @@ def test_after_the_warm_up_a_command_compiles_nothing():
                          capture_output=True, text=True, timeout=600, check=True, env=env)
     assert "data loaded" in run.stdout + run.stderr
     assert "data saved" not in run.stdout + run.stderr
+
+
+@pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="nothing is cached without numba")
+def test_an_edited_compiled_source_is_rebuilt_not_run_stale(tmp_path):
+    """What the warmed cache relies on: numba keys a cached kernel on its source file's content.
+
+    The edit keeps the file's size and modification time (so only the content tells), the first
+    run saves the kernel, the second loads it, the edited source's run must compile again and
+    return the new value. (An edit of *another* module whose compiled functions or constants a
+    kernel embeds is not seen this way: the engine guards kernel_metrics.py with a sha256 constant,
+    tests/test_move_metrics.py.)"""
+    src = tmp_path / "kern.py"
+    src.write_text("from numba import njit\n\n@njit(cache=True)\ndef f(x):\n    return x + 1.0\n")
+    code = "import sys; sys.path.insert(0, sys.argv[1]); import kern; print(kern.f(1.0))"
+    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1", "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+
+    def run() -> tuple[str, str]:
+        res = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True,
+                             timeout=600, check=True, env=env)
+        value = res.stdout.strip().splitlines()[-1]
+        return value, res.stdout + res.stderr
+
+    first, log = run()
+    assert first == "2.0" and "data saved" in log
+    again, log = run()
+    assert again == "2.0" and "data loaded" in log and "data saved" not in log
+    stat = src.stat()
+    src.write_text(src.read_text().replace("x + 1.0", "x + 2.0"))  # same length
+    os.utime(src, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert src.stat().st_size == stat.st_size and src.stat().st_mtime_ns == stat.st_mtime_ns
+    edited, log = run()
+    assert edited == "3.0" and "data saved" in log
