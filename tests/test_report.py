@@ -79,7 +79,6 @@ def quick_report(tmp_path_factory):
         return spec
 
     mp = pytest.MonkeyPatch()
-    mp.setenv(plotting_report.SERIAL_ENV, "1")  # record in this process, not in forked encoders
     mp.setattr(plotting_report, "figure_png", recording)
     mp.setattr(spectra_mod, "residual_spectrum", recording_spectrum)
     try:

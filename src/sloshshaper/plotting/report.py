@@ -7,8 +7,7 @@ Only reads results; colours from :func:`sloshshaper.plotting.analysis.shaper_sty
 from __future__ import annotations
 
 import io
-import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -18,7 +17,6 @@ from sloshshaper.plotting.figure import new_subplots, release
 
 __all__ = [
     "figure_png",
-    "figure_png_later",
     "history_plot",
     "moves_plot",
     "sensitivity_beside_robustness_plot",
@@ -47,81 +45,6 @@ def figure_png(fig: Any, *, dpi: int = 90) -> bytes:
     finally:
         release(fig)
     return buf.getvalue()
-
-
-#: environment variable: set to 1 to encode every report figure in this process, one after another
-SERIAL_ENV = "SLOSHSHAPER_SERIAL_FIGURES"
-_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-_pending: list[_Later] = []  # figures being encoded by a forked child, oldest first
-
-
-class _Later:
-    """The PNG of one figure, encoded by a forked child process; :meth:`__call__` waits for it."""
-
-    def __init__(self, fig: Any, dpi: int) -> None:
-        self._fig, self._dpi, self._png = fig, dpi, None
-        read, write = os.pipe()
-        self._pid = os.fork()
-        if self._pid == 0:  # the child: encode, hand the bytes over, leave without any clean-up
-            code = 1
-            try:
-                os.close(read)
-                png = figure_png(fig, dpi=dpi)
-                with os.fdopen(write, "wb") as pipe:
-                    pipe.write(png)
-                code = 0
-            finally:
-                os._exit(code)
-        os.close(write)
-        self._read = read
-
-    def __call__(self) -> bytes:
-        if self._png is None:
-            with os.fdopen(self._read, "rb") as pipe:
-                png = pipe.read()
-            _, status = os.waitpid(self._pid, 0)
-            if status != 0 or not png.startswith(_PNG_SIGNATURE):
-                png = figure_png(self._fig, dpi=self._dpi)  # the child failed: encode it here
-            else:
-                release(self._fig)
-            self._png, self._fig = png, None
-            if self in _pending:
-                _pending.remove(self)
-        return self._png
-
-
-def figure_png_later(fig: Any, *, dpi: int = 90) -> Callable[[], bytes]:
-    """Start encoding ``fig`` as a PNG; the returned function gives the bytes (same as :func:`figure_png`).
-
-    Encoding a report figure (layout, text, rasterizing, zlib) takes 3x the time of building it,
-    and it is single-threaded: on a machine with two or more cores it runs in a forked child
-    process while this one goes on building the next figure, at most ``cpu_count - 1`` children
-    at a time (a new one first waits for the oldest). The child gets a copy of the figure and
-    returns the bytes through a pipe; if it fails, the figure is encoded here instead. Without
-    ``os.fork``, on one core, or with the environment variable ``SLOSHSHAPER_SERIAL_FIGURES=1``
-    the figure is encoded at once, in this process.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        The figure; released once its bytes are read.
-    dpi : int
-        Resolution, dots per inch (default 90).
-
-    Returns
-    -------
-    callable
-        ``() -> bytes``: the PNG file's bytes (waits for the child the first time).
-    """
-    limit = (os.cpu_count() or 1) - 1
-    if not hasattr(os, "fork") or limit < 1 or os.environ.get(SERIAL_ENV) == "1":
-        png = figure_png(fig, dpi=dpi)
-        return lambda: png
-    while len(_pending) >= limit:
-        _pending[0]()
-    later = _Later(fig, dpi)
-    _pending.append(later)
-    return later
 
 
 def moves_plot(

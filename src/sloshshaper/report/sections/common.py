@@ -13,8 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sloshshaper._errors import SloshshaperError
-from sloshshaper.report.data import KEY, Curve, Figure, Table
+from sloshshaper.report.data import Curve, Figure, Table
 
 if TYPE_CHECKING:
     from sloshshaper.design.result import DesignResult
@@ -228,7 +227,7 @@ class ProseWriter:
         self._dpi = figure_dpi
         self._paragraphs: list[str] = []
         self._values: dict[str, Any] = {}
-        self._figures: list[tuple[str, str, Callable[[], bytes], bool]] = []
+        self._figures: list[Figure] = []
         self._tables: list[Table] = []
         self._curves: list[Curve] = []
         self._gif: bytes | None = None
@@ -282,11 +281,8 @@ class ProseWriter:
         import sloshshaper.plotting.report as plotting_report
 
         self._values.update(values)
-        if not KEY.match(key):  # said now, not when done() builds the Figure
-            raise SloshshaperError(f"figure key must be lower-case [a-z0-9_-], got {key!r}")
-        # encoded while the section goes on (a forked child on a multi-core machine); done() waits
-        png = plotting_report.figure_png_later(figure, dpi=self._dpi)
-        self._figures.append((key, caption, png, wide))
+        png = plotting_report.figure_png(figure, dpi=self._dpi)
+        self._figures.append(Figure(key, caption, png, wide=wide))
 
     def table(
         self,
@@ -362,8 +358,7 @@ class ProseWriter:
         return Prose(
             paragraphs=tuple(self._paragraphs),
             values=dict(self._values),
-            figures=tuple(Figure(key, caption, png(), wide=wide)
-                          for key, caption, png, wide in self._figures),
+            figures=tuple(self._figures),
             tables=tuple(self._tables),
             curves=tuple(self._curves),
             gif=self._gif,
