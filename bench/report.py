@@ -8,10 +8,9 @@ tree's, and the ratio baseline / this is printed, so both see the same machine l
 
 Then one instrumented run each (``--split``, default on): the same command in a fresh
 process whose engine entry points (``engine.run_batch``, ``run_single``, ``build_tables``,
-and every other ``engine.run_*``) and PNG encoder (``plotting.report.figure_png``, and the
-wait for a figure encoded in a forked child) are wrapped with timers, so each step the report
-prints (shared designs, each section, the recommendation) is split into kernel time, PNG
-encoding (or waiting for it) and the rest (Python: set-up, optimizer, matplotlib figure
+and every other ``engine.run_*``) and PNG encoder (``plotting.report.figure_png``) are wrapped
+with timers, so each step the report prints (shared designs, each section, the recommendation)
+is split into kernel time, PNG encoding and the rest (Python: set-up, optimizer, matplotlib figure
 building, prose). The instrumented run is slower than a plain one by the timers only.
 
     .venv/bin/python bench/report.py [--runs N] [--baseline ../main] [--no-split]
@@ -57,9 +56,6 @@ for name in [n for n in dir(engine) if n.startswith("run_")] + ["build_tables"]:
     if callable(getattr(engine, name, None)):
         setattr(engine, name, timed(getattr(engine, name), "kernel"))
 plotting_report.figure_png = timed(plotting_report.figure_png, "png")
-later = getattr(plotting_report, "_Later", None)  # figures encoded in forked children: the wait
-if later is not None:
-    later.__call__ = timed(later.__call__, "png")
 steps, mark = [], {"t": time.perf_counter(), "kernel": 0.0, "png": 0.0, "kernel_calls": 0}
 class Steps:
     def write(self, text):
