@@ -15,11 +15,18 @@ Issue 18's targets are printed beside the figures: the grid's kernel time (the c
 alone, ``engine.run_mixed``) on two threads ≤ 0.08 s and ≥ 4 000x the plain scipy loop per move;
 issue 13's: each axis model's cost per move ≤ 2x thesis-lab's.
 
-    .venv/bin/python bench/simulate.py
+With ``--against OLD/engine.py`` (a previous version of src/sloshshaper/simulate/engine.py, e.g.
+``git show main:src/sloshshaper/simulate/engine.py > /tmp/engine_main.py``) the grid's kernel is also
+timed with that engine, interleaved with this one in the same run (best of 5 each, so a change of the
+machine's load hits both alike), and the rows are compared: an optimization is kept only if this shows it.
+
+    .venv/bin/python bench/simulate.py [--against OLD/engine.py]
 """
 
 from __future__ import annotations
 
+import argparse
+import importlib.util
 import os
 import time
 
@@ -39,12 +46,15 @@ AXIS_TARGET = 2.0  # issue 13: each axis model's cost per move / thesis-lab's
 class KernelClock:
     """Sums the wall time inside the compiled batch calls (``engine.run_mixed``) while active."""
 
-    def __init__(self) -> None:
+    def __init__(self, captured: dict | None = None) -> None:
         self.total = 0.0
         self._orig = engine.run_mixed
+        self._captured = captured  # the last call's arguments, to rerun the same kernel (--against)
 
     def __enter__(self) -> KernelClock:
         def timed(*args, **kwargs):
+            if self._captured is not None:
+                self._captured["call"] = (args, kwargs)
             t0 = time.perf_counter()
             try:
                 return self._orig(*args, **kwargs)
@@ -60,7 +70,27 @@ class KernelClock:
 BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-9))
 
 
-def main() -> None:
+def against(path: str, args: tuple, kwargs: dict) -> None:
+    """The grid's kernel with the engine at ``path`` beside this one: interleaved best of 5, rows compared."""
+    spec = importlib.util.spec_from_file_location("engine_against", path)
+    old = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(old)
+    new_out, old_out = engine.run_mixed(*args, **kwargs), old.run_mixed(*args, **kwargs)  # also compiles
+    same = np.all((new_out == old_out) | (np.isnan(new_out) & np.isnan(old_out)), axis=1)
+    scale = np.maximum(np.abs(old_out[:, :4]), 1e-300)
+    rel = float(np.max(np.abs(new_out[:, :4] - old_out[:, :4]) / scale))
+    best = {"this": float("inf"), "previous": float("inf")}
+    for _ in range(5):
+        for label, mod in (("this", engine), ("previous", old)):
+            t0 = time.perf_counter()
+            mod.run_mixed(*args, **kwargs)
+            best[label] = min(best[label], time.perf_counter() - t0)
+    print(f"kernel vs {path}: this {best['this']:.3f} s, previous {best['previous']:.3f} s, ratio "
+          f"{best['this'] / best['previous']:.3f} (interleaved best of 5); rows bit-identical "
+          f"{int(same.sum())}/{same.size}, largest relative metric difference {rel:.1e}")
+
+
+def main(against_path: str | None = None) -> None:
     rig = preset("thesis-lab")
     t0 = time.perf_counter()
     unshaped = simulate(rig)
@@ -84,8 +114,9 @@ def main() -> None:
     t_warm = time.perf_counter() - t0
     runs = []
     kernel = []
+    captured = {}
     for _ in range(5):
-        with KernelClock() as clock:
+        with KernelClock(captured) as clock:
             t0 = time.perf_counter()
             m = simulate_batch(rig, amps, times)
             runs.append(time.perf_counter() - t0)
@@ -97,6 +128,8 @@ def main() -> None:
     print(f"kernel time (compiled calls only, {numba.threading_layer()}, {numba.get_num_threads()} threads): "
           f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
           f"threads, quiet machine)")
+    if against_path is not None:
+        against(against_path, *captured["call"])
 
     rng = np.random.default_rng(4)
     pick = rng.choice(nb, N_BASELINE, replace=False)
@@ -178,5 +211,7 @@ def axis_costs() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--against", metavar="ENGINE_PY", help="a previous engine.py to time beside this one")
+    main(parser.parse_args().against)
     axis_costs()

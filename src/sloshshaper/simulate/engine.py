@@ -16,6 +16,18 @@ sub-step where the condition holds (resolution ``h/2^J``) and continues with the
 of the step. The linear modal oscillators therefore never limit the step; the step
 only sets how finely the metrics are sampled and the command is resolved.
 
+Event location costs about one trial per level: a rejected step is halved, and when its first half
+is accepted the second half (which ends where the rejected trial ended, so it is rejected too) is
+not propagated again (:func:`_advance`).
+
+Modal coordinates were measured and not adopted (issue 18): propagating the sliding regimes in each
+regime's real modal form (2×2 rotation-decay blocks, basis changed only at events, every check a
+precomputed row c·V of the modal state) matched this dense path to ≲ 2e-10 relative on the thesis
+ZV grid (cond(V) ≈ 70, identical events), but its kernel was 1.35–1.57× slower: the metrics and the
+stick-cap bound read the physical modal displacements at every grid point, and the |z|-weighted bounds
+that avoid rebuilding them were loose (they fired at ~258 and ~144 of ~393 grid steps per move), so
+at D = 16 the read-outs cost what the block step saves.
+
 Stick–slip (thesis §2.2): the cart sticks when ``|ẋ| < v_stick`` and the force the
 static friction must hold, ``|C1·V − Σ c_n η_n|`` (evaluated at ẋ = 0), is below μ_s·N;
 the velocity is then set to zero and, because the tank's velocity jumps, the modal
@@ -604,12 +616,21 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, 
     )
     cap_lev = 0 if cap == full else SUB_NEAR
     events = 0
+    bad_end = -1  # where the last rejected trial ended (in sub-steps h/2**levels from the step start)
     while left > 0:
         p = cap
         lev = cap_lev
         while p > left:
             p >>= 1
             lev += 1
+        if p > 1 and full - left + p == bad_end:
+            # the bisection's second half ends where the rejected trial ended: its state is that trial's
+            # (to round-off), so it is rejected too; halve at once. Saves ~2.7 of the ~13 sub-steps an
+            # event cost (thesis ZV grid: 51 of 959 per move); the results are bit-identical there. An
+            # event is still applied at a propagated sub-step (p == 1).
+            cap = p >> 1
+            cap_lev = lev + 1
+            continue
         regime, f = _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld)
         if regime == STUCK:
             _prop_stuck(phi, lev, y, ytmp, n)
@@ -631,12 +652,14 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, 
             events += 1
             if events > MAX_EVENTS_PER_STEP:
                 return -1
+            bad_end = -1  # a new regime: nothing is known about its trials
             cap = _base_cap(
                 y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, omega,
                 n, ic, full, fric,
             )
             cap_lev = 0 if cap == full else SUB_NEAR
             continue
+        bad_end = full - left + p
         cap = p >> 1
         cap_lev = lev + 1
     return events
@@ -902,12 +925,17 @@ def _advance_servo(y, flags, prm, ak, phi, g, coef, dcoef, gamma, omega, n, leve
     cap = _servo_cap(y, flags, prm, ak, coef, dcoef, gamma, omega, n, iz, ic, full, fric)
     cap_lev = _level(cap, full)
     events = 0
+    bad_end = -1  # as in _advance: a second half ending where a rejected trial ended is rejected too
     while left > 0:
         p = cap
         lev = cap_lev
         while p > left:
             p >>= 1
             lev += 1
+        if p > 1 and full - left + p == bad_end:
+            cap = p >> 1
+            cap_lev = lev + 1
+            continue
         regime, f, u = _servo_regime(flags[0], flags[1], flags[2], flags[3], prm, ak)
         _prop3(phi, g, regime, lev, y, f, u, ak, ytmp, d)
         if flags[0] == 1:
@@ -927,9 +955,11 @@ def _advance_servo(y, flags, prm, ak, phi, g, coef, dcoef, gamma, omega, n, leve
             events += 1
             if events > MAX_EVENTS_PER_STEP:
                 return -1
+            bad_end = -1  # a new regime: nothing is known about its trials
             cap = _servo_cap(y, flags, prm, ak, coef, dcoef, gamma, omega, n, iz, ic, full, fric)
             cap_lev = _level(cap, full)
             continue
+        bad_end = full - left + p
         cap = p >> 1
         cap_lev = lev + 1
     return events
