@@ -256,3 +256,24 @@ def test_the_engine_records_the_kernel_metrics_it_embeds():
         f"kernel_metrics.py changed: set engine.KERNEL_METRICS_SHA256 = {digest!r} (invalidates the "
         "numba cache of the engine's kernels)"
     )
+
+
+def test_the_engine_records_the_system_constants_it_embeds():
+    # the state layout, kinds and regimes imported from system.py are compiled into the kernels
+    # as literals; numba's cache does not see system.py, so the engine records their values
+    import ast
+    import hashlib
+    from pathlib import Path
+
+    from sloshshaper.simulate import engine, system
+
+    tree = ast.parse(Path(engine.__file__).read_text(encoding="utf-8"))
+    names = sorted(a.name for node in tree.body if isinstance(node, ast.ImportFrom)
+                   and node.module == "sloshshaper.simulate.system" for a in node.names)
+    assert "P_KP" in names and "KIND_SERVO" in names  # the import the digest covers was found
+    text = ";".join(f"{k}={getattr(system, k)!r}" for k in names)
+    digest = hashlib.sha256(text.encode()).hexdigest()[:16]
+    assert engine.SYSTEM_CONSTANTS_SHA256 == digest, (
+        f"constants the engine imports from system.py changed: set engine.SYSTEM_CONSTANTS_SHA256 = "
+        f"{digest!r} (invalidates the numba cache of the engine's kernels)"
+    )

@@ -122,6 +122,12 @@ from sloshshaper.simulate.system import (
 #: so such an edit changes this file too and the cache is rebuilt.
 KERNEL_METRICS_SHA256 = "cea27b37e2fb62ad"
 
+#: sha256 (first 16 hex digits) of the system.py constants imported above (state layout, kinds,
+#: regimes), which numba freezes into the compiled kernels as literals: a change of their values
+#: in system.py alone would run stale cached kernels; tests/test_move_metrics.py checks this is
+#: current, so such a change edits this file too and the cache is rebuilt.
+SYSTEM_CONSTANTS_SHA256 = "c82eeb7e19d87bc6"
+
 __all__ = [
     "KIND_CLOSED",
     "KIND_DISCRETE",
