@@ -72,6 +72,10 @@ def _workers(text: str | None) -> int:
     return n
 
 
+def _v(v: Any) -> str:
+    return v if isinstance(v, str) else f"{v:.4g}"
+
+
 def _mm(v: float | None) -> str:
     return "-" if v is None else f"{v * 1e3:.3g}"
 
@@ -81,7 +85,7 @@ def _print_tolerance(summary: dict[str, Any]) -> None:
     print(f"{summary['name']}: {summary['cells']} cells, {summary['moves']} moves; {summary['spill_rule']}")
     points = tol["grid"] if len(tol["grid"]) <= 20 else []
     blocks = [("all cells", tol["overall"])] + [
-        (", ".join(f"{k} = {v:.4g}" for k, v in g["axes"].items()), g["shapers"])
+        (", ".join(f"{k} = {_v(v)}" for k, v in g["axes"].items()), g["shapers"])
         for g in points
         if len(tol["grid"]) > 1
     ]
@@ -101,7 +105,7 @@ def _print_tolerance(summary: dict[str, Any]) -> None:
                 f"{'/'.join(_mm(pk[k]) for k in ('p50_m', 'p95_m', 'max_m')):>18}{ns}"
             )
     for row in tol["largest_without_spill"][:60]:
-        fmt = ", ".join(f"{k} = {v:.4g}" for k, v in row["format"].items()) or "the rig"
+        fmt = ", ".join(f"{k} = {_v(v)}" for k, v in row["format"].items()) or "the rig"
         v = row["largest_without_spill"]
         shown = "none" if v is None else f"{v:.4g}"
         print(f"largest {row['axis']} without a spill, {fmt}, {row['shaper']}: {shown}")
@@ -109,11 +113,28 @@ def _print_tolerance(summary: dict[str, Any]) -> None:
     print(f"one shaper for the whole family: {rob['shaper']} ({rob['rule']})")
 
 
+def _print_family(summary: dict[str, Any]) -> None:
+    _print_tolerance(summary)
+    fam = summary["family_design"]
+    times = ", ".join(f"{t:.3g}" for t in fam["times_s"])
+    amps = ", ".join(f"{a:.3g}" for a in fam["amplitudes"])
+    print(
+        f"family design ({fam['kind'].upper()}, against {fam['members']} of {fam['cells']} cells, "
+        f"{fam['moves']} moves, in this process): amplitudes [{amps}] at [{times}] s"
+    )
+    for r in [fam["over_family"], *fam["references"]]:
+        lo, hi = r["spill_probability_ci"]
+        print(
+            f"  {r['shaper']:<50} worst residual over the family {_mm(r['worst_residual_m'])} mm, "
+            f"P(spill) {r['spill_probability']:.3f} [{lo:.3f}, {hi:.3f}]"
+        )
+
+
 def _print_design(summary: dict[str, Any]) -> None:
     d = summary["design"]
     print(f"{summary['name']}: {summary['cells']} cells (one {d['design'].upper()} design each)")
     for g in d["grid"][:50]:
-        where = ", ".join(f"{k} = {v:.4g}" for k, v in g["axes"].items()) or "all cells"
+        where = ", ".join(f"{k} = {_v(v)}" for k, v in g["axes"].items()) or "all cells"
         print(
             f"  {where}: first mode {g['first_mode_hz']:.3g} Hz, feasible {g['feasible']}/{g['cells']}, "
             f"residual p50 {_mm(g['residual_p50_m'])} mm (unshaped {_mm(g['unshaped_residual_p50_m'])} mm)"
@@ -123,7 +144,7 @@ def _print_design(summary: dict[str, Any]) -> None:
 def _print_recommend(summary: dict[str, Any]) -> None:
     print(f"{summary['name']}: {summary['cells']} cells (one recommendation each)")
     for g in summary["recommend"]["grid"][:50]:
-        where = ", ".join(f"{k} = {v:.4g}" for k, v in g["axes"].items()) or "all cells"
+        where = ", ".join(f"{k} = {_v(v)}" for k, v in g["axes"].items()) or "all cells"
         best = "; ".join(f"{n} ({c})" for n, c in g["best"].items()) or "none feasible"
         print(
             f"  {where}: first mode {g['first_mode_hz']:.3g} Hz, feasible {g['feasible']}/{g['cells']}, "
@@ -173,7 +194,10 @@ def run(args: argparse.Namespace) -> int:
             }
         )
     else:
-        {"simulate": _print_tolerance, "design": _print_design, "recommend": _print_recommend}[
-            res.summary["task"]
-        ](res.summary)
+        {
+            "simulate": _print_tolerance,
+            "family": _print_family,
+            "design": _print_design,
+            "recommend": _print_recommend,
+        }[res.summary["task"]](res.summary)
     return 0

@@ -208,7 +208,7 @@ def atlas(plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], out: 
     list of pathlib.Path
     """
     paths = []
-    if summary["task"] == "simulate":
+    if summary["task"] in ("simulate", "family"):
         paths.append(_save(spill_probability_figure(summary), out / "spill_probability.png"))
         for a in plan.spec.axes:
             if len(a.values) > 1:
@@ -221,7 +221,7 @@ def atlas(plan: Any, cols: dict[str, np.ndarray], summary: dict[str, Any], out: 
         paths.append(
             _save(grid_map_figure(plan, cols, "first_mode_hz", "first mode (Hz)"), out / "first_mode.png")
         )
-        res = "residual_slosh_m" if summary["task"] == "simulate" else "best_residual_m"
+        res = "residual_slosh_m" if summary["task"] in ("simulate", "family") else "best_residual_m"
         paths.append(
             _save(
                 grid_map_figure(plan, cols, res, "best median residual (mm)", 1e3), out / "best_residual.png"

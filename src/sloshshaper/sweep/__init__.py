@@ -9,7 +9,11 @@
   engine call per rig — :func:`run_sweep`, :func:`estimate_cost`;
 - the store (:mod:`sloshshaper.sweep.store`): one Parquet file per chunk, tied to the spec's hash;
 - the statistics (:mod:`sloshshaper.sweep.tolerance`): spill probability with its interval,
-  slosh percentiles.
+  slosh percentiles;
+- the family design (:mod:`sloshshaper.sweep.family`, task ``"family"``): one shaper designed
+  against every cell — :func:`design_family`;
+- the cost before a run (:mod:`sloshshaper.sweep.cost`), timed on the sweep's own cells —
+  :func:`calibrate`, :func:`estimate_cost`.
 
 Examples
 --------
@@ -26,8 +30,10 @@ Examples
 ([0, 0, 1, 1], [0, 1, 0, 1])
 """
 
+from sloshshaper.sweep.cost import SweepCost, calibrate, estimate_cost
+from sloshshaper.sweep.family import FamilyDesign, design_family
 from sloshshaper.sweep.plan import Chunk, SweepPlan, plan_sweep
-from sloshshaper.sweep.run import LIMIT_MOVES, SweepCost, SweepResult, estimate_cost, run_sweep
+from sloshshaper.sweep.run import LIMIT_MOVES, SweepResult, run_sweep
 from sloshshaper.sweep.spec import (
     Distribution,
     SweepAxis,
@@ -42,6 +48,7 @@ __all__ = [
     "LIMIT_MOVES",
     "Chunk",
     "Distribution",
+    "FamilyDesign",
     "SweepAxis",
     "SweepCost",
     "SweepPlan",
@@ -49,6 +56,8 @@ __all__ = [
     "SweepSpec",
     "SweepStore",
     "UncertainParameter",
+    "calibrate",
+    "design_family",
     "estimate_cost",
     "load_sweep_spec",
     "plan_sweep",

@@ -31,7 +31,10 @@ def _recommend_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]
         ok = res[np.isfinite(res)]
         out.append(
             {
-                "axes": {a.parameter: float(plan.values[a.parameter][first]) for a in spec.axes},
+                "axes": {
+                    a.parameter: spec.axis_value(a.parameter, plan.values[a.parameter][first])
+                    for a in spec.axes
+                },
                 "cells": int(at.sum()),
                 "feasible": int(cols["feasible"][at].sum()),
                 "best": dict(Counter(str(b) for b in cols["best"][at] if b).most_common()),
@@ -54,7 +57,10 @@ def _design_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         un = cols["unshaped_residual_slosh_m"][at]
         out.append(
             {
-                "axes": {a.parameter: float(plan.values[a.parameter][g * spec.n_samples]) for a in spec.axes},
+                "axes": {
+                    a.parameter: spec.axis_value(a.parameter, plan.values[a.parameter][g * spec.n_samples])
+                    for a in spec.axes
+                },
                 "cells": int(at.sum()),
                 "feasible": int(cols["feasible"][at].sum()),
                 "residual_p50_m": float(np.median(ok)) if ok.size else None,
@@ -64,6 +70,34 @@ def _design_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
             }
         )
     return {"design": spec.design, "grid": out}
+
+
+def _family_summary(plan: Any, tol: dict[str, Any]) -> dict[str, Any]:
+    """The family design (shaper 0) over every cell, beside the reference shapers."""
+    from sloshshaper.sweep.family import FAMILY_WEIGHTS
+
+    def row(r: dict[str, Any]) -> dict[str, Any]:
+        return {
+            "shaper": r["shaper"],
+            "worst_residual_m": r["residual_slosh"]["max_m"],
+            "p95_residual_m": r["residual_slosh"]["p95_m"],
+            "spill_probability": r["spill_probability"],
+            "spill_probability_ci": r["spill_probability_ci"],
+            "not_settled": r["not_settled"],
+        }
+
+    rows = [row(r) for r in tol["overall"]]
+    return {
+        **(plan.family or {}),
+        "name": rows[0]["shaper"],
+        "weights": list(FAMILY_WEIGHTS),
+        "rule": "designed against the family's cells (all, or the stated even subsample): minimizes "
+        "2 P_q(R)/P_q(R_u) + mean(R)/mean(R_u) + 0.5 mean added time / unshaped settling time, "
+        "a spill or an unsettled member penalized (sloshshaper.sweep.family)",
+        "where": "designed in the driver process before the chunks; its numbers here are over every cell",
+        "over_family": rows[0],
+        "references": rows[1:],
+    }
 
 
 def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
@@ -101,6 +135,9 @@ def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     }
     if spec.task == "simulate":
         return {**base, "tolerance": tolerance_summary(plan, cols)}
+    if spec.task == "family":
+        tol = tolerance_summary(plan, cols)
+        return {**base, "tolerance": tol, "family_design": _family_summary(plan, tol)}
     if spec.task == "design":
         return {**base, "design": _design_summary(plan, cols)}
     return {**base, "recommend": _recommend_summary(plan, cols)}

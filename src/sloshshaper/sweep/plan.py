@@ -11,7 +11,6 @@ on a laptop and on a cluster.
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 from dataclasses import dataclass
 from typing import Any
@@ -19,30 +18,10 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.sweep.rigs import rig_with
 from sloshshaper.sweep.spec import SweepSpec
 
 __all__ = ["Chunk", "SweepPlan", "plan_sweep", "resolve_shapers", "rig_with"]
-
-
-def rig_with(rig: Any, values: dict[str, float]) -> Any:
-    """``rig`` with the ``"TABLE.FIELD"`` values set (every component validates its own).
-
-    Parameters
-    ----------
-    rig : Rig
-    values : dict
-        ``{"tank.fill_m": 0.035, ...}``.
-
-    Returns
-    -------
-    Rig
-    """
-    by_table: dict[str, dict[str, float]] = {}
-    for k, v in values.items():
-        t, f = k.split(".")
-        by_table.setdefault(t, {})[f] = float(v)
-    parts = {t: dataclasses.replace(getattr(rig, t), **fs) for t, fs in by_table.items()}
-    return dataclasses.replace(rig, **parts)
 
 
 def _draws(spec: SweepSpec) -> np.ndarray:
@@ -88,7 +67,9 @@ class SweepPlan:
     grid_index, sample_index : (n_cells,) int64 ndarray
         Each cell's grid point and draw.
     shapers : tuple of (str, Shaper)
-        The shapers every cell simulates (``simulate``), named.
+        The shapers every cell simulates (``simulate``; ``family``: the designed one first), named.
+    family : dict, optional
+        ``family``: the design's record (:meth:`~sloshshaper.sweep.family.FamilyDesign.to_dict`).
     """
 
     spec: SweepSpec
@@ -96,6 +77,7 @@ class SweepPlan:
     grid_index: np.ndarray
     sample_index: np.ndarray
     shapers: tuple
+    family: dict | None = None
 
     @property
     def n_chunks(self) -> int:
@@ -168,10 +150,15 @@ def _check_rigs(spec: SweepSpec, values: dict[str, np.ndarray]) -> None:
     rows = np.unique(np.column_stack([values[p] for p in names]), axis=0)
     for row in rows:
         try:
-            rig_with(spec.rig, dict(zip(names, row, strict=True)))
+            rig_with(spec.rig, dict(zip(names, row, strict=True)), spec.choices)
         except SloshshaperError as exc:
-            shown = ", ".join(f"{n} = {v:.6g}" for n, v in zip(names, row, strict=True))
+            shown = ", ".join(f"{n} = {_shown(spec, n, v)}" for n, v in zip(names, row, strict=True))
             raise SloshshaperError(f"a cell of the sweep is not a valid rig ({shown}): {exc}") from None
+
+
+def _shown(spec: SweepSpec, name: str, v: float) -> str:
+    c = spec.choices.get(name)
+    return f"{v:.6g}" if c is None else repr(c[int(v)])
 
 
 def resolve_shapers(spec: SweepSpec) -> tuple:
@@ -218,15 +205,26 @@ def resolve_shapers(spec: SweepSpec) -> tuple:
     return tuple(out)
 
 
-def plan_sweep(spec: SweepSpec, shapers: tuple | None = None) -> SweepPlan:
+def plan_sweep(
+    spec: SweepSpec,
+    shapers: tuple | None = None,
+    family: dict | None = None,
+    *,
+    progress: bool | None = False,
+) -> SweepPlan:
     """Every cell of ``spec``, checked, with the shapers resolved.
 
     Parameters
     ----------
     spec : SweepSpec
     shapers : tuple of (str, Shaper), optional
-        Already resolved shapers (a resumed sweep reuses those of its store); default
-        :func:`resolve_shapers`.
+        Already resolved shapers (a resumed sweep reuses those of its store, the ``family``
+        design among them); default :func:`resolve_shapers` (``family``: after the one shaper
+        :func:`~sloshshaper.sweep.family.design_family` designs, in this process).
+    family : dict, optional
+        The ``family`` design's record that goes with ``shapers`` (from the store).
+    progress : bool, optional
+        The family design's progress bars (default off).
 
     Returns
     -------
@@ -239,6 +237,15 @@ def plan_sweep(spec: SweepSpec, shapers: tuple | None = None) -> SweepPlan:
     """
     values, g, s = _cell_values(spec)
     _check_rigs(spec, values)
-    if shapers is None:
+    if shapers is None and spec.task == "family":
+        from sloshshaper.sweep.family import design_family
+
+        refs = resolve_shapers(spec)
+        fam = design_family(SweepPlan(spec, values, g, s, refs), progress=progress)
+        name = f"family design: {spec.design.upper()} over {fam.members} of {fam.cells} cells"
+        if name in [n for n, _ in refs]:
+            raise SloshshaperError(f"a shaper of the sweep is named {name!r}: rename it")
+        shapers, family = ((name, fam.shaper), *refs), fam.to_dict()
+    elif shapers is None:
         shapers = resolve_shapers(spec) if spec.task == "simulate" else ()
-    return SweepPlan(spec, values, g, s, tuple(shapers))
+    return SweepPlan(spec, values, g, s, tuple(shapers), family)

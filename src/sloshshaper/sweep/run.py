@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.sweep.cost import ROUGH_MOVE_S, SweepCost, calibrate, estimate_cost
 from sloshshaper.sweep.plan import SweepPlan, plan_sweep
 from sloshshaper.sweep.spec import SweepSpec
 from sloshshaper.sweep.store import SweepStore
@@ -44,72 +45,6 @@ LOCAL_CLUSTER = {
 }
 #: how long connecting to a scheduler may take before the address is called unreachable, s
 CONNECT_TIMEOUT_S = 5.0
-#: the cost model of :func:`estimate_cost` (one worker, thesis-lab-sized moves, this project's
-#: 2-core machine): liquid modes per distinct rig, s; engine time per move, s
-RIG_COST_S, MOVE_COST_S = 0.04, 3.0e-4
-#: moves one cell of each task simulates, roughly (a recommendation: ~12 candidates x 7 fills and
-#: its speed search; a ZV design: the thesis grid of 3 876 moves)
-TASK_MOVES = {"simulate": 1.0, "recommend": 200.0, "design": 4000.0}
-
-
-@dataclass(frozen=True)
-class SweepCost:
-    """What a sweep will cost, before it starts.
-
-    Parameters
-    ----------
-    cells, moves, chunks, rigs : int
-        Cells, simulated moves, tasks, distinct rigs (each needs its liquid modes).
-    todo_chunks : int
-        Chunks not yet in the store.
-    estimate_s : float
-        Rough wall time on ``workers`` workers, s (:data:`RIG_COST_S`, :data:`MOVE_COST_S`).
-    workers : int
-        Workers the estimate assumes.
-    """
-
-    cells: int
-    moves: int
-    chunks: int
-    rigs: int
-    todo_chunks: int
-    estimate_s: float
-    workers: int
-
-    def text(self) -> str:
-        """One line for the user.
-
-        Returns
-        -------
-        str
-        """
-        return (
-            f"{self.cells} cells, {self.moves} moves in {self.chunks} chunks ({self.todo_chunks} to run), "
-            f"{self.rigs} distinct rigs; roughly {self.estimate_s:.3g} s on {self.workers} worker(s)"
-        )
-
-
-def estimate_cost(plan: SweepPlan, workers: int, todo_chunks: int | None = None) -> SweepCost:
-    """The sweep's size and a rough time (:data:`RIG_COST_S` per rig, :data:`MOVE_COST_S` per move).
-
-    Parameters
-    ----------
-    plan : SweepPlan
-    workers : int
-        Workers that share the work.
-    todo_chunks : int, optional
-        Chunks still to run (default all).
-
-    Returns
-    -------
-    SweepCost
-    """
-    todo = plan.n_chunks if todo_chunks is None else todo_chunks
-    share = todo / plan.n_chunks if plan.n_chunks else 0.0
-    rigs = plan.n_rigs()
-    per_move = MOVE_COST_S * TASK_MOVES[plan.spec.task]
-    est = share * (rigs * RIG_COST_S + plan.n_moves * per_move) / max(workers, 1)
-    return SweepCost(plan.spec.n_cells, plan.n_moves, plan.n_chunks, rigs, todo, est, workers)
 
 
 @dataclass(frozen=True, eq=False)
@@ -265,6 +200,7 @@ def _manifest(spec: SweepSpec, plan: SweepPlan) -> dict[str, Any]:
         "moves": plan.n_moves,
         "chunks": plan.n_chunks,
         "shapers": [{"name": n, **s.to_dict()} for n, s in plan.shapers],
+        **({"family_design": plan.family} if plan.family is not None else {}),
         "columns": {
             **COLUMNS[spec.task],
             **{p: "varied parameter, its unit in the name" for p in plan.values},
@@ -286,7 +222,7 @@ def _open(spec: SweepSpec, out: Path | None, resume: bool) -> tuple[SweepStore |
     shapers = tuple(
         (d["name"], Shaper.from_dict(d, allow_negative=True)) for d in manifest.get("shapers", [])
     )
-    plan = plan_sweep(spec, shapers=shapers)
+    plan = plan_sweep(spec, shapers=shapers, family=manifest.get("family_design"))
     done = store.done()
     if done and len(done) < plan.n_chunks and not resume:
         raise SloshshaperError(
@@ -355,7 +291,7 @@ def run_sweep(
     used = 1 if scheduler == "serial" else n_workers
     moves = spec.n_cells * spec.moves_per_cell
     if moves > LIMIT_MOVES and not yes:  # before the plan: its draws and rig checks take time too
-        rough = moves * MOVE_COST_S / used
+        rough = moves * ROUGH_MOVE_S / used
         raise SloshshaperError(
             f"this sweep is large: {spec.n_cells} cells, {moves} moves, roughly {rough:.3g} s "
             f"on {used} worker(s); more than {LIMIT_MOVES} moves runs only with --yes"
@@ -367,17 +303,24 @@ def run_sweep(
     try:
         store, plan, done = _open(spec, None if out is None else Path(out), resume)
         todo = [k for k in range(plan.n_chunks) if k not in done]
+        ctx = ChunkContext(
+            spec.rig,
+            spec.task,
+            plan.shapers,
+            spec.spill_limit_m,
+            spec.design,
+            spec.seed,
+            float(delay_s),
+            spec.choices,
+        )
         if on_cost is not None:
-            on_cost(estimate_cost(plan, used, len(todo)))
+            on_cost(estimate_cost(plan, used, len(todo), *calibrate(ctx, plan, todo)))
         runner = _Runner(
             plan,
             store,
             _bar(progress, spec.n_cells, sum(plan.chunk(k).cells.size for k in done)),
             on_chunk,
             len(done),
-        )
-        ctx = ChunkContext(
-            spec.rig, spec.task, plan.shapers, spec.spill_limit_m, spec.design, spec.seed, float(delay_s)
         )
         t0 = time.perf_counter()
         used = _execute(scheduler, n_workers, remote, ctx, plan, todo, runner)

@@ -6,7 +6,8 @@ A spec file has a ``[sweep]`` table, an optional ``[axes]`` table (the grid) and
     [sweep]
     name = "thesis-lab tolerance"
     rig = "thesis-lab"                  # a preset, or a rig TOML file (relative to the spec)
-    task = "simulate"                   # "simulate", "recommend" or "design" (one per cell)
+    task = "simulate"                   # "simulate", "recommend", "design" (one per cell) or
+                                        # "family" (one shaper designed against every cell)
     shapers = ["unshaped", "recommended", "zvd"]
     chunk_size = 32                     # cells per chunk: one task, one batched engine call per rig
     spill_limit_m = 0.015               # leave out: the freeboard (wall height - fill) of each cell
@@ -50,6 +51,7 @@ import numpy as np
 from sloshshaper._errors import SloshshaperError
 
 __all__ = [
+    "CATEGORICAL",
     "DESIGN_KINDS",
     "DISTRIBUTIONS",
     "METHODS",
@@ -64,7 +66,7 @@ __all__ = [
 #: the rig tables a parameter may name (``"TABLE.FIELD"``)
 TABLES = ("tank", "liquid", "command", "controller", "friction", "cart", "motor", "axis")
 #: what each cell computes
-TASKS = ("simulate", "recommend", "design")
+TASKS = ("simulate", "recommend", "design", "family")
 #: the families the ``design`` task may design per cell (:func:`sloshshaper.design`)
 DESIGN_KINDS = ("zv", "zvd", "dl")
 #: the quasi-Monte-Carlo samplers of :mod:`scipy.stats.qmc`
@@ -80,16 +82,30 @@ _APPLY = ("set", "add", "scale")
 MAX_CELLS = 50_000_000
 
 
+#: axes whose values are choices, not numbers (grid axes only): the container (a ``[tank]``
+#: table: ``shape`` "rectangular" with ``length_m``, ``width_m``, ``wall_height_m``, or a shape of
+#: :mod:`sloshshaper.liquid.container_spec` with its keys, no fill: the cell's fill is used) and
+#: the move profile (:data:`~sloshshaper.rig.components.MOVES`)
+CATEGORICAL = ("tank.container", "command.move")
+
+
 def _numeric_fields(obj: Any) -> tuple[str, ...]:
-    return tuple(
-        f.name
-        for f in dataclasses.fields(obj)
-        if isinstance(getattr(obj, f.name), float) and not isinstance(getattr(obj, f.name), bool)
-    )
+    """Fields holding a float, or declared ``float | None`` and unset (a step's velocity)."""
+    out = []
+    for f in dataclasses.fields(obj):
+        v = getattr(obj, f.name)
+        if (isinstance(v, float) and not isinstance(v, bool)) or (v is None and "float" in str(f.type)):
+            out.append(f.name)
+    return tuple(out)
 
 
-def check_parameter(name: str, rig: Any, where: str) -> str:
-    """Refuse ``name`` unless it is ``"TABLE.FIELD"`` naming a numeric field of ``rig``."""
+def check_parameter(name: str, rig: Any, where: str, *, axis: bool = False) -> str:
+    """Refuse ``name`` unless it is ``"TABLE.FIELD"`` naming a numeric field of ``rig``
+    (or, for a grid axis, one of :data:`CATEGORICAL`)."""
+    if name in CATEGORICAL:
+        if not axis:
+            raise SloshshaperError(f"{where}parameter {name!r} is a grid axis ([axes]), not an uncertain one")
+        return name
     if not isinstance(name, str) or name.count(".") != 1:
         raise SloshshaperError(f'{where}parameter {name!r} must be "TABLE.FIELD", e.g. "tank.fill_m"')
     table, field = name.split(".")
@@ -106,6 +122,11 @@ def check_parameter(name: str, rig: Any, where: str) -> str:
     return name
 
 
+def _plain(choice: Any) -> Any:
+    """A choice as JSON data (a container table's lists of points stay lists)."""
+    return dict(choice) if isinstance(choice, dict) else choice
+
+
 @dataclass(frozen=True)
 class SweepAxis:
     """One axis of the grid: a rig parameter and its values (in its own unit).
@@ -113,9 +134,12 @@ class SweepAxis:
     Parameters
     ----------
     parameter : str
-        ``"TABLE.FIELD"`` (e.g. ``"tank.fill_m"``, m).
+        ``"TABLE.FIELD"`` (e.g. ``"tank.fill_m"``, m), or one of :data:`CATEGORICAL`.
     values : tuple of float
-        At least one finite value, in the field's unit.
+        At least one finite value, in the field's unit; a categorical axis: the indices
+        0, 1, ... of ``choices`` (what the plan and the store hold).
+    choices : tuple, optional
+        A categorical axis's choices (move names, or container tables), already validated.
 
     Raises
     ------
@@ -125,6 +149,7 @@ class SweepAxis:
 
     parameter: str
     values: tuple[float, ...]
+    choices: tuple | None = None
 
     def __post_init__(self) -> None:
         if len(self.values) == 0:
@@ -277,9 +302,16 @@ class SweepSpec:
         (wall height − fill: the wave reaches the rim).
     rig_source : str
         Where the rig came from (a preset name or a file), for messages.
-    design : str
+    design : str, optional
         The family the ``design`` task designs per cell (:data:`DESIGN_KINDS`; default ``"zv"``,
-        the thesis's enumeration), with :func:`~sloshshaper.design` at the spec's seed.
+        the thesis's enumeration), with :func:`~sloshshaper.design` at the spec's seed; the
+        family of the ``family`` task's one shaper (default ``"zvd"``).
+    family_members : int
+        ``family``: most cells the design evaluates each candidate on (default 64; a larger
+        family is subsampled evenly, :func:`~sloshshaper.sweep.family.family_members`).
+    family_percentile : float
+        ``family``: the percentile of the residual over the members the design minimizes, in
+        (0, 100] (default 100: the worst).
 
     Raises
     ------
@@ -302,15 +334,27 @@ class SweepSpec:
     chunk_size: int = 64
     spill_limit_m: float | None = None
     rig_source: str = ""
-    design: str = "zv"
+    design: str | None = None
+    family_members: int = 64
+    family_percentile: float = 100.0
 
     def __post_init__(self) -> None:
         if self.task not in TASKS:
             raise SloshshaperError(f"unknown task {self.task!r}; accepted: {', '.join(TASKS)}")
         if self.task == "simulate" and not self.shapers:
             raise SloshshaperError('task "simulate" needs at least one shaper (e.g. shapers = ["unshaped"])')
-        if self.task != "simulate" and self.shapers:
+        if self.task in ("recommend", "design") and self.shapers:
             raise SloshshaperError(f'task "{self.task}" chooses its own shapers: leave shapers out')
+        if self.task == "family" and not self.shapers:
+            object.__setattr__(self, "shapers", ("unshaped", "zvd"))
+        if self.design is None:
+            object.__setattr__(self, "design", "zvd" if self.task == "family" else "zv")
+        m = self.family_members
+        if isinstance(m, bool) or not isinstance(m, int) or m < 1:
+            raise SloshshaperError(f"family_members must be a whole number >= 1, got {m!r}")
+        q = self.family_percentile
+        if isinstance(q, bool) or not isinstance(q, int | float) or not 0 < q <= 100:
+            raise SloshshaperError(f"family_percentile must be a number in (0, 100], got {q!r}")
         if self.design not in DESIGN_KINDS:
             raise SloshshaperError(f"design must be one of {', '.join(DESIGN_KINDS)}, got {self.design!r}")
         if self.method not in METHODS:
@@ -326,9 +370,12 @@ class SweepSpec:
             raise SloshshaperError(
                 f"sobol needs a power of 2 samples, got {self.samples}; use {p // 2} or {p}"
             )
-        names = [a.parameter for a in self.axes] + [u.parameter for u in self.uncertain]
-        for n in names:
-            check_parameter(n, self.rig, "")
+        for a in self.axes:
+            check_parameter(a.parameter, self.rig, "", axis=True)
+            if (a.parameter in CATEGORICAL) != (a.choices is not None):
+                raise SloshshaperError(f"axis {a.parameter!r}: choices are given exactly for {CATEGORICAL}")
+        for u in self.uncertain:
+            check_parameter(u.parameter, self.rig, "")
         for group in ([a.parameter for a in self.axes], [u.parameter for u in self.uncertain]):
             if len(set(group)) != len(group):
                 raise SloshshaperError(f"a parameter is given twice: {sorted(group)}")
@@ -340,6 +387,34 @@ class SweepSpec:
             raise SloshshaperError(
                 f"{self.n_cells} cells is more than one spec may hold ({MAX_CELLS}); split it"
             )
+
+    @property
+    def choices(self) -> dict[str, tuple]:
+        """The categorical axes' choices, ``{parameter: (choice, ...)}`` (index = stored value)."""
+        return {a.parameter: a.choices for a in self.axes if a.choices is not None}
+
+    def axis_value(self, parameter: str, value: float) -> float | str:
+        """A grid axis's value as the summary shows it: the number, or the choice's label.
+
+        Parameters
+        ----------
+        parameter : str
+        value : float
+            As the plan holds it (a categorical axis: the choice's index).
+
+        Returns
+        -------
+        float or str
+            A container choice reads ``"cylinder radius_mm=49 height_mm=150"``.
+        """
+        c = self.choices.get(parameter)
+        if c is None:
+            return float(value)
+        choice = c[int(value)]
+        if isinstance(choice, str):
+            return choice
+        rest = " ".join(f"{k}={v}" for k, v in choice.items() if k != "shape")
+        return f"{choice['shape']} {rest}".strip()
 
     @property
     def n_grid(self) -> int:
@@ -358,7 +433,9 @@ class SweepSpec:
 
     @property
     def moves_per_cell(self) -> int:
-        """Simulated moves per cell: one per shaper (``simulate``)."""
+        """Simulated moves per cell: one per shaper (``simulate``; ``family``: and the design)."""
+        if self.task == "family":
+            return len(self.shapers) + 1
         return len(self.shapers) if self.task == "simulate" else 1
 
     def to_dict(self) -> dict[str, Any]:
@@ -375,7 +452,10 @@ class SweepSpec:
             "rig": rig_to_dict(self.rig, json_safe=True),
             "task": self.task,
             "shapers": [s if isinstance(s, str) else dict(s) for s in self.shapers],
-            "axes": {a.parameter: list(a.values) for a in self.axes},
+            "axes": {
+                a.parameter: list(a.values) if a.choices is None else [_plain(c) for c in a.choices]
+                for a in self.axes
+            },
             "uncertain": [
                 {
                     "parameter": u.parameter,
@@ -390,7 +470,12 @@ class SweepSpec:
             "seed": self.seed,
             "chunk_size": self.chunk_size,
             "spill_limit_m": self.spill_limit_m,
-            **({"design": self.design} if self.task == "design" else {}),
+            **({"design": self.design} if self.task in ("design", "family") else {}),
+            **(
+                {"family_members": self.family_members, "family_percentile": float(self.family_percentile)}
+                if self.task == "family"
+                else {}
+            ),
         }
 
     def sha256(self) -> str:

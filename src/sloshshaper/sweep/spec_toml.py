@@ -16,6 +16,7 @@ import numpy as np
 from sloshshaper._errors import SloshshaperError
 from sloshshaper._nesting import check_toml_nesting
 from sloshshaper.sweep.spec import (
+    CATEGORICAL,
     DISTRIBUTIONS,
     Distribution,
     SweepAxis,
@@ -26,7 +27,17 @@ from sloshshaper.sweep.spec import (
 
 __all__ = ["load_sweep_spec", "sweep_spec_from_toml"]
 
-_SWEEP_KEYS = ("name", "rig", "task", "shapers", "chunk_size", "spill_limit_m", "design")
+_SWEEP_KEYS = (
+    "name",
+    "rig",
+    "task",
+    "shapers",
+    "chunk_size",
+    "spill_limit_m",
+    "design",
+    "family_members",
+    "family_percentile",
+)
 _UNCERTAIN_KEYS = ("samples", "method", "seed", "parameters")
 
 
@@ -39,7 +50,65 @@ def _table(data: Any, where: str, name: str, keys: tuple[str, ...]) -> dict[str,
     return data
 
 
+_RECT_KEYS = ("length_m", "width_m", "wall_height_m")
+
+
+def _container_choice(where: str, i: int, table: Any) -> dict[str, Any]:
+    """One entry of a ``"tank.container"`` axis, checked by building it (no fill: the cell's)."""
+    at = f"{where}axis 'tank.container' [{i}]"
+    if not isinstance(table, dict):
+        raise SloshshaperError(
+            f'{at} must be a table like {{shape = "cylinder", radius_mm = 49, ...}}, got {table!r}'
+        )
+    shape = table.get("shape")
+    if any(k in table for k in ("fill_m", "fill_mm")):
+        raise SloshshaperError(f"{at}: leave the fill out (the cell's tank.fill_m is used)")
+    rest = {k: v for k, v in table.items() if k not in ("shape", "density_kg_per_m3")}
+    if shape == "rectangular":
+        bad = sorted(set(rest) - set(_RECT_KEYS))
+        missing = [k for k in _RECT_KEYS if k not in rest]
+        if bad or missing:
+            raise SloshshaperError(
+                f"{at}: a rectangular tank takes {', '.join(_RECT_KEYS)}"
+                + (f"; unknown key(s) {bad}" if bad else f"; missing {missing}")
+            )
+        for k in _RECT_KEYS:
+            v = rest[k]
+            if isinstance(v, bool) or not isinstance(v, int | float) or not (math.isfinite(v) and v > 0):
+                raise SloshshaperError(f"{at}: {k} must be a number > 0 (m), got {v!r}")
+        return dict(table)
+    from sloshshaper.liquid.container_spec import CONTAINER_SHAPES, container_from_table
+
+    if shape not in CONTAINER_SHAPES:
+        raise SloshshaperError(
+            f"{at}: shape must be one of rectangular, {', '.join(CONTAINER_SHAPES)}, got {shape!r}"
+        )
+    container_from_table(shape, rest, at)
+    return dict(table)
+
+
+def _categorical(where: str, param: str, value: Any) -> SweepAxis:
+    if not isinstance(value, list):
+        raise SloshshaperError(f"{where}axis {param!r} must be a list of choices, got {value!r}")
+    if not value:
+        raise SloshshaperError(f"{where}axis {param!r} is empty: give at least one value")
+    if param == "command.move":
+        from sloshshaper.rig.components import MOVES
+
+        for v in value:
+            if v not in MOVES:
+                raise SloshshaperError(f"{where}axis 'command.move': {v!r} is not one of {', '.join(MOVES)}")
+        choices = tuple(value)
+    else:
+        choices = tuple(_container_choice(where, i, t) for i, t in enumerate(value))
+    if len({str(c) for c in choices}) != len(choices):
+        raise SloshshaperError(f"{where}axis {param!r} holds a choice twice")
+    return SweepAxis(param, tuple(float(i) for i in range(len(choices))), choices)
+
+
 def _axis(where: str, param: str, value: Any) -> SweepAxis:
+    if param in CATEGORICAL:
+        return _categorical(where, param, value)
     if isinstance(value, dict):
         _table(value, where, f"axes] [{param!r}", ("start", "stop", "num"))
         try:
@@ -166,7 +235,9 @@ def sweep_spec_from_toml(text: str, source: str = "", base_dir: Path | None = No
         raise SloshshaperError(
             f'{where}[uncertain] has no parameters: add [uncertain.parameters."TABLE.FIELD"]'
         )
-    for p in [*axes_t, *params]:
+    for p in axes_t:
+        check_parameter(p, rig, where, axis=True)
+    for p in params:
         check_parameter(p, rig, where)
     shapers = sw.get("shapers", [])
     if not isinstance(shapers, list):
@@ -188,7 +259,9 @@ def sweep_spec_from_toml(text: str, source: str = "", base_dir: Path | None = No
             chunk_size=sw.get("chunk_size", 64),
             spill_limit_m=None if spill is None else float(spill),
             rig_source=rig_source,
-            design=sw.get("design", "zv"),
+            design=sw.get("design"),
+            family_members=sw.get("family_members", 64),
+            family_percentile=sw.get("family_percentile", 100.0),
         )
     except SloshshaperError as exc:
         msg = str(exc)

@@ -13,12 +13,14 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from sloshshaper.sweep.plan import Chunk, rig_with
+from sloshshaper._errors import SloshshaperError
+from sloshshaper.sweep.plan import Chunk
+from sloshshaper.sweep.rigs import rig_with
 
 __all__ = ["COLUMNS", "ChunkContext", "one_numba_thread", "run_chunk"]
 
@@ -60,6 +62,10 @@ COLUMNS = {
         "first_mode_hz": "first sloshing mode of the cell's rig, Hz",
     },
 }
+COLUMNS["family"] = {
+    **COLUMNS["simulate"],
+    "shaper": "shaper index (0: the family design; the manifest names them)",
+}
 
 
 @dataclass(frozen=True)
@@ -83,6 +89,8 @@ class ChunkContext:
     delay_s : float
         Extra time each chunk sleeps before it returns, s (0; the fault-tolerance tests use it
         to hold chunks in flight).
+    choices : dict
+        The categorical axes' choices (:attr:`~sloshshaper.sweep.spec.SweepSpec.choices`).
     """
 
     rig: Any
@@ -92,6 +100,7 @@ class ChunkContext:
     design: str = "zv"
     seed: int = 0
     delay_s: float = 0.0
+    choices: dict = field(default_factory=dict)
 
 
 def one_numba_thread() -> None:
@@ -143,7 +152,7 @@ def _simulate(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
     settled = np.zeros(n * ns, bool)
     kp_all = chunk.values.get("controller.kp_v_per_m")
     for vals, pos in _groups(ctx.rig, chunk):
-        rig = rig_with(ctx.rig, vals)
+        rig = rig_with(ctx.rig, vals, ctx.choices)
         kp = None
         if kp_all is not None and rig.axis.model == "dc-motor":
             kp = np.repeat(kp_all[pos], ns)
@@ -190,7 +199,7 @@ def _recommend(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
     }
     best, feasible = np.empty(n, dtype=object), np.zeros(n, bool)
     for i in range(n):
-        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()})
+        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()}, ctx.choices)
         rec = recommend(rig, designed=False, progress=False)
         top = rec.best
         best[i], feasible[i] = ("", False) if top is None else (top.name, True)
@@ -229,7 +238,7 @@ def _design(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
     }
     feasible, amps, times = np.zeros(n, bool), [], []
     for i in range(n):
-        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()})
+        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()}, ctx.choices)
         res = design(rig, ctx.design, seed=ctx.seed, progress=False, robustness_points=0)
         feasible[i], num["objective"][i] = res.feasible, res.objective
         num["residual_slosh_m"][i] = _num(res.metrics.get("residual_slosh_m"))
@@ -251,7 +260,20 @@ def _design(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
     }
 
 
-_TASKS = {"simulate": _simulate, "recommend": _recommend, "design": _design}
+_TASKS = {"simulate": _simulate, "recommend": _recommend, "design": _design, "family": _simulate}
+
+
+def _where(chunk: Chunk) -> str:
+    first = int(chunk.cells[0]) if chunk.cells.size else -1
+    vals = ", ".join(f"{p} = {float(v[0]):.6g}" for p, v in chunk.values.items() if v.size)
+    last = int(chunk.cells[-1]) if chunk.cells.size else -1
+    return f"chunk {chunk.index} (cells {first}..{last}; first cell {first}{': ' + vals if vals else ''}): "
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    msg = text[0] if text else ""
+    return msg if isinstance(exc, SloshshaperError) else f"{type(exc).__name__}: {msg}"
 
 
 def run_chunk(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
@@ -267,10 +289,19 @@ def run_chunk(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
     dict
         ``index`` (the chunk), ``columns`` (``{name: (rows,) ndarray}``, :data:`COLUMNS` and the
         varied parameters), ``task_s`` (time spent in the task, s), ``pid`` (the process).
+
+    Raises
+    ------
+    SloshshaperError
+        Whatever goes wrong inside the task, as one line that starts with the chunk, its
+        cells and the first cell's parameter values.
     """
     t0 = time.perf_counter()
     one_numba_thread()
-    cols = _TASKS[ctx.task](ctx, chunk)
+    try:
+        cols = _TASKS[ctx.task](ctx, chunk)
+    except Exception as exc:  # one line that says where: the chunk, its first cell and its values
+        raise SloshshaperError(_where(chunk) + _first_line(exc)) from None
     if ctx.delay_s > 0:
         time.sleep(ctx.delay_s)
     return {"index": chunk.index, "columns": cols, "task_s": time.perf_counter() - t0, "pid": os.getpid()}

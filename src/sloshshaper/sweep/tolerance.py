@@ -134,7 +134,9 @@ def tolerance_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     grid = []
     for g in range(spec.n_grid):
         first = g * spec.n_samples
-        point = {a.parameter: float(plan.values[a.parameter][first]) for a in spec.axes}
+        point = {
+            a.parameter: spec.axis_value(a.parameter, plan.values[a.parameter][first]) for a in spec.axes
+        }
         at = grid_of_row == g
         grid.append(
             {
