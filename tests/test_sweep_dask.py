@@ -79,3 +79,16 @@ def test_a_worker_killed_mid_sweep_loses_no_cell(client, tmp_path):
     assert cells.tolist() == list(range(spec.n_cells)) and set(counts.tolist()) == {2}
     assert SweepStore(tmp_path / "k", spec.sha256()).done() == set(range(6))
     _equal(serial.columns, res.columns)
+
+
+def test_the_family_task_on_two_workers_gives_the_serial_design_and_numbers(client, tmp_path):
+    text = SPEC.replace('shapers = ["unshaped", "zvd"]', 'task = "family"\nfamily_members = 6').replace(
+        "samples = 6", "samples = 3"
+    )
+    spec = sweep_spec_from_toml(text)
+    serial = run_sweep(spec, scheduler="serial", progress=False)
+    dask = run_sweep(spec, tmp_path / "f", scheduler=client, progress=False, figures=False)
+    assert dask.workers == 2
+    assert serial.summary["family_design"]["amplitudes"] == dask.summary["family_design"]["amplitudes"]
+    assert serial.summary["family_design"]["times_s"] == dask.summary["family_design"]["times_s"]
+    _equal(serial.columns, dask.columns)

@@ -120,13 +120,15 @@ def _print_family(summary: dict[str, Any]) -> None:
     amps = ", ".join(f"{a:.3g}" for a in fam["amplitudes"])
     print(
         f"family design ({fam['kind'].upper()}, against {fam['members']} of {fam['cells']} cells, "
-        f"{fam['moves']} moves, in this process): amplitudes [{amps}] at [{times}] s"
+        f"{fam['moves']} moves in {fam.get('design_s', float('nan')):.3g} s, in this process): "
+        f"amplitudes [{amps}] at [{times}] s"
     )
     for r in [fam["over_family"], *fam["references"]]:
         lo, hi = r["spill_probability_ci"]
         print(
             f"  {r['shaper']:<50} worst residual over the family {_mm(r['worst_residual_m'])} mm, "
-            f"P(spill) {r['spill_probability']:.3f} [{lo:.3f}, {hi:.3f}]"
+            f"P(spill) {r['spill_probability']:.3f} [{lo:.3f}, {hi:.3f}], "
+            f"adds {r['mean_added_time_s']:.3g} s on average"
         )
 
 

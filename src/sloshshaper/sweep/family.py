@@ -104,6 +104,8 @@ class FamilyDesign:
         Its percentile residual over the members (m) and the share of members that spilled.
     moves : int
         Moves the design simulated.
+    elapsed_s : float
+        Wall time of the design, s.
     """
 
     shaper: Any
@@ -115,6 +117,7 @@ class FamilyDesign:
     worst_residual_m: float
     spill_fraction: float
     moves: int
+    elapsed_s: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready (SI units).
@@ -134,6 +137,7 @@ class FamilyDesign:
             "members_residual_m": self.worst_residual_m,
             "members_spill_fraction": self.spill_fraction,
             "moves": self.moves,
+            "design_s": self.elapsed_s,
         }
 
 
@@ -280,10 +284,13 @@ def design_family(plan: Any, *, progress: bool | None = False) -> FamilyDesign:
         If the unshaped move leaves no residual on the members, or the design's problem
         cannot be built on the base rig.
     """
+    import time
+
     from sloshshaper.design._recorder import Recorder
     from sloshshaper.design.drivers import polish, run_ga
     from sloshshaper.design.run import KINDS, build_problem
 
+    t0 = time.perf_counter()
     spec = plan.spec
     cells = family_members(spec.n_cells, spec.family_members)
     values = {p: v[cells] for p, v in plan.values.items()}
@@ -311,4 +318,5 @@ def design_family(plan: Any, *, progress: bool | None = False) -> FamilyDesign:
         worst_residual_m=float(ev.terms["percentile_residual_m"][1][0]),
         spill_fraction=float(ev.terms["spill_fraction"][1][0]),
         moves=int(members.moves),
+        elapsed_s=time.perf_counter() - t0,
     )

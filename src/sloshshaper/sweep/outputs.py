@@ -72,13 +72,15 @@ def _design_summary(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
     return {"design": spec.design, "grid": out}
 
 
-def _family_summary(plan: Any, tol: dict[str, Any]) -> dict[str, Any]:
+def _family_summary(plan: Any, tol: dict[str, Any], cols: dict[str, np.ndarray]) -> dict[str, Any]:
     """The family design (shaper 0) over every cell, beside the reference shapers."""
     from sloshshaper.sweep.family import FAMILY_WEIGHTS
 
-    def row(r: dict[str, Any]) -> dict[str, Any]:
+    def row(i: int, r: dict[str, Any]) -> dict[str, Any]:
+        added = cols["added_time_s"][cols["shaper"] == i]
         return {
             "shaper": r["shaper"],
+            "mean_added_time_s": float(np.mean(added)) if added.size else None,
             "worst_residual_m": r["residual_slosh"]["max_m"],
             "p95_residual_m": r["residual_slosh"]["p95_m"],
             "spill_probability": r["spill_probability"],
@@ -86,7 +88,7 @@ def _family_summary(plan: Any, tol: dict[str, Any]) -> dict[str, Any]:
             "not_settled": r["not_settled"],
         }
 
-    rows = [row(r) for r in tol["overall"]]
+    rows = [row(i, r) for i, r in enumerate(tol["overall"])]
     return {
         **(plan.family or {}),
         "name": rows[0]["shaper"],
@@ -137,7 +139,7 @@ def summarize(plan: Any, cols: dict[str, np.ndarray]) -> dict[str, Any]:
         return {**base, "tolerance": tolerance_summary(plan, cols)}
     if spec.task == "family":
         tol = tolerance_summary(plan, cols)
-        return {**base, "tolerance": tol, "family_design": _family_summary(plan, tol)}
+        return {**base, "tolerance": tol, "family_design": _family_summary(plan, tol, cols)}
     if spec.task == "design":
         return {**base, "design": _design_summary(plan, cols)}
     return {**base, "recommend": _recommend_summary(plan, cols)}
