@@ -3,15 +3,16 @@
 The estimate is measured, not assumed: :func:`calibrate` runs cells of the first chunk still
 to do through the very task the workers run (:func:`~sloshshaper.sweep.task.run_chunk`, one
 numba thread, as on a worker) in this process, first one cell to load the compiled engine
-(timed apart), then another, timed. The sweep's time is the first cell's time + that time per
-cell × the cells still to do ÷ the workers. Not included: the start of a new worker (its
-imports and the engine's first load, seconds each, in parallel) and of a local cluster; on
-this project's 2-core machine the serial run of ``sweeps/thesis_tolerance.toml`` took 1.92 s
-against an estimate of 2.23 s. A timed cell pays for its own rig (its liquid modes), so a sweep
-whose cells share rigs (only the DC motor's gain varies) is overestimated, never
-underestimated for that reason; a cluster's workers may be faster or slower than this
-process. Before the plan exists (the ``--yes`` limit) only the fixed rough model
-:data:`ROUGH_MOVE_S` is known.
+(timed apart), then another, timed; when the sweep starts new workers (the embedded
+cluster) a new process also imports the task and runs one cell, timed: the start each worker
+pays once, in parallel. The sweep's time is that start (or the first cell here) + the time per
+cell × the cells still to do ÷ the workers; the cluster's own start is not included. A timed
+cell pays for its own rig (its liquid modes), so a sweep whose cells share rigs (only the DC
+motor's gain varies) is overestimated for that reason. Workers that share their cores with
+other work run slower than the timed cell: on this project's 2-core machine, shared with
+other jobs (load average ~3.5), the README's tolerance sweep was estimated at 3.6 s on two
+workers and took 10.9 s; serially 2.2 s against 1.9 s. Before the plan exists (the ``--yes``
+limit) only the fixed rough model :data:`ROUGH_MOVE_S` is known.
 """
 
 from __future__ import annotations
@@ -62,18 +63,61 @@ class SweepCost:
         -------
         str
         """
-        est = "nothing to run" if self.todo_chunks == 0 else f"roughly {self.estimate_s:.3g} s"
-        return (
+        head = (
             f"{self.cells} cells, {self.moves} moves in {self.chunks} chunks ({self.todo_chunks} to run), "
-            f"{self.rigs} distinct rigs; {est} on {self.workers} worker(s) ({self.basis})"
+            f"{self.rigs} distinct rigs"
         )
+        if self.todo_chunks == 0:
+            return f"{head}; nothing to run"
+        return f"{head}; roughly {self.estimate_s:.3g} s on {self.workers} worker(s) ({self.basis})"
+
+
+def _duration(s: float) -> str:
+    return f"{s:.3g} s" if s >= 1.0 else f"{s * 1e3:.3g} ms"
 
 
 def _one_cell(chunk: Chunk, i: int) -> Chunk:
     return Chunk(chunk.index, chunk.cells[i : i + 1], {p: v[i : i + 1] for p, v in chunk.values.items()})
 
 
-def calibrate(ctx, plan: SweepPlan, todo: list[int]) -> tuple[float, str]:
+#: a new process that imports the task and runs one cell (what a new worker's first task does)
+_FRESH = (
+    "import pickle, sys, time\n"
+    "t0 = time.perf_counter()\n"
+    "from sloshshaper.sweep.task import run_chunk\n"
+    "ctx, chunk = pickle.loads(sys.stdin.buffer.read())\n"
+    "run_chunk(ctx, chunk)\n"
+    "print(time.perf_counter() - t0)\n"
+)
+#: longest the new-process probe may take before it is given up (the estimate then leaves it out), s
+FRESH_TIMEOUT_S = 60.0
+
+
+def _fresh_start_s(ctx, chunk: Chunk) -> float | None:
+    """Seconds a new process takes to import the task and run ``chunk`` (None if it failed)."""
+    import os
+    import pickle
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", _FRESH],
+            input=pickle.dumps((ctx, chunk)),
+            capture_output=True,
+            timeout=FRESH_TIMEOUT_S,
+            env=env,
+            check=True,
+        )
+        return float(done.stdout.decode().strip().splitlines()[-1])
+    except (OSError, ValueError, IndexError, subprocess.SubprocessError):
+        return None
+
+
+def calibrate(
+    ctx, plan: SweepPlan, todo: list[int], *, new_workers: bool = False
+) -> tuple[float, float, str]:
     """Seconds per cell of this sweep's task, timed on its own cells in this process.
 
     Parameters
@@ -83,12 +127,15 @@ def calibrate(ctx, plan: SweepPlan, todo: list[int]) -> tuple[float, str]:
     plan : SweepPlan
     todo : list of int
         Chunks still to run (the first one's cells are timed).
+    new_workers : bool
+        The sweep starts new worker processes (the embedded cluster): also time a new process
+        that imports the task and runs the first cell, the start each worker pays once.
 
     Returns
     -------
-    (seconds_per_cell, first_cell_s, basis) : (float, float, str)
-        The timed cell, s; the first (untimed as a cell: it loads the engine), s; in words. NaN,
-        0 and "nothing to run" when ``todo`` is empty.
+    (seconds_per_cell, start_s, basis) : (float, float, str)
+        The timed cell, s; what is paid once before it (the first cell here, or a new worker's
+        start), s; in words. NaN, 0 and "nothing to run" when ``todo`` is empty.
     """
     import dataclasses
 
@@ -104,7 +151,7 @@ def calibrate(ctx, plan: SweepPlan, todo: list[int]) -> tuple[float, str]:
     try:
         t_load = time.perf_counter()
         run_chunk(ctx, _one_cell(chunk, 0))  # loads the compiled engine: timed apart
-        load_s = time.perf_counter() - t_load
+        start_s = time.perf_counter() - t_load
         i = chunk.cells.size - 1
         t0 = time.perf_counter()
         run_chunk(ctx, _one_cell(chunk, i))
@@ -112,14 +159,21 @@ def calibrate(ctx, plan: SweepPlan, todo: list[int]) -> tuple[float, str]:
     finally:
         numba.set_num_threads(threads)
     which = "another" if i > 0 else "the same cell again"
+    start = f"+ {start_s:.2g} s for the first cell here"
+    if new_workers:
+        fresh = _fresh_start_s(ctx, _one_cell(chunk, 0))
+        if fresh is None:
+            start += "; a new worker's start (imports, engine load) not included: its probe failed"
+        else:
+            start_s = fresh
+            start = (
+                f"+ {fresh:.2g} s for a new worker's start (a new process timed: imports, engine, one cell)"
+            )
     return (
         per_cell,
-        load_s,
-        (
-            f"timed: {which} cell {int(chunk.cells[i])} took {per_cell * 1e3:.3g} ms in this process at one "
-            f"numba thread, x cells to run / workers, + {load_s:.2g} s for the first cell here; a new "
-            "worker's start (imports, engine load: seconds) not included"
-        ),
+        start_s,
+        f"timed: {which} cell {int(chunk.cells[i])} took {_duration(per_cell)} in this process at one "
+        f"numba thread, x cells to run / workers, {start}",
     )
 
 
@@ -143,7 +197,7 @@ def estimate_cost(
     per_cell_s : float, optional
         Seconds per cell (:func:`calibrate`); None: :data:`ROUGH_MOVE_S` per move, stated so.
     first_cell_s : float
-        Seconds a worker's first cell takes (loading the engine), added once (workers load in
+        Seconds paid once before the cells (:func:`calibrate`'s start: the workers start in
         parallel).
     basis : str, optional
         What ``per_cell_s`` is based on (default: the rough model in words).

@@ -314,7 +314,8 @@ def run_sweep(
             spec.choices,
         )
         if on_cost is not None:
-            on_cost(estimate_cost(plan, used, len(todo), *calibrate(ctx, plan, todo)))
+            timed = calibrate(ctx, plan, todo, new_workers=scheduler == "local")
+            on_cost(estimate_cost(plan, used, len(todo), *timed))
         runner = _Runner(
             plan,
             store,
