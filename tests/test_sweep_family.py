@@ -89,7 +89,10 @@ def test_a_large_family_is_subsampled_evenly_and_says_so():
             ('task = "family"', 'task = "family"\nfamily_percentile = 0'),
             r"family_percentile must be .* \(0, 100\]",
         ),
-        (('task = "family"', 'task = "family"\ndesign = "custom"'), "design must be one of zv, zvd, dl"),
+        (
+            ('task = "family"', 'task = "family"\ndesign = "zvdd"'),
+            "design must be one of zv, zvd, dl, custom",
+        ),
     ],
 )
 def test_bad_family_keys_are_refused_naming_them(edit, message):
@@ -196,3 +199,38 @@ chunk_size = 2
     msg = str(err.value)
     assert msg.startswith("chunk 0 (cells 0..1; first cell 0: tank.fill_m = 0.03): ")
     assert "shorter than the shaped move" in msg and "\n" not in msg
+
+
+def test_spill_is_a_constraint_of_the_family_design():
+    # thesis-lab with the thesis's 15 mm deflection limit: the closed-form ZVD at the nominal mode
+    # (2.58 Hz) peaks at ~22 mm on every cell; a 4-impulse family design must keep every cell below
+    text = """
+[sweep]
+rig = "thesis-lab"
+task = "family"
+design = "custom"
+shapers = ["zvd"]
+spill_limit_m = 0.015
+chunk_size = 8
+[uncertain]
+samples = 6
+seed = 0
+[uncertain.parameters."tank.fill_m"]
+distribution = "uniform"
+low = -0.005
+high = 0.005
+apply = "add"
+[uncertain.parameters."liquid.zeta_k_s"]
+distribution = "uniform"
+low = 0.7
+high = 1.3
+apply = "scale"
+"""
+    res = run_sweep(sweep_spec_from_toml(text), scheduler="serial", progress=False)
+    cols = res.columns
+    fam = res.summary["family_design"]
+    assert np.all(cols["spill"][cols["shaper"] == 1])  # the closed-form ZVD spills everywhere
+    assert fam["feasible"] and fam["members_spill_fraction"] == 0.0
+    assert not np.any(cols["spill"][cols["shaper"] == 0])
+    assert np.max(cols["peak_slosh_m"][cols["shaper"] == 0]) < 0.015
+    assert len(fam["amplitudes"]) <= 4

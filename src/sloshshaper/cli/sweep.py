@@ -123,6 +123,11 @@ def _print_family(summary: dict[str, Any]) -> None:
         f"{fam['moves']} moves in {fam.get('design_s', float('nan')):.3g} s, in this process): "
         f"amplitudes [{amps}] at [{times}] s"
     )
+    if not fam["feasible"]:
+        print(
+            f"  it is not feasible: {fam['members_spill_fraction']:.0%} of the members spill or some do not "
+            f'settle (a longer family, e.g. design = "custom" with 4 impulses, may be)'
+        )
     for r in [fam["over_family"], *fam["references"]]:
         lo, hi = r["spill_probability_ci"]
         print(

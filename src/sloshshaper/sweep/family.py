@@ -8,10 +8,10 @@ the ordinary chunk tasks, so the reported worst residual and spill probability a
 whole family, not only over the members the optimizer saw.
 
 The design vector and its bounds are those of :func:`sloshshaper.design.build_problem` for the
-spec's family (``design = "zv" | "zvd" | "dl"``: 2 or 3 impulses) on the base rig, and the
-optimizer is the design package's GA (:func:`~sloshshaper.design.drivers.run_ga`, seeded
-with the closed-form shapers at the base rig's mode, 40 individuals, 15 generations) followed
-by its compass polish (:func:`~sloshshaper.design.drivers.polish`). Only the objective
+spec's family (``design = "zv" | "zvd" | "dl" | "custom"``: 2, 3, 3 or 4 impulses) on the base
+rig, and the optimizer is the design package's GA (:func:`~sloshshaper.design.drivers.run_ga`,
+seeded with the closed-form shapers at the base rig's mode, 40 individuals, 15 generations)
+followed by its compass polish (:func:`~sloshshaper.design.drivers.polish`). Only the objective
 differs: with ``R_c`` the residual slosh of the candidate on member ``c`` (m), ``R_{u,c}`` the
 unshaped move's, and ``q`` the spec's ``family_percentile`` (100: the worst),
 
@@ -25,7 +25,9 @@ penalties ``10 Σk`` each so that every feasible shaper beats every infeasible o
 spills (peak slosh at or above the cell's spill limit: the spec's ``spill_limit_m`` or the
 freeboard), a member does not settle, a degenerate shaper
 (:func:`~sloshshaper.design.degenerate.degenerate_mask`); the spill penalty grows with the
-share of members that spill.
+share of members that spill and with their mean relative excess over the limit,
+``mean_c max(0, peak_c / limit_c − 1)`` (so that a search whose candidates all spill still
+moves towards lower peaks).
 
 Every evaluation is batched: the members that share a rig apart from the fill and the
 controller gain share one :func:`~sloshshaper.simulate.simulate_batch` call (the fill and
@@ -174,7 +176,8 @@ class _Members:
         from sloshshaper.simulate import simulate_batch
 
         P = amps.shape[0]
-        out = {k: np.zeros((P, self.n)) for k in ("residual", "peak", "settled", "spill", "time", "ts")}
+        keys = ("residual", "peak", "settled", "spill", "excess", "time", "ts")
+        out = {k: np.zeros((P, self.n)) for k in keys}
         for grig, pos, fills, kp, limit in self.groups:
             m = pos.size
             A, T = np.repeat(amps, m, axis=0), np.repeat(times, m, axis=0)
@@ -192,6 +195,7 @@ class _Members:
                 "peak": r.peak_slosh_m,
                 "settled": r.settled,
                 "spill": np.asarray(r.peak_slosh_m) >= np.tile(limit, P),
+                "excess": np.maximum(np.asarray(r.peak_slosh_m) / np.tile(limit, P) - 1.0, 0.0),
                 "time": added,
                 "ts": r.settling_time_s,
             }
@@ -236,7 +240,8 @@ class _FamilyProblem:
         J = w[0] * rq / self.ru_q + w[1] * mean / self.ru_mean + w[2] * np.mean(added, axis=1) / self.tsu
         spill = np.mean(m["spill"] > 0, axis=1)
         unsettled = np.any(m["settled"] == 0, axis=1)
-        J = J + 10.0 * sum(w) * ((spill > 0) * (1.0 + spill) + unsettled + m["degenerate"])
+        excess = np.mean(m["excess"], axis=1)  # how far over the limit, on average: a slope to follow
+        J = J + 10.0 * sum(w) * ((spill > 0) * (1.0 + spill + excess) + unsettled + m["degenerate"])
         feasible = (spill == 0) & ~unsettled & ~m["degenerate"]
         return np.where(np.isfinite(J), J, 1e12), feasible, rq, spill
 

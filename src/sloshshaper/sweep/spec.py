@@ -14,6 +14,9 @@ A spec file has a ``[sweep]`` table, an optional ``[axes]`` table (the grid) and
 
     [axes]                              # the grid; a list, or {start, stop, num}
     "command.distance_m" = [0.3, 0.6]
+    "command.move" = ["trapezoid", "scurve"]           # a choice axis: move profiles
+    "tank.container" = [{shape = "cylinder", radius_mm = 49, height_mm = 150},
+                        {shape = "rectangular", length_m = 0.1, width_m = 0.1, wall_height_m = 0.08}]
 
     [uncertain]
     samples = 256
@@ -54,6 +57,7 @@ __all__ = [
     "CATEGORICAL",
     "DESIGN_KINDS",
     "DISTRIBUTIONS",
+    "FAMILY_KINDS",
     "METHODS",
     "TABLES",
     "TASKS",
@@ -69,6 +73,8 @@ TABLES = ("tank", "liquid", "command", "controller", "friction", "cart", "motor"
 TASKS = ("simulate", "recommend", "design", "family")
 #: the families the ``design`` task may design per cell (:func:`sloshshaper.design`)
 DESIGN_KINDS = ("zv", "zvd", "dl")
+#: the families the ``family`` task may design its one shaper in (``"custom"``: 4 impulses)
+FAMILY_KINDS = ("zv", "zvd", "dl", "custom")
 #: the quasi-Monte-Carlo samplers of :mod:`scipy.stats.qmc`
 METHODS = ("lhs", "sobol")
 #: distribution → its parameters
@@ -305,7 +311,8 @@ class SweepSpec:
     design : str, optional
         The family the ``design`` task designs per cell (:data:`DESIGN_KINDS`; default ``"zv"``,
         the thesis's enumeration), with :func:`~sloshshaper.design` at the spec's seed; the
-        family of the ``family`` task's one shaper (default ``"zvd"``).
+        family of the ``family`` task's one shaper (:data:`FAMILY_KINDS`, default ``"zvd"``;
+        ``"custom"``: 4 impulses).
     family_members : int
         ``family``: most cells the design evaluates each candidate on (default 64; a larger
         family is subsampled evenly, :func:`~sloshshaper.sweep.family.family_members`).
@@ -355,8 +362,9 @@ class SweepSpec:
         q = self.family_percentile
         if isinstance(q, bool) or not isinstance(q, int | float) or not 0 < q <= 100:
             raise SloshshaperError(f"family_percentile must be a number in (0, 100], got {q!r}")
-        if self.design not in DESIGN_KINDS:
-            raise SloshshaperError(f"design must be one of {', '.join(DESIGN_KINDS)}, got {self.design!r}")
+        kinds = FAMILY_KINDS if self.task == "family" else DESIGN_KINDS
+        if self.design not in kinds:
+            raise SloshshaperError(f"design must be one of {', '.join(kinds)}, got {self.design!r}")
         if self.method not in METHODS:
             raise SloshshaperError(f"unknown sampling method {self.method!r}; accepted: {', '.join(METHODS)}")
         for key in ("samples", "chunk_size", "seed"):
