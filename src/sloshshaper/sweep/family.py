@@ -20,7 +20,8 @@ unshaped move's, and ``q`` the spec's ``family_percentile`` (100: the worst),
 — the fill-band objective's weights (:data:`~sloshshaper.design.objectives.BAND_WEIGHTS`)
 without its design-fill term: the worst (percentile) residual over the family in metres,
 its mean, and the duration term (``ΔT`` the time the shaped move adds to the end of the
-unshaped one on a profile move, the settling-time increase on a step). Constraints, as
+unshaped one, :func:`~sloshshaper.simulate.simulate_batch`'s ``added_time_s``: on a step the
+shaper's length; ``T_{s,u}`` the unshaped move's settling time). Constraints, as
 penalties ``10 Σk`` each so that every feasible shaper beats every infeasible one: a member
 spills (peak slosh at or above the cell's spill limit: the spec's ``spill_limit_m`` or the
 freeboard), a member does not settle, a degenerate shaper
