@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper._signals import deferred  # light: signal, threading, contextlib
 
 __all__ = [
     "MANIFEST", "atomic_write", "check_directory", "check_figure_path", "check_file", "check_files",
@@ -215,8 +216,6 @@ def write_files(outputs: Sequence[tuple[str | os.PathLike[str], Callable[[Path],
         REASON`` for an :class:`OSError` of the file system; exceptions of a render
         propagate unchanged.
     """
-    from sloshshaper._signals import deferred
-
     targets = check_files([p for p, _ in outputs])
     umask = _umask()
     temps: list[Path] = []
@@ -311,8 +310,6 @@ def _stage_parent(target: Path, label: str) -> Path:
 
 
 def _make_stage(target: Path, label: str) -> Path:
-    from sloshshaper._signals import deferred
-
     parent = _stage_parent(target, label)
     made: list[Path] = []
     try:
@@ -461,8 +458,6 @@ def check_directory(
     label = str(target) if what is None else what
     if target.is_dir():
         _check_existing(target, label, owner, force, names)
-    from sloshshaper._signals import deferred
-
     # the whole probe, its removal included, holds signals back: a signal that landed inside
     # the removal (rmtree) would abandon the stage with its probe in the user's directory
     with deferred():
@@ -580,8 +575,6 @@ def write_directory(
         As :func:`check_directory`, or ``cannot write WHAT: REASON`` for any
         :class:`OSError`; other exceptions of ``render`` propagate unchanged.
     """
-    from sloshshaper._signals import deferred
-
     target = Path(out_dir)
     label = str(target) if what is None else what
     exists = target.is_dir()
