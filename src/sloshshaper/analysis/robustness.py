@@ -37,7 +37,7 @@ import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array, check_positive
 from sloshshaper._repr import short_repr
-from sloshshaper.liquid.analytic import rectangular_frequencies_hz
+from sloshshaper.analysis.closed_form import closed_form_first_hz
 from sloshshaper.shapers import Shaper
 
 if TYPE_CHECKING:
@@ -175,9 +175,9 @@ def fill_frequency_curve(
     c = as_float_array("normalized_fills", normalized_fills)
     if c.size == 0 or np.any(c <= 0):
         raise SloshshaperError(f"normalized_fills must be > 0, got {c.tolist()}")
-    h_d, length = _design_fill(rig)
+    h_d, _ = _design_fill(rig)
     fills = c * h_d
-    analytic = np.array([rectangular_frequencies_hz(length, h, 1)[0] for h in fills])
+    analytic = closed_form_first_hz(rig.tank, fills)  # eq. 2-7, Bessel roots, or NaN: no closed form
     model = np.full(c.size, np.nan)
     name = ""
     for i, h in enumerate(fills):
@@ -527,7 +527,7 @@ def robustness(
             raise SloshshaperError(f"shaper {k!r} must be a Shaper or None, got {type(v).__name__}")
     if (fills_m is None) == (normalized_fills is None):
         raise SloshshaperError("give exactly one of fills_m and normalized_fills")
-    rig_fill, length = _design_fill(rig)
+    rig_fill, _ = _design_fill(rig)
     h_d = rig_fill if design_fill_m is None else check_positive("design_fill_m", design_fill_m, "m")
     if fills_m is not None:
         fills = as_float_array("fills_m", fills_m)
@@ -554,7 +554,7 @@ def robustness(
     freq = np.empty(fills.size)
     for j, h in enumerate(fills):
         freq[j] = first_excited_hz(rig.with_fill(float(h)).modes())
-    analytic = np.array([rectangular_frequencies_hz(length, h, 1)[0] for h in fills])
+    analytic = closed_form_first_hz(rig.tank, fills)  # eq. 2-7, Bessel roots, or NaN: no closed form
 
     n_runs, n_fill = len(runs), fills.size
     res = np.empty((n_runs, n_fill))

@@ -397,7 +397,7 @@ class RigPlant:
         return float(self.rig.controller.kp_v_per_m)
 
     def frequencies_hz(self, fills_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(first excited mode of the rig's liquid model, analytic eq. 2-7) at each fill, Hz.
+        """(first excited mode of the rig's liquid model, its closed form) at each fill, Hz.
 
         Parameters
         ----------
@@ -407,14 +407,17 @@ class RigPlant:
         Returns
         -------
         model, analytic : (H,) ndarray
-            First excited mode of the rig's liquid model and the analytic first mode, Hz.
+            First excited mode of the rig's liquid model and the closed-form first mode, Hz
+            (thesis eq. 2-7 for a rectangular tank, the Bessel roots for a cylinder, NaN for a
+            container without a closed form: :mod:`sloshshaper.analysis.closed_form`).
         """
         from sloshshaper.analysis.robustness import first_excited_hz
 
         h = np.asarray(fills_m, dtype=np.float64)
         model = np.array([first_excited_hz(self.rig.with_fill(float(x)).modes()) for x in h.tolist()])
-        length = float(self.rig.tank.length_m)
-        analytic = np.array([rectangular_frequencies_hz(length, float(x), 1)[0] for x in h.tolist()])
+        from sloshshaper.analysis.closed_form import closed_form_first_hz
+
+        analytic = closed_form_first_hz(self.rig.tank, h)  # eq. 2-7, Bessel roots, or NaN: no closed form
         return model.reshape(h.shape), analytic.reshape(h.shape)
 
     def run_batch(

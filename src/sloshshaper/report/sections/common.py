@@ -424,27 +424,46 @@ def series_rows(results: Mapping[str, SimResult]) -> tuple[list[str], list[list[
 
 
 def analytic_marks(rig: Rig, fill_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Analytic frequencies of the first four modes and which of them lateral motion excites.
+    """Closed-form frequencies of the first four modes and which of them lateral motion excites.
+
+    A rectangular tank: thesis eq. 2-7 (the odd modes excited); a cylinder: the Bessel-root
+    theory (every mode excited); a container without a closed form: its own first four finite
+    element modes (:mod:`sloshshaper.analysis.closed_form`).
 
     Parameters
     ----------
     rig : Rig
-        Its tank length is used.
+        Its tank is used.
     fill_m : float, optional
         Fill, m; default the rig's.
 
     Returns
     -------
     frequencies_hz : numpy.ndarray
-        Thesis eq. 2-7, Hz.
+        The mode frequencies, Hz.
     excited : numpy.ndarray of bool
-        True for the odd modes.
+        Which of them lateral motion excites.
     """
     from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 
     h = float(rig.tank.fill_m) if fill_m is None else fill_m
+    if rig.tank.container is not None:
+        return _container_marks(rig, h)
     f = rectangular_frequencies_hz(float(rig.tank.length_m), h, 4)
     return f, np.arange(1, f.size + 1) % 2 == 1
+
+
+def _container_marks(rig: Rig, h: float) -> tuple[np.ndarray, np.ndarray]:
+    from sloshshaper.analysis.closed_form import closed_form_excited, closed_form_frequencies_hz
+
+    tank = rig.tank.with_fill(h) if h != rig.tank.fill_m else rig.tank
+    f = closed_form_frequencies_hz(tank, 4)
+    if f is not None:
+        return f, closed_form_excited(tank, 4)
+    from sloshshaper.liquid import liquid_modes
+
+    fe = liquid_modes(tank, model="fe", full=True, damping_ratio=0.0)
+    return np.asarray(fe.frequencies_hz, dtype=float)[:4], np.asarray(fe.excited, dtype=bool)[:4]
 
 
 def impulses_text(shaper: Shaper) -> str:

@@ -40,9 +40,15 @@ class RigValues:
     kept : SloshModes
         The modes the simulator keeps.
     fields : tuple of VelocityField
-        Velocity fields of the first three modes.
+        Velocity fields of the first three modes (a rectangular tank; empty for a container).
     summary : tuple of SummaryRow
         None: the rig moves nothing.
+    section : SectionFEModel or None
+        A container's solved liquid section (its mesh and mode-shape figure); None for a
+        rectangular tank.
+    reference : str or None
+        The closed form beside the FE frequencies (``"eq. 2-7"``, ``"Bessel roots"``), or None
+        when the container has none (``analytic_hz`` is then all NaN).
     """
 
     rig_rows: tuple[tuple[Any, ...], ...]
@@ -54,6 +60,8 @@ class RigValues:
     kept: SloshModes
     fields: tuple[VelocityField, ...]
     summary: tuple[SummaryRow, ...] = ()
+    section: Any = None
+    reference: str | None = "eq. 2-7"
 
 
 def _rig_rows(rig_dict: Mapping[str, Any]) -> tuple[tuple[Any, ...], ...]:
@@ -88,6 +96,8 @@ def compute(inp: SectionInput) -> RigValues:
     from sloshshaper.liquid.analytic import rectangular_frequencies_hz
 
     rig = inp.rig
+    if rig.tank.container is not None:
+        return _container_values(rig)
     mesh = tuple(rig.liquid.mesh)
     L, B, h = float(rig.tank.length_m), float(rig.tank.width_m), float(rig.tank.fill_m)
     fe = liquid_modes((L, B, h), model="fe", mesh=mesh, full=True)
@@ -104,7 +114,67 @@ def compute(inp: SectionInput) -> RigValues:
     )
 
 
+def _container_values(rig: Rig) -> RigValues:
+    """A container's values: its own FE modes (as the simulator's), the closed form where one exists."""
+    from sloshshaper.analysis.closed_form import closed_form_frequencies_hz, closed_form_name
+    from sloshshaper.liquid import liquid_modes
+    from sloshshaper.liquid.container_fe import container_model
+    from sloshshaper.rig.components import GRAVITY
+
+    tank, liq = rig.tank, rig.liquid
+    fe = liquid_modes(tank, model="fe", full=True, zeta_k_s=liq.zeta_k_s, damping_ratio=liq.damping_ratio,
+                      gravity=GRAVITY, kinematic_viscosity_m2_s=liq.viscosity_m2_s)
+    n = min(5, fe.count)
+    ref = closed_form_frequencies_hz(tank, n)
+    section = container_model(tank.container, tank.fill_m, density_kg_per_m3=tank.density_kg_per_m3,
+                              gravity_m_per_s2=GRAVITY, mode_count=6)
+    return RigValues(
+        rig_rows=_rig_rows(rig.to_dict()),
+        mesh=(),
+        fe=fe,
+        fe_hz=np.asarray(fe.frequencies_hz, dtype=float)[:n],
+        fe_excited=np.asarray(fe.excited, dtype=bool)[:n],
+        analytic_hz=np.full(n, np.nan) if ref is None else np.asarray(ref, dtype=float),
+        kept=rig.modes(),
+        fields=(),
+        section=section,
+        reference=closed_form_name(tank),
+    )
+
+
+def _container_table(v: RigValues, s: ProseWriter) -> None:
+    from sloshshaper.analysis.closed_form import NO_CLOSED_FORM
+
+    f_fe, exc, f_an = v.fe_hz, v.fe_excited, v.analytic_hz
+    ref = v.reference
+    rows = [
+        (i + 1, "yes" if exc[i] else "no", float(f_fe[i]))
+        + ((float(f_an[i]), 100.0 * (f_fe[i] - f_an[i]) / f_an[i]) if ref else (NO_CLOSED_FORM, "—"))
+        for i in range(f_fe.size)
+    ]
+    mesh = v.section.mesh
+    s.v(mesh_triangles=len(mesh.triangles), mesh_nodes=len(mesh.points))
+    what = "first azimuthal harmonic, r–z half-section" if v.section.axisymmetric else "trough section"
+    s.table(
+        "table-2-1",
+        "Slosh frequencies in the fixed container (FE of the " + what
+        + ", {mesh_triangles} triangles, {mesh_nodes} nodes)",
+        ("mode", "excited by lateral motion", "FE [Hz]", f"closed form, {ref or 'none'} [Hz]",
+         "FE − closed form [%]"),
+        rows,
+        ("d", "", ".4f", ".4f", "+.2f") if ref else ("d", "", ".4f", "v", "v"),
+    )
+    s.curve(
+        "table_2_1_frequencies",
+        ["mode", "excited", "fe_hz", "analytic_hz"],
+        [(i + 1, float(exc[i]), f_fe[i], f_an[i]) for i in range(f_fe.size)],
+    )
+
+
 def _frequency_table(v: RigValues, inp: SectionInput, s: ProseWriter) -> None:
+    if v.section is not None:
+        _container_table(v, s)
+        return
     f_fe, exc, f_an = v.fe_hz, v.fe_excited, v.analytic_hz
     th = inp.is_thesis_lab
     rows = []
@@ -214,7 +284,62 @@ def _drive_words(rig: Rig) -> tuple[str, dict[str, float]]:
     return text, {**vals, "mu": mu, "mus": mus, "_tail": tail}
 
 
+def _container_words(tank) -> tuple[str, dict[str, Any]]:
+    """The container as in a drawing: its shape and inside dimensions (mm), the free surface at the fill."""
+    from sloshshaper.liquid.containers import Cylinder
+    from sloshshaper.liquid.prismatic import Prismatic
+
+    c = tank.container
+    vals: dict[str, Any] = {"wall_mm": float(c.height_m) * 1e3}
+    if isinstance(c, Cylinder):
+        text = "an open upright cylinder of {radius_mm:.4g} mm inside radius and {wall_mm:.4g} mm wall height"
+        return text, {**vals, "radius_mm": c.radius_m * 1e3}
+    if isinstance(c, Prismatic):
+        sec = c.section_yz_m * 1e3
+        text = (
+            "an open trough (" + str(c.name) + ") {trough_mm:.4g} mm long, moved across its section of "
+            "{n_points:d} corners ({width_mm:.4g} mm wide, {wall_mm:.4g} mm deep"
+        )
+        vals.update(trough_mm=c.length_m * 1e3, n_points=len(sec), width_mm=float(np.ptp(sec[:, 0])))
+        if len(c.baffles_yz_m):
+            text += ", {n_baffles:d} baffle(s)"
+            vals["n_baffles"] = len(c.baffles_yz_m)
+        vals["surface_mm"] = c.free_surface_width_m(tank.fill_m) * 1e3
+        return text + "; free surface {surface_mm:.4g} mm wide at this fill)", vals
+    prof = c.profile_rz_m * 1e3
+    vals.update(n_points=len(prof), rmax_mm=float(prof[:, 0].max()),
+                surface_mm=c.free_surface_radius_m(tank.fill_m) * 1e3)
+    return (
+        "an open " + str(c.name) + " (a container of revolution whose inner wall profile has {n_points:d} "
+        "points: largest radius {rmax_mm:.4g} mm, {wall_mm:.4g} mm high; free-surface radius "
+        "{surface_mm:.4g} mm at this fill)",
+        vals,
+    )
+
+
+def _container_paragraph(rig: Rig, s: ProseWriter) -> None:
+    drive, dvals = _drive_words(rig)
+    move, mvals = _move_words(rig)
+    tail = dvals.pop("_tail")
+    what, cvals = _container_words(rig.tank)
+    s.p(
+        "The cart carries " + what + ", filled to {fill_mm:.4g} mm ({liquid_kg:.3g} kg of liquid of density "
+        "{density:.4g} kg/m³); the cart itself is {cart_kg:.3g} kg. "
+        + drive + " through " + move + "." + tail,
+        fill_mm=float(rig.tank.fill_m) * 1e3,
+        liquid_kg=rig.liquid_mass_kg,
+        density=float(rig.tank.density_kg_per_m3),
+        cart_kg=rig.cart.mass_kg,
+        **cvals,
+        **dvals,
+        **mvals,
+    )
+
+
 def _rig_paragraph(rig: Rig, thesis: bool, s: ProseWriter) -> None:
+    if rig.tank.container is not None:
+        _container_paragraph(rig, s)
+        return
     drive, dvals = _drive_words(rig)
     move, mvals = _move_words(rig)
     tail = dvals.pop("_tail")
@@ -241,6 +366,36 @@ def _rig_paragraph(rig: Rig, thesis: bool, s: ProseWriter) -> None:
     )
 
 
+def _damping_words(rig: Rig) -> tuple[str, dict[str, float]]:
+    """Where the kept modes' damping comes from (the rig's liquid, first given wins)."""
+    liq = rig.liquid
+    if rig.tank.container is None or (liq.damping_ratio is None and liq.viscosity_m2_s is None):
+        return "from ζ_K = {zeta_k:.4g} s, [[eq. 2-19]]", {"zeta_k": float(liq.zeta_k_s or 0.0)}
+    if liq.damping_ratio is not None:
+        return "as the rig's liquid gives it", {}
+    return (
+        "from the laminar boundary layer on the wetted walls, ν = {nu_m2_s:.3g} m²/s",
+        {"nu_m2_s": float(liq.viscosity_m2_s)},
+    )
+
+
+def _container_figure(v: RigValues, rig: Rig, s: ProseWriter) -> None:
+    from sloshshaper.plotting.container import section_plot
+
+    c = rig.tank.container
+    shown = min(3, v.section.frequencies_hz.size)
+    s.fig(
+        "fig-container-modes",
+        section_plot(v.section, c, count=shown,
+                     title=f"{getattr(c, 'name', rig.tank.shape)}, fill {rig.tank.fill_m * 1e3:.4g} mm"),
+        "The finite element mesh of the liquid section and the potential of its first {n_shown:d} modes "
+        + ("(first azimuthal harmonic, ∝ cos θ, on the r–z half-section)" if v.section.axisymmetric
+           else "(on the trough's section)")
+        + "; the dashed line is the free surface, the dark line the container's inner wall.",
+        n_shown=shown,
+    )
+
+
 def prose(v: RigValues, inp: SectionInput) -> Prose:
     """The rig paragraph, table 2-1, the kept modes, the rig parameters and Fig. 2-5.
 
@@ -264,17 +419,17 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
     _frequency_table(v, inp, s)
     kept = v.kept
     kf = np.asarray(kept.frequencies_hz, dtype=float)
+    damping, zvals = _damping_words(rig)
     s.p(
         "The simulator keeps the {n_kept} modes that lateral motion excites up to {fmax_hz:.3g} Hz "
-        "(the first at {f1_hz:.4f} Hz with damping ratio {zeta1:.4f} from ζ_K = {zeta_k:.4g} s, "
-        "[[eq. 2-19]]); "
+        "(the first at {f1_hz:.4f} Hz with damping ratio {zeta1:.4f} " + damping + "); "
         "the masses of the dropped modes ride rigidly with the tank. Sloshing masses add up with the "
         "impulsive mass to the liquid mass: {imp_kg:.4g} kg impulsive + {slosh_kg:.4g} kg sloshing.",
         n_kept=int(kf.size),
         fmax_hz=float(rig.liquid.max_frequency_hz or kf[-1]),  # None: the converged set's top mode
         f1_hz=float(kf[0]),
         zeta1=float(kept.damping_ratios[0]),
-        zeta_k=float(rig.liquid.zeta_k_s or 0.0),
+        **zvals,
         imp_kg=float(kept.impulsive_mass_kg),
         slosh_kg=float(np.sum(kept.sloshing_masses_kg)),
     )
@@ -301,6 +456,9 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
         list(v.rig_rows),
         ("v", "v") * PER_ROW,
     )
+    if v.section is not None:
+        _container_figure(v, rig, s)
+        return s.done()
     s.fig(
         "fig-2-5-velocity-fields",
         modes_plot(v.fe, list(v.fields)),

@@ -50,7 +50,8 @@ class ZVValues:
     spectrum_unshaped, spectrum_zv : Spectrum
         Residual spectra (Fig. 4-8).
     first_mode_hz, third_mode_hz : float
-        Where the spectra are read, Hz.
+        Where the spectra are read, Hz: the first and the second excited mode (the third mode of a
+        rectangular tank, whose second is not excited).
     frequency_curve : FillFrequencyCurve
         First frequency against the fill (Fig. 4-9).
     robustness : RobustnessCurve
@@ -59,6 +60,8 @@ class ZVValues:
         Worst unshaped residual over half to full fill, mm.
     summary : tuple of SummaryRow
         The ZV move.
+    second_excited : int
+        The number of the mode at ``third_mode_hz`` (3 for a rectangular tank).
     """
 
     design: DesignResult
@@ -73,6 +76,7 @@ class ZVValues:
     robustness: RobustnessCurve
     unshaped_worst_mm: float
     summary: tuple[SummaryRow, ...]
+    second_excited: int = 3
 
 
 def compute(inp: SectionInput) -> ZVValues:
@@ -108,6 +112,8 @@ def compute(inp: SectionInput) -> ZVValues:
         duration_s=st.duration_s,
     )
     band = (curve.normalized_fill >= 0.5 - 1e-9) & (curve.normalized_fill <= 1.0 + 1e-9)
+    excited = np.flatnonzero(em)
+    second = int(excited[1]) if excited.size > 1 else 2  # the second excited mode (index 2 in a box)
     return ZVValues(
         design=r,
         shaper=zv,
@@ -116,11 +122,12 @@ def compute(inp: SectionInput) -> ZVValues:
         spectrum_unshaped=su,
         spectrum_zv=sz,
         first_mode_hz=inp.shared.first_mode_hz,
-        third_mode_hz=float(fm[2]),
+        third_mode_hz=float(fm[second]),
         frequency_curve=fc,
         robustness=curve,
         unshaped_worst_mm=float(np.max(curve.unshaped_residual_slosh_m[band]) * 1e3),
         summary=(run_summary_row(NAME_ZV, zr, un, zv, worst_m=curve.worst_residual_m(NAME_ZV, 0.5, 1.0)),),
+        second_excited=second + 1,
     )
 
 
@@ -218,6 +225,9 @@ def _surface_and_move(v: ZVValues, s: ProseWriter, th: bool) -> None:
     s.curve("moves_zv", *series_rows(moves))
 
 
+_ORDINAL = {2: "second", 3: "third", 4: "fourth"}
+
+
 def _residual_spectrum(v: ZVValues, s: ProseWriter, th: bool) -> None:
     from sloshshaper.plotting.analysis import spectra_plot
 
@@ -233,7 +243,9 @@ def _residual_spectrum(v: ZVValues, s: ProseWriter, th: bool) -> None:
         + "Hann window, zero-padded ×{pad:.3g}"
         + ("" if abs(pad_zv - pad) < 0.05 else " (unshaped), ×{pad_zv:.3g} (ZV)")
         + ", a sinusoid of amplitude A shows a peak A). The shaper takes the first "
-        "mode from {a1u_mm:.3f} mm to {a1z_mm:.3f} mm ({red_pct:.0f} % less); the third mode goes from "
+        "mode from {a1u_mm:.3f} mm to {a1z_mm:.3f} mm ({red_pct:.0f} % less); the "
+        + _ORDINAL.get(v.second_excited, "next excited")
+        + " mode goes from "
         "{a3u_mm:.3f} mm to {a3z_mm:.3f} mm"
         + (
             " — a two-impulse shaper cancels one frequency"
@@ -259,21 +271,47 @@ def _residual_spectrum(v: ZVValues, s: ProseWriter, th: bool) -> None:
     )
 
 
+def _container_fill_figure(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
+    """Fig. 4-9 for a container: its own model, the closed form only where one exists."""
+    from sloshshaper.analysis.closed_form import closed_form_name, deep_water_first_hz
+    from sloshshaper.plotting.analysis import fill_frequency_plot
+
+    deep = deep_water_first_hz(inp.rig.tank)
+    if deep is None:
+        text = (
+            ": the container's finite element model at each fill that fits in it. This container has no "
+            "closed form, so no analytic law and no deep-water limit are drawn."
+        )
+        vals: dict[str, float] = {}
+    else:
+        text = (
+            ": it falls steeply below the design fill and saturates above it at the deep-water limit of "
+            "{deep_hz:.3f} Hz (" + str(closed_form_name(inp.rig.tank)) + ", tanh → 1). The liquid model is "
+            "evaluated where the fill fits in the container; the closed form beyond."
+        )
+        vals = {"deep_hz": deep}
+    s.fig("fig-4-9-frequency-vs-fill", fill_frequency_plot(v.frequency_curve),
+          "First slosh frequency against the fill" + text, **vals)
+
+
 def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
     from sloshshaper.plotting.analysis import fill_frequency_plot, robustness_plot
 
-    length_m = float(inp.rig.tank.length_m)
     th = inp.is_thesis_lab
-    s.fig(
-        "fig-4-9-frequency-vs-fill",
-        fill_frequency_plot(v.frequency_curve),
-        "First slosh frequency against the fill"
-        + cite(th, "[[Fig. 4-9]]")
-        + ": it falls steeply below the design "
-        "fill and saturates above it at the deep-water limit of {deep_hz:.3f} Hz. The liquid model is "
-        "evaluated where the fill fits in the tank; the analytic law beyond.",
-        deep_hz=float(np.sqrt(9.81 * np.pi / length_m) / (2 * np.pi)),
-    )
+    if inp.rig.tank.container is not None:
+        _container_fill_figure(v, inp, s)
+    else:
+        length_m = float(inp.rig.tank.length_m)
+        s.fig(
+            "fig-4-9-frequency-vs-fill",
+            fill_frequency_plot(v.frequency_curve),
+            "First slosh frequency against the fill"
+            + cite(th, "[[Fig. 4-9]]")
+            + ": it falls steeply below the design "
+            "fill and saturates above it at the deep-water limit of {deep_hz:.3f} Hz. The liquid model is "
+            "evaluated where the fill fits in the tank; the analytic law beyond.",
+            deep_hz=float(np.sqrt(9.81 * np.pi / length_m) / (2 * np.pi)),
+        )
     s.curve("frequency_vs_fill", *v.frequency_curve.to_rows())
     curve = v.robustness
     s.fig(
