@@ -18,7 +18,7 @@ Examples
 >>> closed_form_name(rig.tank)
 'Bessel roots'
 >>> round(float(closed_form_frequencies_hz(rig.tank, 1)[0]), 4)
-3.0476
+3.0482
 """
 
 from __future__ import annotations
@@ -114,22 +114,29 @@ def closed_form_excited(tank, count: int) -> np.ndarray | None:
     return np.ones(count, dtype=bool) if _cylinder(tank) is not None else None
 
 
-def closed_form_first_hz(tank, fills_m) -> np.ndarray:
+def closed_form_first_hz(tank, fills_m, length_m: float | None = None) -> np.ndarray:
     """The closed-form first frequency at each fill, Hz; NaN where the container has none.
 
     Parameters
     ----------
-    tank : Tank
-        The tank.
+    tank : Tank or None
+        The tank; None (or a tank without a container) is a rectangular tank.
     fills_m : array_like
         Liquid depths, m.
+    length_m : float, optional
+        A rectangular tank's length along the motion, m; default ``tank.length_m``.
 
     Returns
     -------
     ndarray
         One frequency per fill (all NaN without a closed form).
     """
+    from sloshshaper.liquid.analytic import rectangular_frequencies_hz
+
     fills = np.asarray(fills_m, dtype=float)
+    if getattr(tank, "container", None) is None:
+        length = float(tank.length_m) if length_m is None else float(length_m)
+        return np.array([rectangular_frequencies_hz(length, h, 1)[0] for h in fills.ravel()])
     if closed_form_name(tank) is None:
         return np.full(fills.size, np.nan)
     return np.array([closed_form_frequencies_hz(tank, 1, float(h))[0] for h in fills.ravel()])

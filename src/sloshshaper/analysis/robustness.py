@@ -175,9 +175,9 @@ def fill_frequency_curve(
     c = as_float_array("normalized_fills", normalized_fills)
     if c.size == 0 or np.any(c <= 0):
         raise SloshshaperError(f"normalized_fills must be > 0, got {c.tolist()}")
-    h_d, _ = _design_fill(rig)
+    h_d, length = _design_fill(rig)
     fills = c * h_d
-    analytic = closed_form_first_hz(rig.tank, fills)  # eq. 2-7, Bessel roots, or NaN: no closed form
+    analytic = closed_form_first_hz(getattr(rig, "tank", None), fills, length)  # eq. 2-7, Bessel or NaN
     model = np.full(c.size, np.nan)
     name = ""
     for i, h in enumerate(fills):
@@ -527,7 +527,7 @@ def robustness(
             raise SloshshaperError(f"shaper {k!r} must be a Shaper or None, got {type(v).__name__}")
     if (fills_m is None) == (normalized_fills is None):
         raise SloshshaperError("give exactly one of fills_m and normalized_fills")
-    rig_fill, _ = _design_fill(rig)
+    rig_fill, length = _design_fill(rig)
     h_d = rig_fill if design_fill_m is None else check_positive("design_fill_m", design_fill_m, "m")
     if fills_m is not None:
         fills = as_float_array("fills_m", fills_m)
@@ -554,7 +554,7 @@ def robustness(
     freq = np.empty(fills.size)
     for j, h in enumerate(fills):
         freq[j] = first_excited_hz(rig.with_fill(float(h)).modes())
-    analytic = closed_form_first_hz(rig.tank, fills)  # eq. 2-7, Bessel roots, or NaN: no closed form
+    analytic = closed_form_first_hz(getattr(rig, "tank", None), fills, length)  # eq. 2-7, Bessel or NaN
 
     n_runs, n_fill = len(runs), fills.size
     res = np.empty((n_runs, n_fill))
