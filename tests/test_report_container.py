@@ -136,3 +136,19 @@ def test_design_and_fill_curve_reference_is_the_containers_closed_form():
     np.testing.assert_allclose(model, reference, rtol=1e-3)
     curve = fill_frequency_curve(rig, [0.5, 1.0])
     np.testing.assert_allclose(curve.analytic_hz, [_bessel_hz(R_M, f, 1)[0] for f in fills], rtol=1e-12)
+
+
+def test_cylinder_spectrum_marks_and_fill_curve_use_the_bessel_theory(tmp_path):
+    out = tmp_path / "r"
+    assert main(["report", "--quick", "--container", CYLINDER, "--sections", "2,3", "--out", str(out)]) == 0
+    doc = json.loads((out / "report.json").read_text())
+    by_number = {s["number"]: s for s in doc["sections"]}
+    assert by_number[2]["status"] == by_number[3]["status"] == "ok"
+    captions = " ".join(f["caption"] for n in (2, 3) for f in by_number[n]["figures"])
+    assert "odd modes" not in captions and "eq. 2-7" not in captions and "Bessel roots" in captions
+    assert by_number[3]["values"]["deep_hz"] == pytest.approx(np.sqrt(G * 1.8411837813 / R_M) / (2 * np.pi))
+    (curve,) = [c for c in by_number[3]["curves"] if c["key"] == "frequency_vs_fill"]
+    col = {name: i for i, name in enumerate(curve["columns"])}
+    rows = np.genfromtxt(out / curve["file"], delimiter=",", skip_header=1, ndmin=2)
+    theory = [_bessel_hz(R_M, h, 1)[0] for h in rows[:, col["fill_m"]]]
+    np.testing.assert_allclose(rows[:, col["analytic_hz"]], theory, rtol=1e-8)  # the CSV keeps 9 digits

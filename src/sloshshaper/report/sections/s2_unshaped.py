@@ -255,8 +255,9 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
         spectra_plot([spec], title="Spectrum of the whole unshaped response"),
         "Amplitude spectrum of the wall elevation over the whole unshaped run ("
         + ("thesis [[Fig. 3-8]]; " if inp.is_thesis_lab else "")
-        + "boxcar window, {nfft}-point FFT, resolution {res_hz:.3f} Hz), analytic mode frequencies dotted "
-        "(odd modes excited). First-mode peak at {fpk_hz:.3f} Hz ({apk_mm:.2f} mm). The low hump at "
+        + "boxcar window, {nfft}-point FFT, resolution {res_hz:.3f} Hz), "
+        + _marks_words(inp.rig)
+        + ". First-mode peak at {fpk_hz:.3f} Hz ({apk_mm:.2f} mm). The low hump at "
         "{flo_hz:.2f} Hz is the start-and-stop of the cart: one over the settling time is "
         "{inv_ts_hz:.2f} Hz" + (" ([[§3.2.2]])." if inp.is_thesis_lab else "."),
         nfft=spec.n_fft,
@@ -282,3 +283,15 @@ SECTION = SectionSpec(
     compute=compute,
     prose=prose,
 )
+
+
+def _marks_words(rig) -> str:
+    """What the dotted lines of the spectrum are (:func:`~.common.analytic_marks`)."""
+    if rig.tank.container is None:
+        return "analytic mode frequencies dotted (odd modes excited)"
+    from sloshshaper.analysis.closed_form import closed_form_name
+
+    name = closed_form_name(rig.tank)
+    if name is not None:
+        return f"the container's mode frequencies from the closed form ({name}) dotted, every one excited"
+    return "the container's finite element mode frequencies dotted (no closed form exists)"
