@@ -46,9 +46,10 @@ def _bessel_hz(radius_m: float, fill_m: float, count: int) -> np.ndarray:
     return np.sqrt(G * xi / radius_m * np.tanh(xi * fill_m / radius_m)) / (2 * np.pi)
 
 
-def _report(tmp_path: Path, container: str) -> tuple[dict, str, Path]:
+def _report(tmp_path: Path, container: str, sections: str = "1") -> tuple[dict, str, Path]:
     out = tmp_path / "r"
-    assert main(["report", "--quick", "--container", container, "--sections", "1", "--out", str(out)]) == 0
+    args = ["report", "--quick", "--container", container, "--sections", sections, "--out", str(out)]
+    assert main(args) == 0
     doc = json.loads((out / "report.json").read_text())
     page = re.sub(r"</?span[^>]*>", "", (out / "report.html").read_text())  # numbers are inline spans
     text = html.unescape(re.sub(r"<[^>]+>", " ", page))
@@ -102,8 +103,13 @@ def test_cylinder_report_has_the_container_figure(cylinder_report):
 
 
 def test_a_container_without_closed_form_says_so(tmp_path):
-    doc, text, _ = _report(tmp_path, CONE)
-    (sec,) = [s for s in doc["sections"] if s["number"] == 1]
+    doc, text, out = _report(tmp_path, CONE, "1,3")
+    (sec, zv) = [s for s in doc["sections"] if s["number"] in (1, 3)]
+    (fig_4_9,) = [f for f in zv["figures"] if f["key"] == "fig-4-9-frequency-vs-fill"]
+    assert zv["status"] == "ok" and "no closed form" in fig_4_9["caption"]
+    (curve,) = [c for c in zv["curves"] if c["key"] == "frequency_vs_fill"]
+    i = curve["columns"].index("analytic_hz")
+    assert {line.split(",")[i] for line in (out / curve["file"]).read_text().splitlines()[1:]} == {""}
     table = sec["tables"][0]
     assert {r[3] for r in table["rows"]} == {NO_CLOSED_FORM}
     assert all(isinstance(r[2], float) and r[2] > 0 for r in table["rows"])

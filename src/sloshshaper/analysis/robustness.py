@@ -211,7 +211,7 @@ class RobustnessCurve:
     natural_frequency_hz : (F,) array
         First excited mode of the rig's liquid model at each fill, Hz (Fig. 4-9).
     analytic_frequency_hz : (F,) array
-        First mode from eq. 2-7 at each fill, Hz.
+        Closed-form first mode at each fill, Hz (eq. 2-7, Bessel roots; NaN for a container without).
     residual_slosh_m, settling_time_s, peak_slosh_m : (S, F) arrays
         Metrics (DESIGN.md) of shaper ``s`` at fill ``f``: m, s, m.
     unshaped_residual_slosh_m, unshaped_settling_time_s, unshaped_peak_slosh_m : (F,) arrays
@@ -250,14 +250,13 @@ class RobustnessCurve:
             raise SloshshaperError("names must be unique and match the shapers one to one")
         fills = as_float_array("fills_m", self.fills_m)
         object.__setattr__(self, "fills_m", fills)
-        for name in (
-            "natural_frequency_hz",
-            "analytic_frequency_hz",
-            "unshaped_residual_slosh_m",
-            "unshaped_settling_time_s",
-            "unshaped_peak_slosh_m",
-        ):
-            arr = as_float_array(name, getattr(self, name))
+        for name in ("natural_frequency_hz", "analytic_frequency_hz", "unshaped_residual_slosh_m",
+                     "unshaped_settling_time_s", "unshaped_peak_slosh_m"):
+            raw = np.asarray(getattr(self, name), dtype=float)
+            nan = np.isnan(raw) if name == "analytic_frequency_hz" else np.zeros(raw.shape, dtype=bool)
+            arr = as_float_array(name, np.where(nan, 0.0, raw))  # NaN only where there is no closed form
+            arr = np.where(nan, np.nan, arr) if np.any(nan) else arr
+            arr.setflags(write=False)
             if arr.size != f:
                 raise SloshshaperError(f"{name} has {arr.size} entries, fills_m has {f}")
             object.__setattr__(self, name, arr)
@@ -438,7 +437,8 @@ class RobustnessCurve:
             "fills_m": self.fills_m.tolist(),
             "normalized_fill": self.normalized_fill.tolist(),
             "natural_frequency_hz": self.natural_frequency_hz.tolist(),
-            "analytic_frequency_hz": self.analytic_frequency_hz.tolist(),
+            "analytic_frequency_hz": [None if np.isnan(x) else x  # NaN: no closed form
+                                      for x in self.analytic_frequency_hz.tolist()],
             "duration_s": self.duration_s,
             "unshaped": {
                 "residual_slosh_m": self.unshaped_residual_slosh_m.tolist(),
