@@ -158,3 +158,18 @@ def test_cylinder_spectrum_marks_and_fill_curve_use_the_bessel_theory(tmp_path):
     rows = np.genfromtxt(out / curve["file"], delimiter=",", skip_header=1, ndmin=2)
     theory = [_bessel_hz(R_M, h, 1)[0] for h in rows[:, col["fill_m"]]]
     np.testing.assert_allclose(rows[:, col["analytic_hz"]], theory, rtol=1e-8)  # the CSV keeps 9 digits
+
+
+def test_a_rig_file_with_a_tank_shape_gives_the_same_section_1(cylinder_report, tmp_path):
+    from sloshshaper.io.config import save_rig
+
+    doc, _, _ = cylinder_report
+    rig = preset("thesis-lab").with_container(Cylinder.from_mm(49, 150), FILL_M)
+    cfg = save_rig(tmp_path / "rig.toml", rig)
+    assert re.search(r'^shape\s*= "cylinder"', cfg.read_text(), re.M)  # a rig file's [tank] table
+    out = tmp_path / "r"
+    assert main(["report", "--quick", "--config", str(cfg), "--sections", "1", "--out", str(out)]) == 0
+    from_file = json.loads((out / "report.json").read_text())["sections"][0]
+    from_flag = doc["sections"][0]
+    assert from_file["tables"][0] == from_flag["tables"][0]
+    assert from_file["values"]["radius_mm"] == from_flag["values"]["radius_mm"]
