@@ -25,7 +25,7 @@ _SOURCES: dict[str, str] = {
     "sensitivity_plot": "shapers",
     "step_response_plot": "shapers",
     "shaper_plot": "shapers",
-    "save_figure": "shapers",
+    "save_figure": "figure",
     "modes_plot": "liquid",
     "mode_shapes_plot": "liquid",
     "velocity_field_plot": "liquid",

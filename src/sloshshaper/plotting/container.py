@@ -11,8 +11,7 @@ import os
 
 import numpy as np
 
-from sloshshaper._files import atomic_write
-from sloshshaper.plotting.figure import new_subplots, release
+from sloshshaper.plotting.figure import new_subplots, save_figure
 
 __all__ = ["fill_curve_plot", "save_fill_curve_plot", "save_path_plot", "save_section_plot", "section_plot"]
 
@@ -113,10 +112,7 @@ def save_section_plot(path: str | os.PathLike[str], model, container=None, count
         If ``path`` is a directory or its directory does not exist or cannot be written.
     """
     fig = section_plot(model, container, count, title)
-    try:
-        return atomic_write(path, lambda q: fig.savefig(q, dpi=dpi))
-    finally:
-        release(fig)
+    return save_figure(fig, path, dpi=dpi)
 
 
 def fill_curve_plot(fills_m, frequencies_hz, title: str = "", ax=None):
@@ -179,10 +175,7 @@ def save_fill_curve_plot(path: str | os.PathLike[str], fills_m, frequencies_hz, 
     ax = fill_curve_plot(fills_m, frequencies_hz, title)
     fig = ax.figure
     fig.tight_layout()
-    try:
-        return atomic_write(path, lambda q: fig.savefig(q, dpi=dpi))
-    finally:
-        release(fig)
+    return save_figure(fig, path, dpi=dpi)
 
 
 def save_path_plot(path: str | os.PathLike[str], planar_path, slosh, title: str = "", dpi: int = 120):
@@ -228,7 +221,4 @@ def save_path_plot(path: str | os.PathLike[str], planar_path, slosh, title: str 
     if title:
         fig.suptitle(title, fontsize="medium")
     fig.tight_layout()
-    try:
-        return atomic_write(path, lambda q: fig.savefig(q, dpi=dpi))
-    finally:
-        release(fig)
+    return save_figure(fig, path, dpi=dpi)

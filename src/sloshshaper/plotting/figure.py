@@ -15,12 +15,16 @@ Examples
 
 from __future__ import annotations
 
+import os
 import sys
+from pathlib import Path
 from typing import Any
 
 from matplotlib.figure import Figure
 
-__all__ = ["agg_canvas", "new_axes", "new_figure", "new_subplots", "release"]
+from sloshshaper._files import atomic_write
+
+__all__ = ["agg_canvas", "new_axes", "new_figure", "new_subplots", "release", "save_figure"]
 
 
 def new_figure(**kwargs: Any) -> Figure:
@@ -113,3 +117,31 @@ def release(fig: Any) -> None:
     pyplot = sys.modules.get("matplotlib.pyplot")
     if pyplot is not None:
         pyplot.close(fig)
+
+
+def save_figure(fig: Any, path: str | os.PathLike[str], *, dpi: int = 120) -> Path:
+    """Write ``fig`` atomically (format from the suffix) and release it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to write; released afterwards, even when writing fails.
+    path : str or os.PathLike
+        The figure file; its suffix gives the format.
+    dpi : int
+        Resolution, dots per inch (default 120).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``path`` is a directory or its directory does not exist or cannot be written.
+    """
+    try:
+        return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
+    finally:
+        release(fig)

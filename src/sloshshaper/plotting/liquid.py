@@ -11,8 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sloshshaper._files import atomic_write
-from sloshshaper.plotting.figure import new_subplots, release
+from sloshshaper.plotting.figure import new_subplots, save_figure
 
 __all__ = ["mode_shapes_plot", "modes_plot", "save_modes_plot", "velocity_field_plot"]
 
@@ -157,7 +156,4 @@ def save_modes_plot(path: str | os.PathLike[str], modes, fields: Sequence = (), 
         If ``path`` is a directory or its directory does not exist or cannot be written.
     """
     fig = modes_plot(modes, fields)
-    try:
-        return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
-    finally:
-        release(fig)
+    return save_figure(fig, path, dpi=dpi)

@@ -8,13 +8,11 @@ These functions only draw data computed by :mod:`sloshshaper.shapers`
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
-from sloshshaper._files import atomic_write
 from sloshshaper.plotting.analysis import shaper_style
-from sloshshaper.plotting.figure import new_subplots, release
+from sloshshaper.plotting.figure import new_subplots, save_figure
 
 if TYPE_CHECKING:
     from sloshshaper.shapers.overview import ShapedStep, ShaperOverview
@@ -170,26 +168,3 @@ def shaper_plot(overview: ShaperOverview) -> Any:
     step_response_plot(overview.step, axes[2])
     fig.tight_layout()
     return fig
-
-
-def save_figure(fig: Any, path: str | os.PathLike[str], *, dpi: int = 120) -> None:
-    """Write ``fig`` atomically (format from the suffix) and release it.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        The figure to write; released afterwards, even when writing fails.
-    path : str or os.PathLike
-        The figure file; its suffix gives the format.
-    dpi : int
-        Resolution, dots per inch (default 120).
-
-    Raises
-    ------
-    SloshshaperError
-        If ``path`` is a directory or its directory does not exist or cannot be written.
-    """
-    try:
-        atomic_write(path, lambda p: fig.savefig(p, dpi=dpi))
-    finally:
-        release(fig)

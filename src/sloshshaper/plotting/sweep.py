@@ -12,8 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from sloshshaper._files import atomic_write
-from sloshshaper.plotting.figure import new_axes, new_subplots, release
+from sloshshaper.plotting.figure import new_axes, new_subplots, save_figure
 
 __all__ = [
     "atlas",
@@ -25,10 +24,7 @@ __all__ = [
 
 
 def _save(fig: Any, path: Path) -> Path:
-    try:
-        return atomic_write(path, lambda p: fig.savefig(p, dpi=100, format="png"))
-    finally:
-        release(fig)
+    return save_figure(fig, path, dpi=100)
 
 
 def spill_probability_figure(summary: dict[str, Any], axis: str | None = None, ax: Any = None) -> Any:
