@@ -52,6 +52,7 @@ from typing import Any
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper._nesting import check_toml_nesting
+from sloshshaper._text import read_text
 from sloshshaper.io.config_axis import AXIS_KEYS, MOTOR_TABLES, axis_from_table, axis_notes
 from sloshshaper.io.config_tank import SHAPE_KEY_COMMENTS, is_shaped, tank_from_table, tank_table
 from sloshshaper.rig import Cart, Command, Controller, Friction, Liquid, Motor, Rig, Tank
@@ -344,13 +345,7 @@ def load_rig(path: str | os.PathLike[str]) -> Rig:
         names the file, the table and the key.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SloshshaperError(f"rig file {p} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SloshshaperError(f"cannot read rig file {p}: {exc}") from None
-    return rig_from_toml(text, str(p))
+    return rig_from_toml(read_text(p, "rig file"), str(p))
 
 
 def _used_sections(rig: Rig) -> tuple[str, ...]:

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, as_float_array
+from sloshshaper._text import read_text
 from sloshshaper.liquid.modes import SloshModes
 from sloshshaper.simulate.prescribed import modal_response
 
@@ -268,12 +269,7 @@ def load_path_csv(path) -> PlanarPath:
     from pathlib import Path
 
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SloshshaperError(f"path file {p} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SloshshaperError(f"cannot read path file {p}: {exc}") from None
+    text = read_text(p, "path file")
     rows = [r for r in csv.reader(text.splitlines()) if r and any(c.strip() for c in r)]
     if not rows:
         raise SloshshaperError(f"{p}: empty path file; expected the header time_s,x_m,y_m")

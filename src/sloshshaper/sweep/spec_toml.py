@@ -15,6 +15,7 @@ import numpy as np
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper._nesting import check_toml_nesting
+from sloshshaper._text import read_text
 from sloshshaper.sweep.spec import (
     CATEGORICAL,
     DISTRIBUTIONS,
@@ -286,10 +287,4 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
         If the file cannot be read, or for anything :func:`sweep_spec_from_toml` refuses.
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SloshshaperError(f"sweep spec {p} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SloshshaperError(f"cannot read sweep spec {p}: {exc}") from None
-    return sweep_spec_from_toml(text, str(p), p.parent)
+    return sweep_spec_from_toml(read_text(p, "sweep spec"), str(p), p.parent)
