@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -123,6 +124,17 @@ def _groups(rig: Any, chunk: Chunk) -> list[tuple[dict[str, float], np.ndarray]]
     return [(dict(zip(keys, uniq[i], strict=True)), np.flatnonzero(inv == i)) for i in range(uniq.shape[0])]
 
 
+def _nan_columns(rows: int, *names: str) -> dict[str, np.ndarray]:
+    """``{name: (rows,) NaN array}``: the numeric columns a task fills cell by cell."""
+    return {k: np.full(rows, np.nan) for k in names}
+
+
+def _cell_rigs(ctx: ChunkContext, chunk: Chunk) -> Iterator[tuple[int, Any]]:
+    """``(position, rig)`` for each cell of the chunk: the base rig with that cell's values."""
+    for i in range(chunk.cells.size):
+        yield i, rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()}, ctx.choices)
+
+
 def _padded(shapers: tuple) -> tuple[np.ndarray, np.ndarray]:
     k = max(len(s) for _, s in shapers)
     amp, tim = np.zeros((len(shapers), k)), np.zeros((len(shapers), k))
@@ -137,18 +149,16 @@ def _simulate(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
 
     ns, n = len(ctx.shapers), chunk.cells.size
     amp, tim = _padded(ctx.shapers)
-    out = {
-        k: np.full(n * ns, np.nan)
-        for k in (
-            "residual_slosh_m",
-            "peak_slosh_m",
-            "settling_time_s",
-            "added_time_s",
-            "freeboard_m",
-            "spill_limit_m",
-            "first_mode_hz",
-        )
-    }
+    out = _nan_columns(
+        n * ns,
+        "residual_slosh_m",
+        "peak_slosh_m",
+        "settling_time_s",
+        "added_time_s",
+        "freeboard_m",
+        "spill_limit_m",
+        "first_mode_hz",
+    )
     settled = np.zeros(n * ns, bool)
     kp_all = chunk.values.get("controller.kp_v_per_m")
     for vals, pos in _groups(ctx.rig, chunk):
@@ -186,20 +196,17 @@ def _recommend(ctx: ChunkContext, chunk: Chunk) -> dict[str, np.ndarray]:
     from sloshshaper.design.recommend import recommend
 
     n = chunk.cells.size
-    num = {
-        k: np.full(n, np.nan)
-        for k in (
-            "best_residual_m",
-            "best_peak_m",
-            "added_time_s",
-            "unshaped_residual_m",
-            "unshaped_peak_m",
-            "first_mode_hz",
-        )
-    }
+    num = _nan_columns(
+        n,
+        "best_residual_m",
+        "best_peak_m",
+        "added_time_s",
+        "unshaped_residual_m",
+        "unshaped_peak_m",
+        "first_mode_hz",
+    )
     best, feasible = np.empty(n, dtype=object), np.zeros(n, bool)
-    for i in range(n):
-        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()}, ctx.choices)
+    for i, rig in _cell_rigs(ctx, chunk):
         rec = recommend(rig, designed=False, progress=False)
         top = rec.best
         best[i], feasible[i] = ("", False) if top is None else (top.name, True)
@@ -226,19 +233,11 @@ def _design(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
     from sloshshaper.design import design
 
     n = chunk.cells.size
-    num = {
-        k: np.full(n, np.nan)
-        for k in (
-            "objective",
-            "residual_slosh_m",
-            "peak_slosh_m",
-            "unshaped_residual_slosh_m",
-            "first_mode_hz",
-        )
-    }
+    num = _nan_columns(
+        n, "objective", "residual_slosh_m", "peak_slosh_m", "unshaped_residual_slosh_m", "first_mode_hz"
+    )
     feasible, amps, times = np.zeros(n, bool), [], []
-    for i in range(n):
-        rig = rig_with(ctx.rig, {p: v[i] for p, v in chunk.values.items()}, ctx.choices)
+    for i, rig in _cell_rigs(ctx, chunk):
         res = design(rig, ctx.design, seed=ctx.seed, progress=False, robustness_points=0)
         feasible[i], num["objective"][i] = res.feasible, res.objective
         num["residual_slosh_m"][i] = _num(res.metrics.get("residual_slosh_m"))
