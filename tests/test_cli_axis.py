@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from _clicheck import refused
 from sloshshaper import SloshshaperError
 from sloshshaper.cli import main
 from sloshshaper.cli._args import (
@@ -19,17 +20,6 @@ from sloshshaper.cli._args import (
 from sloshshaper.io.config import rig_from_toml
 from sloshshaper.rig import DcMotorAxis, IdealAxis, ServoAxis, check_move, preset
 from sloshshaper.shapers import SCurveProfile, TrapezoidProfile
-
-
-def _refused(capsys, argv, *words):
-    """Exit 2, one line on stderr naming every word, nothing on stdout."""
-    assert main(argv) == 2
-    out, err = capsys.readouterr()
-    assert out == "" and len(err.strip().splitlines()) == 1, err
-    assert "Traceback" not in err
-    for w in words:
-        assert w in err, (w, err)
-    return err
 
 
 def _args(*argv: str) -> argparse.Namespace:
@@ -195,7 +185,7 @@ def test_the_axis_limit_is_checked_against_the_rigs_own_move():
 ])
 def test_bad_axis_and_move_input_is_one_line_and_exit_2(capsys, tmp_path, monkeypatch, argv, words):
     monkeypatch.chdir(tmp_path)
-    _refused(capsys, argv, *words)
+    refused(capsys, argv, *words)
     assert not (tmp_path / "never").exists()
 
 
@@ -256,7 +246,7 @@ def test_a_setpoint_table_faster_than_the_servo_is_refused(capsys, tmp_path):
     check_move(preset("belt-servo"), SampledProfile([0.0, 1.0, 2.0], [0.0, 1.0, 1.2]))
     csv = tmp_path / "fast.csv"
     csv.write_text("time_s,setpoint_m\n0,0\n0.5,1.0\n1.5,1.2\n", encoding="utf-8")
-    err = _refused(capsys, ["simulate", "--preset", "belt-servo", "--profile", f"csv:{csv}"], "1.5 m/s")
+    err = refused(capsys, ["simulate", "--preset", "belt-servo", "--profile", f"csv:{csv}"], "1.5 m/s")
     assert err.startswith(f"sloshshaper simulate: error: --profile csv:{csv}: the profile asks 2 m/s")
 
 
@@ -318,6 +308,6 @@ def test_rig_show_writes_the_move_flags_into_the_file(capsys):
     assert back.axis == ServoAxis()
     assert (c.move, c.distance_m, c.velocity_m_per_s, c.acceleration_m_per_s2) == ("trapezoid", 0.8, 1.0, 3.0)
     assert (c.settle_tolerance_m, c.settle_fraction, c.duration_s) == (0.0005, None, 5.0)
-    _refused(capsys, ["rig", "show", "--profile", "csv:move.csv"], "rig show --profile takes a trapezoid")
-    _refused(capsys, ["rig", "show", "--preset", "belt-servo", "--axis", "servo:a_max=2"],
+    refused(capsys, ["rig", "show", "--profile", "csv:move.csv"], "rig show --profile takes a trapezoid")
+    refused(capsys, ["rig", "show", "--preset", "belt-servo", "--axis", "servo:a_max=2"],
              "the rig's move: the profile asks 4 m/s² but axis.max_acceleration_m_per_s2 is 2 m/s²")

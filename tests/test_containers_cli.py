@@ -2,17 +2,7 @@
 
 import pytest
 
-from sloshshaper.cli import main
-
-
-def _refused(capsys, argv, *words):
-    assert main(argv) == 2
-    out, err = capsys.readouterr()
-    assert out == "" and len(err.strip().splitlines()) == 1, err
-    assert "Traceback" not in err
-    for w in words:
-        assert w in err, (w, err)
-    return err
+from _clicheck import refused
 
 
 @pytest.mark.parametrize(
@@ -49,16 +39,16 @@ def _refused(capsys, argv, *words):
 )
 @pytest.mark.parametrize("cmd", [["modes"], ["simulate"]])
 def test_bad_container_is_one_line(capsys, cmd, spec, words):
-    _refused(capsys, [*cmd, "--container", spec], "--container", *words)
+    refused(capsys, [*cmd, "--container", spec], "--container", *words)
 
 
 def test_bad_fill_range_is_one_line(capsys):
     cup = ["--container", "cylinder:radius_mm=49,height_mm=150"]
-    _refused(capsys, ["modes", *cup, "--fill-range", "0.05:0.2"], "fill", "0.155 m", "rim")
-    _refused(capsys, ["modes", *cup, "--fill-range", "0:0.1"], "--fill-range", "0 < LO < HI")
-    _refused(capsys, ["modes", *cup, "--fill-range", "0.02:0.1:1"], "--fill-range N", ">= 2")
-    _refused(capsys, ["modes", *cup, "--fill-range", "0.02:0.1", "--fill", "0.05"], "not both")
-    _refused(capsys, ["modes", "--length", "0.1", "--width", "0.1", "--plot-mesh", "m.png", "--fill", "0.04"],
+    refused(capsys, ["modes", *cup, "--fill-range", "0.05:0.2"], "fill", "0.155 m", "rim")
+    refused(capsys, ["modes", *cup, "--fill-range", "0:0.1"], "--fill-range", "0 < LO < HI")
+    refused(capsys, ["modes", *cup, "--fill-range", "0.02:0.1:1"], "--fill-range N", ">= 2")
+    refused(capsys, ["modes", *cup, "--fill-range", "0.02:0.1", "--fill", "0.05"], "not both")
+    refused(capsys, ["modes", "--length", "0.1", "--width", "0.1", "--plot-mesh", "m.png", "--fill", "0.04"],
              "--plot-mesh", "rectangular")
 
 
@@ -73,4 +63,4 @@ def test_bad_rig_file_tank_is_one_line(capsys, tmp_path):
         "fill_mm = 30\n\n" + after
     p = tmp_path / "rig.toml"
     p.write_text(bad, encoding="utf-8")
-    _refused(capsys, ["simulate", "--config", str(p)], str(p), "[tank]", "point 2", "(0, 50) mm")
+    refused(capsys, ["simulate", "--config", str(p)], str(p), "[tank]", "point 2", "(0, 50) mm")
