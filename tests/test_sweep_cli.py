@@ -40,6 +40,11 @@ def _spec(tmp_path: Path, text: str = SPEC) -> Path:
     return p
 
 
+def _serial(spec_path: Path, out: Path, *extra: str) -> int:
+    """``sloshshaper sweep SPEC --out OUT --scheduler serial [extra]`` in this process; its exit code."""
+    return main(["sweep", str(spec_path), "--out", str(out), "--scheduler", "serial", *extra])
+
+
 def _cli(*args: str) -> subprocess.Popen:
     return subprocess.Popen(
         [sys.executable, "-m", "sloshshaper", "sweep", *args],
@@ -80,40 +85,15 @@ def test_sigint_mid_sweep_then_resume_gives_the_uninterrupted_result(tmp_path):
         np.testing.assert_array_equal(resumed[n], v)
     # a second run of the finished sweep computes nothing and rewrites nothing
     stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()}
-    assert main(["sweep", str(spec_path), "--out", str(out), "--scheduler", "serial"]) == 0
+    assert _serial(spec_path, out) == 0
     assert {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()} == stamps
 
 
 def test_a_store_of_another_spec_is_refused(tmp_path, capsys):
     out = tmp_path / "out"
-    assert (
-        main(
-            [
-                "sweep",
-                str(_spec(tmp_path, SPEC.replace("samples = 40", "samples = 2"))),
-                "--out",
-                str(out),
-                "--scheduler",
-                "serial",
-                "--no-figures",
-            ]
-        )
-        == 0
-    )
+    assert _serial(_spec(tmp_path, SPEC.replace("samples = 40", "samples = 2")), out, "--no-figures") == 0
     capsys.readouterr()
-    assert (
-        main(
-            [
-                "sweep",
-                str(_spec(tmp_path, SPEC.replace("samples = 40", "samples = 3"))),
-                "--out",
-                str(out),
-                "--scheduler",
-                "serial",
-            ]
-        )
-        == 2
-    )
+    assert _serial(_spec(tmp_path, SPEC.replace("samples = 40", "samples = 3")), out) == 2
     err = capsys.readouterr().err
     assert "holds the results of another sweep spec" in err and err.count("\n") == 1
 
@@ -129,19 +109,7 @@ def test_a_store_of_another_spec_is_refused(tmp_path, capsys):
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, edit, message):
     t0 = time.monotonic()
-    assert (
-        main(
-            [
-                "sweep",
-                str(_spec(tmp_path, SPEC.replace(*edit))),
-                "--out",
-                str(tmp_path / "o"),
-                "--scheduler",
-                "serial",
-            ]
-        )
-        == 2
-    )
+    assert _serial(_spec(tmp_path, SPEC.replace(*edit)), tmp_path / "o") == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and err.startswith("sloshshaper sweep: error:")
     assert time.monotonic() - t0 < 10
