@@ -104,12 +104,8 @@ def save_section_plot(path: str | os.PathLike[str], model, container=None, count
     Returns
     -------
     pathlib.Path
-        The path written.
-
-    Raises
-    ------
-    SloshshaperError
-        If ``path`` is a directory or its directory does not exist or cannot be written.
+        The path written, as by :func:`~sloshshaper.plotting.figure.save_figure`, which also
+        names what it raises (``path`` not writable).
     """
     fig = section_plot(model, container, count, title)
     return save_figure(fig, path, dpi=dpi)
@@ -165,12 +161,8 @@ def save_fill_curve_plot(path: str | os.PathLike[str], fills_m, frequencies_hz, 
     Returns
     -------
     pathlib.Path
-        The path written.
-
-    Raises
-    ------
-    SloshshaperError
-        If ``path`` is a directory or its directory does not exist or cannot be written.
+        The path written, as by :func:`~sloshshaper.plotting.figure.save_figure`, which also
+        names what it raises (``path`` not writable).
     """
     ax = fill_curve_plot(fills_m, frequencies_hz, title)
     fig = ax.figure
@@ -197,12 +189,8 @@ def save_path_plot(path: str | os.PathLike[str], planar_path, slosh, title: str 
     Returns
     -------
     pathlib.Path
-        The path written.
-
-    Raises
-    ------
-    SloshshaperError
-        If ``path`` is a directory or its directory does not exist or cannot be written.
+        The path written, as by :func:`~sloshshaper.plotting.figure.save_figure`, which also
+        names what it raises (``path`` not writable).
     """
     fig, axes = new_subplots(1, 2, figsize=(11, 4.0), squeeze=False)
     a, b = axes[0]

@@ -148,12 +148,8 @@ def save_modes_plot(path: str | os.PathLike[str], modes, fields: Sequence = (), 
     Returns
     -------
     pathlib.Path
-        The path written.
-
-    Raises
-    ------
-    SloshshaperError
-        If ``path`` is a directory or its directory does not exist or cannot be written.
+        The path written, as by :func:`~sloshshaper.plotting.figure.save_figure`, which also
+        names what it raises (``path`` not writable).
     """
     fig = modes_plot(modes, fields)
     return save_figure(fig, path, dpi=dpi)
