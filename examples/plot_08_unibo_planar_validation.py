@@ -67,3 +67,23 @@ for axis, (case, c) in zip(axes, results.items(), strict=True):
     axis.set_ylabel("wall height [mm]")
 axes[-1].set_xlabel("time on the trajectory clock [s] (the motion starts at 1 s)")
 axes[0].legend(loc="upper right", fontsize=8)
+
+# %%
+# What the model gets wrong, and why
+# ----------------------------------
+# - **The gain during the motion.** Where the slosh is large (the lissajous eight and the
+#   three-quarter circle, peaks of more than half the radius) the linear prediction runs high,
+#   as the peers' linear models do. At that amplitude real sloshing is no longer linear: the
+#   wave steepens, its frequency softens and energy goes into breaking and swirl, none of which
+#   linear potential flow has.
+# - **The ripple after the motion.** Once the robot stops on the eight and the circle, the
+#   prediction decays to almost nothing while the record keeps a ripple of a few millimetres:
+#   higher modes and swirl that the first azimuthal harmonic leaves out, and the cameras' own
+#   noise. Most of the RMS error is this ripple.
+# - **The decay after an abrupt stop.** After the three-quarter circle the predicted residual
+#   wave is larger and dies out more slowly than the measured one: the damping is only the
+#   laminar Stokes layer at the wall and floor (the damping ratio printed above), while in a
+#   container this small the contact line and the free surface dissipate more.
+# - **The phase is not predicted.** The camera clock is not the trajectory's, so each record is
+#   shifted by its lag of best correlation before comparing; a constant phase error of the
+#   model would be absorbed into that lag.
