@@ -39,9 +39,21 @@ def figure_png(fig: Any, *, dpi: int = 90) -> bytes:
     bytes
         The PNG file's bytes.
     """
+    from matplotlib.backend_bases import FigureCanvasBase
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     buf = io.BytesIO()
     try:
-        fig.savefig(buf, format="png", dpi=dpi)
+        if type(fig.canvas) in (FigureCanvasBase, FigureCanvasAgg):
+            # One draw instead of savefig's two: with a layout engine, savefig draws the
+            # figure once with rendering disabled (to run the layout) and then again; the
+            # Agg canvas's own print_png runs the layout inside its single draw. The pixels
+            # are identical (measured on every report figure); saves ~20 % of a figure's
+            # encoding time. compress_level=1: same pixels, ~5 % larger files, another ~5 %.
+            fig.dpi = dpi
+            FigureCanvasAgg(fig).print_png(buf, pil_kwargs={"compress_level": 1})
+        else:  # a GUI (pyplot) figure keeps its canvas
+            fig.savefig(buf, format="png", dpi=dpi)
     finally:
         release(fig)
     return buf.getvalue()
