@@ -104,8 +104,11 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
         spills.append(spill)
         spill_marks.append(mark)
     title = fig.suptitle("Free surface to true scale, t = 0.00 s", fontsize=11)
-    fig.canvas.draw()
-    fig.set_layout_engine("none")  # freeze the layout: the constrained solver per frame costs ~10x
+    # Solve the constrained layout without rendering a frame nobody keeps (a full draw did
+    # both before: ~0.1-0.2 s; the GIF bytes are identical), then freeze it: the constrained
+    # solver per frame costs ~10x.
+    fig.get_layout_engine().execute(fig)
+    fig.set_layout_engine("none")
     # Blitting: draw the static parts once, then only the moving artists on each frame.
     moving = [*surf_polys, *surf_lines, *labels, *carts, *cmds, *spills, *spill_marks, title]
     spilled_at: list[float | None] = [None] * s_count
