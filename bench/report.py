@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -112,6 +113,11 @@ def main() -> None:
     ap.add_argument("--no-split", action="store_true", help="skip the instrumented runs")
     args = ap.parse_args()
     trees = {"this": None, **({"baseline": args.baseline} if args.baseline else {})}
+    # the machine is shared: the load beside the figures says how far they are from quiet ones
+    print("load average (1, 5, 15 min) at start: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
+    if os.environ.get("PYTHONDONTWRITEBYTECODE"):
+        print("note: PYTHONDONTWRITEBYTECODE is set: every run recompiles this tree's modules "
+              "(~0.1 s a user with .pyc files does not pay)")
     with tempfile.TemporaryDirectory() as tmp:
         for mode in ("quick", "full"):
             best: dict[str, float] = {}
@@ -131,6 +137,7 @@ def main() -> None:
             if not args.no_split:
                 for name, tree in trees.items():
                     _print_split(name, split(_python(tree), mode, Path(tmp) / f"{mode}-{name}-split"))
+    print("load average (1, 5, 15 min) at end:   {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
 
 
 if __name__ == "__main__":
