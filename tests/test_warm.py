@@ -54,7 +54,11 @@ def test_an_edited_compiled_source_is_rebuilt_not_run_stale(tmp_path):
     src = tmp_path / "kern.py"
     src.write_text("from numba import njit\n\n@njit(cache=True)\ndef f(x):\n    return x + 1.0\n")
     code = "import sys; sys.path.insert(0, sys.argv[1]); import kern; print(kern.f(1.0))"
-    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1", "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    # no .pyc: Python's own bytecode cache is keyed on (mtime, size), which this edit keeps, so
+    # with bytecode written the stale module would run whatever numba does (a real edit changes
+    # the mtime, which both caches see); here only numba's cache is under test
+    env = {**os.environ, "NUMBA_DEBUG_CACHE": "1", "NUMBA_CACHE_DIR": str(tmp_path / "cache"),
+           "PYTHONDONTWRITEBYTECODE": "1"}
 
     def run() -> tuple[str, str]:
         res = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True,
