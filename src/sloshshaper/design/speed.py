@@ -136,7 +136,8 @@ class SpeedGuidance:
             return f"{self.name}: no acceleration searched keeps the peak under the limit"
         v = "" if self.max_velocity_m_per_s is None else f" at {self.max_velocity_m_per_s:.3g} m/s"
         why = {"peak limit": "", "axis limit": " (the axis's limit)",
-               "search range": " (the top of the search; the limit is not reached)"}[self.limited_by]
+               "search range": " (the top of the search; the peak limit is not reached: the axis, "
+                               "not the commanded acceleration, sets the move)"}[self.limited_by]
         return (f"{self.name}: up to {self.max_acceleration_m_per_s2:.3g} m/s²{v}{why}, "
                 f"move {self.move_time_s:.3g} s (settled {self.settling_time_s:.3g} s), "
                 f"peak {self.peak_m * 1e3:.3g} mm")
