@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import subprocess
 import sys
@@ -122,3 +123,34 @@ def test_an_unreachable_scheduler_is_one_line_within_10_s(tmp_path):
     assert time.monotonic() - t0 < 10
     assert proc.returncode == 2
     assert err.count("\n") == 1 and "cannot reach the Dask scheduler at tcp://127.0.0.1:9" in err
+
+
+def test_an_address_that_is_not_a_dask_scheduler_is_one_line(tmp_path):
+    # a server that answers with other bytes (here an HTTP reply): Dask reads its first 8 bytes
+    # as a frame count and fails in its own way (a MemoryError for "HTTP/1.1"), never a traceback
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen()
+    port = server.getsockname()[1]
+
+    def answer():
+        with contextlib.suppress(OSError):
+            while True:
+                conn, _ = server.accept()
+                with conn:
+                    conn.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n" * 4)
+
+    threading.Thread(target=answer, daemon=True).start()
+    try:
+        t0 = time.monotonic()
+        proc = _cli(str(_spec(tmp_path)), "--out", str(tmp_path / "o"), "--scheduler", f"tcp://127.0.0.1:{port}")
+        _, err = proc.communicate(timeout=30)
+    finally:
+        server.close()
+    assert time.monotonic() - t0 < 10
+    assert proc.returncode == 2, err
+    assert err.count("\n") == 1 and f"no Dask scheduler at tcp://127.0.0.1:{port}" in err, err
+    assert not (tmp_path / "o").exists()

@@ -120,6 +120,11 @@ def _connect(scheduler: Any, workers: int) -> tuple[Any, Any, int]:
             f"cannot reach the Dask scheduler at {scheduler} within {CONNECT_TIMEOUT_S:g} s "
             f"({type(exc).__name__})"
         ) from None
+    except Exception as exc:  # something else answered: its bytes decoded as a Dask handshake fail anyhow
+        raise SloshshaperError(
+            f"no Dask scheduler at {scheduler}: the address answered, but not as a Dask scheduler "
+            f"({type(exc).__name__})"
+        ) from None
     return client, None, max(len(client.scheduler_info().get("workers", {})), 1)
 
 
