@@ -23,6 +23,7 @@ from sloshshaper._files import MANIFEST
 from sloshshaper.cli import main
 from sloshshaper.report import Curve, Figure, ReportData, Section, Table, render_html, write_report
 from sloshshaper.report.html import format_value
+from sloshshaper.report.render import WORKERS_ENV
 
 DATA_URI = re.compile(r'src="data:image/(png|gif);base64,([A-Za-z0-9+/=]+)"')
 
@@ -79,6 +80,7 @@ def quick_report(tmp_path_factory):
         return spec
 
     mp = pytest.MonkeyPatch()
+    mp.setenv(WORKERS_ENV, "0")  # drawn in this process, so the recorder sees every figure made
     mp.setattr(plotting_report, "figure_png", recording)
     mp.setattr(spectra_mod, "residual_spectrum", recording_spectrum)
     try:

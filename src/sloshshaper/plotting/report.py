@@ -17,6 +17,7 @@ from sloshshaper.plotting.figure import new_subplots, release
 
 __all__ = [
     "figure_png",
+    "ga_convergence_plot",
     "history_plot",
     "moves_plot",
     "sensitivity_beside_robustness_plot",
@@ -300,3 +301,26 @@ def history_plot(history: Sequence[Mapping[str, float]], *, title: str, key: str
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return fig
+
+
+def ga_convergence_plot(history: Sequence[Mapping[str, float]], *, title: str) -> Any:
+    """The GA's convergence (:func:`sloshshaper.plotting.design.convergence_plot`) with its
+    generation axis labelled dimensionless, as every other axis of the report.
+
+    Parameters
+    ----------
+    history : sequence of mapping
+        ``DesignResult.history``.
+    title : str
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The convergence figure.
+    """
+    from sloshshaper.plotting.design import convergence_plot
+
+    ax = convergence_plot(history, title=title)
+    ax.set_xlabel("generation [-]")  # a count: dimensionless, said so like every other axis here
+    return ax.figure

@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 
 from sloshshaper import __version__
 from sloshshaper.report.data import ReportData, Section
+from sloshshaper.report.render import drain, rendering, resolve
 from sloshshaper.report.sections import SECTIONS, Prose, SectionInput, SectionSpec, SummaryRow, compute_shared
 from sloshshaper.report.sections.executive import UNITS
 from sloshshaper.report.sections.inputs import SHARED_NAMES
@@ -43,12 +44,16 @@ if TYPE_CHECKING:
 __all__ = ["ReportSettings", "build_report"]
 
 DEBUG_ENV = "SLOSHSHAPER_REPORT_DEBUG"  # set it to let a failing section raise
+#: sections computed before the others (shown in their place): the animation is the render
+#: worker's longest job and needs only the shared designs, so it is queued first
+_FIRST = frozenset({8})
 
 
 def _run_section(
     spec: SectionSpec, inp: SectionInput, requested: Collection[int] | None, debug: bool
-) -> tuple[Section, Any]:
-    """The section and its computed values (None unless it was computed)."""
+) -> tuple[dict[str, Any], Any]:
+    """The section's fields (its figures, animation and values may still be pending in the render
+    worker: :func:`_finish` makes the Section) and its computed values (None unless computed)."""
     t0 = time.perf_counter()
     status, notes, values, prose = "ok", (), None, None
     failed = [inp.shared.failures[n] for n in SHARED_NAMES if n in spec.needs and n in inp.shared.failures]
@@ -64,16 +69,9 @@ def _run_section(
             if debug:
                 raise
             status, notes, values = "error", (f"{type(exc).__name__}: {exc}",), None
-    section = Section(
-        number=spec.number,
-        key=spec.key,
-        title=spec.title,
-        status=status,
-        notes=notes,
-        elapsed_s=time.perf_counter() - t0,
-        **({} if prose is None else _section_fields(prose)),
-    )
-    return section, values
+    fields = {"number": spec.number, "key": spec.key, "title": spec.title, "status": status, "notes": notes,
+              "elapsed_s": time.perf_counter() - t0, **({} if prose is None else _section_fields(prose))}
+    return fields, values
 
 
 def _section_fields(prose: Prose) -> dict[str, Any]:
@@ -88,28 +86,45 @@ def _section_fields(prose: Prose) -> dict[str, Any]:
     }
 
 
+def _finish(fields: dict[str, Any], debug: bool) -> Section:
+    """The Section of ``fields`` once the render worker's figures, animation and values are in."""
+    try:
+        done = {**fields, "figures": tuple(resolve(f) for f in fields.get("figures", ())),
+                "gif": resolve(fields.get("gif")),
+                "values": {k: resolve(v) for k, v in fields.get("values", {}).items()}}
+        return Section(**done)
+    except Exception as exc:  # a figure that failed fails its section, as when drawn in the section
+        if debug:
+            raise
+        keep = ("number", "key", "title", "elapsed_s")
+        notes = (f"{type(exc).__name__}: {exc}",)
+        return Section(**{k: fields[k] for k in keep}, status="error", notes=notes)
+
+
 def _executive(
     rig: Rig, st: ReportSettings, requested: Collection[int] | None, say: Callable[[str], None], debug: bool
-) -> tuple[Section, dict[str, str]]:
-    """The executive summary (section 0) and its files; failed or skipped like any section."""
+) -> tuple[dict[str, Any], dict[str, str]]:
+    """The executive summary's fields (section 0, as :func:`_run_section`) and its files."""
     from sloshshaper.report.sections.executive import executive_summary
 
     t0 = time.perf_counter()
-    title = "Executive summary"
+    fields: dict[str, Any] = {"number": 0, "key": "executive", "title": "Executive summary"}
+    files: dict[str, str] = {}
     if requested is not None and 0 not in requested:
         notes = ("skipped in this run (not among the requested sections)",)
-        return Section(number=0, key="executive", title=title, status="unavailable", notes=notes), {}
+        return {**fields, "status": "unavailable", "notes": notes}, {}
     try:
-        section, files = executive_summary(rig, st, progress=say)
+        prose, files = executive_summary(rig, st, progress=say)
+        fields.update(_section_fields(prose), status="ok", notes=())
     except Exception as exc:  # the summary must not take the report down with it
         if debug:
             raise
-        notes = (f"{type(exc).__name__}: {exc}",)
-        section, files = Section(number=0, key="executive", title=title, status="error", notes=notes,
-                                 elapsed_s=time.perf_counter() - t0), {}
-    say(f"section 0 (executive): {section.status} in {section.elapsed_s:.1f} s"
-        + (f" — {section.notes[0]}" if section.notes else ""))
-    return section, files
+        fields.update(status="error", notes=(f"{type(exc).__name__}: {exc}",))
+    fields["elapsed_s"] = time.perf_counter() - t0
+    notes = fields["notes"]
+    say(f"section 0 (executive): {fields['status']} in {fields['elapsed_s']:.1f} s"
+        + (f" — {notes[0]}" if notes else ""))
+    return fields, files
 
 
 def _summary_rows(computed: Mapping[int, Any]) -> tuple[SummaryRow, ...]:
@@ -197,28 +212,35 @@ def build_report(
     t_start = time.perf_counter()
     requested = None if sections is None else frozenset(sections)
     needs = {n for spec in SECTIONS if requested is None or spec.number in requested for n in spec.needs}
-    t0 = time.perf_counter()
-    shared = compute_shared(rig, st, needs, progress=say, debug=debug)
-    if needs:
-        names = ", ".join(n for n in SHARED_NAMES if n in needs)
-        say(f"shared designs ({names}): {time.perf_counter() - t0:.1f} s")
-    inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared, progress=say)
-    out: list[Section] = []
-    computed: dict[int, Any] = {}
-    for spec in SECTIONS:
-        section, values = _run_section(spec, inp, requested, debug)
-        out.append(section)
-        if values is not None:
-            computed[spec.number] = values
-        notes = section.notes
-        say(
-            f"section {spec.number} ({spec.key}): {section.status} in {section.elapsed_s:.1f} s"
-            + (f" — {notes[0]}" if notes else "")
-        )
-    executive, files = _executive(rig, st, requested, say, debug)
-    rows = _summary_rows(computed)
-    summary, sfigs = summary_table_and_figures(rows, fill_m=inp.fill_m, figure_dpi=st.figure_dpi)
-    lines, values = highlights(rows, _head_facts(inp, computed))
+    with rendering():  # figures and the animation are drawn in a worker meanwhile (report/render.py)
+        t0 = time.perf_counter()
+        shared = compute_shared(rig, st, needs, progress=say, debug=debug)
+        if needs:
+            names = ", ".join(n for n in SHARED_NAMES if n in needs)
+            say(f"shared designs ({names}): {time.perf_counter() - t0:.1f} s")
+        inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared,
+                           progress=say)
+        fields: dict[int, dict[str, Any]] = {}
+        computed: dict[int, Any] = {}
+        for spec in sorted(SECTIONS, key=lambda sp: sp.number not in _FIRST):
+            fields[spec.number], values = _run_section(spec, inp, requested, debug)
+            if values is not None:
+                computed[spec.number] = values
+            notes = fields[spec.number]["notes"]
+            say(
+                f"section {spec.number} ({spec.key}): {fields[spec.number]['status']} in "
+                f"{fields[spec.number]['elapsed_s']:.1f} s" + (f" — {notes[0]}" if notes else "")
+            )
+        executive, files = _executive(rig, st, requested, say, debug)
+        rows = _summary_rows(computed)
+        summary, sfigs = summary_table_and_figures(rows, fill_m=inp.fill_m, figure_dpi=st.figure_dpi)
+        lines, values = highlights(rows, _head_facts(inp, computed))
+        t0 = time.perf_counter()
+        drain()  # nothing left to compute: this process draws what the worker has not started
+        out = tuple(_finish(fields[spec.number], debug) for spec in SECTIONS)
+        executive_section = _finish(executive, debug)
+        sfigs = tuple(resolve(f) for f in sfigs)
+        say(f"figures and animation (render worker): waited {time.perf_counter() - t0:.1f} s")
     return ReportData(
         title="Input shapers for liquid slosh — report",
         meta=_meta(rig, st, source, command),
@@ -228,7 +250,7 @@ def build_report(
         highlights=lines,
         highlight_values=values,
         attachments={"rig.toml": rig_to_toml(rig), **files},
-        sections=tuple(out),
-        executive=executive,
+        sections=out,
+        executive=executive_section,
         elapsed_s=time.perf_counter() - t_start,
     )

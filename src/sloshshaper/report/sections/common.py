@@ -13,7 +13,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sloshshaper.report.data import Curve, Figure, Table
+from sloshshaper._errors import SloshshaperError
+from sloshshaper.report.data import KEY, Curve, Figure, Table
 
 if TYPE_CHECKING:
     from sloshshaper.design.result import DesignResult
@@ -198,8 +199,9 @@ class Prose:
     values : mapping
         Every number the texts show.
     figures, tables, curves : tuple
-        :class:`~sloshshaper.report.data.Figure`, ``Table`` and ``Curve`` objects.
-    gif : bytes or None
+        :class:`~sloshshaper.report.data.Figure`, ``Table`` and ``Curve`` objects (a figure or
+        a value may be a :class:`~sloshshaper.report.render.Pending` the builder resolves).
+    gif : bytes, Pending or None
         The animation.
     gif_caption : str
         Its caption.
@@ -207,10 +209,10 @@ class Prose:
 
     paragraphs: tuple[str, ...] = ()
     values: Mapping[str, Any] = field(default_factory=dict)
-    figures: tuple[Figure, ...] = ()
+    figures: tuple[Any, ...] = ()
     tables: tuple[Table, ...] = ()
     curves: tuple[Curve, ...] = ()
-    gif: bytes | None = field(default=None, repr=False)
+    gif: Any = field(default=None, repr=False)
     gif_caption: str = ""
 
 
@@ -227,10 +229,10 @@ class ProseWriter:
         self._dpi = figure_dpi
         self._paragraphs: list[str] = []
         self._values: dict[str, Any] = {}
-        self._figures: list[Figure] = []
+        self._figures: list[Any] = []  # Figure, or Pending (the render worker's job)
         self._tables: list[Table] = []
         self._curves: list[Curve] = []
-        self._gif: bytes | None = None
+        self._gif: Any = None
         self._gif_caption = ""
 
     def p(self, text: str, **values: Any) -> None:
@@ -258,14 +260,16 @@ class ProseWriter:
         self._values.update(values)
 
     def fig(self, key: str, figure: Any, caption: str, *, wide: bool = False, **values: Any) -> None:
-        """Embed the matplotlib Figure ``figure`` as a PNG (the figure is closed).
+        """Embed a figure as a PNG: a :class:`~sloshshaper.report.render.Plot` (drawn in the
+        report's render worker, :mod:`sloshshaper.report.render`) or a matplotlib Figure (encoded
+        now and closed).
 
         Parameters
         ----------
         key : str
             File stem of ``figures/<key>.png``, lower-case ``[a-z0-9_-]``.
-        figure : matplotlib.figure.Figure
-            The figure, encoded at the writer's ``figure_dpi`` and released.
+        figure : Plot or matplotlib.figure.Figure
+            The figure, encoded at the writer's ``figure_dpi`` (a Figure is released).
         caption : str
             Caption in the report markup.
         wide : bool
@@ -278,9 +282,17 @@ class ProseWriter:
         SloshshaperError
             If ``key`` is not lower-case ``[a-z0-9_-]``.
         """
+        from sloshshaper.report.render import Plot, png_of, submit
+
+        if not KEY.match(key):
+            raise SloshshaperError(f"figure key must be lower-case [a-z0-9_-], got {key!r}")
+        self._values.update(values)
+        if isinstance(figure, Plot):  # resolved by the builder once every section has run
+            pending = submit(png_of, figure, self._dpi)
+            self._figures.append(pending.map(lambda png: Figure(key, caption, png, wide=wide)))
+            return
         import sloshshaper.plotting.report as plotting_report
 
-        self._values.update(values)
         png = plotting_report.figure_png(figure, dpi=self._dpi)
         self._figures.append(Figure(key, caption, png, wide=wide))
 
@@ -334,13 +346,13 @@ class ProseWriter:
         """
         self._curves.append(Curve(key, tuple(header), tuple(tuple(float(v) for v in r) for r in rows)))
 
-    def animation(self, gif: bytes, caption: str) -> None:
+    def animation(self, gif: Any, caption: str) -> None:
         """The section's animated GIF.
 
         Parameters
         ----------
-        gif : bytes
-            The GIF file's bytes.
+        gif : bytes or Pending
+            The GIF file's bytes, or the render worker's job making them.
         caption : str
             Its caption, in the report markup.
         """

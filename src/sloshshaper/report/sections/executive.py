@@ -26,8 +26,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sloshshaper.report.data import Section
-from sloshshaper.report.sections.common import ProseWriter
+from sloshshaper.report.render import Plot
+from sloshshaper.report.sections.common import Prose, ProseWriter
 
 if TYPE_CHECKING:
     from sloshshaper.report.settings import ReportSettings
@@ -235,8 +235,8 @@ def _speed_table(w: ProseWriter, rec: Any, rig_is_step: bool) -> None:
 
 def executive_summary(
     rig: Rig, settings: ReportSettings, *, progress: Callable[[str], None] | None = None
-) -> tuple[Section, dict[str, str]]:
-    """The executive summary section and the files it writes beside the report.
+) -> tuple[Prose, dict[str, str]]:
+    """The executive summary's prose and the files it writes beside the report.
 
     Parameters
     ----------
@@ -249,14 +249,13 @@ def executive_summary(
 
     Returns
     -------
-    (Section, dict of str to str)
-        The section (number 0, key ``"executive"``) and the files, name to text
+    (Prose, dict of str to str)
+        The section's prose (the builder makes it section 0, key ``"executive"``) and the files, name to text
         (``recommended_shaper.json``, ``.h``, ``.c``, ``.st`` and, for a profile move,
         ``recommended_shaper_profile.csv``; none when nothing is recommended).
     """
     import time
 
-    from sloshshaper.plotting.summary import band_plot
     from sloshshaper.report.recommendation import get_recommendation
     from sloshshaper.simulate.validity import DEPTH_FRACTION, FREEBOARD_FRACTION
 
@@ -298,7 +297,8 @@ def executive_summary(
     valid_max = np.minimum(DEPTH_FRACTION * fills, FREEBOARD_FRACTION * (wall - fills))
     w.fig(
         "executive-band",
-        band_plot(
+        Plot(
+            "summary:band_plot",
             fills,
             series,
             peak_limit_m=float(rec.peak_limit_m),
@@ -332,16 +332,4 @@ def executive_summary(
         "{fb_pct:.0f} % of the freeboard, or at the rim, out of the linear model's range (a stated "
         "engineering threshold, not a number from that book)."
     )
-    prose = w.done()
-    section = Section(
-        number=0,
-        key="executive",
-        title="Executive summary",
-        paragraphs=prose.paragraphs,
-        values=prose.values,
-        figures=prose.figures,
-        tables=prose.tables,
-        curves=prose.curves,
-        elapsed_s=time.perf_counter() - t0,
-    )
-    return section, files
+    return w.done(), files

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from sloshshaper.report.render import Plot
 from sloshshaper.report.sections.common import Prose, ProseWriter, SectionSpec, SummaryRow
 from sloshshaper.report.sections.thesis import THESIS
 
@@ -380,13 +381,12 @@ def _damping_words(rig: Rig) -> tuple[str, dict[str, float]]:
 
 
 def _container_figure(v: RigValues, rig: Rig, s: ProseWriter) -> None:
-    from sloshshaper.plotting.container import section_plot
 
     c = rig.tank.container
     shown = min(3, v.section.frequencies_hz.size)
     s.fig(
         "fig-container-modes",
-        section_plot(v.section, c, count=shown,
+        Plot("container:section_plot", v.section, c, count=shown,
                      title=f"{getattr(c, 'name', rig.tank.shape)}, fill {rig.tank.fill_m * 1e3:.4g} mm"),
         "The finite element mesh of the liquid section and the potential of its first {n_shown:d} modes "
         + ("(first azimuthal harmonic, ∝ cos θ, on the r–z half-section)" if v.section.axisymmetric
@@ -411,7 +411,6 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.liquid import modes_plot
 
     rig = inp.rig
     s = ProseWriter(inp.settings.figure_dpi)
@@ -461,7 +460,7 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
         return s.done()
     s.fig(
         "fig-2-5-velocity-fields",
-        modes_plot(v.fe, list(v.fields)),
+        Plot("liquid:modes_plot", v.fe, list(v.fields)),
         "Free-surface mode shapes and the liquid velocity field of the first three modes"
         + (" (thesis [[Fig. 2-5]])" if inp.is_thesis_lab else "")
         + "; the arrows are tangent to the walls and the bottom, as the boundary "

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.report.render import Plot
 from sloshshaper.report.sections.common import (
     NAME_LINEAR,
     NAME_UNSHAPED,
@@ -199,8 +200,6 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.analysis import spectra_plot
-    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     un, lr, lin = v.unshaped, v.linear_run, v.linear
@@ -237,7 +236,10 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
     _why_it_fails(v, inp, s)
     s.fig(
         "fig-4-1-4-3-linear-zv",
-        moves_plot({NAME_UNSHAPED: un, NAME_LINEAR: lr}, title="Unshaped move and the linear ZV shaper"),
+        Plot(
+            "report:moves_plot", {NAME_UNSHAPED: un, NAME_LINEAR: lr},
+            title="Unshaped move and the linear ZV shaper"
+        ),
         "Cart position and command (top), wall elevation (middle) and motor voltage (bottom) of the "
         "unshaped move and the linear ZV shaper"
         + (
@@ -252,7 +254,7 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
     spec = v.spectrum
     s.fig(
         "fig-3-8-response-spectrum",
-        spectra_plot([spec], title="Spectrum of the whole unshaped response"),
+        Plot("analysis:spectra_plot", [spec], title="Spectrum of the whole unshaped response"),
         "Amplitude spectrum of the wall elevation over the whole unshaped run ("
         + ("thesis [[Fig. 3-8]]; " if inp.is_thesis_lab else "")
         + "boxcar window, {nfft}-point FFT, resolution {res_hz:.3f} Hz), "

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sloshshaper.report.render import Plot
 from sloshshaper.report.sections.common import (
     NAME_UNSHAPED,
     NAME_ZV,
@@ -193,19 +194,18 @@ def _design_paragraphs(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def _surface_and_move(v: ZVValues, s: ProseWriter, th: bool) -> None:
-    from sloshshaper.plotting.report import moves_plot
 
     surf = v.design.surface
     s.fig(
         "fig-4-4-surface",
-        surf.plot(kind="surface").figure,
+        Plot(surf.plot, kind="surface"),
         "Residual slosh over the ZV parameters"
         + cite(th, "[[Fig. 4-4]]")
         + ": smooth in A₁, harmonic in t₂.",
     )
     s.fig(
         "fig-4-5-slice",
-        surf.plot(kind="slice").figure,
+        Plot(surf.plot, kind="slice"),
         "Slice through the optimum at fixed A₁" + cite(th, "[[Fig. 4-5]]") + ": the global minimum among the "
         "harmonics that would trap a local search.",
     )
@@ -217,7 +217,7 @@ def _surface_and_move(v: ZVValues, s: ProseWriter, th: bool) -> None:
     moves = {NAME_UNSHAPED: v.unshaped, NAME_ZV: v.run}
     s.fig(
         "fig-4-6-4-7-zv-move",
-        moves_plot(moves, title="ZV shaper by enumeration vs unshaped"),
+        Plot("report:moves_plot", moves, title="ZV shaper by enumeration vs unshaped"),
         "Time response with the enumerated ZV shaper against the unshaped move"
         + cite(th, "[[Figs. 4-6]], [[4-7]]")
         + ": the residual slosh drops, the settling time grows.",
@@ -229,7 +229,6 @@ _ORDINAL = {2: "second", 3: "third", 4: "fourth"}
 
 
 def _residual_spectrum(v: ZVValues, s: ProseWriter, th: bool) -> None:
-    from sloshshaper.plotting.analysis import spectra_plot
 
     su, sz, f1, f3 = v.spectrum_unshaped, v.spectrum_zv, v.first_mode_hz, v.third_mode_hz
     a_u, a_z = su.amplitude_near(f1, 0.15 * f1), sz.amplitude_near(f1, 0.15 * f1)
@@ -237,7 +236,7 @@ def _residual_spectrum(v: ZVValues, s: ProseWriter, th: bool) -> None:
     a3_u, a3_z = su.amplitude_near(f3, 0.1 * f3), sz.amplitude_near(f3, 0.1 * f3)
     s.fig(
         "fig-4-8-residual-spectrum",
-        spectra_plot([su, sz], title="Spectrum of the residual slosh"),
+        Plot("analysis:spectra_plot", [su, sz], title="Spectrum of the residual slosh"),
         "Amplitude spectrum of the residual slosh after the cart settles ("
         + cite(th, "[[Fig. 4-8]]", lead="thesis ", tail="; ")
         + "Hann window, zero-padded ×{pad:.3g}"
@@ -274,7 +273,6 @@ def _residual_spectrum(v: ZVValues, s: ProseWriter, th: bool) -> None:
 def _container_fill_figure(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
     """Fig. 4-9 for a container: its own model, the closed form only where one exists."""
     from sloshshaper.analysis.closed_form import closed_form_name, deep_water_first_hz
-    from sloshshaper.plotting.analysis import fill_frequency_plot
 
     deep = deep_water_first_hz(inp.rig.tank)
     if deep is None:
@@ -290,12 +288,11 @@ def _container_fill_figure(v: ZVValues, inp: SectionInput, s: ProseWriter) -> No
             "evaluated where the fill fits in the container; the closed form beyond."
         )
         vals = {"deep_hz": deep}
-    s.fig("fig-4-9-frequency-vs-fill", fill_frequency_plot(v.frequency_curve),
+    s.fig("fig-4-9-frequency-vs-fill", Plot("analysis:fill_frequency_plot", v.frequency_curve),
           "First slosh frequency against the fill" + text, **vals)
 
 
 def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
-    from sloshshaper.plotting.analysis import fill_frequency_plot, robustness_plot
 
     th = inp.is_thesis_lab
     if inp.rig.tank.container is not None:
@@ -304,7 +301,7 @@ def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
         length_m = float(inp.rig.tank.length_m)
         s.fig(
             "fig-4-9-frequency-vs-fill",
-            fill_frequency_plot(v.frequency_curve),
+            Plot("analysis:fill_frequency_plot", v.frequency_curve),
             "First slosh frequency against the fill"
             + cite(th, "[[Fig. 4-9]]")
             + ": it falls steeply below the design "
@@ -316,7 +313,7 @@ def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
     curve = v.robustness
     s.fig(
         "fig-4-10-zv-robustness",
-        robustness_plot(curve, "absolute", title="ZV: residual slosh vs fill"),
+        Plot("analysis:robustness_plot", curve, "absolute", title="ZV: residual slosh vs fill"),
         "Residual slosh of the ZV shaper and the unshaped move as the fill changes"
         + cite(th, "[[Fig. 4-10]]")
         + ". "
@@ -328,7 +325,7 @@ def _sensitivity(v: ZVValues, inp: SectionInput, s: ProseWriter) -> None:
     )
     s.fig(
         "fig-4-11-zv-percent",
-        robustness_plot(curve, "percent", title="ZV: residual relative to unshaped"),
+        Plot("analysis:robustness_plot", curve, "percent", title="ZV: residual relative to unshaped"),
         "The same as a percentage of the unshaped move at each fill" + cite(th, "[[Fig. 4-11]]") + ": "
         "{pct_design:.0f} % at the design fill, {pct_lo:.0f} % at half of it.",
         pct_design=float(curve.percent_of_unshaped(NAME_ZV)[np.argmin(np.abs(curve.normalized_fill - 1))]),

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sloshshaper.report.render import Plot
 from sloshshaper.report.sections.common import (
     NAME_UNSHAPED,
     NAME_ZV,
@@ -140,7 +141,6 @@ def compute(inp: SectionInput) -> ZVDValues:
 
 
 def _design_paragraphs(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
-    from sloshshaper.plotting.design import convergence_plot
 
     st, r, zvd, zv5 = inp.settings, v.design, v.shaper, v.zv_shaper
     s.p(
@@ -179,11 +179,9 @@ def _design_paragraphs(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
         zv_t2=float(zv5.times_s[1]),
     )
     terms_table(s, "zvd-terms", "Objective of the ZVD design broken into its terms ([[eq. 4-4]])", r)
-    conv_ax = convergence_plot(r.history, title="ZVD by GA: convergence")
-    conv_ax.set_xlabel("generation [-]")  # a count: dimensionless, said so like every other axis here
     s.fig(
         "appendix-b-ga-convergence",
-        conv_ax.figure,
+        Plot("report:ga_convergence_plot", r.history, title="ZVD by GA: convergence"),
         "Convergence of the GA"
         + cite(inp.is_thesis_lab, "[[Appendix B]] figure")
         + ": best objective so far, population best "
@@ -197,7 +195,6 @@ def _design_paragraphs(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
 
 
 def _robustness(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
-    from sloshshaper.plotting.analysis import robustness_plot
 
     curve = v.robustness
     w_zv, w_zvd = curve.worst_residual_m(NAME_ZV, 0.5, 1.0), curve.worst_residual_m(NAME_ZVD, 0.5, 1.0)
@@ -217,7 +214,7 @@ def _robustness(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
     )
     s.fig(
         "fig-4-12-zvd-robustness",
-        robustness_plot(curve, "absolute", title="ZV, ZVD and unshaped vs fill"),
+        Plot("analysis:robustness_plot", curve, "absolute", title="ZV, ZVD and unshaped vs fill"),
         "Residual slosh of the ZVD (GA), the ZV (enumeration) and the unshaped move over the fill, all "
         "designed at {h_mm:.3g} mm"
         + cite(inp.is_thesis_lab, "[[Fig. 4-12]]")
@@ -225,7 +222,7 @@ def _robustness(v: ZVDValues, inp: SectionInput, s: ProseWriter) -> None:
     )
     s.fig(
         "zvd-percent",
-        robustness_plot(curve, "percent", title="ZV and ZVD relative to unshaped"),
+        Plot("analysis:robustness_plot", curve, "percent", title="ZV and ZVD relative to unshaped"),
         "The same relative to the unshaped move at each fill.",
     )
     s.curve("robustness_zv_zvd", *curve.to_rows())
@@ -282,7 +279,6 @@ def prose(v: ZVDValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     _design_paragraphs(v, inp, s)
@@ -291,7 +287,10 @@ def prose(v: ZVDValues, inp: SectionInput) -> Prose:
     h5 = v.design_fill_m
     s.fig(
         "fig-4-18-moves-design-fill",
-        moves_plot(v.moves, title=f"Moves at the design fill ({h5 * 1e3:.3g} mm)", show_voltage=False),
+        Plot(
+            "report:moves_plot", v.moves,
+            title=f"Moves at the design fill ({h5 * 1e3:.3g} mm)", show_voltage=False
+        ),
         "Unshaped, ZV and ZVD moves at the design fill" + cite(inp.is_thesis_lab, "[[Fig. 4-18]]") + ".",
     )
     s.curve("moves_zvd_design_fill", *series_rows(v.moves))

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from sloshshaper.report.render import Plot
 from sloshshaper.report.sections.common import (
     NAME_DL,
     NAME_UNSHAPED,
@@ -153,7 +154,6 @@ def prose(v: DLValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.report import moves_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     _paragraphs(v, inp, s)
@@ -179,7 +179,10 @@ def prose(v: DLValues, inp: SectionInput) -> Prose:
     moves = {NAME_UNSHAPED: v.unshaped, NAME_DL: v.run}
     s.fig(
         "fig-4-19-dl-move",
-        moves_plot(moves, title="Deflection-limited shaper", peak_limit_m=inp.settings.dl_peak_limit_m),
+        Plot(
+            "report:moves_plot", moves,
+            title="Deflection-limited shaper", peak_limit_m=inp.settings.dl_peak_limit_m
+        ),
         "The DL move against the unshaped one with the peak limit dashed"
         + cite(inp.is_thesis_lab, "[[Fig. 4-19]]")
         + "; the wall "

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sloshshaper.report.render import Plot
 from sloshshaper.report.sections.common import Prose, ProseWriter, SectionSpec, SummaryRow
 
 if TYPE_CHECKING:
@@ -152,7 +153,7 @@ def prose(v: ParetoValues, inp: SectionInput) -> Prose:
     )
     s.fig(
         "pareto-front",
-        front.plot(chosen=chosen)[0].figure,
+        Plot(front.plot, chosen=chosen),
         "Pareto front: residual vs settling-time increase (colour: worst residual over the fills) and the "
         "peak slosh of each member against the limit. The star is the member with the lowest weighted "
         "objective.",

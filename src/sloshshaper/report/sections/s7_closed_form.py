@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from sloshshaper.report.render import Plot
 from sloshshaper.report.sections.common import (
     NAME_DL,
     NAME_ZV,
@@ -238,7 +239,6 @@ def prose(v: ClosedFormValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    from sloshshaper.plotting.report import sensitivity_beside_robustness_plot
 
     s = ProseWriter(inp.settings.figure_dpi)
     sens = v.sensitivity
@@ -267,7 +267,7 @@ def prose(v: ClosedFormValues, inp: SectionInput) -> Prose:
     shown = ("ZV (closed-form)", "ZVD (closed-form)")
     s.fig(
         "closed-form-vs-simulated",
-        sensitivity_beside_robustness_plot(
+        Plot("report:sensitivity_beside_robustness_plot",
             list(sens), v.robustness, predicted={k: p for k, p in v.predicted.items() if k in shown}
         ),
         "Left: the linear theory, residual vibration against the ratio of the true to the modelled frequency "

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from sloshshaper.report.render import Pending, gif_of, submit
 from sloshshaper.report.sections.common import (
     NAME_DL,
     NAME_UNSHAPED,
@@ -32,15 +33,15 @@ class AnimationValues:
         The moves side by side.
     animation : SloshAnimation
         Their frames.
-    gif : bytes
-        The GIF.
+    gif : Pending
+        The GIF's bytes, drawn by the render worker (:mod:`sloshshaper.report.render`).
     summary : tuple of SummaryRow
         None.
     """
 
     names: tuple[str, ...]
     animation: SloshAnimation
-    gif: bytes
+    gif: Pending
     summary: tuple[SummaryRow, ...] = ()
 
 
@@ -67,7 +68,8 @@ def compute(inp: SectionInput) -> AnimationValues:
     need = 0.0 if prof is None else float(prof.duration_s) + longest + 1.0
     duration = max(st.animation_duration_s, need)
     anim = free_surface_animation(inp.rig, shapers, duration_s=duration, fps=st.animation_fps)
-    return AnimationValues(names=tuple(shapers), animation=anim, gif=anim.to_gif())
+    # the GIF is drawn by the render worker while the other sections compute (report/render.py)
+    return AnimationValues(names=tuple(shapers), animation=anim, gif=submit(gif_of, anim))
 
 
 def prose(v: AnimationValues, inp: SectionInput) -> Prose:
@@ -99,7 +101,7 @@ def prose(v: AnimationValues, inp: SectionInput) -> Prose:
         fps=st.animation_fps,
         dur_s=float(v.animation.t_s[-1]),
         frames=int(v.animation.t_s.size),
-        gif_kb=len(v.gif) / 1024,
+        gif_kb=v.gif.map(lambda gif: len(gif) / 1024),
     )
     s.p(
         "Side by side: " + ", ".join(v.names) + ". {frames} frames, {gif_kb:.0f} kB; the same file is "

@@ -134,7 +134,7 @@ def _spill_guard(d: SummaryRow, facts: HeadFacts, v: dict[str, Any]) -> list[str
 
 def summary_table_and_figures(
     rows: Sequence[SummaryRow], *, fill_m: float, figure_dpi: int
-) -> tuple[Table | None, tuple[Figure, ...]]:
+) -> tuple[Table | None, tuple[Any, ...]]:
     """The summary table of every move at the rig's fill and its bar figure.
 
     Parameters
@@ -150,8 +150,9 @@ def summary_table_and_figures(
     -------
     table : Table or None
         None when there are no rows.
-    figures : tuple of Figure
-        The bar figure (empty when there are no rows).
+    figures : tuple of Pending
+        The bar figure, drawn by the render worker (:mod:`sloshshaper.report.render`; empty when
+        there are no rows).
     """
     if not rows:
         return None, ()
@@ -187,16 +188,10 @@ def summary_table_and_figures(
         tuple(table_rows),
         ("", "d", ".2f", ".0f", ".1f", ".2f", "+.2f", ".2f", ""),
     )
-    import sloshshaper.plotting.report as plotting_report
+    from sloshshaper.report.render import Plot, png_of, submit
 
-    fig = plotting_report.summary_plot(
-        [r.to_dict() for r in rows], title=f"Moves at {fill_m * 1e3:.3g} mm fill"
-    )
-    return table, (
-        Figure(
-            "summary",
-            "Residual slosh, peak slosh and settling time of every move at the "
-            "rig's fill (colours: unshaped gray, ZV blue, ZVD orange, DL green).",
-            plotting_report.figure_png(fig, dpi=figure_dpi),
-        ),
-    )
+    caption = ("Residual slosh, peak slosh and settling time of every move at the "
+               "rig's fill (colours: unshaped gray, ZV blue, ZVD orange, DL green).")
+    plot = Plot("report:summary_plot", [r.to_dict() for r in rows],
+                title=f"Moves at {fill_m * 1e3:.3g} mm fill")
+    return table, (submit(png_of, plot, figure_dpi).map(lambda png: Figure("summary", caption, png)),)
