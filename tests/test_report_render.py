@@ -111,3 +111,27 @@ def test_a_bad_worker_count_is_one_line(monkeypatch, value):
 def test_a_plot_names_a_plotting_function():
     with pytest.raises(SloshshaperError, match="MODULE:FUNCTION"):
         Plot("sloshshaper.plotting.report:moves_plot", {})  # the module is named inside the package
+
+
+def test_every_job_of_a_report_pickles(monkeypatch):
+    """A job that does not pickle is drawn in the main process (correct, but it costs the
+    matplotlib import there and the parallelism): every figure and the GIF of a report must pickle."""
+    import sloshshaper.report.render as render
+    from sloshshaper.report import ReportSettings, build_report
+    from sloshshaper.report.sections import s8_animation
+    from sloshshaper.rig import preset
+
+    jobs = []
+    real = render.submit
+
+    def checked(fn, *args):
+        pickle.dumps((fn, args))  # raises for an argument that does not pickle
+        jobs.append(fn.__name__)
+        return real(fn, *args)
+
+    monkeypatch.setattr(render, "submit", checked)
+    monkeypatch.setattr(s8_animation, "submit", checked)
+    data = build_report(preset("thesis-lab"), settings=ReportSettings.quick())
+    assert all(s.status == "ok" for s in (data.executive, *data.sections))
+    n_figures = sum(len(s.figures) for s in (data.executive, *data.sections)) + len(data.summary_figures)
+    assert jobs.count("png_of") == n_figures >= 15 and jobs.count("gif_of") == 1

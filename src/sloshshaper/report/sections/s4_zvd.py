@@ -288,7 +288,7 @@ def prose(v: ZVDValues, inp: SectionInput) -> Prose:
     s.fig(
         "fig-4-18-moves-design-fill",
         Plot(
-            "report:moves_plot", v.moves,
+            "report:moves_plot", dict(v.moves),  # a plain dict: a mappingproxy does not pickle
             title=f"Moves at the design fill ({h5 * 1e3:.3g} mm)", show_voltage=False
         ),
         "Unshaped, ZV and ZVD moves at the design fill" + cite(inp.is_thesis_lab, "[[Fig. 4-18]]") + ".",

@@ -267,9 +267,8 @@ def prose(v: ClosedFormValues, inp: SectionInput) -> Prose:
     shown = ("ZV (closed-form)", "ZVD (closed-form)")
     s.fig(
         "closed-form-vs-simulated",
-        Plot("report:sensitivity_beside_robustness_plot",
-            list(sens), v.robustness, predicted={k: p for k, p in v.predicted.items() if k in shown}
-        ),
+        Plot("report:sensitivity_beside_robustness_plot", list(sens), v.robustness,
+             predicted={k: p for k, p in v.predicted.items() if k in shown}),
         "Left: the linear theory, residual vibration against the ratio of the true to the modelled frequency "
         + (
             "(thesis [[Fig. 1-6]]). Right: the same shapers on the simulated rig across fills (points), with "
