@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import base64
 import csv
+import dataclasses
 import html
 import io
 import json
@@ -21,9 +22,20 @@ from PIL import Image
 from sloshshaper import SloshshaperError
 from sloshshaper._files import MANIFEST
 from sloshshaper.cli import main
-from sloshshaper.report import Curve, Figure, ReportData, Section, Table, render_html, write_report
+from sloshshaper.report import (
+    Curve,
+    Figure,
+    ReportData,
+    ReportSettings,
+    Section,
+    Table,
+    build_report,
+    render_html,
+    write_report,
+)
 from sloshshaper.report.html import format_value
 from sloshshaper.report.render import WORKERS_ENV
+from sloshshaper.rig import preset
 
 DATA_URI = re.compile(r'src="data:image/(png|gif);base64,([A-Za-z0-9+/=]+)"')
 
@@ -83,11 +95,14 @@ def quick_report(tmp_path_factory):
     mp.setenv(WORKERS_ENV, "0")  # drawn in this process, so the recorder sees every figure made
     mp.setattr(plotting_report, "figure_png", recording)
     mp.setattr(spectra_mod, "residual_spectrum", recording_spectrum)
+    # the quick settings with every figure and the animation (--quick draws the key figures only)
+    st = dataclasses.replace(ReportSettings.quick(), figures="all", animation=True)
     try:
-        rc = main(["report", "--quick", "--out", str(out)])
+        data = build_report(preset("thesis-lab"), settings=st,
+                            command="sloshshaper report --preset thesis-lab --quick (with every figure)")
+        write_report(data, render_html(data), out)
     finally:
         mp.undo()
-    assert rc == 0
     return out
 
 
@@ -586,3 +601,25 @@ def test_a_failing_shared_design_fails_its_sections_plainly_and_shows_no_numbers
     calls.clear()
     only_1 = build_report(preset("thesis-lab"), settings=ReportSettings.quick(), sections=(1,))
     assert only_1.section(1).status == "ok" and calls == []
+
+
+def test_quick_draws_the_key_figures_and_says_what_it_left_out(quick_report, tmp_path):
+    from sloshshaper.report.sections.common import KEY_FIGURES
+
+    out = tmp_path / "q"
+    assert main(["report", "--quick", "--out", str(out)]) == 0
+    doc = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    every = json.loads((quick_report / "report.json").read_text(encoding="utf-8"))  # every figure drawn
+    shown = [*doc["sections"], doc["executive_summary"]]
+    keys = {f["key"] for s in shown for f in s["figures"]}
+    assert keys and keys <= KEY_FIGURES
+    left_out = sum(s["values"].get("quick_figures_left_out", 0) for s in shown)
+    every_figure = sum(len(s["figures"]) for s in [*every["sections"], every["executive_summary"]])
+    assert left_out > 0 and len(keys) + left_out == every_figure
+    page = (out / "report.html").read_text(encoding="utf-8")  # each section that left figures out says so
+    said = sum(1 for s in shown if s["values"].get("quick_figures_left_out"))
+    assert page.count("This quick report (--quick) leaves out") == said > 0
+    s8 = doc["sections"][7]
+    assert s8["status"] == "unavailable" and "--quick" in s8["notes"][0]
+    assert not (out / "animation.gif").exists()
+    assert sorted(p.stem for p in (out / "figures").iterdir()) == sorted(keys | {"summary"})

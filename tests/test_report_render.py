@@ -3,6 +3,7 @@ errors raised where they are resolved, nothing left running."""
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import pickle
 import threading
@@ -131,7 +132,8 @@ def test_every_job_of_a_report_pickles(monkeypatch):
 
     monkeypatch.setattr(render, "submit", checked)
     monkeypatch.setattr(s8_animation, "submit", checked)
-    data = build_report(preset("thesis-lab"), settings=ReportSettings.quick())
+    st = dataclasses.replace(ReportSettings.quick(), figures="all", animation=True)
+    data = build_report(preset("thesis-lab"), settings=st)
     assert all(s.status == "ok" for s in (data.executive, *data.sections))
     n_figures = sum(len(s.figures) for s in (data.executive, *data.sections)) + len(data.summary_figures)
     assert jobs.count("png_of") == n_figures >= 15 and jobs.count("gif_of") == 1

@@ -18,6 +18,8 @@ from sloshshaper.report.sections import SECTIONS, SharedDesigns, compute_shared
 from sloshshaper.report.sections.inputs import SHARED_NAMES
 from sloshshaper.rig import preset
 
+QUICK = dataclasses.replace(ReportSettings.quick(), animation=True)  # section 8 is among those compared
+
 
 def _plain(data: ReportData) -> dict:
     """``report.json`` as written (a JSON round trip), without the timings."""
@@ -29,12 +31,12 @@ def _plain(data: ReportData) -> dict:
 
 @pytest.fixture(scope="module")
 def full() -> ReportData:
-    return build_report(preset("thesis-lab"), settings=ReportSettings.quick())
+    return build_report(preset("thesis-lab"), settings=QUICK)
 
 
 @pytest.mark.parametrize("number", [5, 7, 8])
 def test_a_section_alone_shows_what_it_shows_in_the_full_report(full, number):
-    alone = build_report(preset("thesis-lab"), settings=ReportSettings.quick(), sections=(number,))
+    alone = build_report(preset("thesis-lab"), settings=QUICK, sections=(number,))
     assert alone.section(number).status == "ok", alone.section(number).notes
     doc_full, doc_alone = _plain(full), _plain(alone)
     assert doc_alone["sections"][number - 1] == doc_full["sections"][number - 1]  # values, tables, captions

@@ -69,7 +69,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument(
         "--quick",
         action="store_true",
-        help="coarse grids and a small GA (about 15 s); the report says which settings it used",
+        help="coarse grids, a small GA, the key figures only and no animation; the report says which "
+        "settings it used and what it left out",
     )
     p.add_argument("--sections", metavar="LIST", help="compute only these sections, e.g. 1,2,7")
     p.add_argument("--json", action="store_true", help="print one JSON summary object on stdout")

@@ -5,8 +5,10 @@ module of :mod:`sloshshaper.report.sections` with a compute step and a prose ste
 only orchestrates:
 
 1. the designs several sections share (the first mode, the unshaped move, the enumerated ZV,
-   the deflection-limited design) are computed once, up front, into a frozen
-   :class:`~sloshshaper.report.sections.SharedDesigns` — only those the requested sections need;
+   the deflection-limited design) are computed once, into a frozen
+   :class:`~sloshshaper.report.sections.SharedDesigns` — only those the requested sections need,
+   each when the first section that needs it runs (the sections run in :data:`_ORDER`, which
+   feeds the render worker early; each design depends on the rig and the settings only);
 2. every requested section computes its values from the rig, the settings and those designs,
    then words them; a section never writes into shared state, so a subset of the sections gives
    the same numbers for them as the full report;
@@ -19,6 +21,7 @@ number is ever made up in their place.
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as _dt
 import os
 import sys
@@ -29,7 +32,15 @@ from typing import TYPE_CHECKING, Any
 from sloshshaper import __version__
 from sloshshaper.report.data import ReportData, Section
 from sloshshaper.report.render import drain, rendering, resolve
-from sloshshaper.report.sections import SECTIONS, Prose, SectionInput, SectionSpec, SummaryRow, compute_shared
+from sloshshaper.report.sections import (
+    SECTIONS,
+    Prose,
+    SectionInput,
+    SectionSpec,
+    SharedDesigns,
+    SummaryRow,
+    compute_shared,
+)
 from sloshshaper.report.sections.executive import UNITS
 from sloshshaper.report.sections.inputs import SHARED_NAMES
 from sloshshaper.report.sections.s3_zv import ZVValues
@@ -44,9 +55,11 @@ if TYPE_CHECKING:
 __all__ = ["ReportSettings", "build_report"]
 
 DEBUG_ENV = "SLOSHSHAPER_REPORT_DEBUG"  # set it to let a failing section raise
-#: sections computed before the others (shown in their place): the animation is the render
-#: worker's longest job and needs only the shared designs, so it is queued first
-_FIRST = frozenset({8})
+#: the order the sections are computed in (each is shown in its place): a shared design is
+#: computed when the first section that needs it runs, so the render worker gets the figures of
+#: sections 1 and 2 before the ZV and DL designs are done, and the GIF (section 8, its longest
+#: job, needing only those two designs) right after them
+_ORDER = (1, 2, 8, 3, 5, 4, 6, 7)
 
 
 def _run_section(
@@ -59,6 +72,9 @@ def _run_section(
     failed = [inp.shared.failures[n] for n in SHARED_NAMES if n in spec.needs and n in inp.shared.failures]
     if requested is not None and spec.number not in requested:
         status, notes = "unavailable", ("skipped in this run (not among the requested sections)",)
+    elif spec.key == "animation" and not inp.settings.animation:
+        status, notes = "unavailable", ("left out by --quick: the full report (without --quick) animates "
+                                        "the free surface",)
     elif failed:
         status, notes = "error", (failed[0],)
     else:
@@ -125,6 +141,26 @@ def _executive(
     say(f"section 0 (executive): {fields['status']} in {fields['elapsed_s']:.1f} s"
         + (f" — {notes[0]}" if notes else ""))
     return fields, files
+
+
+def _with_shared(
+    shared: SharedDesigns, spec: SectionSpec, rig: Rig, st: ReportSettings,
+    requested: Collection[int] | None, say: Callable[[str], None], debug: bool,
+) -> SharedDesigns:
+    """``shared`` with the designs ``spec`` needs that are not computed yet (none when it does not run).
+
+    Each design is computed once, from the rig and the settings only, whichever section asks first,
+    so a section shows the same numbers in any subset and order of sections."""
+    runs = (requested is None or spec.number in requested) and (st.animation or spec.key != "animation")
+    missing = [n for n in SHARED_NAMES if runs and n in spec.needs
+               and getattr(shared, n) is None and n not in shared.failures]
+    if not missing:
+        return shared
+    t0 = time.perf_counter()
+    more = compute_shared(rig, st, missing, progress=say, debug=debug)
+    say(f"shared designs ({', '.join(missing)}): {time.perf_counter() - t0:.1f} s")
+    new = {n: getattr(more, n) for n in missing if getattr(more, n) is not None}
+    return dataclasses.replace(shared, **new, failures={**shared.failures, **more.failures})
 
 
 def _summary_rows(computed: Mapping[int, Any]) -> tuple[SummaryRow, ...]:
@@ -211,18 +247,15 @@ def build_report(
     debug = bool(os.environ.get(DEBUG_ENV))
     t_start = time.perf_counter()
     requested = None if sections is None else frozenset(sections)
-    needs = {n for spec in SECTIONS if requested is None or spec.number in requested for n in spec.needs}
     with rendering():  # figures and the animation are drawn in a worker meanwhile (report/render.py)
-        t0 = time.perf_counter()
-        shared = compute_shared(rig, st, needs, progress=say, debug=debug)
-        if needs:
-            names = ", ".join(n for n in SHARED_NAMES if n in needs)
-            say(f"shared designs ({names}): {time.perf_counter() - t0:.1f} s")
-        inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared,
-                           progress=say)
+        shared = SharedDesigns()
         fields: dict[int, dict[str, Any]] = {}
         computed: dict[int, Any] = {}
-        for spec in sorted(SECTIONS, key=lambda sp: sp.number not in _FIRST):
+        by_number = {spec.number: spec for spec in SECTIONS}
+        for spec in (by_number[n] for n in _ORDER):
+            shared = _with_shared(shared, spec, rig, st, requested, say, debug)
+            inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared,
+                               progress=say)
             fields[spec.number], values = _run_section(spec, inp, requested, debug)
             if values is not None:
                 computed[spec.number] = values
@@ -231,6 +264,8 @@ def build_report(
                 f"section {spec.number} ({spec.key}): {fields[spec.number]['status']} in "
                 f"{fields[spec.number]['elapsed_s']:.1f} s" + (f" — {notes[0]}" if notes else "")
             )
+        inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared,
+                           progress=say)
         executive, files = _executive(rig, st, requested, say, debug)
         rows = _summary_rows(computed)
         summary, sfigs = summary_table_and_figures(rows, fill_m=inp.fill_m, figure_dpi=st.figure_dpi)

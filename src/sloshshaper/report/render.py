@@ -231,7 +231,11 @@ def serve() -> None:
     answers = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     sys.stdout = sys.stderr
-    import sloshshaper.plotting.report  # noqa: F401  (matplotlib: imported while the report sets up)
+    import sloshshaper.plotting.report as plotting_report
+
+    # warm up while the report computes its first designs: the first figure drawn in a process
+    # loads the fonts and fills matplotlib's caches (~0.2 s more than the next one)
+    plotting_report.figure_png(plotting_report.history_plot([{"best": 1.0}], title="warm-up"), dpi=30)
 
     jobs = sys.stdin.buffer
     while True:

@@ -68,12 +68,19 @@ class ReportSettings:
     recommend_designed : bool
         The recommendation also designs a shaper by a small GA on the rig (default True;
         ``quick()``: False).
+    figures : str
+        ``"all"`` (default) or ``"key"``: only the figures of
+        :data:`~sloshshaper.report.sections.common.KEY_FIGURES` (``quick()``; each section says
+        how many it left out).
+    animation : bool
+        Draw the free-surface animation, section 8 (default True; ``quick()``: False, the section
+        is listed as left out).
 
     Raises
     ------
     SloshshaperError
         If ``design_fill_m`` or ``peak_limit_m`` is not a finite number > 0, ``fill_range_m``
-        is not ``0 < LO <= HI``, or ``n_fills`` < 2.
+        is not ``0 < LO <= HI``, ``n_fills`` < 2 or ``figures`` is neither ``"all"`` nor ``"key"``.
     """
 
     mode: str
@@ -100,6 +107,8 @@ class ReportSettings:
     peak_limit_m: float | None = None
     n_fills: int = 7
     recommend_designed: bool = True
+    figures: str = "all"
+    animation: bool = True
 
     def __post_init__(self) -> None:
         for name in ("design_fill_m", "peak_limit_m"):
@@ -114,6 +123,8 @@ class ReportSettings:
             object.__setattr__(self, "fill_range_m", (lo, hi))
         if int(self.n_fills) != self.n_fills or self.n_fills < 2:
             raise SloshshaperError(f"n_fills must be an integer >= 2, got {self.n_fills!r}")
+        if self.figures not in ("all", "key"):
+            raise SloshshaperError(f"figures must be 'all' or 'key', got {self.figures!r}")
 
     def design_fill(self, rig_fill_m: float, max_fill_m: float) -> float:
         """The fill the ZVD section designs at, m.
@@ -189,7 +200,8 @@ class ReportSettings:
 
     @classmethod
     def quick(cls) -> ReportSettings:
-        """Coarse settings for tests and a first look (the report says which were used).
+        """Coarse settings for tests and a first look (the report says which were used): the key
+        figures only and no animation (each section says what it left out).
 
         Returns
         -------
@@ -213,6 +225,10 @@ class ReportSettings:
             animation_duration_s=3.0,
             figure_dpi=70,
             recommend_designed=False,
+            # issue 18: --quick in <= 2 s whole process; drawing every figure and the GIF is ~3 s
+            # of CPU on its own, so quick draws the key figures only and no animation (it says so)
+            figures="key",
+            animation=False,
         )
 
     def to_dict(self) -> dict[str, Any]:

@@ -24,6 +24,7 @@ if TYPE_CHECKING:
     from sloshshaper.simulate.result import SimResult
 
 __all__ = [
+    "KEY_FIGURES",
     "NAME_DL",
     "NAME_LINEAR",
     "NAME_UNSHAPED",
@@ -42,6 +43,14 @@ __all__ = [
     "terms_table",
     "weight",
 ]
+
+#: The figures a report with ``figures="key"`` (``--quick``) draws: the summary, the executive
+#: summary's band, and per section the figure its result stands on (the moves, the robustness
+#: over the fill, the Pareto front; the container's own modes and first frequency).
+KEY_FIGURES = frozenset({
+    "executive-band", "fig-container-modes", "fig-4-1-4-3-linear-zv", "fig-4-9-frequency-vs-fill",
+    "fig-4-10-zv-robustness", "fig-4-12-zvd-robustness", "fig-4-19-dl-move", "pareto-front",
+})
 
 NAME_UNSHAPED = "unshaped"
 NAME_LINEAR = "linear ZV (closed-form)"
@@ -223,10 +232,15 @@ class ProseWriter:
     ----------
     figure_dpi : int
         Resolution of the embedded PNGs.
+    figures : str
+        ``"all"`` (default) or ``"key"``: draw only :data:`KEY_FIGURES` (the others' values are
+        kept; :meth:`done` adds a paragraph saying how many were left out).
     """
 
-    def __init__(self, figure_dpi: int) -> None:
+    def __init__(self, figure_dpi: int, figures: str = "all") -> None:
         self._dpi = figure_dpi
+        self._only_key = figures == "key"
+        self._left_out = 0
         self._paragraphs: list[str] = []
         self._values: dict[str, Any] = {}
         self._figures: list[Any] = []  # Figure, or Pending (the render worker's job)
@@ -287,6 +301,13 @@ class ProseWriter:
         if not KEY.match(key):
             raise SloshshaperError(f"figure key must be lower-case [a-z0-9_-], got {key!r}")
         self._values.update(values)
+        if self._only_key and key not in KEY_FIGURES:
+            self._left_out += 1
+            if not isinstance(figure, Plot):
+                import sloshshaper.plotting.figure as plotting_figure
+
+                plotting_figure.release(figure)
+            return
         if isinstance(figure, Plot):  # resolved by the builder once every section has run
             pending = submit(png_of, figure, self._dpi)
             self._figures.append(pending.map(lambda png: Figure(key, caption, png, wide=wide)))
@@ -367,6 +388,11 @@ class ProseWriter:
             Everything written so far: paragraphs, values, figures, tables, curves and the
             animation.
         """
+        if self._left_out:
+            self.p("This quick report (--quick) leaves out {quick_figures_left_out:d} of this section's "
+                   "figures; the full report (sloshshaper report without --quick) draws every one.",
+                   quick_figures_left_out=self._left_out)
+            self._left_out = 0
         return Prose(
             paragraphs=tuple(self._paragraphs),
             values=dict(self._values),

@@ -271,7 +271,7 @@ def executive_summary(
         progress(f"  recommendation ({source}): {time.perf_counter() - t0:.1f} s")
     fills = np.asarray(rec.fills_m, dtype=float)
     wall = float(rig.tank.wall_height_m)
-    w = ProseWriter(settings.figure_dpi)
+    w = ProseWriter(settings.figure_dpi, settings.figures)
     _words(w, rec, source, rig, fills)
     files = _files(rig, rec, f"fills {fills.min():.6g}-{fills.max():.6g} m")
     w.table(

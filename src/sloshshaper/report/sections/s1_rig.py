@@ -413,7 +413,7 @@ def prose(v: RigValues, inp: SectionInput) -> Prose:
     """
 
     rig = inp.rig
-    s = ProseWriter(inp.settings.figure_dpi)
+    s = ProseWriter(inp.settings.figure_dpi, inp.settings.figures)
     _rig_paragraph(rig, inp.is_thesis_lab, s)
     _frequency_table(v, inp, s)
     kept = v.kept

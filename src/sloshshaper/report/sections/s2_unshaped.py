@@ -201,7 +201,7 @@ def prose(v: UnshapedValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
 
-    s = ProseWriter(inp.settings.figure_dpi)
+    s = ProseWriter(inp.settings.figure_dpi, inp.settings.figures)
     un, lr, lin = v.unshaped, v.linear_run, v.linear
     s.p(
         "The unshaped move ("

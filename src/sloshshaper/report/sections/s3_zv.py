@@ -349,7 +349,7 @@ def prose(v: ZVValues, inp: SectionInput) -> Prose:
     Prose
         The section's paragraphs, values, figures, tables and curves.
     """
-    s = ProseWriter(inp.settings.figure_dpi)
+    s = ProseWriter(inp.settings.figure_dpi, inp.settings.figures)
     _design_paragraphs(v, inp, s)
     _surface_and_move(v, s, inp.is_thesis_lab)
     _residual_spectrum(v, s, inp.is_thesis_lab)

@@ -280,7 +280,7 @@ def prose(v: ZVDValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
 
-    s = ProseWriter(inp.settings.figure_dpi)
+    s = ProseWriter(inp.settings.figure_dpi, inp.settings.figures)
     _design_paragraphs(v, inp, s)
     _robustness(v, inp, s)
     _table_4_1(v, inp, s)

@@ -155,7 +155,7 @@ def prose(v: DLValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
 
-    s = ProseWriter(inp.settings.figure_dpi)
+    s = ProseWriter(inp.settings.figure_dpi, inp.settings.figures)
     _paragraphs(v, inp, s)
     terms_table(
         s,

@@ -127,7 +127,7 @@ def prose(v: ParetoValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
     st, r, front = inp.settings, v.design, v.front
-    s = ProseWriter(st.figure_dpi)
+    s = ProseWriter(st.figure_dpi, st.figures)
     s.p(
         "NSGA-II (pymoo; population {pop}, {gens} generations) searches three-impulse shapers for the "
         "trade-off "

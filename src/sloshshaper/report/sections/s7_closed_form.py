@@ -240,7 +240,7 @@ def prose(v: ClosedFormValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
 
-    s = ProseWriter(inp.settings.figure_dpi)
+    s = ProseWriter(inp.settings.figure_dpi, inp.settings.figures)
     sens = v.sensitivity
     s.p(
         "The closed-form shapers of the literature (ZV, ZVD, ZVDD, EI; Singer & Seering, Singhose) are "

@@ -88,7 +88,7 @@ def prose(v: AnimationValues, inp: SectionInput) -> Prose:
         The section's paragraphs, values, figures, tables and curves.
     """
     st = inp.settings
-    s = ProseWriter(st.figure_dpi)
+    s = ProseWriter(st.figure_dpi, st.figures)
     s.animation(
         v.gif,
         "The free surface to true scale through the finite element surface nodes, and the cart on "
