@@ -7,12 +7,12 @@ import dataclasses
 import os
 import pickle
 import threading
+import time
 
-import numpy as np
 import pytest
 
 from sloshshaper import SloshshaperError
-from sloshshaper.report.render import WORKERS_ENV, Plot, drain, png_of, rendering, resolve, submit
+from sloshshaper.report.render import HELP_FROM, WORKERS_ENV, Plot, drain, png_of, rendering, resolve, submit
 
 ROWS = [
     {"name": "unshaped", "residual_mm": 3.7, "peak_mm": 12.0, "settling_time_s": 1.9},
@@ -71,14 +71,21 @@ def test_an_argument_that_does_not_pickle_is_drawn_here(monkeypatch):
         assert resolve(pending) is type(lock)
 
 
+def _pid_of(n: int) -> tuple[int, int]:
+    time.sleep(0.02)
+    return n, os.getpid()
+
+
 def test_the_main_process_draws_what_the_worker_has_not_started(monkeypatch):
     monkeypatch.delenv(WORKERS_ENV, raising=False)
-    seen = []
     with rendering():
-        pending = [submit(np.sum, np.arange(n)) for n in range(30)]
-        drain()
+        resolve(submit(_pid_of, -1))  # the worker is up
+        pending = [submit(_pid_of, n) for n in range(3 * HELP_FROM)]
+        drain()  # this process takes the waiting jobs from the back while the worker works
         seen = [resolve(p) for p in pending]
-    assert seen == [n * (n - 1) // 2 for n in range(30)]
+    assert [n for n, _ in seen] == list(range(3 * HELP_FROM))
+    pids = {pid for _, pid in seen}
+    assert os.getpid() in pids and len(pids) == 2
 
 
 def test_no_worker_outlives_the_block(monkeypatch):

@@ -50,6 +50,10 @@ __all__ = [
 #: environment variable: ``0`` draws everything in this process (default: one worker process)
 WORKERS_ENV = "SLOSHSHAPER_REPORT_WORKERS"
 
+#: waiting jobs from which the main process helps the worker although it has not loaded matplotlib
+#: (measured: importing it and drawing a first figure ~0.6 s here, a report figure ~0.15 s there)
+HELP_FROM = 8
+
 _POOL: ContextVar[_Worker | None] = ContextVar("sloshshaper_report_worker", default=None)
 
 
@@ -263,8 +267,10 @@ class _Worker:
     def __init__(self) -> None:
         code = "from sloshshaper.report.render import serve; serve()"
         # own session: a Ctrl-C at the terminal reaches the main process only, which stops the worker
+        # this process's module path, so the worker unpickles whatever a caller's Plot refers to
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
         self._proc = subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.PIPE,
-                                      stdout=subprocess.PIPE, start_new_session=True)
+                                      stdout=subprocess.PIPE, start_new_session=True, env=env)
         self._waiting: collections.deque[tuple[cf.Future, Callable[..., Any], tuple[Any, ...]]] = (
             collections.deque())
         self._sent: dict[int, cf.Future] = {}
@@ -286,7 +292,15 @@ class _Worker:
         return fut
 
     def help(self) -> None:
-        """Draw the jobs not yet sent to the worker in this process, last first."""
+        """Draw the jobs not yet sent to the worker in this process, last first.
+
+        Only when it pays: the first figure drawn here costs ~0.6 s (importing matplotlib, loading
+        the fonts) — about four figures' worth of the worker's time — so this process joins in only
+        when matplotlib is already loaded here or more than :data:`HELP_FROM` jobs wait.
+        """
+        with self._cond:
+            if "matplotlib.backends.backend_agg" not in sys.modules and len(self._waiting) < HELP_FROM:
+                return
         while True:
             with self._cond:
                 if not self._waiting:
