@@ -19,6 +19,7 @@ import pytest
 from matplotlib.colors import to_hex
 from PIL import Image
 
+from _textboxes import text_problems
 from sloshshaper import SloshshaperError
 from sloshshaper._files import MANIFEST
 from sloshshaper.cli import main
@@ -79,7 +80,7 @@ def quick_report(tmp_path_factory):
     real = plotting_report.figure_png
 
     def recording(fig, **kw):
-        FIGURES.append(_describe(fig))
+        FIGURES.append({**_describe(fig), "text_problems": text_problems(fig, kw.get("dpi", 90))})
         return real(fig, **kw)
 
     import sloshshaper.analysis.spectra as spectra_mod
@@ -104,6 +105,13 @@ def quick_report(tmp_path_factory):
     finally:
         mp.undo()
     return out
+
+
+def test_no_text_of_any_figure_is_clipped_or_overlaps_another(quick_report):
+    """The simple figures have fixed margins (no layout solver): the margins must hold every label."""
+    assert len(FIGURES) >= 15
+    bad = {i: f["text_problems"] for i, f in enumerate(FIGURES) if f["text_problems"]}
+    assert not bad, bad
 
 
 def test_spectrum_caption_names_the_padding_actually_applied(quick_report):

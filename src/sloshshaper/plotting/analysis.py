@@ -110,7 +110,7 @@ def spectra_plot(
     matplotlib.figure.Figure
         The figure holding ``ax``.
     """
-    fig, ax = new_axes(ax)
+    fig, ax = new_axes(ax, fixed=True)  # one title, one-line labels: no layout solver needed
     marked: set[float] = set()
     for s in spectra:
         sel = s.freq_hz <= max_freq_hz
@@ -197,7 +197,7 @@ def robustness_plot(
         from sloshshaper._errors import SloshshaperError
 
         raise SloshshaperError(f"kind must be 'absolute', 'percent' or 'frequency', got {kind!r}")
-    fig, ax = new_axes(ax)
+    fig, ax = new_axes(ax, fixed=True)  # one title, one-line labels: no layout solver needed
     c = curve.normalized_fill
     hd_mm = curve.design_fill_m * 1e3
     if kind == "frequency":
@@ -257,7 +257,7 @@ def fill_frequency_plot(curve: Any, ax: Any = None, *, title: str | None = None)
     matplotlib.figure.Figure
         The figure holding ``ax``.
     """
-    fig, ax = new_axes(ax)
+    fig, ax = new_axes(ax, fixed=True)  # one title, one-line labels: no layout solver needed
     ax.plot(curve.normalized_fill, curve.analytic_hz, "-", color="tab:red", label="analytic, eq. 2-7")
     ok = np.isfinite(curve.model_hz)
     if np.any(ok):

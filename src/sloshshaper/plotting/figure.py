@@ -24,7 +24,7 @@ from matplotlib.figure import Figure
 
 from sloshshaper._files import atomic_write
 
-__all__ = ["agg_canvas", "new_axes", "new_figure", "new_subplots", "release", "save_figure"]
+__all__ = ["agg_canvas", "fixed_margins", "new_axes", "new_figure", "new_subplots", "release", "save_figure"]
 
 
 def new_figure(**kwargs: Any) -> Figure:
@@ -69,7 +69,9 @@ def new_subplots(
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
-def new_axes(ax: Any = None, *, figsize: tuple[float, float] = (6.4, 3.8)) -> tuple[Any, Any]:
+def new_axes(
+    ax: Any = None, *, figsize: tuple[float, float] = (6.4, 3.8), fixed: bool = False
+) -> tuple[Any, Any]:
     """``(fig, ax)``: the given axes and its figure, or a new figure with one axes.
 
     Parameters
@@ -77,7 +79,10 @@ def new_axes(ax: Any = None, *, figsize: tuple[float, float] = (6.4, 3.8)) -> tu
     ax : matplotlib Axes, optional
         Draw into this axes when given.
     figsize : (float, float)
-        Size of a new figure, inches (constrained layout).
+        Size of a new figure, inches.
+    fixed : bool
+        Place a new figure's axes with :func:`fixed_margins` (for a title, tick labels and axis
+        labels of one line each) instead of the constrained layout (default False).
 
     Returns
     -------
@@ -86,7 +91,39 @@ def new_axes(ax: Any = None, *, figsize: tuple[float, float] = (6.4, 3.8)) -> tu
     """
     if ax is not None:
         return ax.figure, ax
+    if fixed:
+        fig, ax = new_subplots(figsize=figsize)
+        fixed_margins(fig)
+        return fig, ax
     return new_subplots(figsize=figsize, layout="constrained")
+
+
+def fixed_margins(
+    fig: Figure, *, left: float = 0.8, right: float = 0.15, bottom: float = 0.55, top: float = 0.35,
+    hspace: float = 0.15, wspace: float = 0.9,
+) -> None:
+    """Place the figure's grid of axes with fixed margins and gaps, inches, instead of a layout engine.
+
+    The constrained layout measures every tick label twice before each draw: about 40 % of a
+    simple figure's drawing time (measured on the report's figures). With margins that fit one
+    line of title and axis label and tick labels of up to ~6 characters, that is not needed;
+    ``tests/test_report.py`` checks that no text of any report figure is clipped or overlaps another.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A figure of one grid of subplots (``new_subplots``) without a layout engine.
+    left, right, bottom, top : float
+        Margins between the figure's edge and the grid, inches.
+    hspace, wspace : float
+        Gaps between rows and between columns of axes, inches.
+    """
+    w, h = fig.get_size_inches()
+    nrows, ncols = fig.axes[0].get_subplotspec().get_gridspec().get_geometry()
+    ax_h = (h - bottom - top - (nrows - 1) * hspace) / nrows
+    ax_w = (w - left - right - (ncols - 1) * wspace) / ncols
+    fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+                        hspace=hspace / ax_h, wspace=wspace / ax_w)
 
 
 def agg_canvas(fig: Figure) -> Any:

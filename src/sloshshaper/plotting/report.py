@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper.plotting.analysis import shaper_style
-from sloshshaper.plotting.figure import new_subplots, release
+from sloshshaper.plotting.figure import fixed_margins, new_subplots, release
 
 __all__ = [
     "figure_png",
@@ -92,7 +92,8 @@ def moves_plot(
         voltage (V).
     """
     rows = 3 if show_voltage else 2
-    fig, axes = new_subplots(rows, 1, figsize=(8.0, 2.3 * rows + 0.6), sharex=True, layout="constrained")
+    fig, axes = new_subplots(rows, 1, figsize=(8.0, 2.3 * rows + 0.6), sharex=True)
+    fixed_margins(fig, top=0.3, bottom=0.5)  # ~1/3 of the drawing time less than the constrained layout
     ax_x, ax_eta = axes[0], axes[1]
     for name, res in results.items():
         st = shaper_style(name)

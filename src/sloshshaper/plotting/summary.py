@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from sloshshaper.plotting.analysis import shaper_style
-from sloshshaper.plotting.figure import new_subplots
+from sloshshaper.plotting.figure import fixed_margins, new_subplots
 
 __all__ = ["band_plot"]
 
@@ -46,8 +46,10 @@ def band_plot(
     matplotlib.figure.Figure
         Two panels side by side: residual slosh (mm) and peak slosh (mm) against fill (mm).
     """
-    fills = np.asarray(fills_m, dtype=float)
-    fig, axes = new_subplots(1, 2, figsize=(11.0, 3.8), layout="constrained")
+    fills = 1e3 * np.asarray(fills_m, dtype=float)  # mm, as the axis says (it plotted metres before)
+    fig, axes = new_subplots(1, 2, figsize=(11.0, 3.8))
+    # a suptitle above one-line axis labels: no layout solver needed; room for log-scale tick labels
+    fixed_margins(fig, left=1.0, top=0.45, wspace=1.1)
     labels = ("residual slosh after settling [mm]", "peak slosh during the move [mm]")
     for k, (ax, ylabel) in enumerate(zip(axes, labels, strict=True)):
         for name, pair in series.items():
