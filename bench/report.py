@@ -10,8 +10,11 @@ Then one instrumented run each (``--split``, default on): the same command in a 
 process whose engine entry points (``engine.run_batch``, ``run_single``, ``build_tables``,
 and every other ``engine.run_*``) and PNG encoder (``plotting.report.figure_png``) are wrapped
 with timers, so each step the report prints (shared designs, each section, the recommendation)
-is split into kernel time, PNG encoding and the rest (Python: set-up, optimizer, matplotlib figure
-building, prose). The instrumented run is slower than a plain one by the timers only.
+is split into kernel time, PNG encoding and the rest (Python: set-up, optimizer, prose). The figures
+and the GIF are drawn in a worker process meanwhile (``sloshshaper.report.render``), so the PNG
+column counts only what this process drew itself (the worker's leftovers), and the step "figures
+and animation (render worker): waited" is the time the report waited for the worker at the end.
+The instrumented run is slower than a plain one by the timers only.
 
     .venv/bin/python bench/report.py [--runs N] [--baseline ../main] [--no-split]
 
