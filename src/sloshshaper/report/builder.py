@@ -55,11 +55,12 @@ if TYPE_CHECKING:
 __all__ = ["ReportSettings", "build_report"]
 
 DEBUG_ENV = "SLOSHSHAPER_REPORT_DEBUG"  # set it to let a failing section raise
-#: the order the sections are computed in (each is shown in its place): a shared design is
-#: computed when the first section that needs it runs, so the render worker gets the figures of
-#: sections 1 and 2 before the ZV and DL designs are done, and the GIF (section 8, its longest
-#: job, needing only those two designs) right after them
-_ORDER = (1, 2, 8, 3, 5, 4, 6, 7)
+#: the order the sections are computed in (each is shown in its place; 0: the executive summary):
+#: a shared design is computed when the first section that needs it runs, so the render worker
+#: gets the figures of sections 1, 2 and 0 (which needs no shared design) before the ZV and DL
+#: designs are done, the GIF (section 8, its longest job, needing only those two) right after
+#: them, and the last section computed leaves it little to draw after the computing ends
+_ORDER = (1, 2, 0, 8, 3, 5, 4, 6, 7)
 
 
 def _run_section(
@@ -252,7 +253,11 @@ def build_report(
         fields: dict[int, dict[str, Any]] = {}
         computed: dict[int, Any] = {}
         by_number = {spec.number: spec for spec in SECTIONS}
-        for spec in (by_number[n] for n in _ORDER):
+        for number in _ORDER:
+            if number == 0:
+                executive, files = _executive(rig, st, requested, say, debug)
+                continue
+            spec = by_number[number]
             shared = _with_shared(shared, spec, rig, st, requested, say, debug)
             inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared,
                                progress=say)
@@ -266,7 +271,6 @@ def build_report(
             )
         inp = SectionInput(rig=rig, settings=st, is_thesis_lab=is_thesis_lab(rig), shared=shared,
                            progress=say)
-        executive, files = _executive(rig, st, requested, say, debug)
         rows = _summary_rows(computed)
         summary, sfigs = summary_table_and_figures(rows, fill_m=inp.fill_m, figure_dpi=st.figure_dpi)
         lines, values = highlights(rows, _head_facts(inp, computed))
