@@ -138,11 +138,17 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
         fig.canvas.restore_region(background)
         for a in moving:
             fig.draw_artist(a)
-        # RGBA buffer -> RGB in pillow's C code: the same pixels as slicing and copying with numpy,
-        # ~2 ms less per frame
-        frames.append(Image.frombuffer("RGBA", fig.canvas.get_width_height(), fig.canvas.buffer_rgba(),
-                                       "raw", "RGBA", 0, 1).convert("RGB"))
+        frames.append(_frame(fig.canvas))
     return _gif(frames, colors, anim.fps)
+
+
+def _frame(canvas: Any) -> Any:
+    """The canvas's pixels as an RGB image: RGBA -> RGB in pillow's C code, the same pixels as
+    slicing and copying with numpy, ~2 ms less per frame."""
+    from PIL import Image
+
+    return Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1
+                            ).convert("RGB")
 
 
 def _gif(frames: list[Any], colors: int, fps: float) -> bytes:

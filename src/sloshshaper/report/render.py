@@ -9,11 +9,12 @@ function, by name or as a callable, and its arguments. :func:`submit` returns a
 queue drains while the optimizers run. Measured on the thesis-lab report: see
 ``bench/report.py``.
 
-- The worker is a fresh interpreter (``spawn``): numba's thread pool does not survive a fork,
-  and nothing of the main process's state (rcParams aside, read from the same files) leaks
-  in. The bytes are the same as in-process rendering (``tests/test_report_render.py``).
-- A plotting function named by its string (``"sloshshaper.plotting.report:moves_plot"``) is
-  imported only in the worker, so the main process never imports matplotlib (~0.4 s).
+- The worker is a fresh interpreter (``python -c``, not a fork: numba's thread pool does not
+  survive a fork) running :func:`sloshshaper.plotting.jobs.serve`, fed pickled jobs on a pipe;
+  nothing of the main process's state (rcParams aside, read from the same files) leaks in. The
+  bytes are the same as in-process rendering (``tests/test_report_render.py``).
+- A plotting function named by its string (``"report:moves_plot"``: ``sloshshaper.plotting.report``)
+  is imported only in the worker, so the main process never imports matplotlib (~0.4 s).
 - Nothing is ever half-written: the pending results are resolved before
   :func:`~sloshshaper.report.build_report` returns; the report is written after that, as
   before. A job the worker could not run (it died, an argument did not pickle, the plotting
@@ -28,11 +29,8 @@ from __future__ import annotations
 import collections
 import concurrent.futures as cf
 import contextlib
-import gc
-import importlib
 import os
 import pickle
-import re
 import subprocess
 import sys
 import threading
@@ -42,10 +40,10 @@ from contextvars import ContextVar
 from typing import Any
 
 from sloshshaper._errors import SloshshaperError
+from sloshshaper.plotting.jobs import Plot, gif_of, png_of, preload  # what the worker runs, by name
 
-__all__ = [
-    "WORKERS_ENV", "Pending", "Plot", "drain", "gif_of", "png_of", "rendering", "resolve", "serve", "submit",
-]
+__all__ = ["HELP_FROM", "WORKERS_ENV", "Pending", "Plot", "drain", "gif_of", "png_of", "rendering", "resolve",
+           "submit"]
 
 #: environment variable: ``0`` draws everything in this process (default: one worker process)
 WORKERS_ENV = "SLOSHSHAPER_REPORT_WORKERS"
@@ -55,84 +53,6 @@ WORKERS_ENV = "SLOSHSHAPER_REPORT_WORKERS"
 HELP_FROM = 8
 
 _POOL: ContextVar[_Worker | None] = ContextVar("sloshshaper_report_worker", default=None)
-
-
-class Plot:
-    """A figure to draw: ``make(*args, **kwargs)`` returns a matplotlib Figure (or an Axes).
-
-    Parameters
-    ----------
-    make : str or callable
-        ``"MODULE:FUNCTION"`` of ``sloshshaper.plotting`` (imported where the figure is drawn) or a
-        picklable callable (a module-level function or a bound method of a picklable object).
-    *args, **kwargs
-        Its arguments; picklable.
-
-    Raises
-    ------
-    SloshshaperError
-        If ``make`` is a string not of the form ``MODULE:FUNCTION``.
-    """
-
-    def __init__(self, make: str | Callable[..., Any], *args: Any, **kwargs: Any) -> None:
-        if isinstance(make, str) and not re.fullmatch(r"[a-z_]+:[a-z_]+", make):
-            raise SloshshaperError(f"a plot is drawn by a sloshshaper.plotting MODULE:FUNCTION, got {make!r}")
-        self.make, self.args, self.kwargs = make, args, kwargs
-
-    def figure(self) -> Any:
-        """Draw it: the matplotlib Figure.
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-            What ``make`` returned, or the figure of the Axes it returned.
-        """
-        make: Any = self.make
-        if isinstance(make, str):
-            module, _, name = make.partition(":")
-            make = getattr(importlib.import_module(f"sloshshaper.plotting.{module}"), name)
-        out = make(*self.args, **self.kwargs)
-        if isinstance(out, tuple):  # e.g. ParetoFront.plot: (axes, ...)
-            out = out[0]
-        out = getattr(out, "flat", [out])[0]  # an array of axes: their figure
-        return out if hasattr(out, "savefig") else out.figure
-
-
-def png_of(plot: Plot, dpi: int) -> bytes:
-    """The PNG bytes of ``plot`` at ``dpi`` (what the worker runs for a figure).
-
-    Parameters
-    ----------
-    plot : Plot
-        The figure's recipe.
-    dpi : int
-        Resolution, dots per inch.
-
-    Returns
-    -------
-    bytes
-        The PNG file.
-    """
-    import sloshshaper.plotting.report as plotting_report
-
-    return plotting_report.figure_png(plot.figure(), dpi=dpi)
-
-
-def gif_of(animation: Any) -> bytes:
-    """The GIF bytes of a :class:`~sloshshaper.analysis.animation.SloshAnimation` (a worker job).
-
-    Parameters
-    ----------
-    animation : SloshAnimation
-        The frames.
-
-    Returns
-    -------
-    bytes
-        ``animation.to_gif()``.
-    """
-    gif: bytes = animation.to_gif()
-    return gif
 
 
 class Pending:
@@ -225,36 +145,6 @@ def submit(fn: Callable[..., Any], *args: Any) -> Pending:
     return Pending(done, (fn, args))
 
 
-def serve() -> None:
-    """The worker's loop: read pickled ``(id, fn, args)`` jobs on stdin, answer ``(id, ok, result)``.
-
-    Started by :func:`rendering` as ``python -c "...; serve()"``; ends at the end of its input.
-    Its stdout is the answer pipe: whatever the plotting code prints goes to stderr instead.
-    """
-    gc.set_threshold(100_000, 50, 1000)  # as the CLI: no rescans of the imported modules' objects
-    answers = os.fdopen(os.dup(1), "wb")
-    os.dup2(2, 1)
-    sys.stdout = sys.stderr
-    import sloshshaper.plotting.report as plotting_report
-
-    # warm up while the report computes its first designs: the first figure drawn in a process
-    # loads the fonts and fills matplotlib's caches (~0.2 s more than the next one)
-    plotting_report.figure_png(plotting_report.history_plot([{"best": 1.0}], title="warm-up"), dpi=30)
-
-    jobs = sys.stdin.buffer
-    while True:
-        try:
-            job_id, fn, args = pickle.load(jobs)
-        except EOFError:
-            return
-        try:
-            answer = (job_id, True, fn(*args))
-        except Exception as exc:  # re-run in the main process (Pending.get), which raises it there
-            answer = (job_id, False, f"{type(exc).__name__}: {exc}")
-        pickle.dump(answer, answers, protocol=pickle.HIGHEST_PROTOCOL)
-        answers.flush()
-
-
 class _Worker:
     """One worker process and the two threads that feed it and read its answers.
 
@@ -265,7 +155,7 @@ class _Worker:
     """
 
     def __init__(self) -> None:
-        code = "from sloshshaper.report.render import serve; serve()"
+        code = "from sloshshaper.plotting.jobs import serve; serve()"
         # own session: a Ctrl-C at the terminal reaches the main process only, which stops the worker
         # this process's module path, so the worker unpickles whatever a caller's Plot refers to
         env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
@@ -419,6 +309,9 @@ def rendering() -> Iterator[None]:
     except OSError:  # no process to be had: draw in this one
         yield
         return
+    # while the worker waits for its first figure: the moves it will draw are results of
+    # sloshshaper.simulate, whose import loads numba (~0.4 s), and the designs' of sloshshaper.design
+    worker.submit(preload, ("sloshshaper.simulate.result", "sloshshaper.design"))
     token = _POOL.set(worker)
     try:
         yield
