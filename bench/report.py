@@ -2,7 +2,9 @@
 
 Runs ``sloshshaper report`` as a user does — a fresh process, imports and the cached numba
 kernels included — with ``--quick`` (issue 18: <= 2 s) and in full (``make demo``, <= 4 s) on
-the thesis-lab preset: best of ``--runs`` wall times each. With ``--baseline DIR`` the same
+the thesis-lab preset: best of ``--runs`` wall times each, with the CPU time (user + system, the
+render worker included) of that run beside it: on a loaded machine the wall time of a report that
+draws in a second process depends on the other load, its CPU time much less. With ``--baseline DIR`` the same
 runs use ``DIR/.venv/bin/python`` too (another checkout, e.g. main), interleaved with this
 tree's, and the ratio baseline / this is printed, so both see the same machine load.
 
@@ -26,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -83,13 +86,17 @@ def _python(tree: Path | None) -> str:
     return sys.executable if tree is None else str(tree / ".venv" / "bin" / "python")
 
 
-def plain(python: str, mode: str, out: Path) -> float:
-    """Wall time, s, of one ``sloshshaper report`` process (``--quick`` when ``mode`` is quick)."""
+def plain(python: str, mode: str, out: Path) -> tuple[float, float]:
+    """Wall time and CPU time (user + system, the render worker included), s, of one
+    ``sloshshaper report`` process (``--quick`` when ``mode`` is quick)."""
     quick = ["--quick"] if mode == "quick" else []
     cmd = [python, "-m", "sloshshaper", "report", "--out", str(out), *quick]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True)
-    return time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def split(python: str, mode: str, out: Path) -> dict:
@@ -124,18 +131,21 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for mode in ("quick", "full"):
             best: dict[str, float] = {}
+            cpu: dict[str, float] = {}  # CPU of the best run: less sensitive to the machine's load
             for i in range(args.runs):
                 for name, tree in trees.items():
-                    t = plain(_python(tree), mode, Path(tmp) / f"{mode}-{name}-{i}")
-                    best[name] = min(best.get(name, t), t)
+                    t, c = plain(_python(tree), mode, Path(tmp) / f"{mode}-{name}-{i}")
+                    if t < best.get(name, float("inf")):
+                        best[name], cpu[name] = t, c
             doc = json.loads((Path(tmp) / f"{mode}-this-0" / "report.json").read_text(encoding="utf-8"))
             this, budget = best["this"], BUDGET_S[mode]
             line = (f"{mode:5s}: {this:6.1f} s wall, best of {args.runs} "
-                    f"({doc['elapsed_s']:.1f} s computing), budget {budget:.0f} s -> "
-                    f"{this / budget:.2f} of budget")
+                    f"({doc['elapsed_s']:.1f} s computing, {cpu['this']:.1f} s CPU), "
+                    f"budget {budget:.0f} s -> {this / budget:.2f} of budget")
             if "baseline" in best:
                 base = best["baseline"]
-                line += f"; baseline {base:.1f} s, baseline / this {base / this:.2f} x"
+                line += (f"; baseline {base:.1f} s ({cpu['baseline']:.1f} s CPU), "
+                         f"baseline / this {base / this:.2f} x")
             print(line)
             if not args.no_split:
                 for name, tree in trees.items():
