@@ -6,7 +6,7 @@ controller rate (3 impulses, 389-sample ring buffer). Timed in one run:
 - baseline: offline ``np.convolve`` of the whole signal with the impulse kernel on the
   grid (the batch answer, not usable in a control loop);
 - ``StreamingShaper.push`` one sample at a time from Python (the reference loop);
-- ``StreamingShaper.push_many`` (compiled numba block loop over the same ring buffer);
+- ``StreamingShaper.push_many`` (the block vectorized with numpy over the same ring buffer);
 - the exported C99 code (``sloshshaper export --format c``), compiled with ``cc -O2``
   into a shared library and called through ctypes on the whole block (``PREFIX_process``),
   in double and in int32-q30 fixed point.
@@ -85,7 +85,7 @@ def main() -> None:
     out = np.empty_like(x)
     s.push_many(x[:10], out=out[:10])  # compile / load the cache
     t_nb = best_of(lambda: s.push_many(x, out=out))
-    rows.append(("StreamingShaper.push_many (numba block)", n / t_nb))
+    rows.append(("StreamingShaper.push_many (numpy block)", n / t_nb))
 
     with tempfile.TemporaryDirectory() as d:
         for numeric in ("double", "int32-q30"):

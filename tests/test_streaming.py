@@ -132,6 +132,27 @@ def test_sample_rate_too_low_is_refused():
     assert len(StreamingShaper(merged, 100.0).rounding.delays_samples) == 1
 
 
+@given(
+    st.lists(st.floats(0.01, 1.0), min_size=1, max_size=5),
+    st.lists(st.floats(0.003, 0.2), min_size=4, max_size=4),
+    st.lists(st.integers(0, 90), min_size=1, max_size=6),
+    st.integers(0, 2**32 - 1),
+)
+@settings(max_examples=80, deadline=None)
+def test_push_many_equals_push_sample_by_sample_bit_for_bit(amps, gaps, blocks, seed):
+    # the block path is vectorized over the samples (numpy) and the scalar path is a Python
+    # loop: the same sums in the same order, so the same roundings, across any block split
+    a = np.array(amps) / np.sum(amps)
+    sh = Shaper(a, np.r_[0.0, np.cumsum(gaps[: a.size - 1])])
+    x = np.random.default_rng(seed).normal(size=sum(blocks))
+    one, many = StreamingShaper(sh, 500.0, initial=0.3), StreamingShaper(sh, 500.0, initial=0.3)
+    scalar = np.array([one.push(v) for v in x])
+    cuts = np.cumsum([0, *blocks])
+    block = np.concatenate([many.push_many(x[lo:hi]) for lo, hi in zip(cuts[:-1], cuts[1:], strict=True)])
+    assert scalar.tobytes() == block.tobytes()
+    assert one._np_buf.tobytes() == many._np_buf.tobytes() and one._head == many._head
+
+
 def test_fixed_memory_and_no_reallocation():
     sh = zvd()
     fs = 500.0

@@ -47,7 +47,6 @@ References
 from __future__ import annotations
 
 import array
-import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -233,31 +232,23 @@ def round_to_grid(
     )
 
 
-@functools.cache
-def _stream_block():
-    """The compiled :func:`_stream_block_py`; numba is imported on first use, not at import (start-up)."""
-    from numba import njit
+def _stream_block(buf, head, amps, delays, x, out):
+    """Push ``x`` through the ring buffer ``buf`` (newest sample at ``head``); returns the new head.
 
-    return njit(cache=True)(_stream_block_py)
-
-
-def _stream_block_py(buf, head, amps, delays, x, out):  # pragma: no cover - compiled
-    """Push ``x`` sample by sample through the ring buffer; returns the new head index."""
+    The same sums as :meth:`StreamingShaper.push` sample by sample (impulse by impulse, in order,
+    from 0.0: the same roundings), vectorized over the block: the buffer's history in time order
+    followed by the block, each impulse a shifted slice. Plain numpy, so shaping a profile needs
+    no compiler (the engine's compiled module imports no numba: issue 18)."""
     n = buf.size
-    m = amps.size
-    for k in range(x.size):
-        head += 1
-        if head == n:
-            head = 0
-        buf[head] = x[k]
-        acc = 0.0
-        for i in range(m):
-            j = head - delays[i]
-            if j < 0:
-                j += n
-            acc += amps[i] * buf[j]
-        out[k] = acc
-    return head
+    k = x.size
+    hist = buf[(head + 1 + np.arange(n)) % n]  # oldest first; hist[-1] = buf[head], the newest
+    ext = np.concatenate([hist, x])
+    out[:] = 0.0
+    for a, d in zip(amps.tolist(), delays.tolist(), strict=True):  # d < n: the ring holds d samples back
+        out += a * ext[n - d:n - d + k]
+    new_head = (head + k) % n
+    buf[(new_head - (n - 1) + np.arange(n)) % n] = ext[-n:]
+    return new_head
 
 
 class StreamingShaper:
@@ -308,7 +299,7 @@ class StreamingShaper:
         self.sample_rate_hz = self.rounding.sample_rate_hz
         n = self.rounding.buffer_len
         # One block of memory, viewed two ways: array.array for the fast scalar path in
-        # Python, a numpy view of the same bytes for the compiled block path.
+        # Python, a numpy view of the same bytes for the vectorized block path.
         self._buf = array.array("d", bytes(8 * n))
         self._np_buf = np.frombuffer(self._buf, dtype=np.float64)
         self._n = n
@@ -379,10 +370,12 @@ class StreamingShaper:
         return acc
 
     def push_many(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """Feed a block of samples (compiled loop); same result as calling :meth:`push` on each.
+        """Feed a block of samples (vectorized); the same result as calling :meth:`push` on each.
 
         ``out``, when given, must be a float64 array of the same length; it is filled
-        and returned, so a caller processing fixed-size blocks allocates nothing.
+        and returned. The ring buffer is never reallocated; the block's arithmetic uses numpy
+        temporaries of about the block's length plus the buffer's (the C export,
+        :func:`~sloshshaper.io.export_c`, is the allocation-free real-time path).
 
         Parameters
         ----------
@@ -412,7 +405,7 @@ class StreamingShaper:
             raise SloshshaperError(
                 f"out must be a float64 array of shape {xs.shape}, got {out.dtype} {out.shape}"
             )
-        self._head = int(_stream_block()(self._np_buf, self._head, self._amps, self._delays, xs, out))
+        self._head = int(_stream_block(self._np_buf, self._head, self._amps, self._delays, xs, out))
         return out
 
     def run(self, signal: np.ndarray, *, initial: float | None = None) -> np.ndarray:
