@@ -11,23 +11,32 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
-	$(BIN)/python -m sloshshaper._warm -q  # compile every numba kernel now, not in a user's first command
 	touch $(STAMP)
 
-demo: $(STAMP)
+# The engine compiled ahead of time (sloshshaper/_aot.py), rebuilt whenever one of its sources
+# changes, so no command a user runs waits for a compiler (or imports numba); then every command
+# path runs once on a tiny problem (sloshshaper/_warm.py, ~1 s), which checks the build.
+ENGINE_AOT := src/sloshshaper/simulate/_engine_aot.sha256
+ENGINE_SOURCES := $(addprefix src/sloshshaper/,simulate/engine.py simulate/kernel_metrics.py simulate/system.py _aot.py)
+
+$(ENGINE_AOT): $(STAMP) $(ENGINE_SOURCES)
+	$(BIN)/python -m sloshshaper._aot
+	$(BIN)/python -m sloshshaper._warm -q
+
+demo: $(ENGINE_AOT)
 	$(BIN)/sloshshaper report --out out/
 	@echo "report: $(CURDIR)/out/report.html (self-contained, opens offline; numbers in out/report.json, curves in out/csv/)"
 
-test: $(STAMP)
+test: $(ENGINE_AOT)
 	$(BIN)/python -m pytest -q -m "not slow"
 
-test-slow: $(STAMP)
+test-slow: $(ENGINE_AOT)
 	$(BIN)/python -m pytest -q -m slow; rc=$$?; test $$rc -eq 0 -o $$rc -eq 5  # exit 5 (none selected) is not a failure
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench
 
-$(DOCS_STAMP): $(STAMP) pyproject.toml
+$(DOCS_STAMP): $(ENGINE_AOT) pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[dev,docs]'
 	touch $(DOCS_STAMP)
 
@@ -38,8 +47,8 @@ docs: $(DOCS_STAMP)
 	$(BIN)/python -m sphinx -b html -W --keep-going -q -d build/docs-doctrees docs site
 	SLOSHSHAPER_DOCS_SITE=$(CURDIR)/site $(BIN)/python -m pytest -q -p no:cacheprovider tests/test_docs.py
 
-bench: $(STAMP)
+bench: $(ENGINE_AOT)
 	for f in bench/*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
 
 clean:
-	rm -rf $(VENV) out build site docs/api docs/gallery docs/_cli_output docs/sg_execution_times.rst src/*.egg-info .pytest_cache
+	rm -rf $(VENV) src/sloshshaper/simulate/_engine_aot* out build site docs/api docs/gallery docs/_cli_output docs/sg_execution_times.rst src/*.egg-info .pytest_cache

@@ -7,13 +7,12 @@ on how many threads, or whether the propagator tables came from the cache — bi
 
 import threading
 
-import numba
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sloshshaper.rig import preset
-from sloshshaper.simulate import engine, simulate_batch
+from sloshshaper.simulate import backend, engine, simulate_batch
 from sloshshaper.simulate.simulator import SUBSTEP_LEVELS
 from sloshshaper.simulate.system import P_KP, CoupledSystem
 
@@ -64,22 +63,22 @@ def test_order_and_thread_count_do_not_change_a_row():
     fills = np.array(FILLS * (n // len(FILLS)))
     ref = simulate_batch(RIG, amps, times, fills_m=fills, duration_s=6.0)
     perm = np.random.default_rng(3).permutation(n)
-    threads = numba.get_num_threads()
+    threads = backend.get_threads()
     try:
-        numba.set_num_threads(1)
+        backend.set_threads(1)
         serial = simulate_batch(RIG, amps[perm], times[perm], fills_m=fills[perm], duration_s=6.0)
     finally:
-        numba.set_num_threads(threads)
-    assert numba.get_num_threads() == threads
+        backend.set_threads(threads)
+    assert backend.get_threads() == threads
     for i, b in enumerate(perm):
         assert _same(_row(serial, i), _row(ref, b))
 
 
 def test_small_batches_leave_the_thread_count_as_it_was():
-    threads = numba.get_num_threads()
+    threads = backend.get_threads()
     amps, times = _candidates(2, 1)  # below SERIAL_STEPS: runs on one thread
     simulate_batch(RIG, amps, times)
-    assert numba.get_num_threads() == threads
+    assert backend.get_threads() == threads
 
 
 def test_concurrent_calls_from_two_python_threads_agree():

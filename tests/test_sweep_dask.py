@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import os
 import signal
 
@@ -54,8 +55,9 @@ def test_two_workers_give_the_serial_numbers_bit_for_bit(client, tmp_path):
     dask = run_sweep(spec, tmp_path / "d", scheduler=client, progress=False, figures=False)
     assert dask.workers == 2 and dask.computed_chunks == 6
     _equal(serial.columns, dask.columns)
-    # each worker ran with one numba thread
-    assert set(client.run(lambda: __import__("numba").get_num_threads()).values()) == {1}
+    # each worker ran with one engine thread
+    threads = client.run(lambda: importlib.import_module("sloshshaper.simulate.backend").get_threads())
+    assert set(threads.values()) == {1}
 
 
 def test_a_worker_killed_mid_sweep_loses_no_cell(client, tmp_path):

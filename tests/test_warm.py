@@ -11,6 +11,7 @@ import pytest
 
 from sloshshaper._warm import warm_calls
 from sloshshaper.rig import AXIS_MODELS, PRESETS
+from sloshshaper.simulate import backend
 
 
 def test_warm_up_reaches_every_axis_model_move_form_and_path():
@@ -25,21 +26,23 @@ def test_warm_up_reaches_every_axis_model_move_form_and_path():
                 assert f"{path} {name} {form}" in labels
         if rig.axis.model == "dc-motor":  # the open-loop voltage drive exists for the motor only
             assert f"simulate_voltage {name} (own move)" in labels
-    assert {"design zv grid", "design zvd ga", "stream shaper"} <= set(labels)
+    assert {"design zv grid", "design zvd ga"} <= set(labels)
 
 
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="nothing is compiled without numba")
 def test_after_the_warm_up_a_command_compiles_nothing():
-    """Run the warm-up, then ``simulate`` of the servo preset in a fresh process: numba reports
-    cache loads, never a save (a save is a compilation the warm-up missed)."""
+    """Run the warm-up, then ``simulate`` of the servo preset in a fresh process: numba never reports
+    a cache save (a save is a compilation the warm-up missed). With the engine compiled ahead of
+    time the command loads no numba at all (tests/test_aot.py); with the JIT it loads the cache."""
     warm = subprocess.run([sys.executable, "-m", "sloshshaper._warm", "-q"], capture_output=True, text=True,
                           timeout=1800, check=True)
     env = {**os.environ, "NUMBA_DEBUG_CACHE": "1"}
-    assert "numba cache warm" in warm.stdout
+    assert "warm-up done" in warm.stdout and f"engine {backend.ENGINE}" in warm.stdout
     run = subprocess.run([sys.executable, "-m", "sloshshaper", "simulate", "--preset", "belt-servo"],
                          capture_output=True, text=True, timeout=600, check=True, env=env)
-    assert "data loaded" in run.stdout + run.stderr
     assert "data saved" not in run.stdout + run.stderr
+    if backend.ENGINE == "jit":
+        assert "data loaded" in run.stdout + run.stderr
 
 
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="nothing is cached without numba")

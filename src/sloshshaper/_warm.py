@@ -1,23 +1,25 @@
-"""Fill numba's cache at install time, so that no command a user runs waits for a compilation.
+"""Run every command path once at install time, so that no command a user runs waits for a compiler.
 
-``make`` (the ``.venv/.installed`` step that ``make demo`` and ``make test`` depend on) runs
-``python -m sloshshaper._warm``. The compiled kernels (``cache=True``) are written next to
-their sources (``__pycache__/*.nbi``/``*.nbc``) the first time each argument signature is
-called; compiling them all takes 30-90 s on a 2-core machine, which a new user would
-otherwise pay inside the first ``simulate`` and again inside the first ``design``.
+``make`` (the engine step that ``make demo`` and ``make test`` depend on) builds the engine ahead
+of time (:mod:`sloshshaper._aot`), then runs ``python -m sloshshaper._warm``. The engine's paths
+then run from the compiled module (the engine is the only numba code), so this checks at install,
+in about a second, that each reaches it with the argument types it was compiled for. Without the
+compiled module (``SLOSHSHAPER_ENGINE=jit``, or a source edited since the build) the same calls
+compile the kernels into numba's cache next to their source (``__pycache__/*.nbi``/``*.nbc``):
+30-90 s on a 2-core machine, which a new user would otherwise pay inside the first ``simulate``
+and again inside the first ``design``.
 
 The warm-up calls the *public* paths on tiny problems (0.1 m moves, two candidates, a
 3×3 design grid, a 3×2 GA), never the private kernels: which kernels and which argument
 types a command reaches is the engine's business and changes with it; these paths reach
 them the way the commands do. Every axis model (dc-motor, servo, ideal) runs each
 command form (step, trapezoid, S-curve; one move, a batch, a batch over fills and gains,
-the open-loop voltage drive), and the shaper stream of ``export`` runs once.
+the open-loop voltage drive), and the two design methods run once.
 
-A changed source is never run stale: numba keys each cache entry on the source file's
-modification time and size (its index is rebuilt when either differs), and the engine's
-metrics module is guarded by a sha256 of its source (``kernel_metrics``). After an edit the
-next call recompiles, and ``make`` re-warms when ``pyproject.toml`` changes; run
-``python -m sloshshaper._warm`` by hand after editing a compiled module to pay that once.
+A changed source is never run stale: the compiled module is used only while the sha256 of its
+sources matches (:mod:`sloshshaper.simulate.backend`), numba keys each cache entry on the
+source file's modification time and size, and the engine's metrics module is guarded by a
+sha256 of its source (``kernel_metrics``).
 
     python -m sloshshaper._warm [-q]
 
@@ -68,7 +70,7 @@ def warm_calls() -> list[tuple[str, Callable[[], object]]]:
     import numpy as np
 
     from sloshshaper.design.run import design
-    from sloshshaper.shapers import StreamingShaper, zv
+    from sloshshaper.shapers import zv
     from sloshshaper.simulate import simulate, simulate_batch, simulate_voltage
 
     calls: list[tuple[str, Callable[[], object]]] = []
@@ -95,7 +97,6 @@ def warm_calls() -> list[tuple[str, Callable[[], object]]]:
                                           progress=False)),
         ("design zvd ga", lambda: design(lab, "zvd", method="ga", pop_size=4, generations=2,
                                          robustness_points=0, progress=False)),
-        ("stream shaper", lambda: StreamingShaper(zv(2.0, 0.02), 100.0).push_many(np.zeros(8))),
     ]
     return calls
 
@@ -120,7 +121,10 @@ def main(argv: list[str] | None = None) -> int:
         call()
         if not quiet:
             print(f"  warmed {label}: {time.perf_counter() - t:.1f} s", flush=True)
-    print(f"numba cache warm ({time.perf_counter() - t0:.0f} s): no command compiles a kernel on first use")
+    from sloshshaper.simulate import backend
+
+    print(f"warm-up done ({time.perf_counter() - t0:.0f} s, engine {backend.ENGINE}): no command compiles a "
+          "kernel on first use")
     return 0
 
 

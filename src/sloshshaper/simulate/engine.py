@@ -69,10 +69,10 @@ import os
 import threading
 from collections import OrderedDict
 
-import numba
 import numpy as np
-from numba import njit, prange
 
+from sloshshaper.simulate import backend
+from sloshshaper.simulate.backend import njit, prange
 from sloshshaper.simulate.kernel_metrics import RULE_FRACTION, settle_residual, settled_flag, wall_peak
 from sloshshaper.simulate.kernel_metrics import vertex as _vertex
 from sloshshaper.simulate.system import (
@@ -120,7 +120,7 @@ from sloshshaper.simulate.system import (
 #: numba keys a cached kernel by the content of its own file only, so an edit of kernel_metrics.py
 #: alone would leave stale metrics in the cache; tests/test_move_metrics.py checks this is current,
 #: so such an edit changes this file too and the cache is rebuilt.
-KERNEL_METRICS_SHA256 = "cea27b37e2fb62ad"
+KERNEL_METRICS_SHA256 = "97fc62c36de44e3b"
 
 #: sha256 (first 16 hex digits) of the system.py constants imported above (state layout, kinds,
 #: regimes), which numba freezes into the compiled kernels as literals: a change of their values
@@ -158,8 +158,8 @@ STATUS_NAMES = {
 # OpenMP 1.55-2.50 s (each call waits at OpenMP's barrier for a descheduled thread), TBB 1.17 s (and
 # it needs a 20 MB wheel plus LD_LIBRARY_PATH), workqueue 0.57-0.99 s, one thread 0.80 s; the ZV grid
 # (3 876 moves) the same within the noise (0.59-0.98 s). Set before the first parallel launch.
-if "NUMBA_THREADING_LAYER" not in os.environ:
-    numba.config.THREADING_LAYER = "workqueue"
+if backend.numba is not None and "NUMBA_THREADING_LAYER" not in os.environ:
+    backend.numba.config.THREADING_LAYER = "workqueue"
 #: the workqueue layer aborts the process on concurrent launches from two Python threads (a threaded
 #: Dask scheduler): the batched kernel's launches are serialized (it uses every core already)
 _LAUNCH = threading.Lock()
@@ -1323,54 +1323,66 @@ def _batch_kernel(
     kind, prms, phis, gs, omegas, zetas, gammas, coefs, shapes_all, smaxs, nmodes, kts, levels, nsteps,
     ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out, nblk,
 ):
-    """Candidate b runs with table tab[b]: its parameters, propagators, modes (the first nmodes[t] of
-    the padded rows) and gain kts[t]; so one call covers a batch mixing fills and gains."""
+    """:func:`_batch_block` for every block of the batch, one block per thread (numba's prange).
+
+    ``nblk`` = the threads (numba.get_num_threads() in here would make the kernel uncacheable)."""
+    nblk = min(cmd_idx.shape[0], nblk)
+    for blk in prange(nblk):
+        _batch_block(kind, prms, phis, gs, omegas, zetas, gammas, coefs, shapes_all, smaxs, nmodes, kts,
+                     levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out,
+                     blk, nblk)
+
+
+@njit(cache=True, error_model="numpy")
+def _batch_block(
+    kind, prms, phis, gs, omegas, zetas, gammas, coefs, shapes_all, smaxs, nmodes, kts, levels, nsteps,
+    ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out, blk, nblk,
+):
+    """Candidates b = blk, blk + nblk, ... of the batch; b runs with table tab[b]: its parameters,
+    propagators, modes (the first nmodes[t] of the padded rows) and gain kts[t]; so one call covers a
+    batch mixing fills and gains. The block's work arrays are allocated once (not per move); the
+    candidates are dealt round-robin so the costly ones spread over the blocks."""
     nb = cmd_idx.shape[0]
     nmax = omegas.shape[1]
     empty1 = np.zeros(0)
     empty_i = np.zeros(0, dtype=np.int64)
     empty2 = np.zeros((0, 0))
     profile = unit.size > 0
-    # one block of candidates per thread, each with its work arrays allocated once (not per move);
-    # candidates are dealt round-robin (b = blk, blk + nblk, ...) so the costly ones spread out;
-    # nblk = the threads (numba.get_num_threads() in here would make the kernel uncacheable)
-    nblk = min(nb, nblk)
-    for blk in prange(nblk):
-        x_hist = np.empty(nsteps + 1)
-        wall_hist = np.empty(nsteps + 1)
-        samples = np.empty(nsteps + 1 if profile else 0)
-        o = np.zeros(N_OUT)
-        work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
-        flags = np.zeros(4, dtype=np.int64)
-        for b in range(blk, nb, nblk):
-            t = tab[b]
-            n = nmodes[t]
-            for j in range(N_OUT):
-                o[j] = 0.0
-            o[10] = distance
-            o[11] = band
-            o[12] = rule
-            if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
-                _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
-                _simulate_one(
-                    kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
-                    coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
-                    ctrl_every, empty_i, empty1, samples, _last_change(samples), True,
-                    x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
-                )
-            else:
-                last = 0
-                for j in range(cmd_idx.shape[1]):
-                    if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
-                        last = cmd_idx[b, j]
-                _simulate_one(
-                    kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
-                    coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
-                    ctrl_every, cmd_idx[b], cmd_val[b], empty1, last, True,
-                    x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
-                )
-            for j in range(N_OUT):
-                out[b, j] = o[j]
+    x_hist = np.empty(nsteps + 1)
+    wall_hist = np.empty(nsteps + 1)
+    samples = np.empty(nsteps + 1 if profile else 0)
+    o = np.zeros(N_OUT)
+    work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
+    flags = np.zeros(4, dtype=np.int64)
+    for b in range(blk, nb, nblk):
+        t = tab[b]
+        n = nmodes[t]
+        for j in range(N_OUT):
+            o[j] = 0.0
+        o[10] = distance
+        o[11] = band
+        o[12] = rule
+        if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
+            _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
+            _simulate_one(
+                kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
+                coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
+                ctrl_every, empty_i, empty1, samples, _last_change(samples), True,
+                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+            )
+        else:
+            last = 0
+            for j in range(cmd_idx.shape[1]):
+                if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
+                    last = cmd_idx[b, j]
+            _simulate_one(
+                kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
+                coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
+                ctrl_every, cmd_idx[b], cmd_val[b], empty1, last, True,
+                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+            )
+        for j in range(N_OUT):
+            out[b, j] = o[j]
 
 
 @njit(cache=True, error_model="numpy")
@@ -1525,21 +1537,54 @@ def _launch(kind, stack, levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit
     # threads busy) lets SIGINT/SIGTERM end a long design or sweep within a second; every
     # candidate is independent, so the results are the same bit for bit.
     chunk = max(4, CHUNK_STEPS // max(int(nsteps), 1))
+    aot = backend.aot_module()
     with _LAUNCH:
-        threads = numba.get_num_threads()
-        if rows.size * int(nsteps) < SERIAL_STEPS:
-            numba.set_num_threads(1)
-        try:
-            for lo in range(0, rows.size, chunk):
-                hi = lo + chunk
-                _batch_kernel(
-                    kind, prms, phis, gs, modal[0], modal[1], modal[2], modal[3], shapes, smax, nmodes, kts,
+        threads = 1 if rows.size * int(nsteps) < SERIAL_STEPS else backend.get_threads()
+        for lo in range(0, rows.size, chunk):
+            hi = lo + chunk
+            args = (kind, prms, phis, gs, modal[0], modal[1], modal[2], modal[3], shapes, smax, nmodes, kts,
                     levels, nsteps, ctrl_every, tab[lo:hi], cmd_idx[lo:hi], cmd_val[lo:hi], unit, distance,
-                    band, rule, part[lo:hi], numba.get_num_threads(),
-                )
-        finally:
-            numba.set_num_threads(threads)
+                    band, rule, part[lo:hi])
+            if aot is None:
+                _jit_blocks(args, threads)
+            else:
+                _aot_blocks(aot, args, threads)
     out[rows] = part
+
+
+def _jit_blocks(args, threads):
+    """The kernel's blocks on numba's threads (``threads`` of them for this call)."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        _batch_kernel(*args, threads)
+    finally:
+        numba.set_num_threads(before)
+
+
+_POOL = []  # the worker threads of the compiled module's blocks (one pool, started on first use)
+
+
+def _aot_blocks(aot, args, threads):
+    """The compiled module's blocks on ``threads`` threads: this one and ``threads - 1`` pool threads.
+
+    Its functions release the GIL; a block waits on a future, not at a spinning barrier, so a
+    descheduled thread under load costs only its own share (issue 18)."""
+    nblk = max(1, min(threads, args[16].shape[0]))
+    if nblk == 1:
+        aot.batch_block(*args, 0, 1)
+        return
+    if not _POOL:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOL.append(ThreadPoolExecutor(max_workers=max(1, backend.get_threads() - 1),
+                                        thread_name_prefix="sloshshaper-engine"))
+    futures = [_POOL[0].submit(aot.batch_block, *args, blk, nblk) for blk in range(1, nblk)]
+    aot.batch_block(*args, 0, nblk)
+    for f in futures:
+        f.result()
 
 
 def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
@@ -1608,3 +1653,11 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         np.zeros(4, dtype=np.int64),
     )
     return out, x, v, c, volt, wall, nodes
+
+
+_AOT = backend.aot_module()
+if _AOT is not None:  # the same functions compiled ahead of time (backend's docstring); the batch: _launch
+    _build_tables = _AOT.build_tables
+    _gain_table = _AOT.gain_table
+    _simulate_one = _AOT.simulate_one
+    _last_change = _AOT.last_change

@@ -20,7 +20,7 @@ refined by the parabola through its three samples; it is never taken before the 
 
 from __future__ import annotations
 
-from numba import njit
+from sloshshaper.simulate.backend import njit
 
 __all__ = ["RULE_FRACTION", "RULE_TOLERANCE", "settle_residual", "settled_flag", "vertex", "wall_peak"]
 

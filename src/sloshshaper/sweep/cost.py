@@ -2,7 +2,7 @@
 
 The estimate is measured, not assumed: :func:`calibrate` runs cells of the first chunk still
 to do through the very task the workers run (:func:`~sloshshaper.sweep.task.run_chunk`, one
-numba thread, as on a worker) in this process, first one cell to load the compiled engine
+engine thread, as on a worker) in this process, first one cell to load the compiled engine
 (timed apart), then another, timed; when the sweep starts new workers (the embedded
 cluster) a new process also imports the task and runs one cell, timed: the start each worker
 pays once, in parallel. The sweep's time is that start (or the first cell here) + the time per
@@ -139,15 +139,14 @@ def calibrate(
     """
     import dataclasses
 
-    import numba
-
+    from sloshshaper.simulate import backend
     from sloshshaper.sweep.task import run_chunk
 
     if not todo:
         return float("nan"), 0.0, "nothing to run"
     chunk = plan.chunk(todo[0])
     ctx = dataclasses.replace(ctx, delay_s=0.0)
-    threads = numba.get_num_threads()
+    threads = backend.get_threads()
     try:
         t_load = time.perf_counter()
         run_chunk(ctx, _one_cell(chunk, 0))  # loads the compiled engine: timed apart
@@ -157,7 +156,7 @@ def calibrate(
         run_chunk(ctx, _one_cell(chunk, i))
         per_cell = time.perf_counter() - t0
     finally:
-        numba.set_num_threads(threads)
+        backend.set_threads(threads)
     which = "another" if i > 0 else "the same cell again"
     start = f"+ {start_s:.2g} s for the first cell here"
     if new_workers:
@@ -173,7 +172,7 @@ def calibrate(
         per_cell,
         start_s,
         f"timed: {which} cell {int(chunk.cells[i])} took {_duration(per_cell)} in this process at one "
-        f"numba thread, x cells to run / workers, {start}",
+        f"engine thread, x cells to run / workers, {start}",
     )
 
 

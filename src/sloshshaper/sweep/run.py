@@ -7,7 +7,8 @@ the workers need no shared file system. A worker that dies loses only its tasks 
 which the scheduler runs again elsewhere; a stopped run (Ctrl-C, a crash) keeps every stored
 chunk, ``resume=True`` computes the rest, and a finished sweep runs nothing. The embedded
 default is ``LocalCluster(n_workers=N, threads_per_worker=1, processes=True)`` with
-``NUMBA_NUM_THREADS=1`` in each worker's environment (the nanny does not cap numba's pool).
+``NUMBA_NUM_THREADS=1`` in each worker's environment (the nanny does not cap the engine's threads;
+both engines honour it).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ __all__ = ["CONNECT_TIMEOUT_S", "LIMIT_MOVES", "SweepCost", "SweepResult", "esti
 
 #: a sweep of more simulated moves than this runs only when confirmed (``--yes``, ``yes=True``)
 LIMIT_MOVES = 2_000_000
-#: the embedded cluster: process workers, one thread and one numba thread each, no dashboard (its
+#: the embedded cluster: process workers, one thread and one engine thread each, no dashboard (its
 #: HTTP routes on a free port, so several sweeps on one machine do not compete for 8787)
 LOCAL_CLUSTER = {
     "threads_per_worker": 1,
@@ -171,14 +172,14 @@ class _Runner:
 
 
 def _serial(ctx: ChunkContext, plan: SweepPlan, todo: list[int], runner: _Runner) -> None:
-    import numba
+    from sloshshaper.simulate import backend
 
-    threads = numba.get_num_threads()
+    threads = backend.get_threads()
     try:
         for k in todo:
             runner.stored(run_chunk(ctx, plan.chunk(k)))
     finally:
-        numba.set_num_threads(threads)
+        backend.set_threads(threads)
 
 
 def _distributed(
@@ -260,7 +261,7 @@ def run_sweep(
         The result store (:mod:`sloshshaper.sweep.store`); None keeps the results in memory only.
     scheduler : str or distributed.Client
         ``"local"`` (default: an embedded ``LocalCluster`` of ``workers`` processes, one thread
-        and one numba thread each), ``"serial"`` (this process, no Dask), a scheduler address
+        and one engine thread each), ``"serial"`` (this process, no Dask), a scheduler address
         ``"tcp://host:8786"`` (refused after :data:`CONNECT_TIMEOUT_S` if unreachable), or a
         ``Client`` (used as it is, not closed).
     workers : int

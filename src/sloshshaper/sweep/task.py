@@ -4,9 +4,9 @@ A chunk's cells are grouped by rig: cells that differ only in the DC motor's gai
 batched engine call (:func:`~sloshshaper.simulate.simulate_batch`, the gain per candidate),
 every other parameter makes its own rig (its own liquid modes and step). Each call holds all
 the shapers of its cells, so a move's numbers depend only on its own rig and the spec's
-shapers, never on which other cells share its chunk or worker. numba runs one thread per task
-(:func:`one_numba_thread`): the workers are the parallelism, and a Dask nanny does not cap
-numba's own thread pool.
+shapers, never on which other cells share its chunk or worker. The engine runs one thread per task
+(:func:`one_engine_thread`): the workers are the parallelism, and a Dask nanny does not cap
+the engine's own threads.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from sloshshaper._errors import SloshshaperError
 from sloshshaper.sweep.plan import Chunk
 from sloshshaper.sweep.rigs import rig_with
 
-__all__ = ["COLUMNS", "ChunkContext", "one_numba_thread", "run_chunk"]
+__all__ = ["COLUMNS", "ChunkContext", "one_engine_thread", "run_chunk"]
 
 #: result columns of each task (besides the varied parameters), with their meaning
 COLUMNS = {
@@ -104,12 +104,12 @@ class ChunkContext:
     choices: dict = field(default_factory=dict)
 
 
-def one_numba_thread() -> None:
-    """Cap numba's thread pool to one thread in this task's thread (the worker is the parallelism)."""
-    import numba
+def one_engine_thread() -> None:
+    """Run this task's thread's batches on one engine thread (the worker is the parallelism)."""
+    from sloshshaper.simulate import backend
 
-    if numba.get_num_threads() != 1:
-        numba.set_num_threads(1)
+    if backend.get_threads() != 1:
+        backend.set_threads(1)
 
 
 def _groups(rig: Any, chunk: Chunk) -> list[tuple[dict[str, float], np.ndarray]]:
@@ -296,7 +296,7 @@ def run_chunk(ctx: ChunkContext, chunk: Chunk) -> dict[str, Any]:
         cells and the first cell's parameter values.
     """
     t0 = time.perf_counter()
-    one_numba_thread()
+    one_engine_thread()
     try:
         cols = _TASKS[ctx.task](ctx, chunk)
     except Exception as exc:  # one line that says where: the chunk, its first cell and its values
