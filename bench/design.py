@@ -30,12 +30,11 @@ import subprocess
 import sys
 import time
 
-import numba
 import numpy as np
 
 from sloshshaper.design import build_problem, design
 from sloshshaper.rig import preset
-from sloshshaper.simulate import engine, simulate_batch
+from sloshshaper.simulate import backend, engine, simulate_batch
 
 THESIS_S_PER_MOVE = 0.3  # thesis §4.3
 THESIS_ZV_MOVES = 3570  # thesis §4.3
@@ -62,7 +61,7 @@ def main() -> None:
     rig = preset("thesis-lab")
     t0 = time.perf_counter()
     design(rig, "zv", fill_m=0.04, grid_steps=(0.25, 0.3), robustness_points=0)  # compile / load the cache
-    print(f"warm-up (numba compile or cache load): {time.perf_counter() - t0:.2f} s")
+    print(f"warm-up (loading the compiled engine, {backend.ENGINE}): {time.perf_counter() - t0:.2f} s")
 
     rng = np.random.default_rng(0)
     rows = []
@@ -168,9 +167,11 @@ def under_load() -> None:
     }
     quiet = {name: timed_design(run) for name, run in runs.items()}
     cores = os.cpu_count() or 2
-    threads = numba.get_num_threads()
+    threads = backend.get_threads()
+    layer = ("Python threads over the ahead-of-time module" if backend.ENGINE == "aot"
+             else f"numba JIT, threading layer {backend.numba.threading_layer()}")
     print()
-    print(f"under load: threading layer {numba.threading_layer()}, {threads} threads, {cores} CPUs "
+    print(f"under load: {layer}, {threads} threads, {cores} CPUs "
           f"(best of 3; the machine's own load is not controlled)")
     for name, (wq, kq, nq) in quiet.items():
         print(f"  {name:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls)")

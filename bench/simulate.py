@@ -30,12 +30,18 @@ import importlib.util
 import os
 import time
 
-import numba
 import numpy as np
 
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
-from sloshshaper.simulate import engine, simulate, simulate_batch, simulate_prescribed, simulate_reference
+from sloshshaper.simulate import (
+    backend,
+    engine,
+    simulate,
+    simulate_batch,
+    simulate_prescribed,
+    simulate_reference,
+)
 
 N_BASELINE = 20
 KERNEL_TARGET_S = 0.08  # issue 18: the ZV grid's kernel time on two threads
@@ -68,6 +74,13 @@ class KernelClock:
         engine.run_mixed = self._orig
 #: (label, method, rtol, atol): scipy's defaults (as the thesis's ode45 defaults) and a tight setting
 BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-9))
+
+
+def engine_label() -> str:
+    """Which compiled engine ran and on how many threads (sloshshaper.simulate.backend)."""
+    if backend.ENGINE == "aot":
+        return f"ahead-of-time module, {backend.get_threads()} Python threads"
+    return f"numba JIT, {backend.numba.threading_layer()}, {backend.get_threads()} threads"
 
 
 def against(path: str, args: tuple, kwargs: dict) -> None:
@@ -125,7 +138,7 @@ def main(against_path: str | None = None) -> None:
     rate_batch = nb / t_batch
     print(f"batched engine: {t_batch:.3f} s for the grid (best of 5: {', '.join(f'{r:.3f}' for r in runs)}; "
           f"first small batch {t_warm:.2f} s) -> {rate_batch:,.0f} moves/s")
-    print(f"kernel time (compiled calls only, {numba.threading_layer()}, {numba.get_num_threads()} threads): "
+    print(f"kernel time (compiled calls only, {engine_label()}): "
           f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
           f"threads, quiet machine)")
     if against_path is not None:

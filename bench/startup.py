@@ -7,8 +7,13 @@ cache):
 - floor: ``python -c "import numpy"`` (every command that computes imports numpy);
 - ``sloshshaper --help`` (lists the commands from a static table, imports no command, no numpy);
 - ``sloshshaper shaper zv --freq 2.5 --zeta 0.02`` (builds and prints one shaper);
-- ``sloshshaper simulate`` (one thesis-lab move: numba's cached kernel is loaded);
-- ``sloshshaper design zv --fill 0.04`` (the thesis §4.3 grid and its 22-fill robustness sweep).
+- ``sloshshaper simulate`` (one thesis-lab move; issue 18: <= 1.5 s after ``make demo``);
+- ``sloshshaper design zv --fill 0.04`` (the thesis §4.3 grid and its 22-fill robustness sweep);
+- ``sloshshaper design zvd --method ga --pop 60 --generations 20 --heights 0.04,0.05,0.06 --fill 0.05``
+  (issue 18's GA ZVD 60 × 20 at three fills, whole process: <= 0.8 s).
+
+The engine that ran is printed first (:mod:`sloshshaper.simulate.backend`: the module compiled
+ahead of time by ``make``, which imports no numba, or numba's JIT with its disk cache).
 
 The interpreter is this one (``sys.executable``); ``sloshshaper`` is the console script
 next to it (the venv's ``bin/``), so the timing includes the script's own exit path
@@ -19,8 +24,8 @@ checkout, e.g. main) in the same run, interleaved, and the ratio baseline / this
     .venv/bin/python bench/startup.py [--runs N] [--baseline ../main]
 
 Prints each figure beside its target (issue 12 and 18, 2-core machine, quiet: ``--help``
-<= 0.3 s, ``shaper zv`` <= 0.45 s, ``design zv`` <= 0.6 s) and the ratio to
-``import numpy`` (less sensitive to how loaded the machine is); never asserts.
+<= 0.3 s, ``shaper zv`` <= 0.45 s, ``simulate`` <= 1.5 s, ``design zv`` <= 0.6 s, the GA <= 0.8 s)
+and the ratio to ``import numpy`` (less sensitive to how loaded the machine is); never asserts.
 """
 
 from __future__ import annotations
@@ -74,9 +79,15 @@ def main() -> None:
     cases = [
         ("--help", ["--help"], 0.3),
         ("shaper zv --freq 2.5 --zeta 0.02", ["shaper", "zv", "--freq", "2.5", "--zeta", "0.02"], 0.45),
-        ("simulate", ["simulate"], None),
+        ("simulate", ["simulate"], 1.5),
         ("design zv --fill 0.04", ["design", "zv", "--fill", "0.04"], 0.6),
+        ("design zvd GA 60x20, 3 fills", ["design", "zvd", "--method", "ga", "--pop", "60", "--generations",
+                                          "20", "--heights", "0.04,0.05,0.06", "--fill", "0.05"], 0.8),
     ]
+    probe = "from sloshshaper.simulate import backend; print(backend.ENGINE)"
+    engine = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
+    how = "compiled ahead of time by make" if engine.strip() == "aot" else "numba JIT, disk cache"
+    print(f"engine: {engine.strip()} ({how})")
     floor = min(timings([[sys.executable, "-c", "import numpy"]], args.runs)[0])
     print(f"start-up, best (median) of {args.runs} runs ({' '.join(cli)})"
           + (f" vs baseline {base_cli[0]}" if base_cli else ""))
