@@ -1,5 +1,7 @@
 """Streaming shaper: grid rounding, fixed memory, equivalence with the offline filter."""
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -148,7 +150,7 @@ def test_push_many_equals_push_sample_by_sample_bit_for_bit(amps, gaps, blocks, 
     one, many = StreamingShaper(sh, 500.0, initial=0.3), StreamingShaper(sh, 500.0, initial=0.3)
     scalar = np.array([one.push(v) for v in x])
     cuts = np.cumsum([0, *blocks])
-    block = np.concatenate([many.push_many(x[lo:hi]) for lo, hi in zip(cuts[:-1], cuts[1:], strict=True)])
+    block = np.concatenate([many.push_many(x[lo:hi]) for lo, hi in itertools.pairwise(cuts)])
     assert scalar.tobytes() == block.tobytes()
     assert one._np_buf.tobytes() == many._np_buf.tobytes() and one._head == many._head
 
