@@ -76,6 +76,24 @@ def _run_pymoo(algorithm, wrapped, generations: int, seed: int, progress: bool |
     return algorithm
 
 
+def _duplicates():
+    """pymoo's default duplicate elimination (two candidates closer than 1e-16 are one) with the
+    distances computed by numpy: pymoo's own ``cdist`` imports scipy.spatial, ~0.12 s of every GA
+    or NSGA-II command's start (issue 18), for a 60 × 60 distance table."""
+    from pymoo.core.duplicate import DefaultDuplicateElimination
+
+    class NumpyDistances(DefaultDuplicateElimination):
+        def calc_dist(self, pop, other=None):
+            X = np.asarray(self.func(pop), dtype=np.float64)
+            Y = X if other is None else np.asarray(self.func(other), dtype=np.float64)
+            D = np.sqrt(((X[:, None, :] - Y[None, :, :]) ** 2).sum(axis=2))  # Euclidean, as scipy's
+            if other is None:
+                D[np.triu_indices(len(X))] = np.inf  # each candidate against the earlier ones only
+            return D
+
+    return NumpyDistances()
+
+
 def run_ga(
     problem: DesignProblem,
     recorder: Recorder,
@@ -128,7 +146,7 @@ def run_ga(
     rng = np.random.default_rng(int(seed))
     rest = rng.uniform(problem.lower, problem.upper, size=(pop_size - seeds.shape[0], problem.n_var))
     first = np.vstack([seeds, rest])  # the closed-form shapers start the search (design.seeds)
-    ga = GA(pop_size=pop_size, sampling=first, eliminate_duplicates=True)
+    ga = GA(pop_size=pop_size, sampling=first, eliminate_duplicates=_duplicates())
     _run_pymoo(ga, wrapped, generations, seed, progress, "GA")
     assert recorder.best_x is not None
     return recorder.best_x.copy()
@@ -437,7 +455,8 @@ def run_nsga2(
     pop_size, generations = _check_sizes(problem, "nsga2", pop_size, generations)
     recorder.keep_archive = True
     wrapped = _pymoo_problem(problem, recorder, multi=True)
-    _run_pymoo(NSGA2(pop_size=pop_size), wrapped, generations, seed, progress, "NSGA-II")
+    nsga2 = NSGA2(pop_size=pop_size, eliminate_duplicates=_duplicates())
+    _run_pymoo(nsga2, wrapped, generations, seed, progress, "NSGA-II")
     X = np.vstack(recorder.archive_X)
     F = np.vstack(recorder.archive_F)
     G = np.vstack(recorder.archive_G)
