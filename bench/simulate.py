@@ -19,6 +19,8 @@ With ``--against OLD/engine.py`` (a previous version of src/sloshshaper/simulate
 ``git show main:src/sloshshaper/simulate/engine.py > /tmp/engine_main.py``) the grid's kernel is also
 timed with that engine, interleaved with this one in the same run (best of 5 each, so a change of the
 machine's load hits both alike), and the rows are compared: an optimization is kept only if this shows it.
+Both are then compiled by numba's JIT (``SLOSHSHAPER_ENGINE=jit``, which ``--against`` requires): the module
+``make`` compiles ahead of time is bit-identical to it and as fast (tests/test_aot.py).
 
     .venv/bin/python bench/simulate.py [--against OLD/engine.py]
 """
@@ -104,6 +106,9 @@ def against(path: str, args: tuple, kwargs: dict) -> None:
 
 
 def main(against_path: str | None = None) -> None:
+    if against_path is not None and backend.ENGINE != "jit":
+        raise SystemExit("bench/simulate.py: --against compiles both engines with numba's JIT: run it with "
+                         "SLOSHSHAPER_ENGINE=jit")
     rig = preset("thesis-lab")
     t0 = time.perf_counter()
     unshaped = simulate(rig)
