@@ -175,6 +175,7 @@ class _ServoModel:
         self.fric = sys_.friction_enabled
         self.dcoef = sys_.coef * 2.0 * sys_.zeta / sys_.omega if sys_.damping_on_cart else 0.0 * sys_.coef
         self.steps_t, self.steps_v, self.h = steps_t, steps_v, h
+        self.piece_start = 0.0  # the current piece's start, s (set by _integrate)
         self.samples = samples
         if samples is not None:
             slope = np.append(np.diff(samples) / h, 0.0)
@@ -287,11 +288,21 @@ class _ServoModel:
                                      ("f", lambda t, y: self.acmd(t, y, self.vsat), am, self.fsat)):
             if name == "f" and abs(state) == 2:
                 continue
-            def hi(t, y, fn=fn, lim=lim):
-                return fn(t, y) - lim
+            t0 = self.piece_start
 
-            def lo(t, y, fn=fn, lim=lim):
-                return fn(t, y) + lim
+            # Held on a clamp, the release is a crossing back from the clamp's side. A piece that
+            # starts at the clamp's own entry event starts at the limit, so rounding may put the
+            # first value on the far side (-1e-17) and solve_ivp, which compares the signs at step
+            # ends, would miss a release inside the first step (found: a 4.5 ms excursion above
+            # a_max missed after a 1e-15 change of the modes). At the piece start the value is
+            # taken on the clamp's side, where the entry event left it.
+            def hi(t, y, fn=fn, lim=lim, held=state == 1, t0=t0):
+                g = fn(t, y) - lim
+                return max(g, 0.0) if held and t == t0 else g
+
+            def lo(t, y, fn=fn, lim=lim, held=state == -1, t0=t0):
+                g = fn(t, y) + lim
+                return min(g, 0.0) if held and t == t0 else g
             hi.__name__, lo.__name__ = f"{name}_hi", f"{name}_lo"
             hi.terminal = lo.terminal = True
             if state == 0:
@@ -399,6 +410,7 @@ def _integrate(
         t_end = next(b for b in breaks if b > t + 1e-12)
         if begin is not None:
             begin(t)
+        model.piece_start = t  # read by the events (a clamp's release at the piece start)
         evs = model.events()
         sol = solve_ivp(model.rhs, (t, t_end), y, method=method, rtol=rtol, atol=atol, events=evs,
                         dense_output=True, max_step=max(h, 0.05))
