@@ -15,7 +15,8 @@ elements on an ``nx × ny`` structured mesh gives, per unit width,
 
 with the consistent surface matrix M (or its row-sum lumped diagonal, ``lumped=True``).
 Only the free-surface nodes s carry inertia, so the interior nodes i are condensed out
-statically with one sparse LU factorization of K_ii (never a dense inverse):
+statically with one banded Cholesky factorization of K_ii (SPD, bandwidth nx + 2 in the
+layer-by-layer node order; LAPACK's ``pbtrf``; never a dense inverse):
 
     M p̈_s + K_c p_s = b_c ẍ,   K_c = K_ss − K_si K_ii⁻¹ K_is,   b_c = f_s − K_si K_ii⁻¹ f_i,
 
@@ -47,7 +48,6 @@ R. A. Ibrahim, *Liquid Sloshing Dynamics*, Cambridge University Press, 2005.
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -57,20 +57,15 @@ from sloshshaper.liquid.fe_model import FEModel
 from sloshshaper.liquid.fe_rounding import ZERO_MODE_RTOL, ill_conditioned, rounding_rtol
 from sloshshaper.liquid.modes import MAX_DAMPING_RATIO, SloshModes
 
-if TYPE_CHECKING:  # scipy.linalg / scipy.sparse are imported where used: ~0.2 s of start-up
-    import scipy.sparse as sp
-    import scipy.sparse.linalg as spla
-
 __all__ = [
     "MAX_DAMPING_RATIO", "MAX_MESH_ELEMENTS", "MAX_MESH_NX", "FEModel", "build_fe_model", "cached_fe_model",
     "fe_modes", "parse_mesh",
 ]
 
-#: Mesh size limits (a resource limit, checked before assembly): the banded LU of K_ii keeps
-#: ~nx·(nx·ny) factor entries, so memory grows like nx²·ny. 400x100 (the largest allowed
-#: shape at the nx limit) measured 0.9 GB and 20 s on the 2-core dev machine; 500x500 took 6 GB,
-#: 3000x3000 ended in a MemoryError inside SuperLU. 200x80 already converges the first modes
-#: to < 1e-4 (tests/test_liquid_fe.py).
+#: Mesh size limits (a resource limit, checked before assembly): the banded Cholesky factor of
+#: K_ii keeps (nx + 3)·(nx + 1)·ny entries, so memory grows like nx²·ny (400x100, the largest
+#: allowed shape at the nx limit: 0.13 GB). 200x80 already converges the first modes to < 1e-4
+#: (tests/test_liquid_fe.py).
 MAX_MESH_ELEMENTS = 40_000
 MAX_MESH_NX = 400
 
@@ -79,7 +74,7 @@ def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
     """Return ``(nx, ny)`` from ``"20x20"`` or a pair; both must be whole numbers >= 2.
 
     At most :data:`MAX_MESH_NX` elements along the length and :data:`MAX_MESH_ELEMENTS`
-    elements in all (memory and time of the sparse LU; see there).
+    elements in all (memory and time of the banded factorization; see there).
 
     Parameters
     ----------
@@ -136,10 +131,14 @@ def _q4_stiffness(dx: float, dz: float) -> np.ndarray:
     return dz / (6.0 * dx) * kx + dx / (6.0 * dz) * kz
 
 
-def _assemble(length: float, fill: float, nx: int, ny: int) -> sp.csr_matrix:
-    """Sparse K on nodes ``j*(nx+1) + i`` (j = 0 bottom … ny surface), vectorized COO assembly."""
-    import scipy.sparse as sp
+def _assemble(length: float, fill: float, nx: int, ny: int) -> np.ndarray:
+    """K on nodes ``j*(nx+1) + i`` (j = 0 bottom … ny surface) in symmetric lower band storage.
 
+    ``ab[r - c, c] = K[r, c]`` for r ≥ c (LAPACK's and :func:`scipy.linalg.cholesky_banded`'s
+    ``lower`` form), bandwidth nx + 2 (a Q4 node couples to its 8 neighbours); each element's
+    4 × 4 matrix is summed in vectorized (``bincount``), no sparse matrix is built (scipy.sparse's
+    import was ~0.15 s of every command that builds an FE model: issue 18).
+    """
     dx, dz = length / nx, fill / ny
     i, j = np.meshgrid(np.arange(nx), np.arange(ny))
     base = (j * (nx + 1) + i).ravel()
@@ -148,8 +147,30 @@ def _assemble(length: float, fill: float, nx: int, ny: int) -> sp.csr_matrix:
     rows = np.repeat(conn, 4, axis=1).ravel()
     cols = np.tile(conn, (1, 4)).ravel()
     vals = np.tile(ke.ravel(), conn.shape[0])
-    n = (nx + 1) * (ny + 1)
-    return sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
+    lower = rows >= cols
+    n, kd = (nx + 1) * (ny + 1), nx + 2
+    flat = (rows[lower] - cols[lower]) * n + cols[lower]
+    return np.bincount(flat, weights=vals[lower], minlength=(kd + 1) * n).reshape(kd + 1, n)
+
+
+def _split(ab: np.ndarray, ni: int, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(K_ii in band storage, K_is of the last interior layer (m × m), K_ss (m × m)) from :func:`_assemble`.
+
+    Only the last interior layer (nodes ni − m … ni − 1) couples to the surface (nodes ni … ni + m − 1).
+    """
+    kd = ab.shape[0] - 1
+    k_ii = ab[:, :ni].copy()
+    k_is = np.zeros((m, m))
+    k_ss = np.zeros((m, m))
+    for d in range(kd + 1):
+        for c in range(max(ni - d, ni - m), ni):  # K[c + d, c], c in the last layer, c + d a surface node
+            if c + d < ni + m:
+                k_is[c - (ni - m), c + d - ni] = ab[d, c]
+        k_ii[d, max(ni - d, 0):] = 0.0
+        idx = np.arange(ni, ni + m - d)
+        k_ss[idx - ni + d, idx - ni] = ab[d, idx]
+        k_ss[idx - ni, idx - ni + d] = ab[d, idx]
+    return k_ii, k_is, k_ss
 
 
 def _wall_load(nx: int, ny: int, dz: float, density: float) -> np.ndarray:
@@ -179,48 +200,41 @@ def _surface_mass(nx: int, dx: float, gravity: float, lumped: bool) -> np.ndarra
     return m * dx / (6.0 * gravity)
 
 
-#: Interior node count from which "auto" condensation uses the trailing-block LU.
-_TRAILING_MIN_NODES = 2000
 CONDENSATIONS = ("auto", "trailing", "solve")
 
 
 def _condense(
-    k_ii: sp.csc_matrix, k_is: sp.csr_matrix, f_i: np.ndarray, m: int, method: str
-) -> tuple[spla.SuperLU, np.ndarray, np.ndarray]:
-    """Sparse LU of K_ii; return (factor, K_si K_ii⁻¹ K_is, K_ii⁻¹ f_i). No dense inverse is formed.
+    k_ii: np.ndarray, k_is: np.ndarray, f_i: np.ndarray, method: str
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Banded Cholesky K_ii = L Lᵀ; return (L in band storage, K_si K_ii⁻¹ K_is, K_ii⁻¹ f_i).
 
-    "solve": a fill-reducing (COLAMD) LU, then K_ii⁻¹ K_is by m triangular-solve pairs.
-    "trailing": only the last m interior nodes (the layer under the surface) couple to the
-    surface, so with the natural, layer-by-layer order and diagonal pivots (K_ii is SPD)
-    K_ii = L U and the Schur complement of K_ii on that layer is L₂₂ U₂₂, the trailing
-    m × m blocks of the factors: K_si K_ii⁻¹ K_is = C_lᵀ (L₂₂ U₂₂)⁻¹ C_l. The band LU costs
-    about ni·m² flops and needs no m right-hand sides; it wins for large meshes.
+    ``k_is`` is the coupling of the last interior layer (its m nodes are the last of K_ii) to
+    the surface; the rest of K_is is zero. No dense inverse is formed.
+
+    "trailing" ("auto"): K_ii⁻¹ K_is = L⁻ᵀ L⁻¹ [0; C] and L⁻¹ [0; C] = [0; L₂₂⁻¹ C] (L block
+    lower triangular), so K_si K_ii⁻¹ K_is = Zᵀ Z with Z = L₂₂⁻¹ C, L₂₂ the trailing m × m
+    block of the factor: one m × m triangular solve. "solve": K_ii⁻¹ [K_is | f_i] by the
+    factor's solves on all m + 1 columns (the same matrix to rounding; a check of the first).
     """
     import scipy.linalg as sla
-    import scipy.sparse.linalg as spla
 
-    ni = k_ii.shape[0]
     if method not in CONDENSATIONS:
         raise SloshshaperError(f"condensation must be one of {', '.join(CONDENSATIONS)}, got {method!r}")
-    if method == "auto":
-        method = "trailing" if ni >= _TRAILING_MIN_NODES and m <= 1000 else "solve"
-    if method == "trailing":
-        factor = spla.splu(k_ii, permc_spec="NATURAL", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-        ident = np.arange(ni)
-        natural = np.array_equal(factor.perm_r, ident) and np.array_equal(factor.perm_c, ident)
-        if natural and k_is[: ni - m].nnz == 0:
-            c_l = k_is[ni - m :].toarray()
-            l22 = factor.L[ni - m :, ni - m :].toarray()
-            u22 = factor.U[ni - m :, ni - m :].toarray()
-            z = sla.solve_triangular(u22, sla.solve_triangular(l22, c_l, lower=True, unit_diagonal=True))
-            return factor, c_l.T @ z, factor.solve(f_i)
-        method = "solve"  # SuperLU permuted after all: fall back to the plain solves
-    factor = spla.splu(k_ii)
-    rhs = np.empty((ni, m + 1), order="F")
-    rhs[:, :m] = k_is.toarray()
-    rhs[:, m] = f_i
-    sol = factor.solve(rhs)  # K_ii⁻¹ [K_is | f_i]
-    return factor, k_is.T @ sol[:, :m], sol[:, m]
+    ni, m = f_i.size, k_is.shape[0]
+    factor = sla.cholesky_banded(k_ii, lower=True, check_finite=False)
+    y_i = sla.cho_solve_banded((factor, True), f_i, check_finite=False)
+    if method == "solve":
+        rhs = np.zeros((ni, m))
+        rhs[ni - m:] = k_is
+        sol = sla.cho_solve_banded((factor, True), rhs, check_finite=False)
+        return factor, k_is.T @ sol[ni - m:], y_i
+    kd = factor.shape[0] - 1
+    l22 = np.zeros((m, m))
+    for d in range(min(kd, m - 1) + 1):  # band row d holds L[c + d, c]
+        c = np.arange(m - d)
+        l22[c + d, c] = factor[d, ni - m + c]
+    z = sla.solve_triangular(l22, k_is, lower=True, check_finite=False)
+    return factor, z.T @ z, y_i
 
 
 def build_fe_model(
@@ -249,8 +263,8 @@ def build_fe_model(
     density, gravity : float
         kg/m³ and m/s².
     condensation : {"auto", "trailing", "solve"}
-        How K_si K_ii⁻¹ K_is is formed from the sparse LU of K_ii (both exact, see
-        :func:`_condense`); "auto" picks "trailing" for large meshes.
+        How K_si K_ii⁻¹ K_is is formed from the banded Cholesky factor of K_ii (both exact, see
+        :func:`_condense`); "auto" is "trailing" (one m × m triangular solve).
 
     Returns
     -------
@@ -281,16 +295,15 @@ def build_fe_model(
     g = check_positive("gravity", gravity, "m/s^2")
     nx, ny = parse_mesh(mesh)
     dx, dz = L / nx, h / ny
-    K = _assemble(L, h, nx, ny)
     f = _wall_load(nx, ny, dz, rho)
     ni = ny * (nx + 1)  # interior nodes come first, the nx+1 surface nodes last
-    k_ii = K[:ni, :ni].tocsc()
-    k_is = K[:ni, ni:].tocsr()
-    k_ss = K[ni:, ni:].toarray()
+    k_ii, k_is, k_ss = _split(_assemble(L, h, nx, ny), ni, nx + 1)
     f_i, f_s = f[:ni], f[ni:]
+    import scipy.linalg as sla
+
     try:
-        factor, schur, y_i = _condense(k_ii, k_is, f_i, nx + 1, condensation)
-    except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+        factor, schur, y_i = _condense(k_ii, k_is, f_i, condensation)
+    except sla.LinAlgError as exc:  # LAPACK pbtrf: "not positive definite" (rounding on an extreme mesh)
         raise SloshshaperError(
             f"FE condensation failed for length {L:.6g} m, fill {h:.6g} m, mesh {nx}x{ny} ({exc}); "
             f"the element aspect ratio {max(dx / dz, dz / dx):.3g} is too extreme"
@@ -302,11 +315,9 @@ def build_fe_model(
         )
     k_c = k_ss - schur
     k_c = 0.5 * (k_c + k_c.T)
-    b_c = f_s - k_is.T @ y_i
+    b_c = f_s - k_is.T @ y_i[ni - nx - 1:]
     m_imp = (B / rho) * float(f_i @ y_i)
     M = _surface_mass(nx, dx, g, lumped)
-    import scipy.linalg as sla
-
     w2, vecs = sla.eigh(k_c, M)
     if abs(w2[0]) > rounding_rtol(ZERO_MODE_RTOL, L, h, ny) * abs(w2[1]):
         raise ill_conditioned(

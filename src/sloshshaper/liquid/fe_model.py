@@ -9,7 +9,6 @@ from it: nodal pressures, surface elevation, the liquid force, velocity fields a
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,10 +16,6 @@ from sloshshaper._errors import SloshshaperError, as_float_array, check_finite
 from sloshshaper.liquid.fe_rounding import MASS_BALANCE_RTOL, ill_conditioned, rounding_rtol
 from sloshshaper.liquid.field import VelocityField
 from sloshshaper.liquid.modes import SloshModes, stiffness_damping_ratios
-
-if TYPE_CHECKING:  # scipy.sparse is imported where used: ~0.2 s of start-up
-    import scipy.sparse as sp
-    import scipy.sparse.linalg as spla
 
 __all__ = ["FEModel"]
 
@@ -55,8 +50,9 @@ class FEModel:
         Eigenvalues ω² of (K_c, M), rad²/s², ascending; ``omega2[0]`` is the zero (volume) mode.
     vectors : (nx+1, nx+1) array
         M-orthonormal eigenvectors, one per column.
-    _factor, _k_is, _f_i : SuperLU, (ny·(nx+1), nx+1) csr_matrix, (ny·(nx+1),) array
-        Private: the LU of K_ii, the coupling K_is and the interior load f_i, kept to
+    _factor, _k_is, _f_i : (nx+3, ny·(nx+1)) array, (nx+1, nx+1) array, (ny·(nx+1),) array
+        Private: the banded Cholesky factor of K_ii (lower band storage), the coupling K_is of
+        the last interior layer (the rest of K_is is zero) and the interior load f_i, kept to
         recover the interior pressures (:meth:`nodal_pressure`).
     """
 
@@ -75,8 +71,8 @@ class FEModel:
     impulsive_mass_kg: float
     omega2: np.ndarray
     vectors: np.ndarray
-    _factor: spla.SuperLU = field(repr=False)
-    _k_is: sp.csr_matrix = field(repr=False)
+    _factor: np.ndarray = field(repr=False)
+    _k_is: np.ndarray = field(repr=False)
     _f_i: np.ndarray = field(repr=False)
 
     # ------------------------------------------------------------- basic views
@@ -156,8 +152,11 @@ class FEModel:
         ps = as_float_array("surface_pressure", surface_pressure)
         if ps.size != self.nx + 1:
             raise SloshshaperError(f"surface_pressure needs {self.nx + 1} entries, got {ps.size}")
-        rhs = self._f_i * float(accel) - self._k_is @ ps
-        return np.concatenate([self._factor.solve(rhs), ps])
+        import scipy.linalg as sla
+
+        rhs = self._f_i * float(accel)
+        rhs[rhs.size - ps.size:] -= self._k_is @ ps  # K_is is zero above the last interior layer
+        return np.concatenate([sla.cho_solve_banded((self._factor, True), rhs, check_finite=False), ps])
 
     def surface_elevation(self, surface_pressure: np.ndarray) -> np.ndarray:
         """η = p_s/(ρg) at every surface node, m.
