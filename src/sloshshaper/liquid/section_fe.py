@@ -29,8 +29,9 @@ the surface's end at the smallest y. One zero (uniform-pressure) mode, as there.
 
 Condensation and modes (both)
 -----------------------------
-Interior nodes are condensed statically with one sparse LU of K_ii, exactly as in
-:mod:`sloshshaper.liquid.fe`: K_c = K_ss − K_si K_ii⁻¹ K_is, b_c = f_s − K_si K_ii⁻¹ f_i; the
+Interior nodes are condensed statically with one sparse LU of K_ii (the rectangle of
+:mod:`sloshshaper.liquid.fe` factors the same block by a banded Cholesky; an unstructured
+mesh has no narrow band), as there: K_c = K_ss − K_si K_ii⁻¹ K_is, b_c = f_s − K_si K_ii⁻¹ f_i; the
 eigenproblem K_c φ = ω² M φ; β_n = φ_nᵀb_c, Γ_n = w_n β_n/(ρg) with w_n the rear-wall
 value, m_n = (B/ρ) β_n²/ω_n², m_imp = (B/ρ) f_iᵀ K_ii⁻¹ f_i, with B = π (revolution) or ℓ.
 

@@ -153,7 +153,10 @@ STATUS_NAMES = {
     STATUS_NONFINITE: "non-finite state",
 }
 
-# Threading layer: numba's workqueue unless the user chose one (NUMBA_THREADING_LAYER). Measured on
+# Threads. With the module compiled ahead of time (the default after `make`, sloshshaper.simulate.backend)
+# a batch's blocks run on Python threads (its functions release the GIL; each waits on a future, no
+# spinning barrier). Under numba's JIT (SLOSHSHAPER_ENGINE=jit, or a source edited since the build):
+# numba's workqueue threading layer unless the user chose one (NUMBA_THREADING_LAYER). Measured on
 # this 2-core machine under load (5 other busy processes), the GA ZVD design (87 calls of ~60 moves):
 # OpenMP 1.55-2.50 s (each call waits at OpenMP's barrier for a descheduled thread), TBB 1.17 s (and
 # it needs a 20 MB wheel plus LD_LIBRARY_PATH), workqueue 0.57-0.99 s, one thread 0.80 s; the ZV grid
