@@ -19,6 +19,8 @@ With ``--against OLD/engine.py`` (a previous version of src/sloshshaper/simulate
 ``git show main:src/sloshshaper/simulate/engine.py > /tmp/engine_main.py``) the grid's kernel is also
 timed with that engine, interleaved with this one in the same run (best of 5 each, so a change of the
 machine's load hits both alike), and the rows are compared: an optimization is kept only if this shows it.
+Both are then compiled by numba's JIT (``SLOSHSHAPER_ENGINE=jit``, which ``--against`` requires): the module
+``make`` compiles ahead of time is bit-identical to it and as fast (tests/test_aot.py).
 
     .venv/bin/python bench/simulate.py [--against OLD/engine.py]
 """
@@ -30,12 +32,18 @@ import importlib.util
 import os
 import time
 
-import numba
 import numpy as np
 
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
-from sloshshaper.simulate import engine, simulate, simulate_batch, simulate_prescribed, simulate_reference
+from sloshshaper.simulate import (
+    backend,
+    engine,
+    simulate,
+    simulate_batch,
+    simulate_prescribed,
+    simulate_reference,
+)
 
 N_BASELINE = 20
 KERNEL_TARGET_S = 0.08  # issue 18: the ZV grid's kernel time on two threads
@@ -70,6 +78,13 @@ class KernelClock:
 BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-9))
 
 
+def engine_label() -> str:
+    """Which compiled engine ran and on how many threads (sloshshaper.simulate.backend)."""
+    if backend.ENGINE == "aot":
+        return f"ahead-of-time module, {backend.get_threads()} Python threads"
+    return f"numba JIT, {backend.numba.threading_layer()}, {backend.get_threads()} threads"
+
+
 def against(path: str, args: tuple, kwargs: dict) -> None:
     """The grid's kernel with the engine at ``path`` beside this one: interleaved best of 5, rows compared."""
     spec = importlib.util.spec_from_file_location("engine_against", path)
@@ -91,6 +106,9 @@ def against(path: str, args: tuple, kwargs: dict) -> None:
 
 
 def main(against_path: str | None = None) -> None:
+    if against_path is not None and backend.ENGINE != "jit":
+        raise SystemExit("bench/simulate.py: --against compiles both engines with numba's JIT: run it with "
+                         "SLOSHSHAPER_ENGINE=jit")
     rig = preset("thesis-lab")
     t0 = time.perf_counter()
     unshaped = simulate(rig)
@@ -125,7 +143,7 @@ def main(against_path: str | None = None) -> None:
     rate_batch = nb / t_batch
     print(f"batched engine: {t_batch:.3f} s for the grid (best of 5: {', '.join(f'{r:.3f}' for r in runs)}; "
           f"first small batch {t_warm:.2f} s) -> {rate_batch:,.0f} moves/s")
-    print(f"kernel time (compiled calls only, {numba.threading_layer()}, {numba.get_num_threads()} threads): "
+    print(f"kernel time (compiled calls only, {engine_label()}): "
           f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
           f"threads, quiet machine)")
     if against_path is not None:
