@@ -6,6 +6,8 @@ STAMP   := $(VENV)/.installed
 DOCS_STAMP := $(VENV)/.docs-installed
 
 .PHONY: demo test test-slow lint bench docs clean
+# a recipe that fails half-way leaves no target behind (e.g. the engine's digest before its warm-up check)
+.DELETE_ON_ERROR:
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)

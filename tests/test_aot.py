@@ -53,7 +53,7 @@ def test_an_edit_of_any_source_makes_the_module_stale(tmp_path, edited):
         copies.append(dst)
     digest = tmp_path / "digest"
     assert not backend.is_fresh(copies, digest)  # no digest: never fresh
-    digest.write_text(backend.source_digest(copies) + "\n")
+    digest.write_text(backend.build_stamp(copies))
     assert backend.is_fresh(copies, digest)
     data = copies[edited].read_bytes()
     copies[edited].write_bytes(data.replace(b"\n", b"\n ", 1))  # one byte more, anywhere
@@ -62,36 +62,127 @@ def test_an_edit_of_any_source_makes_the_module_stale(tmp_path, edited):
     assert backend.is_fresh(copies, digest)
 
 
-def test_the_real_digest_covers_the_engine_its_metrics_constants_and_build():
-    names = {p.name for p in backend.SOURCES}
-    assert {"engine.py", "kernel_metrics.py", "system.py", "_aot.py"} <= names
-    assert all(p.is_file() for p in backend.SOURCES)
+def test_a_module_built_for_another_cpu_is_not_loaded(tmp_path):
+    src = tmp_path / "engine.py"
+    src.write_text("x = 1\n")
+    digest = tmp_path / "digest"
+    digest.write_text(f"{backend.source_digest([src])}\n{backend.machine_key()}\n")
+    assert backend.is_fresh([src], digest)
+    digest.write_text(f"{backend.source_digest([src])}\nx86_64 0123456789abcdef\n")  # another CPU's flags
+    assert not backend.is_fresh([src], digest)
+
+
+def test_the_digest_covers_every_compiled_module_and_the_makefile_rule():
+    """Every module that defines numba functions, the constants they freeze, the build script; and
+    ``make`` rebuilds on a change of exactly these files (two lists kept by hand must agree)."""
+    from pathlib import Path
+
+    src = Path(backend.__file__).resolve().parents[1]
+    compiled = {p for p in src.rglob("*.py") if "backend import njit" in p.read_text(encoding="utf-8")}
+    sources = set(backend.SOURCES)
+    assert compiled and compiled <= sources, compiled - sources
+    assert {p.name for p in sources} == {"engine.py", "kernel_metrics.py", "system.py", "_aot.py"}
+    makefile = (src.parents[1] / "Makefile").read_text(encoding="utf-8")
+    line = next(x for x in makefile.splitlines() if x.startswith("ENGINE_SOURCES"))
+    listed = line.split("addprefix src/sloshshaper/,")[1].rstrip(")").split()
+    assert {src / p for p in listed} == sources
+
+
+def _grid(n):
+    rig = preset("thesis-lab")
+    t2 = np.linspace(0.2, 1.3, n)
+    return rig, np.column_stack([np.full(n, 0.6), np.full(n, 0.4)]), np.column_stack([np.zeros(n), t2])
 
 
 @pytest.mark.skipif(backend.ENGINE != "aot", reason="the compiled module is not in use")
 def test_the_compiled_batch_releases_the_gil():
-    """While one Python thread runs a compiled batch, this thread keeps running Python code."""
-    rig = preset("thesis-lab")
-    t2 = np.linspace(0.2, 1.3, 200)
-    amps = np.column_stack([np.full(t2.size, 0.6), np.full(t2.size, 0.4)])
-    times = np.column_stack([np.zeros(t2.size), t2])
-    before = backend.get_threads()
-    backend.set_threads(1)  # the call runs in its own thread only (the setting is per calling thread)
+    """While another thread is inside one compiled call (nothing but that call between the two flag
+    writes), this thread keeps running Python code: a call holding the GIL would allow none."""
+    from sloshshaper.simulate import engine
+
+    rig, amps, times = _grid(300)
+    captured = {}
+    launch = engine._launch
+    engine._launch = lambda *a: captured.setdefault("args", a)  # capture one launch's arguments
     try:
-        done = threading.Event()
-        worker = threading.Thread(target=lambda: (simulate_batch(rig, amps, times), done.set()))
-        ticks = 0
-        worker.start()
-        t0 = time.perf_counter()
-        while not done.is_set():
-            ticks += 1
-        elapsed = time.perf_counter() - t0
-        worker.join()
+        simulate_batch(rig, amps, times)
     finally:
-        backend.set_threads(before)
-    # with the GIL held for the whole call this loop would run only between Python bytecodes of
-    # the worker (a few hundred ticks); released, it runs all along (millions per second)
-    assert elapsed > 0.01 and ticks > 10_000, (ticks, elapsed)
+        engine._launch = launch
+    kind, stack, levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, _, rows = (
+        captured["args"])
+    prms, phis, gs, modal, shapes, smax, nmodes, kts = stack
+    out = np.zeros((rows.size, engine.N_OUT))
+    args = (kind, prms, phis, gs, modal[0], modal[1], modal[2], modal[3], shapes, smax, nmodes, kts, levels,
+            nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out, 0, 1)
+    inside = threading.Event()
+    done = threading.Event()
+
+    def call():
+        inside.set()
+        backend.aot_module().batch_block(*args)
+        done.set()
+
+    worker = threading.Thread(target=call)
+    worker.start()
+    inside.wait()
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+    worker.join()
+    assert np.all(out[:, 4] == 1.0)  # the call ran: every move settled
+    assert ticks > 1000, ticks
+
+
+def test_a_forked_child_runs_a_threaded_batch():
+    """The pool's threads do not survive fork(): the child starts its own (it hung on the parent's)."""
+    rig, amps, times = _grid(64)  # above SERIAL_STEPS: the threaded path, so the pool exists here
+    parent = simulate_batch(rig, amps, times).residual_slosh_m
+    pid = os.fork()
+    if pid == 0:  # the child: exit 0 only with the parent's numbers
+        try:
+            ok = np.array_equal(simulate_batch(rig, amps, times).residual_slosh_m, parent)
+        finally:
+            os._exit(0 if ok else 1)
+    deadline = time.monotonic() + 120.0
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.monotonic() > deadline:
+            os.kill(pid, 9)
+            os.waitpid(pid, 0)
+            pytest.fail("the forked child's batch did not finish in 120 s")
+        time.sleep(0.05)
+    assert os.waitstatus_to_exitcode(status) == 0
+
+
+def test_the_engine_api_takes_any_float_layout():
+    """Non-contiguous, integer or list inputs at the engine's public entry points give the same rows
+    as C-contiguous float64 ones (the compiled wrappers read raw memory: the engine converts)."""
+    from sloshshaper.simulate import engine
+    from sloshshaper.simulate.grid import choose_step
+    from sloshshaper.simulate.simulator import SUBSTEP_LEVELS
+    from sloshshaper.simulate.system import CoupledSystem
+
+    rig = preset("thesis-lab")
+    m = rig.modes()
+    sys_ = CoupledSystem.from_rig(rig, m)
+    prm = sys_.params(choose_step(rig, m))
+    phi, g = engine.build_tables(prm, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, SUBSTEP_LEVELS)
+    wide = np.zeros((sys_.omega.size, 2))
+    wide[:, 0] = sys_.omega  # a strided column view
+    engine._TABLES.clear()  # built again, not the cached arrays
+    levels = np.int32(SUBSTEP_LEVELS)
+    phi2, g2 = engine.build_tables(list(prm), wide[:, 0], sys_.zeta, sys_.gamma, sys_.coef, levels)
+    assert np.array_equal(phi, phi2) and np.array_equal(g, g2)
+    common = (sys_.kind, prm, phi, g, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, sys_.shapes,
+              SUBSTEP_LEVELS, 300, 1, np.array([0]), np.array([0.6]), np.zeros(0), 0.6, False)
+    a = engine.run_single(*common)
+    strided = np.asfortranarray(sys_.shapes)
+    b = engine.run_single(sys_.kind, prm, phi, g, wide[:, 0], sys_.zeta, sys_.gamma, sys_.coef, strided,
+                          SUBSTEP_LEVELS, 300, 1, [0], [0.6], np.zeros(0), 0.6, False)
+    for x, y in zip(a, b, strict=True):
+        assert np.array_equal(x, y, equal_nan=True)
 
 
 _CASES = r"""

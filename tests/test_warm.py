@@ -30,6 +30,8 @@ def test_warm_up_reaches_every_axis_model_move_form_and_path():
 
 
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="nothing is compiled without numba")
+@pytest.mark.skipif(backend.ENGINE == "aot", reason="with the compiled module a command imports no numba "
+                    "at all (tests/test_aot.py::test_a_command_imports_no_numba); this checks numba's cache")
 def test_after_the_warm_up_a_command_compiles_nothing():
     """Run the warm-up, then ``simulate`` of the servo preset in a fresh process: numba never reports
     a cache save (a save is a compilation the warm-up missed). With the engine compiled ahead of
@@ -41,8 +43,7 @@ def test_after_the_warm_up_a_command_compiles_nothing():
     run = subprocess.run([sys.executable, "-m", "sloshshaper", "simulate", "--preset", "belt-servo"],
                          capture_output=True, text=True, timeout=600, check=True, env=env)
     assert "data saved" not in run.stdout + run.stderr
-    if backend.ENGINE == "jit":
-        assert "data loaded" in run.stdout + run.stderr
+    assert "data loaded" in run.stdout + run.stderr
 
 
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="nothing is cached without numba")

@@ -46,8 +46,10 @@ SIGNATURES = {
 }
 
 
-def _release_gil_flags():
-    """pycc's compiler flags with the GIL released around each exported call (numba's ``nogil``)."""
+def _exported_flags():
+    """pycc's compiler flags for the exported functions as the engine's njit options give them: the GIL
+    released around each call (numba's ``nogil``) and numpy's error model (a division by zero gives
+    inf/nan, as in the JIT, not a Python exception)."""
     import numba.pycc.compiler as pycc_compiler
 
     base = pycc_compiler.Flags
@@ -55,9 +57,10 @@ def _release_gil_flags():
     def flags():
         f = base()
         f.release_gil = True
+        f.error_model = "numpy"
         return f
 
-    pycc_compiler.Flags = flags  # pycc builds its Flags() once per export (numba 0.68 _cull_exports)
+    pycc_compiler.Flags = flags  # _cull_exports builds its Flags() by this module-level name (numba 0.68)
 
 
 def build(verbose: bool = True) -> Path:
@@ -80,12 +83,13 @@ def build(verbose: bool = True) -> Path:
 
     from sloshshaper.simulate import backend, engine
 
+    stamp = backend.build_stamp()  # before cc.compile() reads the sources: a later edit will not match
+
     if backend.ENGINE != "jit":
         raise RuntimeError("the build compiles the numba source: run it as `python -m sloshshaper._aot`, "
                            "or with SLOSHSHAPER_ENGINE=jit set before the engine is imported")
     t0 = time.perf_counter()
-    digest = backend.source_digest()  # read before compiling: a source edited meanwhile will not match
-    _release_gil_flags()
+    _exported_flags()
     dest = backend.DIGEST_FILE.parent
     with warnings.catch_warnings(), tempfile.TemporaryDirectory(dir=dest) as tmp:
         warnings.simplefilter("ignore", NumbaPendingDeprecationWarning)  # pycc's notice of its future move
@@ -101,7 +105,7 @@ def build(verbose: bool = True) -> Path:
         backend.DIGEST_FILE.unlink(missing_ok=True)  # the old digest goes first: never a new module's name
         os.replace(built, target)
         part = backend.DIGEST_FILE.with_suffix(".part")
-        part.write_text(digest + "\n")
+        part.write_text(stamp)
         os.replace(part, backend.DIGEST_FILE)
     if verbose:
         print(f"compiled the engine ahead of time: {target.name} ({time.perf_counter() - t0:.0f} s)")
@@ -128,4 +132,9 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":
     os.environ["SLOSHSHAPER_ENGINE"] = "jit"  # before the engine is imported: the build compiles it
-    raise SystemExit(main())
+    # a cache of its own: numba's on-disk cache keys a callee on its own file, so a kernel cached before
+    # an edit of a module it imports (kernel_metrics.py, system.py's constants) would be linked in stale
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ["NUMBA_CACHE_DIR"] = cache
+        code = main()
+    raise SystemExit(code)

@@ -23,12 +23,13 @@ from __future__ import annotations
 
 import hashlib
 import os
+import platform
 import threading
 from pathlib import Path
 
 __all__ = [
-    "DIGEST_FILE", "ENGINE", "SOURCES", "aot_module", "get_threads", "is_fresh", "njit", "prange",
-    "set_threads", "source_digest",
+    "DIGEST_FILE", "ENGINE", "SOURCES", "aot_module", "build_stamp", "get_threads", "is_fresh", "machine_key",
+    "max_threads", "njit", "prange", "set_threads", "source_digest",
 ]
 
 _HERE = Path(__file__).resolve().parent
@@ -64,8 +65,45 @@ def source_digest(sources=SOURCES) -> str:
     return h.hexdigest()
 
 
+def machine_key() -> str:
+    """The CPU the module is compiled for: the architecture and a sha256 of the CPU's feature flags.
+
+    The build targets this machine's CPU (as numba's JIT does), so a module built on another one
+    (a shared checkout, a copied image) may use instructions this CPU lacks: it is not loaded then.
+
+    Returns
+    -------
+    str
+        ``"<machine> <16 hex digits>"`` (Linux: the ``flags`` line of /proc/cpuinfo; elsewhere
+        ``platform.processor()``).
+    """
+    flags = platform.processor()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
+            flags = next((line for line in fh if line.startswith("flags")), flags)
+    except OSError:
+        pass
+    return f"{platform.machine()} {hashlib.sha256(flags.encode()).hexdigest()[:16]}"
+
+
+def build_stamp(sources=SOURCES) -> str:
+    """What the build writes to :data:`DIGEST_FILE`: the sources' digest and the machine's key.
+
+    Parameters
+    ----------
+    sources : sequence of pathlib.Path
+        The files (default :data:`SOURCES`).
+
+    Returns
+    -------
+    str
+        Two lines.
+    """
+    return f"{source_digest(sources)}\n{machine_key()}\n"
+
+
 def is_fresh(sources=SOURCES, digest_file=DIGEST_FILE) -> bool:
-    """Whether ``digest_file`` holds the digest of ``sources`` as they are now (False if it is missing).
+    """Whether ``digest_file`` holds :func:`build_stamp` of ``sources`` as they are now, on this CPU.
 
     Parameters
     ----------
@@ -77,10 +115,11 @@ def is_fresh(sources=SOURCES, digest_file=DIGEST_FILE) -> bool:
     Returns
     -------
     bool
-        True when the module was built from exactly these sources.
+        True when the module was built from exactly these sources, for this CPU (False if the
+        file is missing).
     """
     try:
-        return Path(digest_file).read_text().strip() == source_digest(sources)
+        return Path(digest_file).read_text() == build_stamp(sources)
     except OSError:
         return False
 
@@ -88,6 +127,8 @@ def is_fresh(sources=SOURCES, digest_file=DIGEST_FILE) -> bool:
 def _load():
     if os.environ.get("SLOSHSHAPER_ENGINE", "").strip().lower() == "jit" or not is_fresh():
         return None  # asked for, or a source changed after the build: compile it (JIT), never run the old one
+    if os.environ.get("NUMBA_DISABLE_JIT", "").strip() == "1":
+        return None  # numba's debugging switch: the engine runs as Python, as the user asked
     import importlib
 
     try:  # by its full name: the extension module has no imports of its own (no package cycle)
@@ -138,6 +179,19 @@ def _default_threads() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
+
+
+def max_threads() -> int:
+    """The most threads a batch may run on (numba's pool size, or the CPUs this process may use).
+
+    Returns
+    -------
+    int
+        ``NUMBA_NUM_THREADS`` when set, else the CPUs in this process's affinity mask.
+    """
+    if numba is not None:
+        return int(numba.config.NUMBA_NUM_THREADS)
+    return _default_threads()
 
 
 def get_threads() -> int:

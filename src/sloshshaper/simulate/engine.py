@@ -64,6 +64,7 @@ below the maxima already found. The metrics are identical to a full run.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import threading
@@ -403,9 +404,11 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
         ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``; cached by the
         bytes of the inputs (the last 64), so do not modify them.
     """
-    key = (np.asarray(prm, dtype=np.float64).tobytes(), np.asarray(omega, dtype=np.float64).tobytes(),
-           np.asarray(zeta, dtype=np.float64).tobytes(), np.asarray(gamma, dtype=np.float64).tobytes(),
-           np.asarray(coef, dtype=np.float64).tobytes(), int(levels))
+    # C-contiguous float64 at this boundary: the compiled module's wrappers check neither layout nor dtype
+    prm, omega, zeta, gamma, coef = (np.ascontiguousarray(a, dtype=np.float64)
+                                     for a in (prm, omega, zeta, gamma, coef))
+    levels = int(levels)
+    key = (prm.tobytes(), omega.tobytes(), zeta.tobytes(), gamma.tobytes(), coef.tobytes(), levels)
     hit = _TABLES.get(key)
     if hit is not None:  # a design or sweep asks for the same (rig, fill) again: ~0.2 ms saved per call
         _TABLES.move_to_end(key)
@@ -1515,8 +1518,10 @@ def _stack_tables(systems, group):
         d = np.asarray(phi).shape[2]
         prms[t] = prm
         if kts[t] != prm[P_KP]:
-            phi_k, g_k = np.empty_like(phi), np.empty_like(g)
-            _gain_table(prm, omega, zeta, gamma, coef, kts[t], phi.shape[1] - 1, phi, g, phi_k, g_k)
+            prm_c, phi_c, g_c, om, ze, ga, co = (np.ascontiguousarray(a, dtype=np.float64)
+                                                 for a in (prm, phi, g, omega, zeta, gamma, coef))
+            phi_k, g_k = np.empty(phi_c.shape), np.empty(g_c.shape)
+            _gain_table(prm_c, om, ze, ga, co, float(kts[t]), phi_c.shape[1] - 1, phi_c, g_c, phi_k, g_k)
             phi, g = phi_k, g_k
         phis[t, :, :, :d, :d] = phi
         gs[t, :, :, :ncol * d] = g  # input column c at [c·D, (c+1)·D) of this system's own D
@@ -1541,7 +1546,8 @@ def _launch(kind, stack, levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit
     # candidate is independent, so the results are the same bit for bit.
     chunk = max(4, CHUNK_STEPS // max(int(nsteps), 1))
     aot = backend.aot_module()
-    with _LAUNCH:
+    # numba's workqueue needs its launches serialized; the compiled module's blocks do not
+    with _LAUNCH if aot is None else contextlib.nullcontext():
         threads = 1 if rows.size * int(nsteps) < SERIAL_STEPS else backend.get_threads()
         for lo in range(0, rows.size, chunk):
             hi = lo + chunk
@@ -1568,26 +1574,66 @@ def _jit_blocks(args, threads):
 
 
 _POOL = []  # the worker threads of the compiled module's blocks (one pool, started on first use)
+_POOL_LOCK = threading.Lock()
+
+
+def _after_fork_in_child():
+    """A forked child has none of its parent's threads: a new pool and launch lock on first use."""
+    global _LAUNCH, _POOL_LOCK
+    _POOL.clear()
+    _LAUNCH, _POOL_LOCK = threading.Lock(), threading.Lock()
+
+
+os.register_at_fork(after_in_child=_after_fork_in_child)
+
+#: blocks per thread with the compiled module: the threads take the next block as they finish one, so
+#: a thread descheduled under load leaves its remaining blocks to the others (a static split waited
+#: for it); each block re-allocates its few work arrays only
+BLOCKS_PER_THREAD = 4
+
+
+def _pool():
+    with _POOL_LOCK:
+        if not _POOL:
+            from concurrent.futures import ThreadPoolExecutor
+
+            _POOL.append(ThreadPoolExecutor(max_workers=max(1, backend.max_threads() - 1),
+                                            thread_name_prefix="sloshshaper-engine"))
+        return _POOL[0]
 
 
 def _aot_blocks(aot, args, threads):
     """The compiled module's blocks on ``threads`` threads: this one and ``threads - 1`` pool threads.
 
-    Its functions release the GIL; a block waits on a future, not at a spinning barrier, so a
-    descheduled thread under load costs only its own share (issue 18)."""
-    nblk = max(1, min(threads, args[16].shape[0]))
-    if nblk == 1:
+    Its functions release the GIL; a thread waits on a future, not at a spinning barrier, and
+    takes the next block from a shared counter, so under load a descheduled thread costs only
+    its own share (issue 18). On an interrupt (SIGINT raises between two of this thread's
+    blocks) the pool threads finish the block they are in and take no other."""
+    nb = args[16].shape[0]
+    if threads <= 1 or nb <= 1:
         aot.batch_block(*args, 0, 1)
         return
-    if not _POOL:
-        from concurrent.futures import ThreadPoolExecutor
+    import itertools
+    from concurrent.futures import wait
 
-        _POOL.append(ThreadPoolExecutor(max_workers=max(1, backend.get_threads() - 1),
-                                        thread_name_prefix="sloshshaper-engine"))
-    futures = [_POOL[0].submit(aot.batch_block, *args, blk, nblk) for blk in range(1, nblk)]
-    aot.batch_block(*args, 0, nblk)
+    nblk = min(nb, threads * BLOCKS_PER_THREAD)
+    counter = itertools.count()  # next() on it is atomic under the GIL: each block is taken once
+    stop = []
+
+    def work():
+        blk = next(counter)
+        while blk < nblk and not stop:
+            aot.batch_block(*args, blk, nblk)
+            blk = next(counter)
+
+    futures = [_pool().submit(work) for _ in range(threads - 1)]
+    try:
+        work()
+    finally:
+        stop.append(True)
+        wait(futures)
     for f in futures:
-        f.result()
+        f.result()  # a pool thread's error, raised here
 
 
 def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
@@ -1631,6 +1677,10 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
     tuple of numpy.ndarray
         ``out`` (N_OUT,) as :func:`run_batch`, then the series x, v, c, voltage, wall, nodes.
     """
+    # C-contiguous float64 at this boundary: the compiled module's wrappers check neither layout nor dtype
+    prm, phi, g, omega, zeta, gamma, coef = (np.ascontiguousarray(a, dtype=np.float64)
+                                             for a in (prm, phi, g, omega, zeta, gamma, coef))
+    shapes = np.ascontiguousarray(shapes, dtype=np.float64)
     smax = np.abs(shapes).max(axis=1) if shapes.size else np.zeros(omega.size)
     m = shapes.shape[1]
     x = np.zeros(nsteps + 1)
@@ -1644,15 +1694,16 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
     out[11] = 0.02 * abs(float(distance)) if band is None else float(band)
     out[12] = rule
     cmd_samples = np.ascontiguousarray(cmd_samples, dtype=np.float64)
+    cmd_idx = np.ascontiguousarray(cmd_idx, dtype=np.int64)
+    cmd_val = np.ascontiguousarray(cmd_val, dtype=np.float64)
     if cmd_samples.size:  # the move ends when the samples reach their final value
         last = int(_last_change(cmd_samples))
     else:
-        last = int(cmd_idx[np.asarray(cmd_val) != 0.0].max()) if np.any(np.asarray(cmd_val) != 0.0) else 0
+        last = int(cmd_idx[cmd_val != 0.0].max()) if np.any(cmd_val != 0.0) else 0
     _simulate_one(
-        kind, prm, float(prm[P_KP]), phi, g, omega, zeta, gamma, coef, np.ascontiguousarray(shapes), smax,
-        levels, nsteps, ctrl_every, np.ascontiguousarray(cmd_idx, dtype=np.int64),
-        np.ascontiguousarray(cmd_val, dtype=np.float64), cmd_samples,
-        last, early_exit, x, wall, v, c, volt, nodes, out, np.zeros(_work_size(omega.size)),
+        int(kind), prm, float(prm[P_KP]), phi, g, omega, zeta, gamma, coef, shapes, smax,
+        int(levels), int(nsteps), int(ctrl_every), cmd_idx, cmd_val, cmd_samples,
+        last, bool(early_exit), x, wall, v, c, volt, nodes, out, np.zeros(_work_size(omega.size)),
         np.zeros(4, dtype=np.int64),
     )
     return out, x, v, c, volt, wall, nodes
