@@ -1586,10 +1586,11 @@ def _after_fork_in_child():
 
 os.register_at_fork(after_in_child=_after_fork_in_child)
 
-#: blocks per thread with the compiled module: the threads take the next block as they finish one, so
-#: a thread descheduled under load leaves its remaining blocks to the others (a static split waited
-#: for it); each block re-allocates its few work arrays only
-BLOCKS_PER_THREAD = 4
+#: blocks per thread with the compiled module (the threads take the next block as they finish one).
+#: One: measured on the thesis ZV grid (3 876 moves, 2 threads, best of 4), 4 blocks per thread were
+#: no faster, quiet (0.136 vs 0.131 s), beside one busy process (0.227 vs 0.235 s) or two (0.280 vs
+#: 0.273 s): the kernel's time per block is even and the scheduler shares the cores fairly already.
+BLOCKS_PER_THREAD = 1
 
 
 def _pool():
