@@ -356,6 +356,20 @@ def test_servo_profile_with_friction_agrees_with_the_reference():
     _agree(r, ref)
 
 
+def test_servo_held_on_a_clamp_past_its_limit_at_a_piece_start_is_not_an_event_loop():
+    # bench/simulate.py's belt-servo ZV grid: with this shaper a piece starts held on a clamp with
+    # a_cmd clearly past the limit (held by the sliding rule's tolerance); taking that value on the
+    # clamp's side made an event at the piece start, again and again (100 000 events, an error)
+    from sloshshaper.simulate.modeset import with_mode_set
+
+    rig = with_mode_set(preset("belt-servo"))
+    sh = Shaper([0.25, 0.75], [0.0, 0.7])
+    r = simulate(rig, sh, duration_s=5.14)
+    ref = simulate_reference(rig, command=r.x_cmd_m, duration_s=5.14)
+    assert np.max(np.abs(r.x_m - ref.x_m)) < 1e-5
+    assert np.max(np.abs(r.wall_elevation_m - ref.wall_elevation_m)) < 1e-5
+
+
 # ------------------------------------------------------------------ sliding on the force clamp
 def _engine_step_run(rig, levels, duration_s, shaper=None):
     """x and wall of a (shaped) step on ``rig`` by the engine with ``levels`` dyadic sub-step levels."""

@@ -155,6 +155,10 @@ class _HybridModel:
         return y
 
 
+#: |a − limit| ≤ this × limit is "at the limit" (as :meth:`_ServoModel._force_clamp`'s ``near``)
+_AT_LIMIT = 1e-9
+
+
 class _ServoModel:
     """The servo cascade of :mod:`sloshshaper.rig.axis` with its regime flags, for ``solve_ivp``.
 
@@ -294,15 +298,17 @@ class _ServoModel:
             # starts at the clamp's own entry event starts at the limit, so rounding may put the
             # first value on the far side (-1e-17) and solve_ivp, which compares the signs at step
             # ends, would miss a release inside the first step (found: a 4.5 ms excursion above
-            # a_max missed after a 1e-15 change of the modes). At the piece start the value is
-            # taken on the clamp's side, where the entry event left it.
+            # a_max missed after a 1e-15 change of the modes). At the piece start a value within
+            # rounding of the limit (_AT_LIMIT, the clamp rule's own tolerance) is taken on the
+            # clamp's side, where the entry event left it; a value clearly past it is kept (the
+            # clamp is then held by the sliding rule's wider tolerance, and its release is real).
             def hi(t, y, fn=fn, lim=lim, held=state == 1, t0=t0):
                 g = fn(t, y) - lim
-                return max(g, 0.0) if held and t == t0 else g
+                return max(g, 0.0) if held and t == t0 and abs(g) <= _AT_LIMIT * lim else g
 
             def lo(t, y, fn=fn, lim=lim, held=state == -1, t0=t0):
                 g = fn(t, y) + lim
-                return min(g, 0.0) if held and t == t0 else g
+                return min(g, 0.0) if held and t == t0 and abs(g) <= _AT_LIMIT * lim else g
             hi.__name__, lo.__name__ = f"{name}_hi", f"{name}_lo"
             hi.terminal = lo.terminal = True
             if state == 0:
