@@ -15,8 +15,8 @@ elements on an ``nx × ny`` structured mesh gives, per unit width,
 
 with the consistent surface matrix M (or its row-sum lumped diagonal, ``lumped=True``).
 Only the free-surface nodes s carry inertia, so the interior nodes i are condensed out
-statically with one banded Cholesky factorization of K_ii (SPD, bandwidth nx + 2 in the
-layer-by-layer node order; LAPACK's ``pbtrf``; never a dense inverse):
+statically with one Cholesky factorization of K_ii (SPD and block tridiagonal in the
+layer-by-layer node order: :mod:`~sloshshaper.liquid.fe_blocks`; never a dense inverse):
 
     M p̈_s + K_c p_s = b_c ẍ,   K_c = K_ss − K_si K_ii⁻¹ K_is,   b_c = f_s − K_si K_ii⁻¹ f_i,
 
@@ -62,9 +62,9 @@ __all__ = [
     "fe_modes", "parse_mesh",
 ]
 
-#: Mesh size limits (a resource limit, checked before assembly): the banded Cholesky factor of
-#: K_ii keeps (nx + 3)·(nx + 1)·ny entries, so memory grows like nx²·ny (400x100, the largest
-#: allowed shape at the nx limit: 0.13 GB). 200x80 already converges the first modes to < 1e-4
+#: Mesh size limits (a resource limit, checked before assembly): the block Cholesky factor of
+#: K_ii keeps 2·(nx + 1)²·ny entries, so memory grows like nx²·ny (400x100, the largest allowed
+#: shape at the nx limit: 0.26 GB, ~4 s). 200x80 already converges the first modes to < 1e-4
 #: (tests/test_liquid_fe.py).
 MAX_MESH_ELEMENTS = 40_000
 MAX_MESH_NX = 400
@@ -74,7 +74,7 @@ def parse_mesh(mesh: str | tuple[int, int] | list[int]) -> tuple[int, int]:
     """Return ``(nx, ny)`` from ``"20x20"`` or a pair; both must be whole numbers >= 2.
 
     At most :data:`MAX_MESH_NX` elements along the length and :data:`MAX_MESH_ELEMENTS`
-    elements in all (memory and time of the banded factorization; see there).
+    elements in all (memory and time of the factorization; see there).
 
     Parameters
     ----------
@@ -134,10 +134,10 @@ def _q4_stiffness(dx: float, dz: float) -> np.ndarray:
 def _assemble(length: float, fill: float, nx: int, ny: int) -> np.ndarray:
     """K on nodes ``j*(nx+1) + i`` (j = 0 bottom … ny surface) in symmetric lower band storage.
 
-    ``ab[r - c, c] = K[r, c]`` for r ≥ c (LAPACK's and :func:`scipy.linalg.cholesky_banded`'s
-    ``lower`` form), bandwidth nx + 2 (a Q4 node couples to its 8 neighbours); each element's
-    4 × 4 matrix is summed in vectorized (``bincount``), no sparse matrix is built (scipy.sparse's
-    import was ~0.15 s of every command that builds an FE model: issue 18).
+    ``ab[r - c, c] = K[r, c]`` for r ≥ c (LAPACK's lower band storage), bandwidth nx + 2 (a Q4
+    node couples to its 8 neighbours); each element's
+    4 × 4 matrix is summed in vectorized (``bincount``), no sparse matrix is built (the FE model
+    imports no scipy: ~0.17 s of every command that builds one, issue 18).
     """
     dx, dz = length / nx, fill / ny
     i, j = np.meshgrid(np.arange(nx), np.arange(ny))
@@ -153,24 +153,24 @@ def _assemble(length: float, fill: float, nx: int, ny: int) -> np.ndarray:
     return np.bincount(flat, weights=vals[lower], minlength=(kd + 1) * n).reshape(kd + 1, n)
 
 
-def _split(ab: np.ndarray, ni: int, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(K_ii in band storage, K_is of the last interior layer (m × m), K_ss (m × m)) from :func:`_assemble`.
+def _layer_blocks(ab: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:
+    """K (band storage of :func:`_assemble`) as layer blocks: (A_jj, A_{j,j−1}) for the layers j = 0 … ny.
 
-    Only the last interior layer (nodes ni − m … ni − 1) couples to the surface (nodes ni … ni + m − 1).
+    Nodes j·m … j·m + m − 1 form layer j (m = nx + 1); a Q4 node couples only to its own layer
+    and the two next to it, so these blocks are all of K.
     """
     kd = ab.shape[0] - 1
-    k_ii = ab[:, :ni].copy()
-    k_is = np.zeros((m, m))
-    k_ss = np.zeros((m, m))
-    for d in range(kd + 1):
-        for c in range(max(ni - d, ni - m), ni):  # K[c + d, c], c in the last layer, c + d a surface node
-            if c + d < ni + m:
-                k_is[c - (ni - m), c + d - ni] = ab[d, c]
-        k_ii[d, max(ni - d, 0):] = 0.0
-        idx = np.arange(ni, ni + m - d)
-        k_ss[idx - ni + d, idx - ni] = ab[d, idx]
-        k_ss[idx - ni, idx - ni + d] = ab[d, idx]
-    return k_ii, k_is, k_ss
+    nl = ab.shape[1] // m
+    a, b = np.meshgrid(np.arange(m), np.arange(m), indexing="ij")
+    base = (np.arange(nl) * m)[:, None, None]
+    low = a >= b
+    diag = np.where(low, ab[np.where(low, a - b, 0), base + b], 0.0)  # K[jm + a, jm + b], a >= b
+    diag = diag + np.transpose(np.tril(diag, -1), (0, 2, 1))
+    d_sub = m + a - b  # K[jm + a, (j-1)m + b] sits on band row m + a - b (nonzero for a - b <= 1)
+    near = d_sub <= kd
+    sub = np.zeros_like(diag)
+    sub[1:] = np.where(near, ab[np.where(near, d_sub, 0), base[:-1] + b], 0.0)
+    return diag, sub
 
 
 def _wall_load(nx: int, ny: int, dz: float, density: float) -> np.ndarray:
@@ -204,36 +204,31 @@ CONDENSATIONS = ("auto", "trailing", "solve")
 
 
 def _condense(
-    k_ii: np.ndarray, k_is: np.ndarray, f_i: np.ndarray, method: str
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Banded Cholesky K_ii = L Lᵀ; return (L in band storage, K_si K_ii⁻¹ K_is, K_ii⁻¹ f_i).
+    diag: np.ndarray, sub: np.ndarray, k_is: np.ndarray, f_i: np.ndarray, method: str
+) -> tuple[tuple[np.ndarray, np.ndarray], np.ndarray, np.ndarray]:
+    """Block Cholesky K_ii = L Lᵀ; return (L, K_si K_ii⁻¹ K_is, K_ii⁻¹ f_i).
 
-    ``k_is`` is the coupling of the last interior layer (its m nodes are the last of K_ii) to
-    the surface; the rest of K_is is zero. No dense inverse is formed.
+    ``diag``/``sub`` are K_ii's layer blocks; ``k_is`` is the coupling of the last interior layer
+    to the surface (the rest of K_is is zero). No dense inverse is formed.
 
-    "trailing" ("auto"): K_ii⁻¹ K_is = L⁻ᵀ L⁻¹ [0; C] and L⁻¹ [0; C] = [0; L₂₂⁻¹ C] (L block
-    lower triangular), so K_si K_ii⁻¹ K_is = Zᵀ Z with Z = L₂₂⁻¹ C, L₂₂ the trailing m × m
-    block of the factor: one m × m triangular solve. "solve": K_ii⁻¹ [K_is | f_i] by the
-    factor's solves on all m + 1 columns (the same matrix to rounding; a check of the first).
+    "trailing" ("auto"): K_ii⁻¹ K_is = L⁻ᵀ L⁻¹ [0; C] and L⁻¹ [0; C] = [0; L₂₂⁻¹ C] (L block lower
+    triangular), so K_si K_ii⁻¹ K_is = Zᵀ Z with Z = L₂₂⁻¹ C, L₂₂ the factor's last diagonal block:
+    one m × m triangular solve. "solve": K_ii⁻¹ K_is by the factor's sweeps on all m columns (the
+    same matrix to rounding; a check of the first).
     """
-    import scipy.linalg as sla
+    from sloshshaper.liquid.fe_blocks import block_cholesky, block_solve
 
     if method not in CONDENSATIONS:
         raise SloshshaperError(f"condensation must be one of {', '.join(CONDENSATIONS)}, got {method!r}")
     ni, m = f_i.size, k_is.shape[0]
-    factor = sla.cholesky_banded(k_ii, lower=True, check_finite=False)
-    y_i = sla.cho_solve_banded((factor, True), f_i, check_finite=False)
+    factor = block_cholesky(diag, sub)
+    y_i = block_solve(factor, f_i)
     if method == "solve":
         rhs = np.zeros((ni, m))
         rhs[ni - m:] = k_is
-        sol = sla.cho_solve_banded((factor, True), rhs, check_finite=False)
+        sol = block_solve(factor, rhs)
         return factor, k_is.T @ sol[ni - m:], y_i
-    kd = factor.shape[0] - 1
-    l22 = np.zeros((m, m))
-    for d in range(min(kd, m - 1) + 1):  # band row d holds L[c + d, c]
-        c = np.arange(m - d)
-        l22[c + d, c] = factor[d, ni - m + c]
-    z = sla.solve_triangular(l22, k_is, lower=True, check_finite=False)
+    z = np.linalg.solve(factor[0][-1], k_is)
     return factor, z.T @ z, y_i
 
 
@@ -263,7 +258,7 @@ def build_fe_model(
     density, gravity : float
         kg/m³ and m/s².
     condensation : {"auto", "trailing", "solve"}
-        How K_si K_ii⁻¹ K_is is formed from the banded Cholesky factor of K_ii (both exact, see
+        How K_si K_ii⁻¹ K_is is formed from the block Cholesky factor of K_ii (both exact, see
         :func:`_condense`); "auto" is "trailing" (one m × m triangular solve).
 
     Returns
@@ -297,13 +292,12 @@ def build_fe_model(
     dx, dz = L / nx, h / ny
     f = _wall_load(nx, ny, dz, rho)
     ni = ny * (nx + 1)  # interior nodes come first, the nx+1 surface nodes last
-    k_ii, k_is, k_ss = _split(_assemble(L, h, nx, ny), ni, nx + 1)
+    diag, sub = _layer_blocks(_assemble(L, h, nx, ny), nx + 1)
+    k_ss, k_is = diag[ny], sub[ny].T  # the surface layer, and the last interior layer's coupling to it
     f_i, f_s = f[:ni], f[ni:]
-    import scipy.linalg as sla
-
     try:
-        factor, schur, y_i = _condense(k_ii, k_is, f_i, condensation)
-    except sla.LinAlgError as exc:  # LAPACK pbtrf: "not positive definite" (rounding on an extreme mesh)
+        factor, schur, y_i = _condense(diag[:ny], sub[:ny], k_is, f_i, condensation)
+    except np.linalg.LinAlgError as exc:  # LAPACK potrf: "not positive definite" (rounding, extreme mesh)
         raise SloshshaperError(
             f"FE condensation failed for length {L:.6g} m, fill {h:.6g} m, mesh {nx}x{ny} ({exc}); "
             f"the element aspect ratio {max(dx / dz, dz / dx):.3g} is too extreme"
@@ -318,7 +312,11 @@ def build_fe_model(
     b_c = f_s - k_is.T @ y_i[ni - nx - 1:]
     m_imp = (B / rho) * float(f_i @ y_i)
     M = _surface_mass(nx, dx, g, lumped)
-    w2, vecs = sla.eigh(k_c, M)
+    # K_c φ = ω² M φ by M = Lₘ Lₘᵀ: the symmetric Lₘ⁻¹ K_c Lₘ⁻ᵀ = U diag(ω²) Uᵀ, φ = Lₘ⁻ᵀ U (M-orthonormal)
+    lm_inv = np.linalg.inv(np.linalg.cholesky(M))
+    c = lm_inv @ k_c @ lm_inv.T
+    w2, u = np.linalg.eigh(0.5 * (c + c.T))
+    vecs = lm_inv.T @ u
     if abs(w2[0]) > rounding_rtol(ZERO_MODE_RTOL, L, h, ny) * abs(w2[1]):
         raise ill_conditioned(
             f"the FE model's zero (volume) mode is lost to rounding (ω0² = {w2[0]:.3g}, ω1² = {w2[1]:.3g})",

@@ -50,10 +50,10 @@ class FEModel:
         Eigenvalues ω² of (K_c, M), rad²/s², ascending; ``omega2[0]`` is the zero (volume) mode.
     vectors : (nx+1, nx+1) array
         M-orthonormal eigenvectors, one per column.
-    _factor, _k_is, _f_i : (nx+3, ny·(nx+1)) array, (nx+1, nx+1) array, (ny·(nx+1),) array
-        Private: the banded Cholesky factor of K_ii (lower band storage), the coupling K_is of
-        the last interior layer (the rest of K_is is zero) and the interior load f_i, kept to
-        recover the interior pressures (:meth:`nodal_pressure`).
+    _factor, _k_is, _f_i : pair of (ny, nx+1, nx+1) arrays, (nx+1, nx+1) array, (ny·(nx+1),) array
+        Private: the block Cholesky factor of K_ii (:mod:`~sloshshaper.liquid.fe_blocks`), the
+        coupling K_is of the last interior layer (the rest of K_is is zero) and the interior load
+        f_i, kept to recover the interior pressures (:meth:`nodal_pressure`).
     """
 
     length_m: float
@@ -71,7 +71,7 @@ class FEModel:
     impulsive_mass_kg: float
     omega2: np.ndarray
     vectors: np.ndarray
-    _factor: np.ndarray = field(repr=False)
+    _factor: tuple = field(repr=False)
     _k_is: np.ndarray = field(repr=False)
     _f_i: np.ndarray = field(repr=False)
 
@@ -152,11 +152,11 @@ class FEModel:
         ps = as_float_array("surface_pressure", surface_pressure)
         if ps.size != self.nx + 1:
             raise SloshshaperError(f"surface_pressure needs {self.nx + 1} entries, got {ps.size}")
-        import scipy.linalg as sla
+        from sloshshaper.liquid.fe_blocks import block_solve
 
         rhs = self._f_i * float(accel)
         rhs[rhs.size - ps.size:] -= self._k_is @ ps  # K_is is zero above the last interior layer
-        return np.concatenate([sla.cho_solve_banded((self._factor, True), rhs, check_finite=False), ps])
+        return np.concatenate([block_solve(self._factor, rhs), ps])
 
     def surface_elevation(self, surface_pressure: np.ndarray) -> np.ndarray:
         """η = p_s/(ρg) at every surface node, m.
