@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from sloshshaper._errors import SloshshaperError
+from sloshshaper.cli._args import parse_int
 
 __all__ = ["add_parser", "run"]
 
@@ -63,13 +63,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def _workers(text: str | None) -> int:
     if text is None:
         return max(os.cpu_count() or 1, 1)
-    try:
-        n = int(text)
-    except ValueError:
-        raise SloshshaperError(f"--workers must be a whole number >= 1, got {text!r}") from None
-    if n < 1:
-        raise SloshshaperError(f"--workers must be a whole number >= 1, got {n}")
-    return n
+    return parse_int("--workers", text, lo=1)
 
 
 def _v(v: Any) -> str:
