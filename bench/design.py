@@ -168,10 +168,8 @@ def under_load() -> None:
     quiet = {name: timed_design(run) for name, run in runs.items()}
     cores = os.cpu_count() or 2
     threads = backend.get_threads()
-    layer = ("Python threads over the ahead-of-time module" if backend.ENGINE == "aot"
-             else f"numba JIT, threading layer {backend.numba.threading_layer()}")
     print()
-    print(f"under load: {layer}, {threads} threads, {cores} CPUs "
+    print(f"under load: {backend.describe()}, {cores} CPUs "
           f"(best of 3; the machine's own load is not controlled)")
     for name, (wq, kq, nq) in quiet.items():
         print(f"  {name:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls)")

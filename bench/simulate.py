@@ -78,13 +78,6 @@ class KernelClock:
 BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-9))
 
 
-def engine_label() -> str:
-    """Which compiled engine ran and on how many threads (sloshshaper.simulate.backend)."""
-    if backend.ENGINE == "aot":
-        return f"ahead-of-time module, {backend.get_threads()} Python threads"
-    return f"numba JIT, {backend.numba.threading_layer()}, {backend.get_threads()} threads"
-
-
 def against(path: str, args: tuple, kwargs: dict) -> None:
     """The grid's kernel with the engine at ``path`` beside this one: interleaved best of 5, rows compared."""
     spec = importlib.util.spec_from_file_location("engine_against", path)
@@ -143,7 +136,7 @@ def main(against_path: str | None = None) -> None:
     rate_batch = nb / t_batch
     print(f"batched engine: {t_batch:.3f} s for the grid (best of 5: {', '.join(f'{r:.3f}' for r in runs)}; "
           f"first small batch {t_warm:.2f} s) -> {rate_batch:,.0f} moves/s")
-    print(f"kernel time (compiled calls only, {engine_label()}): "
+    print(f"kernel time (compiled calls only, {backend.describe()}): "
           f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
           f"threads, quiet machine)")
     if against_path is not None:

@@ -84,10 +84,9 @@ def main() -> None:
         ("design zvd GA 60x20, 3 fills", ["design", "zvd", "--method", "ga", "--pop", "60", "--generations",
                                           "20", "--heights", "0.04,0.05,0.06", "--fill", "0.05"], 0.8),
     ]
-    probe = "from sloshshaper.simulate import backend; print(backend.ENGINE)"
+    probe = "from sloshshaper.simulate import backend; print(backend.describe())"
     engine = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
-    how = "compiled ahead of time by make" if engine.strip() == "aot" else "numba JIT, disk cache"
-    print(f"engine: {engine.strip()} ({how})")
+    print(f"engine: {engine.strip()}")
     floor = min(timings([[sys.executable, "-c", "import numpy"]], args.runs)[0])
     print(f"start-up, best (median) of {args.runs} runs ({' '.join(cli)})"
           + (f" vs baseline {base_cli[0]}" if base_cli else ""))

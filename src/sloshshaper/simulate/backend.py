@@ -28,8 +28,8 @@ import threading
 from pathlib import Path
 
 __all__ = [
-    "DIGEST_FILE", "ENGINE", "SOURCES", "aot_module", "build_stamp", "get_threads", "is_fresh", "machine_key",
-    "max_threads", "njit", "prange", "set_threads", "source_digest",
+    "DIGEST_FILE", "ENGINE", "SOURCES", "aot_module", "build_stamp", "describe", "get_threads", "is_fresh",
+    "machine_key", "max_threads", "njit", "prange", "set_threads", "source_digest",
 ]
 
 _HERE = Path(__file__).resolve().parent
@@ -179,6 +179,19 @@ def _default_threads() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
+
+
+def describe() -> str:
+    """Which engine runs and on how many threads, in words (the benches print it).
+
+    Returns
+    -------
+    str
+        e.g. ``"ahead-of-time module, 2 Python threads"`` or ``"numba JIT, workqueue, 2 threads"``.
+    """
+    if numba is None:
+        return f"ahead-of-time module, {get_threads()} Python threads"
+    return f"numba JIT, {numba.threading_layer()}, {get_threads()} threads"
 
 
 def max_threads() -> int:

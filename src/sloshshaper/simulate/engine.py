@@ -1545,19 +1545,18 @@ def _launch(kind, stack, levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit
     # threads busy) lets SIGINT/SIGTERM end a long design or sweep within a second; every
     # candidate is independent, so the results are the same bit for bit.
     chunk = max(4, CHUNK_STEPS // max(int(nsteps), 1))
-    aot = backend.aot_module()
     # numba's workqueue needs its launches serialized; the compiled module's blocks do not
-    with _LAUNCH if aot is None else contextlib.nullcontext():
+    with _LAUNCH if _AOT is None else contextlib.nullcontext():
         threads = 1 if rows.size * int(nsteps) < SERIAL_STEPS else backend.get_threads()
         for lo in range(0, rows.size, chunk):
             hi = lo + chunk
             args = (kind, prms, phis, gs, modal[0], modal[1], modal[2], modal[3], shapes, smax, nmodes, kts,
                     levels, nsteps, ctrl_every, tab[lo:hi], cmd_idx[lo:hi], cmd_val[lo:hi], unit, distance,
                     band, rule, part[lo:hi])
-            if aot is None:
+            if _AOT is None:
                 _jit_blocks(args, threads)
             else:
-                _aot_blocks(aot, args, threads)
+                _aot_blocks(args, threads)
     out[rows] = part
 
 
@@ -1603,7 +1602,7 @@ def _pool():
         return _POOL[0]
 
 
-def _aot_blocks(aot, args, threads):
+def _aot_blocks(args, threads):
     """The compiled module's blocks on ``threads`` threads: this one and ``threads - 1`` pool threads.
 
     Its functions release the GIL; a thread waits on a future, not at a spinning barrier, and
@@ -1612,7 +1611,7 @@ def _aot_blocks(aot, args, threads):
     blocks) the pool threads finish the block they are in and take no other."""
     nb = args[16].shape[0]
     if threads <= 1 or nb <= 1:
-        aot.batch_block(*args, 0, 1)
+        _AOT.batch_block(*args, 0, 1)
         return
     import itertools
     from concurrent.futures import wait
@@ -1624,7 +1623,7 @@ def _aot_blocks(aot, args, threads):
     def work():
         blk = next(counter)
         while blk < nblk and not stop:
-            aot.batch_block(*args, blk, nblk)
+            _AOT.batch_block(*args, blk, nblk)
             blk = next(counter)
 
     futures = [_pool().submit(work) for _ in range(threads - 1)]
