@@ -1,10 +1,10 @@
 """Benchmark: Q4 FE liquid model build + static condensation + eigen-solution.
 
-Fast path: vectorized sparse assembly, one sparse LU of the interior block K_ii (splu; for
-large meshes the natural-order band LU whose trailing block is the Schur complement on the
-layer under the surface), dense generalized eigh on the small condensed surface system.
-Baseline, run in the same process: the same assembly, then the textbook condensation with
-a dense inverse of K_ii, K_c = K_ss − K_si K_ii⁻¹ K_is, and the same eigh.
+Fast path: vectorized assembly into the mesh's layer blocks, one block Cholesky of the interior
+block K_ii (liquid/fe_blocks.py; its trailing block factors the Schur complement on the layer
+under the surface), numpy's generalized eigh (Cholesky of M + eigh) on the small condensed
+surface system. Baseline, run in the same process: the same assembly made dense, then the
+textbook condensation with a dense inverse of K_ii, K_c = K_ss − K_si K_ii⁻¹ K_is, and scipy's eigh.
 
     .venv/bin/python bench/fe.py                  # 20x20, 100x40, 200x80 (200x80 baseline skipped)
     .venv/bin/python bench/fe.py --full-baseline  # also the 200x80 dense baseline (~2 GB, minutes)
@@ -27,12 +27,17 @@ L, B, H = 0.1, 0.1, 0.04  # thesis lab tank
 
 def dense_baseline(nx: int, ny: int) -> np.ndarray:
     """Condense with a dense inverse of the interior block; return the frequencies, Hz."""
-    K = _assemble(L, H, nx, ny)
+    diag, sub = _assemble(L, H, nx, ny)
+    m = nx + 1
+    K = np.zeros(((ny + 1) * m, (ny + 1) * m))
+    for j in range(ny + 1):  # the layer blocks, dense
+        K[j * m:(j + 1) * m, j * m:(j + 1) * m] = diag[j]
+        if j:
+            K[j * m:(j + 1) * m, (j - 1) * m:j * m] = sub[j]
+            K[(j - 1) * m:j * m, j * m:(j + 1) * m] = sub[j].T
     f = _wall_load(nx, ny, H / ny, 1000.0)
-    ni = ny * (nx + 1)
-    k_ii = K[:ni, :ni].toarray()
-    k_is = K[:ni, ni:].toarray()
-    k_ss = K[ni:, ni:].toarray()
+    ni = ny * m
+    k_ii, k_is, k_ss = K[:ni, :ni], K[:ni, ni:], K[ni:, ni:]
     inv = np.linalg.inv(k_ii)
     k_c = k_ss - k_is.T @ inv @ k_is
     _b_c = f[ni:] - k_is.T @ inv @ f[:ni]
@@ -72,8 +77,8 @@ def main() -> None:
     for nx, ny in ((100, 40), (200, 80)):
         times = {m: best_of(lambda nx=nx, ny=ny, m=m: build_fe_model(L, B, H, (nx, ny), condensation=m), 3)[0]
                  for m in ("solve", "trailing")}
-        print(f"{nx:>4}x{ny:<3} condensation 'solve' (COLAMD LU + {nx + 1} RHS) {times['solve']:.4f} s, "
-              f"'trailing' (band LU, trailing block) {times['trailing']:.4f} s "
+        print(f"{nx:>4}x{ny:<3} condensation 'solve' (block Cholesky + {nx + 1} RHS) {times['solve']:.4f} s, "
+              f"'trailing' (block Cholesky, trailing block) {times['trailing']:.4f} s "
               f"({times['solve'] / times['trailing']:.1f}x)")
     # fill sweeps: the cached path (what liquid_modes uses) against a fresh solve
     fills = np.linspace(0.01, 0.07, 25)

@@ -131,46 +131,30 @@ def _q4_stiffness(dx: float, dz: float) -> np.ndarray:
     return dz / (6.0 * dx) * kx + dx / (6.0 * dz) * kz
 
 
-def _assemble(length: float, fill: float, nx: int, ny: int) -> np.ndarray:
-    """K on nodes ``j*(nx+1) + i`` (j = 0 bottom … ny surface) in symmetric lower band storage.
+def _assemble(length: float, fill: float, nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
+    """K on nodes ``j*(nx+1) + i`` (j = 0 bottom … ny surface) as its layer blocks.
 
-    ``ab[r - c, c] = K[r, c]`` for r ≥ c (LAPACK's lower band storage), bandwidth nx + 2 (a Q4
-    node couples to its 8 neighbours); each element's
-    4 × 4 matrix is summed in vectorized (``bincount``), no sparse matrix is built (the FE model
-    imports no scipy: ~0.17 s of every command that builds one, issue 18).
+    Nodes j·m … j·m + m − 1 form layer j (m = nx + 1); a Q4 element couples only two adjacent
+    layers, so K is block tridiagonal and these are all of it: ``diag[j]`` = A_jj and
+    ``sub[j]`` = A_{j,j−1} (``sub[0]`` zero), j = 0 … ny. Each element's 4 × 4 matrix is summed in
+    vectorized (``bincount``); no sparse matrix is built (the FE model imports no scipy: ~0.17 s
+    of every command that builds one, issue 18).
     """
     dx, dz = length / nx, fill / ny
+    m, nl = nx + 1, ny + 1
     i, j = np.meshgrid(np.arange(nx), np.arange(ny))
-    base = (j * (nx + 1) + i).ravel()
+    base = (j * m + i).ravel()
     conn = np.stack([base, base + 1, base + nx + 2, base + nx + 1], axis=1)  # (ne, 4)
     ke = _q4_stiffness(dx, dz)
     rows = np.repeat(conn, 4, axis=1).ravel()
     cols = np.tile(conn, (1, 4)).ravel()
     vals = np.tile(ke.ravel(), conn.shape[0])
-    lower = rows >= cols
-    n, kd = (nx + 1) * (ny + 1), nx + 2
-    flat = (rows[lower] - cols[lower]) * n + cols[lower]
-    return np.bincount(flat, weights=vals[lower], minlength=(kd + 1) * n).reshape(kd + 1, n)
-
-
-def _layer_blocks(ab: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:
-    """K (band storage of :func:`_assemble`) as layer blocks: (A_jj, A_{j,j−1}) for the layers j = 0 … ny.
-
-    Nodes j·m … j·m + m − 1 form layer j (m = nx + 1); a Q4 node couples only to its own layer
-    and the two next to it, so these blocks are all of K.
-    """
-    kd = ab.shape[0] - 1
-    nl = ab.shape[1] // m
-    a, b = np.meshgrid(np.arange(m), np.arange(m), indexing="ij")
-    base = (np.arange(nl) * m)[:, None, None]
-    low = a >= b
-    diag = np.where(low, ab[np.where(low, a - b, 0), base + b], 0.0)  # K[jm + a, jm + b], a >= b
-    diag = diag + np.transpose(np.tril(diag, -1), (0, 2, 1))
-    d_sub = m + a - b  # K[jm + a, (j-1)m + b] sits on band row m + a - b (nonzero for a - b <= 1)
-    near = d_sub <= kd
-    sub = np.zeros_like(diag)
-    sub[1:] = np.where(near, ab[np.where(near, d_sub, 0), base[:-1] + b], 0.0)
-    return diag, sub
+    layer_r, layer_c = rows // m, cols // m
+    blocks = []
+    for keep in (layer_r == layer_c, layer_r == layer_c + 1):  # within a layer; a layer with the one below
+        flat = (layer_r[keep] * m + rows[keep] % m) * m + cols[keep] % m
+        blocks.append(np.bincount(flat, weights=vals[keep], minlength=nl * m * m).reshape(nl, m, m))
+    return blocks[0], blocks[1]
 
 
 def _wall_load(nx: int, ny: int, dz: float, density: float) -> np.ndarray:
@@ -292,7 +276,7 @@ def build_fe_model(
     dx, dz = L / nx, h / ny
     f = _wall_load(nx, ny, dz, rho)
     ni = ny * (nx + 1)  # interior nodes come first, the nx+1 surface nodes last
-    diag, sub = _layer_blocks(_assemble(L, h, nx, ny), nx + 1)
+    diag, sub = _assemble(L, h, nx, ny)
     k_ss, k_is = diag[ny], sub[ny].T  # the surface layer, and the last interior layer's coupling to it
     f_i, f_s = f[:ni], f[ni:]
     try:
