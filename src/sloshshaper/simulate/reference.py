@@ -86,8 +86,9 @@ class _HybridModel:
         dy[2 + n:] = -om**2 * eta - 2.0 * ze * om * etad + self.ga * a
         return dy
 
-    def events(self) -> list[Callable[[float, np.ndarray], float]]:
-        """The terminal events that end the current regime (solve_ivp's, named for :meth:`switch`)."""
+    def events(self, t0: float) -> list[Callable[[float, np.ndarray], float]]:
+        """The terminal events that end the current regime (solve_ivp's, named for :meth:`switch`);
+        ``t0``, the piece's start, s, is not needed by this model's events."""
         hold, fs, kp, vs, xd = self.hold, self.fs, self.kp, self.vs, self.xd
         if self.stuck:
             def brk(t, y):
@@ -179,7 +180,6 @@ class _ServoModel:
         self.fric = sys_.friction_enabled
         self.dcoef = sys_.coef * 2.0 * sys_.zeta / sys_.omega if sys_.damping_on_cart else 0.0 * sys_.coef
         self.steps_t, self.steps_v, self.h = steps_t, steps_v, h
-        self.piece_start = 0.0  # the current piece's start, s (set by _integrate)
         self.samples = samples
         if samples is not None:
             slope = np.append(np.diff(samples) / h, 0.0)
@@ -275,7 +275,7 @@ class _ServoModel:
         dy[-1] = dz
         return dy
 
-    def _limit_events(self) -> list[Callable[[float, np.ndarray], float]]:
+    def _limit_events(self, t0: float) -> list[Callable[[float, np.ndarray], float]]:
         vm, am, evs = self.s.v_max, self.s.a_max, []
         if abs(self.fsat) == 2:
             sgn = self.fsat // 2
@@ -292,8 +292,6 @@ class _ServoModel:
                                      ("f", lambda t, y: self.acmd(t, y, self.vsat), am, self.fsat)):
             if name == "f" and abs(state) == 2:
                 continue
-            t0 = self.piece_start
-
             # Held on a clamp, the release is a crossing back from the clamp's side. A piece that
             # starts at the clamp's own entry event starts at the limit, so rounding may put the
             # first value on the far side (-1e-17) and solve_ivp, which compares the signs at step
@@ -322,8 +320,9 @@ class _ServoModel:
                 evs.append(lo)
         return evs
 
-    def events(self) -> list[Callable[[float, np.ndarray], float]]:
-        """The terminal events that end the current regime (friction, then the two clamps)."""
+    def events(self, t0: float) -> list[Callable[[float, np.ndarray], float]]:
+        """The terminal events that end the current regime (friction, then the two clamps) of the piece
+        starting at ``t0``, s."""
         hold, fs = self.hold, self.fs
         evs = []
         if self.stuck:
@@ -342,7 +341,7 @@ class _ServoModel:
                 return max(abs(y[1]) - vst, (abs(hold(t, y)) - fs) * 1e-3)
             stick.terminal, stick.direction = True, -1
             evs += [vzero, stick]
-        return evs + self._limit_events()
+        return evs + self._limit_events(t0)
 
     def switch(self, t: float, y: np.ndarray, hits: frozenset = frozenset()) -> np.ndarray:
         """Apply the regime transitions at (t, y) after the events ``hits``; the (reset) state."""
@@ -416,8 +415,7 @@ def _integrate(
         t_end = next(b for b in breaks if b > t + 1e-12)
         if begin is not None:
             begin(t)
-        model.piece_start = t  # read by the events (a clamp's release at the piece start)
-        evs = model.events()
+        evs = model.events(t)
         sol = solve_ivp(model.rhs, (t, t_end), y, method=method, rtol=rtol, atol=atol, events=evs,
                         dense_output=True, max_step=max(h, 0.05))
         if sol.status < 0:
