@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from sloshshaper import SloshshaperError
-from sloshshaper.shapers import residual_vibration, si, si_design, zvd, zvdd
-from sloshshaper.shapers.specified import _CHECK_MARGIN, _COS, _Programme
+from sloshshaper.shapers import Shaper, residual_vibration, si, si_design, zvd, zvdd
+from sloshshaper.shapers.specified import _CHECK_MARGIN, _COS, _first_possible, _Programme
 
 
 def _max_v(shaper, lo, hi, zetas, n=20001):
@@ -56,6 +56,40 @@ def test_si_is_the_shortest_on_its_grid():
     prog = _Programme(d.dt_s, np.linspace(2.0, 3.0, 200), np.array([0.02]))
     assert prog.solve(n)[0] <= 0.05 * _COS * 1.01
     assert prog.solve(n - 1)[0] > 0.05 * _CHECK_MARGIN * _COS  # one grid step shorter cannot
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.floats(0.01, 1.0), min_size=2, max_size=8),
+    st.floats(0.05, 0.99),  # ω_d·D / π
+    st.floats(0.0, 0.3),
+    st.floats(0.2, 20.0),
+    st.randoms(use_true_random=False),
+)
+def test_the_si_search_bound_is_below_every_positive_shaper(amps, spread, zeta, f, rnd):
+    """|W| ≥ e^{−ζωD}·cos(ω_d D/2) for positive impulses within D (the projection on the middle
+    phase), which lets si_design skip the grids it rules out; checked against eq. 1-5 itself."""
+    wd = 2.0 * np.pi * f * np.sqrt(1.0 - zeta**2)
+    duration = spread * np.pi / wd
+    inner = [rnd.uniform(0.01, 0.99) * duration for _ in amps[2:]]
+    times = np.unique([0.0, duration, *inner])
+    assume(times.size == len(amps))
+    a = np.array(amps) / np.sum(amps)
+    v = float(residual_vibration(Shaper(a, times), f, zeta))
+    bound = np.exp(-zeta * 2.0 * np.pi * f * duration) * np.cos(0.5 * wd * duration)
+    assert v >= bound * (1 - 1e-12)
+
+
+def test_the_si_search_starts_where_the_bound_allows_and_still_finds_the_shortest():
+    """The bound's first grid is infeasible one step shorter; si_design's grid is the first feasible."""
+    lo, hi, zeta, vt, dt = 1.3, 1.5, 0.004, 0.05, 0.01
+    start = _first_possible(hi, zeta, vt, dt, 1000)
+    prog = _Programme(dt, np.linspace(lo, hi, 37), np.array([zeta]))
+    assert prog.solve(start - 1)[0] > vt * _CHECK_MARGIN * _COS  # the bound is right to skip it
+    d = si_design(lo, hi, zeta, vt, dt=dt)
+    n = round(d.shaper.duration / dt)
+    assert n >= start
+    assert prog.solve(n - 1)[0] > vt * _CHECK_MARGIN * _COS
 
 
 def test_si_on_a_controller_grid_needs_no_rounding():

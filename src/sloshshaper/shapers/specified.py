@@ -123,12 +123,22 @@ class _Programme:
         self.dt = dt
         self.points = [(float(f), float(z)) for f in freqs for z in zetas]
         self.solves = 0
+        # the solutions since the last add(), by n: the search solves the grid it ends on twice
+        # (as the bisection's last feasible probe and as the result), ~0.05 s an LP of 60 slots
+        self._solved: dict[int, tuple[float, np.ndarray]] = {}
 
     def add(self, points: list[tuple[float, float]]) -> None:
         self.points.extend(points)
+        self._solved.clear()
 
     def solve(self, n: int) -> tuple[float, np.ndarray]:
         """Min over amplitudes of the max projected |W|; returns (s, amplitudes)."""
+        if n not in self._solved:
+            self._solved[n] = self._solve(n)
+        s, amps = self._solved[n]
+        return s, amps.copy()
+
+    def _solve(self, n: int) -> tuple[float, np.ndarray]:
         self.solves += 1
         tau = (np.arange(n + 1) - n) * self.dt
         f = np.array([p[0] for p in self.points])
@@ -208,6 +218,24 @@ def _no_shaper_message(
     return msg + "; widen vtol or narrow the band" + more
 
 
+def _first_possible(f_hi: float, zeta_lo: float, vt: float, dt: float, n_top: int) -> int:
+    """The first grid N ≤ n_top whose LP the V bound at (f_hi, ζ_lo) does not prove infeasible.
+
+    Positive impulses within D = N·dt (times τ_k ∈ [−D, 0] from the last) have phases ω_d τ_k
+    within ω_d D of each other, so while ω_d D < π, projecting W on the middle phase gives
+    ``|W| ≥ e^{−ζωD} cos(ω_d D / 2)`` (each weight is ≥ A_k e^{−ζωD}, Σ A_k = 1). Where that
+    exceeds V_tol at f_hi and ζ_lo, both among the programme's points, no amplitudes pass the
+    feasibility test (it needs |W| ≤ 0.999 V_tol there); the first N where it does not is returned
+    (n_top if none up to it).
+    """
+    w = 2.0 * math.pi * f_hi
+    wd = w * math.sqrt(1.0 - zeta_lo * zeta_lo)
+    d = np.minimum(np.arange(1, n_top + 1) * dt, math.pi / wd)  # from ω_d D = π on the bound is 0
+    bound = np.exp(-zeta_lo * w * d) * np.cos(0.5 * wd * d)
+    ok = np.nonzero(bound <= vt)[0]
+    return int(ok[0]) + 1 if ok.size else n_top
+
+
 def si_design(
     f_lo: float,
     f_hi: float,
@@ -274,8 +302,9 @@ def si_design(
     def feasible(n: int) -> bool:
         return prog.solve(n)[0] <= vt * _CHECK_MARGIN * _COS
 
-    # Bracket: grow the grid geometrically until feasible, then bisect.
-    good = 1
+    # Bracket: grow the grid geometrically until feasible, then bisect; from the first grid the
+    # bound below does not rule out (no LP is solved for those it does: 6 of 13 in the report's SI).
+    start = good = _first_possible(hi, zr[0], vt, step, min(n_max, cap))
     while not feasible(good):
         if good >= cap and n_max > cap:
             raise SloshshaperError(
@@ -285,7 +314,7 @@ def si_design(
         if good >= n_max:
             raise SloshshaperError(_no_shaper_message(t_max, vt, lo, hi, step, max_duration, dt))
         good = min(n_max, cap, 2 * good)
-    bad = good // 2 if good > 1 else 0
+    bad = good // 2 if good > start else start - 1  # below `start` the bound rules every grid out
     while good - bad > 1:
         mid = (good + bad) // 2
         if feasible(mid):
