@@ -41,7 +41,7 @@ SIGNATURES = {
     "gain_table": ("_gain_table", _sig("void", _F1, _F1, _F1, _F1, _F1, "f8", "i8", _F4, _F3, _F4, _F3)),
     "simulate_one": ("_simulate_one", _sig(
         "void", "i8", _F1, "f8", _F4, _F3, _F1, _F1, _F1, _F1, _F2, _F1, "i8", "i8", "i8", _I1, _F1, _F1,
-        "i8", "b1", _F1, _F1, _F1, _F1, _F1, _F2, _F1, _F1, _I1)),
+        "i8", "b1", _F1, _F1, _F1, _F1, _F1, _F2, _F1, _F1, _I1, "i8", "i8", _F1)),
     "last_change": ("_last_change", _sig("i8", _F1)),
 }
 

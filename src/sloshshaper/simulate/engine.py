@@ -55,6 +55,13 @@ and take the command's kinks exactly at them: η̇_n += Γ_nΔċ for a velocity 
 position jump Δ (a step command) η_n += Γ_nΔ, η̇_n −= 2ζ_nω_nΓ_nΔ (:func:`_ideal_jump`). With a
 piecewise-linear command this equals ``simulate_prescribed`` (first-order hold) to round-off.
 
+Shared first steps (batches of step commands): a batch is sorted by table and command steps, and a
+candidate whose steps before the previous candidate's last step K are that candidate's (the next t2
+at the same A1 of a ZV grid) starts at K from the state that run saved there, with the grid points
+before K it left in the history buffers (:func:`_batch_block`). Until K the two runs are the same
+arithmetic, so every result is the same bit for bit; on the thesis ZV grid this skips ~t2 of each
+~4 s run, 0.81x the kernel time (bench/simulate.py --against; tests/test_engine_prefix.py).
+
 Early exit (metrics-only runs): once the cart is stuck, the command is constant and
 ``|C1·V| + Σ_n |c_n| R_n < μ_s·N`` with ``R_n`` the decay envelope of mode n
 (``|η_n(t)| ≤ R_n e^{−ζ_nω_n t}``) the cart can never break away again; the rest is the
@@ -1052,7 +1059,7 @@ def _node_peak(y, n, shapes, smax, peak):
 def _simulate_one(
     kind, prm, kp, phi, g, omega, zeta, gamma, coef, shapes, smax, levels, nsteps, ctrl_every,
     cmd_idx, cmd_val, cmd_samples, last_change, early_exit,
-    x_hist, wall_hist, v_hist, c_hist, volt_hist, nodes_hist, out, work, flags,
+    x_hist, wall_hist, v_hist, c_hist, volt_hist, nodes_hist, out, work, flags, k_start, ck_at, ck,
 ):
     """Simulate one move on the grid t_k = k·h, k = 0..nsteps.
 
@@ -1063,6 +1070,13 @@ def _simulate_one(
     channel piecewise constant) or ``cmd_samples`` (nsteps+1 values, channel piecewise linear).
     Fills x_hist, wall_hist (always) and v/c/volt/nodes histories when their length > 0.
     out = [settling_time, residual, peak, final_x, settled, sat_time, status, exit_time, events, stuck_end].
+
+    Resuming (step commands only): at the top of grid step ``ck_at`` (before its command update)
+    the run's state is saved in ``ck`` (D + 9 floats; its last one is set to ``ck_at`` then). With
+    ``k_start > 0`` the run starts from the state ``ck`` holds, saved at step ``k_start`` by a run of
+    the same table whose command steps before ``k_start`` were these, with ``x_hist``/``wall_hist``
+    still holding that run's grid points before it (:func:`_batch_block`). The arithmetic from there
+    is the same, so is every result, bit for bit.
     """
     n = omega.size
     servo = kind == KIND_SERVO
@@ -1098,7 +1112,29 @@ def _simulate_one(
     status = STATUS_OK
     total_events = 0
     exit_k = nsteps
-    for k in range(nsteps + 1):
+    if k_start > 0:  # the state a run with the same command up to k_start saved there
+        for i in range(d):
+            y[i] = ck[i]
+        for i in range(4):
+            flags[i] = int(ck[d + i])
+        vheld = ck[d + 4]
+        peak = ck[d + 5]
+        sat_steps = int(ck[d + 6])
+        total_events = int(ck[d + 7])
+        while ptr < cmd_idx.size and cmd_idx[ptr] < k_start:  # the same sums, in the same order
+            chan += cmd_val[ptr]
+            ptr += 1
+    for k in range(k_start, nsteps + 1):
+        if k == ck_at:  # everything the steps carry from one to the next (ak and slope_prev: samples only)
+            for i in range(d):
+                ck[i] = y[i]
+            for i in range(4):
+                ck[d + i] = flags[i]
+            ck[d + 4] = vheld
+            ck[d + 5] = peak
+            ck[d + 6] = sat_steps
+            ck[d + 7] = total_events
+            ck[ck.size - 1] = k  # saved (the caller's marker)
         # ---- command and controller update at grid point k
         changed = k == 0 or use_samples
         if use_samples:
@@ -1324,6 +1360,19 @@ def _work_size(n):
     return 2 * (6 + 2 * n) + 3 * n
 
 
+@njit(**_HOT)
+def _same_steps_before(cmd_idx, cmd_val, a, b, k):
+    """True when candidates a and b have the same command steps (grid index and size) before step k."""
+    for j in range(cmd_idx.shape[1]):
+        ia = cmd_idx[a, j]
+        ib = cmd_idx[b, j]
+        if ia >= k and ib >= k:
+            return True
+        if ia != ib or cmd_val[a, j] != cmd_val[b, j]:
+            return False
+    return True
+
+
 @njit(cache=True, error_model="numpy", parallel=True)
 def _batch_kernel(
     kind, prms, phis, gs, omegas, zetas, gammas, coefs, shapes_all, smaxs, nmodes, kts, levels, nsteps,
@@ -1360,6 +1409,9 @@ def _batch_block(
     o = np.zeros(N_OUT)
     work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
     flags = np.zeros(4, dtype=np.int64)
+    ck = np.empty(6 + 2 * nmax + 9)  # the last candidate's state at its last command step (+ a marker)
+    prev = -1  # that candidate, while ck and x_hist/wall_hist before that step are its own
+    k_prev = 0
     for b in range(blk, nb, nblk):
         t = tab[b]
         n = nmodes[t]
@@ -1374,19 +1426,33 @@ def _batch_block(
                 kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
                 coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
                 ctrl_every, empty_i, empty1, samples, _last_change(samples), True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, 0, -1, ck,
             )
         else:
             last = 0
             for j in range(cmd_idx.shape[1]):
                 if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
                     last = cmd_idx[b, j]
+            # Shared prefix: a candidate whose command steps before the last candidate's last step K
+            # are that candidate's (a ZV grid's next t2 at the same A1; run_mixed sorts the batch so)
+            # starts at K from the state saved there: until K both runs are the same arithmetic. Its
+            # own last step must not come before K (no early exit before it in either run). Saves
+            # ~t2 of each ~4 s move on the thesis ZV grid, the same results bit for bit.
+            start = 0
+            if prev >= 0 and tab[prev] == t and 0 < k_prev <= last and _same_steps_before(
+                    cmd_idx, cmd_val, prev, b, k_prev):
+                start = k_prev
+            ck_at = last if last <= nsteps else -1
+            ck[ck.size - 1] = -1.0
             _simulate_one(
                 kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
                 coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
                 ctrl_every, cmd_idx[b], cmd_val[b], empty1, last, True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags,
+                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, start, ck_at, ck,
             )
+            # the state at `last` was saved if the run got there (one that stopped before did not)
+            prev = b if ck_at >= 0 and ck[ck.size - 1] == ck_at else -1
+            k_prev = last
         for j in range(N_OUT):
             out[b, j] = o[j]
 
@@ -1489,10 +1555,22 @@ def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_v
     for t0 in range(0, pairs.shape[0], MAX_TABLES):
         group = pairs[t0:t0 + MAX_TABLES]
         sel = np.flatnonzero((tab >= t0) & (tab < t0 + group.shape[0]))
+        if unit.size == 0:  # step commands: those with the same first steps next to each other
+            sel = sel[_prefix_order(tab[sel], cmd_idx[sel], cmd_val[sel])]
         stack = _stack_tables(systems, group)
         _launch(kind, stack, levels, nsteps, ctrl_every, tab[sel] - t0, cmd_idx[sel], cmd_val[sel], unit,
                 float(distance), band, int(rule), out, sel)
     return out
+
+
+def _prefix_order(tab, cmd_idx, cmd_val):
+    """The candidates sorted by table, then by their command steps (index, size) in order: a
+    candidate then mostly follows one with the same first steps, whose run it resumes
+    (:func:`_batch_block`; each row of the result is the same in any order)."""
+    keys = []
+    for j in range(cmd_idx.shape[1] - 1, -1, -1):
+        keys += [cmd_val[:, j], cmd_idx[:, j]]
+    return np.lexsort([*keys, tab])
 
 
 def _stack_tables(systems, group):
@@ -1704,7 +1782,7 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         int(kind), prm, float(prm[P_KP]), phi, g, omega, zeta, gamma, coef, shapes, smax,
         int(levels), int(nsteps), int(ctrl_every), cmd_idx, cmd_val, cmd_samples,
         last, bool(early_exit), x, wall, v, c, volt, nodes, out, np.zeros(_work_size(omega.size)),
-        np.zeros(4, dtype=np.int64),
+        np.zeros(4, dtype=np.int64), 0, -1, np.zeros(phi.shape[2] + 9),
     )
     return out, x, v, c, volt, wall, nodes
 
