@@ -21,6 +21,10 @@ $(STAMP): pyproject.toml
 ENGINE_AOT := src/sloshshaper/simulate/_engine_aot.sha256
 ENGINE_SOURCES := $(addprefix src/sloshshaper/,simulate/engine.py simulate/kernel_metrics.py simulate/system.py _aot.py)
 
+# a module deleted by hand while its digest stays would leave every command on numba's JIT: rebuild
+ifeq ($(wildcard src/sloshshaper/simulate/_engine_aot*.so),)
+.PHONY: $(ENGINE_AOT)
+endif
 $(ENGINE_AOT): $(STAMP) $(ENGINE_SOURCES)
 	$(BIN)/python -m sloshshaper._aot
 	$(BIN)/python -m sloshshaper._warm -q
