@@ -4,22 +4,41 @@
 - :func:`render_html` turns it into one HTML page with every image embedded;
 - :func:`write_report` writes ``report.html``, ``report.json``, figures, CSVs and the GIF
   atomically into a directory.
+
+The names are imported on first use (as :mod:`sloshshaper.plotting`'s), so ``sloshshaper report``
+can start its render worker (:mod:`sloshshaper.report.render`) before the builder and its numpy,
+design and simulation imports load (~0.15 s the worker's imports then overlap).
 """
 
-from sloshshaper.report.builder import ReportSettings, build_report
-from sloshshaper.report.data import Curve, Figure, ReportData, Section, Table
-from sloshshaper.report.html import render_html
-from sloshshaper.report.output import check_writable, write_report
+from __future__ import annotations
 
-__all__ = [
-    "Curve",
-    "Figure",
-    "ReportData",
-    "ReportSettings",
-    "Section",
-    "Table",
-    "build_report",
-    "check_writable",
-    "render_html",
-    "write_report",
-]
+import importlib
+from typing import Any
+
+_SOURCES = {
+    "ReportSettings": "builder",
+    "build_report": "builder",
+    "Curve": "data",
+    "Figure": "data",
+    "ReportData": "data",
+    "Section": "data",
+    "Table": "data",
+    "render_html": "html",
+    "check_writable": "output",
+    "write_report": "output",
+}
+
+__all__ = sorted(_SOURCES)
+
+
+def __getattr__(name: str) -> Any:
+    module = _SOURCES.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
