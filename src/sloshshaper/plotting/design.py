@@ -10,7 +10,7 @@ import numpy as np
 
 from sloshshaper._errors import SloshshaperError
 from sloshshaper.plotting.analysis import robustness_plot, shaper_style
-from sloshshaper.plotting.figure import new_figure, new_subplots
+from sloshshaper.plotting.figure import fixed_margins, new_figure, new_subplots
 
 __all__ = [
     "convergence_plot",
@@ -166,8 +166,11 @@ def pareto_plot(front, axes=None, *, title: str | None = None, chosen=None):
     pair of matplotlib Axes
         The axes drawn into (residual vs move time, peak vs move time).
     """
-    if axes is None:
+    own = axes is None  # a figure of its own: fixed margins, no tight_layout's extra draw (~0.05 s of ~0.19)
+    if own:
         fig, axes = new_subplots(1, 2, figsize=(11, 4.2))
+        # the 1.2 in gap holds the colorbar's label and the right axes' tick labels and y label
+        fixed_margins(fig, left=0.75, right=0.2, top=0.6, bottom=0.55, wspace=1.2)
     else:
         fig = axes[0].figure
     names = list(front.names)
@@ -198,7 +201,8 @@ def pareto_plot(front, axes=None, *, title: str | None = None, chosen=None):
     ax1.grid(alpha=0.3)
     ax1.legend(fontsize="small")
     fig.suptitle(title or "NSGA-II Pareto front")
-    fig.tight_layout()
+    if not own:
+        fig.tight_layout()
     return axes
 
 
