@@ -53,7 +53,17 @@ def _zv_grid(a1, t2):
             np.stack([np.zeros(a.size), t.ravel()], axis=1))
 
 
-@pytest.mark.parametrize("rig", [RIG, RIG.with_controller(sample_period_s=0.01)], ids=["closed", "discrete"])
+def _step(name):
+    """A preset moved by a plain step command (the servo's and the ideal axis's own moves are profiles)."""
+    return preset(name).with_command(move="step", velocity_m_per_s=None, acceleration_m_per_s2=None,
+                                     jerk_m_per_s3=None)
+
+
+@pytest.mark.parametrize(
+    "rig",
+    [RIG, RIG.with_controller(sample_period_s=0.01), _step("belt-servo"), _step("gantry-ideal")],
+    ids=["closed", "discrete", "servo", "ideal"],
+)
 def test_a_zv_grid_gives_each_row_its_own_run(monkeypatch, rig):
     """Thesis §4.3's grid (A1 × t2): each t2 after the first at the same A1 resumes the one before."""
     amps, times = _zv_grid(np.array([0.3, 0.45, 0.6]), np.round(np.arange(0.2, 0.9, 0.05), 6))
