@@ -71,6 +71,17 @@ def test_a_zv_grid_gives_each_row_its_own_run(monkeypatch, rig):
     _assert_rows_alone(args, kwargs, range(amps.shape[0]))
 
 
+@pytest.mark.parametrize("name", ["belt-servo", "gantry-ideal"])
+def test_a_zv_grid_of_profile_moves_gives_each_row_its_own_run(monkeypatch, name):
+    """Their own moves (trapezoid, S-curve) are shaped sample by sample: the samples before the second
+    impulse are the same at one A1, and so is the run up to it."""
+    rig = preset(name)
+    amps, times = _zv_grid(np.array([0.35, 0.5]), np.round(np.arange(0.1, 0.6, 0.05), 6))
+    args, kwargs = _captured(monkeypatch, rig, amps, times)
+    assert kwargs.get("unit") is not None
+    _assert_rows_alone(args, kwargs, range(amps.shape[0]))
+
+
 @settings(max_examples=12, deadline=None)
 @given(
     st.lists(

@@ -55,12 +55,14 @@ and take the command's kinks exactly at them: η̇_n += Γ_nΔċ for a velocity 
 position jump Δ (a step command) η_n += Γ_nΔ, η̇_n −= 2ζ_nω_nΓ_nΔ (:func:`_ideal_jump`). With a
 piecewise-linear command this equals ``simulate_prescribed`` (first-order hold) to round-off.
 
-Shared first steps (batches of step commands): a batch is sorted by table and command steps, and a
-candidate whose steps before the previous candidate's last step K are that candidate's (the next t2
-at the same A1 of a ZV grid) starts at K from the state that run saved there, with the grid points
-before K it left in the history buffers (:func:`_batch_block`). Until K the two runs are the same
-arithmetic, so every result is the same bit for bit; on the thesis ZV grid this skips ~t2 of each
-~4 s run, 0.81x the kernel time (bench/simulate.py --against; tests/test_engine_prefix.py).
+Shared first steps: a batch is sorted by table and command steps (or impulse delays and amplitudes
+of a shaped profile), and a candidate whose command before the previous candidate's last step K is
+that candidate's (the next t2 at the same A1 of a ZV grid) starts at K from the state that run saved
+there, with the grid points before K it left in the history buffers (:func:`_batch_block`). Until K
+the two runs are the same arithmetic, so every result is the same bit for bit
+(tests/test_engine_prefix.py). On the thesis ZV grid this skips ~t2 of each ~4 s run: 0.81x the
+kernel time (bench/simulate.py --against); on full ZV grids of belt-servo's trapezoid and
+gantry-ideal's S-curve moves 0.83x and 0.80x.
 
 Early exit (metrics-only runs): once the cart is stuck, the command is constant and
 ``|C1·V| + Σ_n |c_n| R_n < μ_s·N`` with ``R_n`` the decay envelope of mode n
@@ -1071,11 +1073,12 @@ def _simulate_one(
     Fills x_hist, wall_hist (always) and v/c/volt/nodes histories when their length > 0.
     out = [settling_time, residual, peak, final_x, settled, sat_time, status, exit_time, events, stuck_end].
 
-    Resuming (step commands only): at the top of grid step ``ck_at`` (before its command update)
-    the run's state is saved in ``ck`` (D + 9 floats; its last one is set to ``ck_at`` then). With
-    ``k_start > 0`` the run starts from the state ``ck`` holds, saved at step ``k_start`` by a run of
-    the same table whose command steps before ``k_start`` were these, with ``x_hist``/``wall_hist``
-    still holding that run's grid points before it (:func:`_batch_block`). The arithmetic from there
+    Resuming: at the top of grid step ``ck_at`` (before its command update) the run's state is saved
+    in ``ck`` (D + 10 floats; its last one is set to ``ck_at`` then). With ``k_start > 0`` the run
+    starts from the state ``ck`` holds, saved at step ``k_start`` by a run of the same table whose
+    command before ``k_start`` was this one (the same steps before it, or the same samples up to and
+    including it), with ``x_hist``/``wall_hist`` still holding that run's grid points before it
+    (:func:`_batch_block`). The arithmetic from there
     is the same, so is every result, bit for bit.
     """
     n = omega.size
@@ -1121,11 +1124,12 @@ def _simulate_one(
         peak = ck[d + 5]
         sat_steps = int(ck[d + 6])
         total_events = int(ck[d + 7])
+        slope_prev = ck[d + 8]
         while ptr < cmd_idx.size and cmd_idx[ptr] < k_start:  # the same sums, in the same order
             chan += cmd_val[ptr]
             ptr += 1
     for k in range(k_start, nsteps + 1):
-        if k == ck_at:  # everything the steps carry from one to the next (ak and slope_prev: samples only)
+        if k == ck_at:  # everything the steps carry from one to the next (ak is recomputed below)
             for i in range(d):
                 ck[i] = y[i]
             for i in range(4):
@@ -1134,6 +1138,7 @@ def _simulate_one(
             ck[d + 5] = peak
             ck[d + 6] = sat_steps
             ck[d + 7] = total_events
+            ck[d + 8] = slope_prev
             ck[ck.size - 1] = k  # saved (the caller's marker)
         # ---- command and controller update at grid point k
         changed = k == 0 or use_samples
@@ -1361,6 +1366,15 @@ def _work_size(n):
 
 
 @njit(**_HOT)
+def _same_head(a, b, k):
+    """True when a[0..k] == b[0..k]."""
+    for i in range(k + 1):
+        if a[i] != b[i]:
+            return False
+    return True
+
+
+@njit(**_HOT)
 def _same_steps_before(cmd_idx, cmd_val, a, b, k):
     """True when candidates a and b have the same command steps (grid index and size) before step k."""
     for j in range(cmd_idx.shape[1]):
@@ -1406,10 +1420,11 @@ def _batch_block(
     x_hist = np.empty(nsteps + 1)
     wall_hist = np.empty(nsteps + 1)
     samples = np.empty(nsteps + 1 if profile else 0)
+    prev_samples = np.empty(nsteps + 1 if profile else 0)  # the last candidate's
     o = np.zeros(N_OUT)
     work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
     flags = np.zeros(4, dtype=np.int64)
-    ck = np.empty(6 + 2 * nmax + 9)  # the last candidate's state at its last command step (+ a marker)
+    ck = np.empty(6 + 2 * nmax + 10)  # the last candidate's state at its last command step (+ a marker)
     prev = -1  # that candidate, while ck and x_hist/wall_hist before that step are its own
     k_prev = 0
     for b in range(blk, nb, nblk):
@@ -1422,12 +1437,28 @@ def _batch_block(
         o[12] = rule
         if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
             _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
+            last = _last_change(samples)
+            # as below, with the samples: those of a candidate with the same earlier impulses agree
+            # up to the last candidate's last impulse K (unit[0] = 0): all that the steps before K read
+            start = 0
+            if (prev >= 0 and tab[prev] == t and 0 < k_prev <= last
+                    and _same_head(samples, prev_samples, k_prev)):
+                start = k_prev
+            kl = 0
+            for j in range(cmd_idx.shape[1]):
+                if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > kl:
+                    kl = cmd_idx[b, j]
+            ck_at = kl if 0 < kl <= last else -1
+            ck[ck.size - 1] = -1.0
             _simulate_one(
                 kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
                 coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
-                ctrl_every, empty_i, empty1, samples, _last_change(samples), True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, 0, -1, ck,
+                ctrl_every, empty_i, empty1, samples, last, True,
+                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, start, ck_at, ck,
             )
+            prev = b if ck_at >= 0 and ck[ck.size - 1] == ck_at else -1
+            k_prev = ck_at
+            samples, prev_samples = prev_samples, samples
         else:
             last = 0
             for j in range(cmd_idx.shape[1]):
@@ -1555,8 +1586,7 @@ def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_v
     for t0 in range(0, pairs.shape[0], MAX_TABLES):
         group = pairs[t0:t0 + MAX_TABLES]
         sel = np.flatnonzero((tab >= t0) & (tab < t0 + group.shape[0]))
-        if unit.size == 0:  # step commands: those with the same first steps next to each other
-            sel = sel[_prefix_order(tab[sel], cmd_idx[sel], cmd_val[sel])]
+        sel = sel[_prefix_order(tab[sel], cmd_idx[sel], cmd_val[sel])]  # the same first steps together
         stack = _stack_tables(systems, group)
         _launch(kind, stack, levels, nsteps, ctrl_every, tab[sel] - t0, cmd_idx[sel], cmd_val[sel], unit,
                 float(distance), band, int(rule), out, sel)
@@ -1782,7 +1812,7 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         int(kind), prm, float(prm[P_KP]), phi, g, omega, zeta, gamma, coef, shapes, smax,
         int(levels), int(nsteps), int(ctrl_every), cmd_idx, cmd_val, cmd_samples,
         last, bool(early_exit), x, wall, v, c, volt, nodes, out, np.zeros(_work_size(omega.size)),
-        np.zeros(4, dtype=np.int64), 0, -1, np.zeros(phi.shape[2] + 9),
+        np.zeros(4, dtype=np.int64), 0, -1, np.zeros(phi.shape[2] + 10),
     )
     return out, x, v, c, volt, wall, nodes
 
