@@ -16,8 +16,9 @@ alone, ``engine.run_mixed``) on two threads ≤ 0.08 s and ≥ 4 000x the plain 
 issue 13's: each axis model's cost per move ≤ 2x thesis-lab's.
 
 With ``--against OLD/engine.py`` (a previous version of src/sloshshaper/simulate/engine.py, e.g.
-``git show main:src/sloshshaper/simulate/engine.py > /tmp/engine_main.py``) the grid's kernel is also
-timed with that engine, interleaved with this one in the same run (best of 5 each, so a change of the
+``git show main:src/sloshshaper/simulate/engine.py > /tmp/engine_main.py``) the grid's kernel, and that of
+the same kind of ZV grid of belt-servo's and gantry-ideal's own (shaped profile) moves, is also timed with
+that engine, interleaved with this one in the same run (best of 5 each, so a change of the
 machine's load hits both alike), and the rows are compared: an optimization is kept only if this shows it.
 Both are then compiled by numba's JIT (``SLOSHSHAPER_ENGINE=jit``, which ``--against`` requires): the module
 ``make`` compiles ahead of time is bit-identical to it and as fast (tests/test_aot.py).
@@ -78,24 +79,48 @@ class KernelClock:
 BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-9))
 
 
-def against(path: str, args: tuple, kwargs: dict) -> None:
-    """The grid's kernel with the engine at ``path`` beside this one: interleaved best of 5, rows compared."""
+def _load(path: str):
     spec = importlib.util.spec_from_file_location("engine_against", path)
     old = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(old)
+    return old
+
+
+def against(old, label: str, args: tuple, kwargs: dict) -> None:
+    """One batch's kernel with the engine ``old`` beside this one: interleaved best of 5, rows compared."""
     new_out, old_out = engine.run_mixed(*args, **kwargs), old.run_mixed(*args, **kwargs)  # also compiles
     same = np.all((new_out == old_out) | (np.isnan(new_out) & np.isnan(old_out)), axis=1)
     scale = np.maximum(np.abs(old_out[:, :4]), 1e-300)
     rel = float(np.max(np.abs(new_out[:, :4] - old_out[:, :4]) / scale))
     best = {"this": float("inf"), "previous": float("inf")}
     for _ in range(5):
-        for label, mod in (("this", engine), ("previous", old)):
+        for which, mod in (("this", engine), ("previous", old)):
             t0 = time.perf_counter()
             mod.run_mixed(*args, **kwargs)
-            best[label] = min(best[label], time.perf_counter() - t0)
-    print(f"kernel vs {path}: this {best['this']:.3f} s, previous {best['previous']:.3f} s, ratio "
-          f"{best['this'] / best['previous']:.3f} (interleaved best of 5); rows bit-identical "
+            best[which] = min(best[which], time.perf_counter() - t0)
+    print(f"kernel vs {old.__file__}, {label}: this {best['this']:.3f} s, previous {best['previous']:.3f} s, "
+          f"ratio {best['this'] / best['previous']:.3f} (interleaved best of 5); rows bit-identical "
           f"{int(same.sum())}/{same.size}, largest relative metric difference {rel:.1e}")
+
+
+def _zv_grid(rig, t2_from: float):
+    """A1 0.25-0.75 step 0.015 x t2 from ``t2_from`` to the unshaped settling time step 0.01 s."""
+    ts = simulate(rig).settling_time_s
+    a1 = np.round(np.arange(0.25, 0.75 + 1e-9, 0.015), 6)
+    t2 = np.round(np.arange(t2_from, ts + 1e-9, 0.01), 6)
+    a, t = np.meshgrid(a1, t2, indexing="ij")
+    return np.stack([a.ravel(), 1.0 - a.ravel()], axis=1), np.stack([np.zeros(a.size), t.ravel()], axis=1)
+
+
+def against_profiles(old) -> None:
+    """``against`` on the same kind of ZV grid of belt-servo's and gantry-ideal's own (profile) moves."""
+    for name in ("belt-servo", "gantry-ideal"):
+        rig = preset(name)
+        amps, times = _zv_grid(rig, 0.1)
+        captured = {}
+        with KernelClock(captured):
+            simulate_batch(rig, amps, times)
+        against(old, f"{name} ZV grid ({amps.shape[0]} moves)", *captured["call"])
 
 
 def main(against_path: str | None = None) -> None:
@@ -140,7 +165,9 @@ def main(against_path: str | None = None) -> None:
           f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
           f"threads, quiet machine)")
     if against_path is not None:
-        against(against_path, *captured["call"])
+        old = _load(against_path)
+        against(old, f"thesis ZV grid ({nb} moves)", *captured["call"])
+        against_profiles(old)
 
     rng = np.random.default_rng(4)
     pick = rng.choice(nb, N_BASELINE, replace=False)
