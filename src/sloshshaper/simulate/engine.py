@@ -60,9 +60,10 @@ of a shaped profile), and a candidate whose command before the previous candidat
 that candidate's (the next t2 at the same A1 of a ZV grid) starts at K from the state that run saved
 there, with the grid points before K it left in the history buffers (:func:`_batch_block`). Until K
 the two runs are the same arithmetic, so every result is the same bit for bit
-(tests/test_engine_prefix.py). On the thesis ZV grid this skips ~t2 of each ~4 s run: 0.81x the
-kernel time (bench/simulate.py --against); on full ZV grids of belt-servo's trapezoid and
-gantry-ideal's S-curve moves 0.83x and 0.80x.
+(tests/test_engine_prefix.py). On the thesis ZV grid this skips ~t2 of each ~4 s run, the run's
+cheapest steps (no stick-slip yet): 0.81-0.91x the kernel time, median 0.87x of four runs of
+``bench/simulate.py --against``; on its full ZV grids of belt-servo's trapezoid and gantry-ideal's
+S-curve moves 0.79-0.90x and 0.71-0.78x.
 
 Early exit (metrics-only runs): once the cart is stuck, the command is constant and
 ``|C1·V| + Σ_n |c_n| R_n < μ_s·N`` with ``R_n`` the decay envelope of mode n
