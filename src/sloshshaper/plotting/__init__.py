@@ -16,8 +16,7 @@ GIF), :mod:`.report` (the report's composite figures), :mod:`.figure` (figure he
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from sloshshaper._lazy import lazy_exports
 
 # public name -> module of this package that defines it
 _SOURCES: dict[str, str] = {
@@ -58,14 +57,4 @@ _SOURCES: dict[str, str] = {
 __all__ = sorted(_SOURCES)
 
 
-def __getattr__(name: str) -> Any:
-    module = _SOURCES.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _SOURCES, globals())

@@ -12,8 +12,7 @@ design and simulation imports load (~0.15 s the worker's imports then overlap).
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from sloshshaper._lazy import lazy_exports
 
 _SOURCES = {
     "ReportSettings": "builder",
@@ -31,14 +30,4 @@ _SOURCES = {
 __all__ = sorted(_SOURCES)
 
 
-def __getattr__(name: str) -> Any:
-    module = _SOURCES.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _SOURCES, globals())
