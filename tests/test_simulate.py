@@ -234,6 +234,25 @@ def test_batch_matches_single_runs():
     assert m.settled.all() and (m.exit_time_s < m.duration_s).all()
 
 
+@settings(max_examples=15, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(0.05, 1.0), st.integers(0, 90)), min_size=2, max_size=5),
+    st.randoms(use_true_random=False),
+)
+def test_a_batch_row_is_the_same_impulse_train_in_any_order(impulses, rnd):
+    """Σ A_j δ(t − t_j) does not depend on the order its impulses are listed in (they were once
+    applied in the listed order, an earlier impulse listed later too late)."""
+    amps = np.array([a for a, _ in impulses])
+    amps /= amps.sum()
+    times = np.array([0.0] + [0.01 * k for _, k in impulses[1:]])
+    perm = list(range(len(impulses)))
+    rnd.shuffle(perm)
+    m = simulate_batch(RIG, np.stack([amps, amps[perm]]), np.stack([times, times[perm]]))
+    for name in ("residual_slosh_m", "peak_slosh_m", "settling_time_s", "final_position_m"):
+        got = getattr(m, name)
+        assert got[0] == got[1] or (np.isnan(got[0]) and np.isnan(got[1])), name
+
+
 def test_batch_padding_fills_and_gains():
     amps = np.array([[1.0, 0.0, 0.0], [0.4, 0.6, 0.0], [0.4, 0.6, 0.0], [0.5, 0.25, 0.25]])
     times = np.array([[0.0, 0.0, 0.0], [0.0, 0.52, 0.0], [0.0, 0.52, 0.0], [0.0, 0.3, 0.6]])

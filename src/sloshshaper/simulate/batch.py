@@ -43,7 +43,10 @@ def _rows(amplitudes: np.ndarray, times: np.ndarray) -> tuple[np.ndarray, np.nda
         raise SloshshaperError("amplitudes must hold at least one candidate row")
     if np.any(tim < 0):
         raise SloshshaperError(f"impulse times must be >= 0 s, got min {float(tim.min()):.6g} s")
-    return amp, tim
+    # an impulse train is the same in any listing order; the engine applies a row's command steps
+    # in the order given (one that came after a later one was applied late), so each row is sorted
+    order = np.argsort(tim, axis=1, kind="stable")
+    return np.take_along_axis(amp, order, axis=1), np.take_along_axis(tim, order, axis=1)
 
 
 def _per_candidate(name: str, value: np.ndarray | None, nb: int) -> np.ndarray | None:
@@ -105,7 +108,8 @@ def simulate_batch(
     rig : Rig
         The set-up; ``rig.command`` is the move and its settle rule.
     amplitudes, times : (B, K) arrays
-        Row b is candidate b's impulse train (pad unused impulses with amplitude 0).
+        Row b is candidate b's impulse train, its impulses in any order (pad unused impulses
+        with amplitude 0).
         Times (s) are rounded to ``rig.command.time_resolution_s``, as the rig executes them.
         Each row's amplitudes should sum to 1 (not enforced: the final position then
         differs, which the metrics show).
