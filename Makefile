@@ -5,7 +5,7 @@ BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 DOCS_STAMP := $(VENV)/.docs-installed
 
-.PHONY: demo test test-slow lint bench docs clean
+.PHONY: demo test test-slow lint bench docs clean FORCE
 # a recipe that fails half-way leaves no target behind (e.g. the engine's digest before its warm-up check)
 .DELETE_ON_ERROR:
 
@@ -22,10 +22,8 @@ ENGINE_AOT := src/sloshshaper/simulate/_engine_aot.sha256
 ENGINE_SOURCES := $(addprefix src/sloshshaper/,simulate/engine.py simulate/kernel_metrics.py simulate/system.py _aot.py)
 
 # a module deleted by hand while its digest stays would leave every command on numba's JIT: rebuild
-ifeq ($(wildcard src/sloshshaper/simulate/_engine_aot*.so),)
-.PHONY: $(ENGINE_AOT)
-endif
-$(ENGINE_AOT): $(STAMP) $(ENGINE_SOURCES)
+# (a phony prerequisite, not a phony target: .DELETE_ON_ERROR still removes a digest whose build failed)
+$(ENGINE_AOT): $(STAMP) $(ENGINE_SOURCES) $(if $(wildcard src/sloshshaper/simulate/_engine_aot*.so),,FORCE)
 	$(BIN)/python -m sloshshaper._aot
 	$(BIN)/python -m sloshshaper._warm -q
 
@@ -58,3 +56,5 @@ bench: $(ENGINE_AOT)
 
 clean:
 	rm -rf $(VENV) src/sloshshaper/simulate/_engine_aot* out build site docs/api docs/gallery docs/_cli_output docs/sg_execution_times.rst src/*.egg-info .pytest_cache
+
+FORCE:

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sloshshaper.rig import preset
-from sloshshaper.simulate import engine, simulate_batch
+from sloshshaper.simulate import backend, engine, simulate_batch
 
 RIG = preset("thesis-lab")
 
@@ -65,9 +65,12 @@ def _step(name):
     ids=["closed", "discrete", "servo", "ideal"],
 )
 def test_a_zv_grid_gives_each_row_its_own_run(monkeypatch, rig):
-    """Thesis §4.3's grid (A1 × t2): each t2 after the first at the same A1 resumes the one before."""
-    amps, times = _zv_grid(np.array([0.3, 0.45, 0.6]), np.round(np.arange(0.2, 0.9, 0.05), 6))
+    """Thesis §4.3's grid (A1 × t2): each t2 after the first at the same A1 resumes the one before,
+    in blocks on two threads (candidates dealt round-robin) as in a real design."""
+    amps, times = _zv_grid(np.array([0.3, 0.45, 0.6, 0.7]), np.round(np.arange(0.2, 0.9, 0.02), 6))
     args, kwargs = _captured(monkeypatch, rig, amps, times)
+    if backend.max_threads() >= 2:  # the batch is large enough for engine._launch to use both
+        assert amps.shape[0] * args[3] >= engine.SERIAL_STEPS and backend.get_threads() >= 2
     _assert_rows_alone(args, kwargs, range(amps.shape[0]))
 
 

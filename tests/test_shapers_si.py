@@ -83,7 +83,7 @@ def test_the_si_search_bound_is_below_every_positive_shaper(amps, spread, zeta, 
 def test_the_si_search_starts_where_the_bound_allows_and_still_finds_the_shortest():
     """The bound's first grid is infeasible one step shorter; si_design's grid is the first feasible."""
     lo, hi, zeta, vt, dt = 1.3, 1.5, 0.004, 0.05, 0.01
-    start = _first_possible(hi, zeta, vt, dt, 1000)
+    start = _first_possible(lo, zeta, vt, dt, 1000)
     prog = _Programme(dt, np.linspace(lo, hi, 37), np.array([zeta]))
     assert prog.solve(start - 1)[0] > vt * _CHECK_MARGIN * _COS  # the bound is right to skip it
     d = si_design(lo, hi, zeta, vt, dt=dt)

@@ -147,13 +147,17 @@ def _settings(args: argparse.Namespace, rig: Any) -> Any:
 
 
 def run(args: argparse.Namespace) -> int:
+    from sloshshaper.report.output import check_writable
     from sloshshaper.report.render import rendering
 
     t0 = time.perf_counter()
     sections = _sections(args.sections)
-    # the render worker starts before this process imports the builder (numpy, the designs, the
-    # engine: ~0.15 s), so its own start (~0.6 s: matplotlib, the first figure) overlaps them; in
-    # --quick the worker is what the report waits for at the end (bench/report.py)
+    with flag_words(FORCE_WORDS):
+        check_writable(args.out, force=args.force)
+    # the render worker starts before this process imports numpy, the rig and the builder
+    # (~0.15 s), so its own start (~0.6 s: matplotlib, the first figure) overlaps them; in --quick the
+    # worker is what the report waits for at the end (bench/report.py). A rig or option refused
+    # below stops it at once (rendering() ends it on the error).
     with rendering():
         return _run(args, sections, t0)
 
@@ -162,11 +166,9 @@ def _run(args: argparse.Namespace, sections: tuple[int, ...] | None, t0: float) 
     from sloshshaper.cli import print_json
     from sloshshaper.report.builder import build_report
     from sloshshaper.report.html import render_html
-    from sloshshaper.report.output import check_writable, write_report
+    from sloshshaper.report.output import write_report
 
     rig, source = _load_rig(args)
-    with flag_words(FORCE_WORDS):
-        check_writable(args.out, force=args.force)
     settings = _settings(args, rig)
 
     def say(msg: str) -> None:

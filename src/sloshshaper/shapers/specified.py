@@ -218,17 +218,17 @@ def _no_shaper_message(
     return msg + "; widen vtol or narrow the band" + more
 
 
-def _first_possible(f_hi: float, zeta_lo: float, vt: float, dt: float, n_top: int) -> int:
-    """The first grid N ≤ n_top whose LP the V bound at (f_hi, ζ_lo) does not prove infeasible.
+def _first_possible(f: float, zeta_lo: float, vt: float, dt: float, n_top: int) -> int:
+    """The first grid N ≤ n_top whose LP the V bound at (f, ζ_lo) does not prove infeasible.
 
     Positive impulses within D = N·dt (times τ_k ∈ [−D, 0] from the last) have phases ω_d τ_k
     within ω_d D of each other, so while ω_d D < π, projecting W on the middle phase gives
     ``|W| ≥ e^{−ζωD} cos(ω_d D / 2)`` (each weight is ≥ A_k e^{−ζωD}, Σ A_k = 1). Where that
-    exceeds V_tol at f_hi and ζ_lo, both among the programme's points, no amplitudes pass the
+    exceeds V_tol at f and ζ_lo, both among the programme's points, no amplitudes pass the
     feasibility test (it needs |W| ≤ 0.999 V_tol there); the first N where it does not is returned
-    (n_top if none up to it).
+    (n_top if none up to it). The bound falls with f, so the band's f_lo rules out the most.
     """
-    w = 2.0 * math.pi * f_hi
+    w = 2.0 * math.pi * f
     wd = w * math.sqrt(1.0 - zeta_lo * zeta_lo)
     d = np.minimum(np.arange(1, n_top + 1) * dt, math.pi / wd)  # from ω_d D = π on the bound is 0
     bound = np.exp(-zeta_lo * w * d) * np.cos(0.5 * wd * d)
@@ -303,8 +303,9 @@ def si_design(
         return prog.solve(n)[0] <= vt * _CHECK_MARGIN * _COS
 
     # Bracket: grow the grid geometrically until feasible, then bisect; from the first grid the
-    # bound below does not rule out (no LP is solved for those it does: 6 of 13 in the report's SI).
-    start = good = _first_possible(hi, zr[0], vt, step, min(n_max, cap))
+    # bound of _first_possible does not rule out (no LP is solved for those: the report's SI takes 7
+    # LPs, not 13).
+    start = good = _first_possible(lo, zr[0], vt, step, min(n_max, cap))
     while not feasible(good):
         if good >= cap and n_max > cap:
             raise SloshshaperError(
@@ -314,7 +315,7 @@ def si_design(
         if good >= n_max:
             raise SloshshaperError(_no_shaper_message(t_max, vt, lo, hi, step, max_duration, dt))
         good = min(n_max, cap, 2 * good)
-    bad = good // 2 if good > start else start - 1  # below `start` the bound rules every grid out
+    bad = max(good // 2, start - 1)  # the last grid found infeasible, or below `start` (the bound)
     while good - bad > 1:
         mid = (good + bad) // 2
         if feasible(mid):
