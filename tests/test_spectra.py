@@ -117,3 +117,17 @@ def test_spectrum_plot_has_labels(tmp_path):
     assert ax.get_legend() is not None
     assert ax.lines[0].get_color() == "tab:blue"
     fig.savefig(tmp_path / "s.png")
+
+
+def test_close_mode_labels_do_not_overlap():
+    """belt-servo's modes 2-4 (2.27, 2.79, 3.23 Hz) were labelled on top of one another; a label
+    that would run into the one before it in its row goes one row down."""
+    from _textboxes import text_problems
+
+    t = np.arange(0.0, 20.0, 0.01)
+    modes = [1.2, 2.27, 2.79, 3.23, 3.42, 3.95, 5.0]
+    wall = 0.003 * np.sin(2 * np.pi * 2.3 * t)
+    s = amplitude_spectrum(t, wall, label="unshaped", mode_frequencies_hz=modes)
+    fig = s.plot()
+    assert len(fig.axes[0].texts) == len(modes)
+    assert text_problems(fig, 90) == []

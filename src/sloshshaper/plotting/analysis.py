@@ -111,7 +111,7 @@ def spectra_plot(
         The figure holding ``ax``.
     """
     fig, ax = new_axes(ax, fixed=True)  # one title, one-line labels: no layout solver needed
-    marked: set[float] = set()
+    marked: dict[float, tuple[int, float, bool]] = {}
     for s in spectra:
         sel = s.freq_hz <= max_freq_hz
         ax.plot(
@@ -124,19 +124,10 @@ def spectra_plot(
         for i, f in enumerate(s.mode_frequencies_hz):
             if f > max_freq_hz or round(float(f), 4) in marked:
                 continue
-            marked.add(round(float(f), 4))
             exc = bool(s.mode_excited[i]) if i < s.mode_excited.size else True
+            marked[round(float(f), 4)] = (i, float(f), exc)
             ax.axvline(f, color="k", lw=0.8, ls=":" if exc else (0, (1, 4)), alpha=0.8 if exc else 0.4)
-            ax.annotate(
-                f"mode {i + 1}\n{f:.2f} Hz",
-                (f, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(3, -3),
-                textcoords="offset points",
-                va="top",
-                fontsize=7,
-                alpha=0.9 if exc else 0.5,
-            )
+    _mode_labels(ax, sorted(marked.values(), key=lambda m: m[1]), max_freq_hz)
     ax.set_xlim(0, max_freq_hz)
     ax.set_ylim(bottom=0)
     ax.set_xlabel("frequency [Hz]")
@@ -149,6 +140,39 @@ def spectra_plot(
     if any(s.label for s in spectra):
         ax.legend(loc="upper right", fontsize=8)
     return fig
+
+
+#: the mode labels of :func:`spectra_plot`: font size, pt, and the width of one character, em (DejaVu Sans
+#: digits and lower case are 0.55-0.64 em); a label starts 3 pt right of its mode's line
+_LABEL_PT, _CHAR_EM, _LABEL_GAP_PT = 7.0, 0.64, 3.0
+
+
+def _mode_labels(ax: Any, modes: Sequence[tuple[int, float, bool]], max_freq_hz: float) -> None:
+    """Label each mode's line at the top of the axes; a label that would run into the one before it in
+    its row goes one row down (closely spaced modes: belt-servo's 2.27, 2.79 and 3.23 Hz)."""
+    fig = ax.figure
+    width_pt = ax.get_position().width * fig.get_size_inches()[0] * 72.0
+    pt_per_hz = width_pt / max_freq_hz
+    row_ends: list[float] = []  # where each row's last label ends, pt from the axes' left edge
+    for i, f, exc in modes:
+        text = f"mode {i + 1}\n{f:.2f} Hz"
+        start = f * pt_per_hz + _LABEL_GAP_PT
+        end = start + _CHAR_EM * _LABEL_PT * max(len(line) for line in text.split("\n"))
+        row = next((r for r, e in enumerate(row_ends) if e + 2.0 <= start), len(row_ends))
+        if row == len(row_ends):
+            row_ends.append(end)
+        else:
+            row_ends[row] = end
+        ax.annotate(
+            text,
+            (f, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(_LABEL_GAP_PT, -3.0 - row * 2.9 * _LABEL_PT),  # two lines and a gap per row
+            textcoords="offset points",
+            va="top",
+            fontsize=_LABEL_PT,
+            alpha=0.9 if exc else 0.5,
+        )
 
 
 def robustness_plot(
