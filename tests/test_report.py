@@ -114,6 +114,28 @@ def test_no_text_of_any_figure_is_clipped_or_overlaps_another(quick_report):
     assert not bad, bad
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["belt-servo", "gantry-ideal"])
+def test_no_text_is_clipped_or_overlaps_in_the_other_presets_reports(monkeypatch, name):
+    """As above for the servo and ideal presets (their closely spaced modes once overlapped the
+    spectrum figures' mode labels)."""
+    import sloshshaper.plotting.report as plotting_report
+
+    real = plotting_report.figure_png
+    problems = []
+
+    def recording(fig, **kw):
+        problems.extend(text_problems(fig, kw.get("dpi", 90)))
+        return real(fig, **kw)
+
+    monkeypatch.setenv(WORKERS_ENV, "0")
+    monkeypatch.setattr(plotting_report, "figure_png", recording)
+    st = dataclasses.replace(ReportSettings.quick(), figures="all", animation=False)
+    data = build_report(preset(name), settings=st)
+    assert not [s.number for s in data.sections if s.status == "error"]
+    assert not problems, problems
+
+
 def test_spectrum_caption_names_the_padding_actually_applied(quick_report):
     """Review finding: the Fig. 4-8 caption said ×8 whatever n_fft / n_samples was."""
     doc = _json(quick_report)
