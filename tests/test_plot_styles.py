@@ -54,3 +54,18 @@ def test_negative_families_agree_with_the_registry():
     assert {n for n, f in SHAPERS.items() if f.negative} == NEGATIVE_FAMILIES
     with pytest.raises(SloshshaperError, match="NEGATIVE_FAMILIES"):
         ShaperFamily("um_zv", zv, "wrong flag")
+
+
+def test_the_summary_bars_value_labels_stay_inside_their_axes():
+    """The longest bar's value label ran past its axes into the gap (or the next axes)."""
+    from sloshshaper.plotting.report import figure_png, summary_plot
+
+    rows = [{"name": "unshaped", "residual_mm": 3.7, "peak_mm": 29.8, "settling_time_s": 1.338},
+            {"name": "ZV", "residual_mm": 1.26, "peak_mm": None, "settling_time_s": 1.351}]
+    fig = summary_plot(rows)
+    figure_png(fig)  # drawn: the text extents are final
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        box = ax.get_window_extent(renderer)
+        for text in ax.texts:
+            assert text.get_window_extent(renderer).x1 <= box.x1, text.get_text()

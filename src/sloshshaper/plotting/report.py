@@ -261,6 +261,9 @@ def summary_plot(rows: Sequence[Mapping[str, Any]], *, title: str = "Shapers at 
         for yi, v in zip(y, vals, strict=True):
             if np.isfinite(v):
                 ax.text(v, yi, f" {v:.3g}", va="center", fontsize=8)
+        finite = [v for v in vals if np.isfinite(v)]
+        if finite and max(finite) > 0:  # room for the longest bar's value label inside its own axes
+            ax.set_xlim(0.0, 1.15 * max(finite))
     fig.suptitle(title)
     return fig
 
