@@ -1075,12 +1075,11 @@ def _simulate_one(
     out = [settling_time, residual, peak, final_x, settled, sat_time, status, exit_time, events, stuck_end].
 
     Resuming: at the top of grid step ``ck_at`` (before its command update) the run's state is saved
-    in ``ck`` (D + 10 floats; its last one is set to ``ck_at`` then). With ``k_start > 0`` the run
+    in ``ck`` (D + N_CK floats; its last one is set to ``ck_at`` then). With ``k_start > 0`` the run
     starts from the state ``ck`` holds, saved at step ``k_start`` by a run of the same table whose
     command before ``k_start`` was this one (the same steps before it, or the same samples up to and
     including it), with ``x_hist``/``wall_hist`` still holding that run's grid points before it
-    (:func:`_batch_block`). The arithmetic from there
-    is the same, so is every result, bit for bit.
+    (:func:`_batch_block`). The arithmetic from there is the same, so is every result, bit for bit.
     """
     n = omega.size
     servo = kind == KIND_SERVO
@@ -1333,6 +1332,9 @@ def _simulate_one(
 
 #: out[0:10] metrics, out[10:13] carry the target, settling band and rule in, out[13] the move end
 N_OUT = 14
+#: floats of a resume checkpoint beyond the state: the 4 flags, held voltage, peak, saturation steps,
+#: events and the carried slope, then (its last float) the "saved" marker (:func:`_simulate_one`)
+N_CK = 10
 #: time steps (moves × steps per move) per compiled call of :func:`run_batch` (see the comment there)
 CHUNK_STEPS = 2048 * 600
 
@@ -1425,7 +1427,7 @@ def _batch_block(
     o = np.zeros(N_OUT)
     work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
     flags = np.zeros(4, dtype=np.int64)
-    ck = np.empty(6 + 2 * nmax + 10)  # the last candidate's state at its last command step (+ a marker)
+    ck = np.empty(6 + 2 * nmax + N_CK)  # the last candidate's state at its last command step
     prev = -1  # that candidate, while ck and x_hist/wall_hist before that step are its own
     k_prev = 0
     for b in range(blk, nb, nblk):
@@ -1436,55 +1438,41 @@ def _batch_block(
         o[10] = distance
         o[11] = band
         o[12] = rule
+        # Shared prefix: a candidate whose command before the last candidate's last step (or impulse)
+        # K is that candidate's (a ZV grid's next t2 at the same A1; run_mixed sorts the batch so)
+        # starts at K from the state saved there: until K both runs are the same arithmetic. Its own
+        # move must not end before K (no early exit before it in either run). Saves ~t2 of each ~4 s
+        # move on the thesis ZV grid, the same results bit for bit.
+        kl = 0  # the last step's grid index, or the last impulse's delay
+        for j in range(cmd_idx.shape[1]):
+            if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > kl:
+                kl = cmd_idx[b, j]
         if profile:  # cmd_val holds the amplitudes: the command is the unit profile shaped by them
             _shaped_samples(unit, cmd_idx[b], cmd_val[b], samples)
             last = _last_change(samples)
-            # as below, with the samples: those of a candidate with the same earlier impulses agree
-            # up to the last candidate's last impulse K (unit[0] = 0): all that the steps before K read
-            start = 0
-            if (prev >= 0 and tab[prev] == t and 0 < k_prev <= last
-                    and _same_head(samples, prev_samples, k_prev)):
-                start = k_prev
-            kl = 0
-            for j in range(cmd_idx.shape[1]):
-                if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > kl:
-                    kl = cmd_idx[b, j]
-            ck_at = kl if 0 < kl <= last else -1
-            ck[ck.size - 1] = -1.0
-            _simulate_one(
-                kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
-                coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
-                ctrl_every, empty_i, empty1, samples, last, True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, start, ck_at, ck,
-            )
-            prev = b if ck_at >= 0 and ck[ck.size - 1] == ck_at else -1
-            k_prev = ck_at
-            samples, prev_samples = prev_samples, samples
+            c_idx, c_val, c_samples = empty_i, empty1, samples
         else:
-            last = 0
-            for j in range(cmd_idx.shape[1]):
-                if cmd_val[b, j] != 0.0 and cmd_idx[b, j] > last:
-                    last = cmd_idx[b, j]
-            # Shared prefix: a candidate whose command steps before the last candidate's last step K
-            # are that candidate's (a ZV grid's next t2 at the same A1; run_mixed sorts the batch so)
-            # starts at K from the state saved there: until K both runs are the same arithmetic. Its
-            # own last step must not come before K (no early exit before it in either run). Saves
-            # ~t2 of each ~4 s move on the thesis ZV grid, the same results bit for bit.
-            start = 0
-            if prev >= 0 and tab[prev] == t and 0 < k_prev <= last and _same_steps_before(
-                    cmd_idx, cmd_val, prev, b, k_prev):
-                start = k_prev
-            ck_at = last if last <= nsteps else -1
-            ck[ck.size - 1] = -1.0
-            _simulate_one(
-                kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
-                coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
-                ctrl_every, cmd_idx[b], cmd_val[b], empty1, last, True,
-                x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, start, ck_at, ck,
-            )
-            # the state at `last` was saved if the run got there (one that stopped before did not)
-            prev = b if ck_at >= 0 and ck[ck.size - 1] == ck_at else -1
-            k_prev = last
+            last = kl
+            c_idx, c_val, c_samples = cmd_idx[b], cmd_val[b], empty1
+        # a profile's samples with the same earlier impulses agree up to K (unit[0] = 0): all that the
+        # steps before K read
+        same = prev >= 0 and tab[prev] == t and 0 < k_prev <= last and (
+            _same_head(samples, prev_samples, k_prev) if profile
+            else _same_steps_before(cmd_idx, cmd_val, prev, b, k_prev))
+        start = k_prev if same else 0
+        ck_at = kl if 0 < kl <= min(last, nsteps) else -1
+        ck[ck.size - 1] = -1.0
+        _simulate_one(
+            kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
+            coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
+            ctrl_every, c_idx, c_val, c_samples, last, True,
+            x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, start, ck_at, ck,
+        )
+        # the state at K was saved if the run got there (one that stopped before did not)
+        prev = b if ck_at >= 0 and ck[ck.size - 1] == ck_at else -1
+        k_prev = ck_at
+        if profile:
+            samples, prev_samples = prev_samples, samples
         for j in range(N_OUT):
             out[b, j] = o[j]
 
@@ -1813,7 +1801,7 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         int(kind), prm, float(prm[P_KP]), phi, g, omega, zeta, gamma, coef, shapes, smax,
         int(levels), int(nsteps), int(ctrl_every), cmd_idx, cmd_val, cmd_samples,
         last, bool(early_exit), x, wall, v, c, volt, nodes, out, np.zeros(_work_size(omega.size)),
-        np.zeros(4, dtype=np.int64), 0, -1, np.zeros(phi.shape[2] + 10),
+        np.zeros(4, dtype=np.int64), 0, -1, np.zeros(phi.shape[2] + N_CK),
     )
     return out, x, v, c, volt, wall, nodes
 
