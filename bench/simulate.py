@@ -103,11 +103,14 @@ def against(old, label: str, args: tuple, kwargs: dict) -> None:
           f"{int(same.sum())}/{same.size}, largest relative metric difference {rel:.1e}")
 
 
-def _zv_grid(rig, t2_from: float):
-    """A1 0.25-0.75 step 0.015 x t2 from ``t2_from`` to the unshaped settling time step 0.01 s."""
-    ts = simulate(rig).settling_time_s
-    a1 = np.round(np.arange(0.25, 0.75 + 1e-9, 0.015), 6)
-    t2 = np.round(np.arange(t2_from, ts + 1e-9, 0.01), 6)
+def _zv_axes(t2_from: float, t2_to: float) -> tuple[np.ndarray, np.ndarray]:
+    """Thesis §4.3's grid axes: A1 0.25-0.75 step 0.015, t2 from ``t2_from`` to ``t2_to`` step 0.01 s."""
+    return (np.round(np.arange(0.25, 0.75 + 1e-9, 0.015), 6),
+            np.round(np.arange(t2_from, t2_to + 1e-9, 0.01), 6))
+
+
+def _two_impulse_grid(a1: np.ndarray, t2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(amplitudes, times) of the shapers A1 at 0 and 1 - A1 at t2 for every (A1, t2), A1-major."""
     a, t = np.meshgrid(a1, t2, indexing="ij")
     return np.stack([a.ravel(), 1.0 - a.ravel()], axis=1), np.stack([np.zeros(a.size), t.ravel()], axis=1)
 
@@ -116,7 +119,7 @@ def against_profiles(old) -> None:
     """``against`` on the same kind of ZV grid of belt-servo's and gantry-ideal's own (profile) moves."""
     for name in ("belt-servo", "gantry-ideal"):
         rig = preset(name)
-        amps, times = _zv_grid(rig, 0.1)
+        amps, times = _two_impulse_grid(*_zv_axes(0.1, simulate(rig).settling_time_s))
         captured = {}
         with KernelClock(captured):
             simulate_batch(rig, amps, times)
@@ -132,11 +135,8 @@ def main(against_path: str | None = None) -> None:
     unshaped = simulate(rig)
     t_first = time.perf_counter() - t0
     ts_unshaped = unshaped.settling_time_s
-    a1 = np.round(np.arange(0.25, 0.75 + 1e-9, 0.015), 6)
-    t2 = np.round(np.arange(0.2, ts_unshaped + 1e-9, 0.01), 6)
-    a, t = np.meshgrid(a1, t2, indexing="ij")
-    amps = np.stack([a.ravel(), 1.0 - a.ravel()], axis=1)
-    times = np.stack([np.zeros(a.size), t.ravel()], axis=1)
+    a1, t2 = _zv_axes(0.2, ts_unshaped)
+    amps, times = _two_impulse_grid(a1, t2)
     nb = amps.shape[0]
     print(f"thesis-lab rig, liquid model {rig.liquid.model} {rig.liquid.mesh}, {rig.modes().count} modes "
           f"up to {rig.modes().frequencies_hz.max():.2f} Hz; {os.cpu_count()} CPUs")
@@ -209,9 +209,7 @@ def axis_costs() -> None:
         f1 = float(rig.modes().frequencies_hz[0])
         a1 = np.linspace(0.25, 0.75, 21)
         t2 = np.round(np.linspace(0.2, 0.2 + 1.0 / f1, 24), 2)
-        a, t = np.meshgrid(a1, t2, indexing="ij")
-        amps = np.stack([a.ravel(), 1.0 - a.ravel()], axis=1)
-        times = np.stack([np.zeros(a.size), t.ravel()], axis=1)
+        amps, times = _two_impulse_grid(a1, t2)
         simulate_batch(rig, amps[:4], times[:4])  # load the compiled code
         cases.append((name, rig, amps, times))
     best = {name: float("inf") for name, *_ in cases}
