@@ -89,3 +89,42 @@ def test_engine_propagators_are_the_exponential_of_the_oracle(regime):
         e = expm(aug * h / 2**lev)
         np.testing.assert_allclose(phi[regime, lev], e[:d, :d], rtol=1e-10, atol=1e-13)
         np.testing.assert_allclose(g[regime, lev], e[:d, d], rtol=1e-10, atol=1e-13)
+
+
+@pytest.mark.parametrize("rig", [RIG, RIG.with_liquid(damping_on_cart=True)])
+@pytest.mark.parametrize("regime", [LIN, CONST, OPEN])
+def test_engine_probe_rows_are_the_exponential_of_the_oracle(rig, regime):
+    """The probe levels (engine._fill_probes): x, ẋ, the liquid's force Σ c_n η_n + d_n η̇_n and the
+    channel at s_j = j·h/2**SUB_NEAR, from scipy's expm of the oracle's augmented matrix."""
+    sys_ = CoupledSystem.from_rig(rig)
+    h = 0.01
+    phi, g = engine.build_tables(sys_.params(h), sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, SUBSTEP_LEVELS)
+    assert phi.shape[1] == g.shape[1] == SUBSTEP_LEVELS + 1 + engine.N_PROBES
+    a, b = _oracle(sys_, regime, sys_.kp)
+    d, n = sys_.dim, sys_.omega.size
+    aug = np.zeros((d + 1, d + 1))
+    aug[:d, :d] = a
+    aug[:d, d] = b
+    damp = 2.0 * sys_.zeta / sys_.omega * sys_.coef * (1.0 if sys_.damping_on_cart else 0.0)
+    for j in range(1, engine.N_PROBES + 1):
+        e = expm(aug * h * j / 2**engine.SUB_NEAR)
+        rows = e[:d + 1]
+        want = {0: rows[0], 1: rows[1], 2: sys_.coef @ rows[2:2 + n] + damp @ rows[2 + n:2 + 2 * n],
+                d - 2: rows[d - 2]}
+        lev = SUBSTEP_LEVELS + j
+        for row, w in want.items():
+            scale = np.abs(w).max()
+            np.testing.assert_allclose(phi[regime, lev, row], w[:d], rtol=0, atol=1e-11 * scale)
+            np.testing.assert_allclose(g[regime, lev, row], w[d], rtol=0, atol=1e-11 * scale)
+
+
+def test_engine_refuses_tables_of_other_levels():
+    sys_ = CoupledSystem.from_rig(RIG)
+    prm = sys_.params(0.01)
+    phi, g = engine.build_tables(prm, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, SUBSTEP_LEVELS)
+    shapes = np.ones((sys_.omega.size, 1))
+    args = (engine.KIND_CLOSED, prm, phi[:, :SUBSTEP_LEVELS + 1], g[:, :SUBSTEP_LEVELS + 1], sys_.omega,
+            sys_.zeta, sys_.gamma, sys_.coef, shapes, SUBSTEP_LEVELS, 10, 1, np.zeros((1, 1), dtype=np.int64),
+            np.ones((1, 1)), np.array([sys_.kp]), 0.1)
+    with pytest.raises(ValueError, match="build_tables"):
+        engine.run_batch(*args)

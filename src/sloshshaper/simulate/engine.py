@@ -20,6 +20,12 @@ Event location costs about one trial per level: a rejected step is halved, and w
 is accepted the second half (which ends where the rejected trial ended, so it is rejected too) is
 not propagated again (:func:`_advance`).
 
+Near a possible stick or breakaway the conditions are also checked at 2**SUB_NEAR − 1 inner points of
+the step, so that a stick the step's end would not show is found. For a sliding cart these checks read
+x, ẋ, the channel and the liquid's force at each point from probe rows of the tables (those rows of
+exp(A s_j) and its input integral, :func:`_fill_probes`) applied to the step's start state; when all
+hold the step is propagated whole. Only a step that may switch is sub-stepped (:func:`_near_step_whole`).
+
 Modal coordinates were measured and not adopted (issue 18): propagating the sliding regimes in each
 regime's real modal form (2×2 rotation-decay blocks, basis changed only at events, every check a
 precomputed row c·V of the modal state) matched this dense path to ≲ 2e-10 relative on the thesis
@@ -155,6 +161,9 @@ __all__ = [
 MAX_EVENTS_PER_STEP = 64
 EXIT_CHECK_EVERY = 4  # grid steps between "stuck for good?" tests (a later exit is still exact)
 SUB_NEAR = 2  # near a possible stick/breakaway, check the state at 2**SUB_NEAR points per step
+#: the tables' extra levels past ``levels``: the probe rows at the 2**SUB_NEAR − 1 inner check points of a
+#: step near a stick (:func:`_fill_probes`)
+N_PROBES = 2**SUB_NEAR - 1
 SERVO_SUB_NEAR = 2  # near a servo clamp, check at 2**SERVO_SUB_NEAR points per step
 SERVO_MARGIN = 0.02  # "near a clamp": within 2 % of the limit plus what the current rate covers in 2 steps
 STATUS_OK, STATUS_EVENTS, STATUS_NONFINITE = 0, 1, 2
@@ -374,14 +383,47 @@ def _fill_regime(regime, prm, omega, zeta, gamma, coef, kp, levels, phi, g):
     for _ in range(sq):
         _matmul(x, x, tmp)
         x[:, :] = tmp
+    quarter = np.zeros((d1, d1))
     for lev in range(levels, -1, -1):
         phi[regime, lev, :, :] = x[:d, :d]
         for col in range(ncol):
             for i in range(d):
                 g[regime, lev, col * d + i] = x[i, d + col]
+        if lev == SUB_NEAR:
+            quarter[:, :] = x
         if lev > 0:
             _matmul(x, x, tmp)
             x[:, :] = tmp
+    if ncol == 1 and regime != STUCK and levels >= SUB_NEAR:
+        _fill_probes(regime, prm, omega, zeta, coef, levels, quarter, phi, g)
+
+
+@njit(cache=True, error_model="numpy")
+def _fill_probes(regime, prm, omega, zeta, coef, levels, quarter, phi, g):
+    """The probe rows of a sliding regime (dc-motor and ideal axes): level levels + j holds, at
+    s_j = j·h/2**SUB_NEAR (j = 1 .. N_PROBES), the rows of exp(A s_j) and ∫ exp(A s) ds b that give x
+    (row 0), ẋ (row 1) and the liquid's force on the cart Σ c_n η_n + d_n η̇_n (row 2), and the
+    channel row (row D − 2), so that :func:`_near_step_whole` can check the regime at those points
+    from the step's start state without propagating the whole state there."""
+    d = phi.shape[2]
+    n = omega.size
+    d1 = d + 1
+    power = quarter.copy()
+    tmp = np.zeros((d1, d1))
+    for j in range(1, N_PROBES + 1):
+        lev = levels + j
+        for k in range(d1):
+            s = 0.0
+            for i in range(n):
+                dci = prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i]  # as _simulate_one's dcoef
+                s += coef[i] * power[2 + i, k] + dci * power[2 + n + i, k]
+            for row, val in ((0, power[0, k]), (1, power[1, k]), (2, s), (d - 2, power[d - 2, k])):
+                if k < d:
+                    phi[regime, lev, row, k] = val
+                else:
+                    g[regime, lev, row] = val
+        _matmul(power, quarter, tmp)
+        power[:, :] = tmp
 
 
 @njit(cache=True, error_model="numpy")
@@ -393,7 +435,7 @@ def _build_tables(prm, omega, zeta, gamma, coef, kp, levels, phi, g):
 
 
 def build_tables(prm, omega, zeta, gamma, coef, levels):
-    """Propagator tables (R, levels+1, D, D) and (R, levels+1, D) for the rig gain prm[P_KP].
+    """Propagator tables (R, levels+1+N_PROBES, D, D) and (R, levels+1+N_PROBES, D) for the rig gain prm[P_KP].
 
     R = 4 regimes for the dc-motor and ideal axes (the ideal axis fills STUCK only); the servo
     (prm[P_AXIS]) has R = 8, D = 6 + 2n and three input columns (force, velocity reference, the
@@ -411,7 +453,8 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
     Returns
     -------
     tuple of numpy.ndarray
-        ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``; cached by the
+        ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``, j = 0..levels, then
+        the N_PROBES probe levels of the sliding regimes (:func:`_fill_probes`); cached by the
         bytes of the inputs (the last 64), so do not modify them.
     """
     # C-contiguous float64 at this boundary: the compiled module's wrappers check neither layout nor dtype
@@ -427,8 +470,8 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
         d, nreg, ncol = 6 + 2 * omega.size, N_SERVO_REGIMES, 3
     else:
         d, nreg, ncol = 4 + 2 * omega.size, 4, 1
-    phi = np.zeros((nreg, levels + 1, d, d))
-    g = np.zeros((nreg, levels + 1, ncol * d))
+    phi = np.zeros((nreg, levels + 1 + N_PROBES, d, d))
+    g = np.zeros((nreg, levels + 1 + N_PROBES, ncol * d))
     _build_tables(prm, omega, zeta, gamma, coef, prm[P_KP], levels, phi, g)
     _TABLES[key] = (phi, g)
     if len(_TABLES) > TABLE_CACHE_SIZE:
@@ -622,6 +665,44 @@ def _base_cap(
     return full
 
 
+@njit(**_HOT, fastmath=_FAST)
+def _probe(phi, g, regime, lev, row, y, f, d):
+    """Row ``row`` of the probe level ``lev`` applied to the start state y and the force f."""
+    s = g[regime, lev, row] * f
+    for j in range(d):
+        s += phi[regime, lev, row, j] * y[j]
+    return s
+
+
+@njit(**_HOT)
+def _near_step_whole(phi, g, regime, f, y, out, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef,
+                     n, ic, levels, fric):
+    """Propagate a sliding step whole into ``out`` if its regime holds at the 2**SUB_NEAR − 1 inner check
+    points (probe rows, :func:`_fill_probes`) and at its end; False (``out`` undefined) if it may not.
+
+    The checks are :func:`_inconsistent`'s for a sliding cart, on x, ẋ, the channel and the liquid's force
+    at each point: the same tests the sub-stepped path makes at its sub-step ends.
+    """
+    d = y.size
+    for j in range(1, N_PROBES + 1):
+        lev = levels + j
+        v = _probe(phi, g, regime, lev, 1, y, f, d)
+        need_f = fric and abs(v) < vstick
+        if fric and v * sigma < 0.0:
+            return False
+        if need_f or kind == KIND_CLOSED:
+            x = _probe(phi, g, regime, lev, 0, y, f, d)
+            c = y[ic] + phi[regime, lev, ic, ic + 1] * y[ic + 1]
+            if need_f:
+                force = c1 * _volt(x, c, kind, vsat, kp, vheld) - _probe(phi, g, regime, lev, 2, y, f, d)
+                if abs(force) < fs:
+                    return False
+            if kind == KIND_CLOSED and _sat(x, c, kind, vsat, kp) != sat:
+                return False
+    _prop(phi, g, regime, 0, y, f, out, d)
+    return not _inconsistent(out, 0, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic, fric)
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, zeta, n, levels, fric, ytmp):
     """Advance y by one grid step with located switching; return the number of events (or -1)."""
@@ -637,6 +718,16 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, 
         full, fric,
     )
     cap_lev = 0 if cap == full else SUB_NEAR
+    if cap != full and stuck == 0:
+        # a sliding step near a possible stick: most do not stick (thesis ZV grid: 37 of 45 per move).
+        # Check the regime at the inner points from the probe rows and take the step whole, one
+        # propagation instead of 2**SUB_NEAR (0.89-0.97x the kernel time); else sub-step as before
+        regime, f = _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld)
+        if _near_step_whole(phi, g, regime, f, y, ytmp, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld,
+                            coef, dcoef, n, ic, levels, fric):
+            for i in range(d):
+                y[i] = ytmp[i]
+            return 0
     events = 0
     bad_end = -1  # where the last rejected trial ended (in sub-steps h/2**levels from the step start)
     while left > 0:
@@ -1490,6 +1581,14 @@ def _gain_table(prm, omega, zeta, gamma, coef, kp, levels, phi, g, phi_out, g_ou
 MAX_TABLES = 64
 
 
+def _check_levels(phi, levels):
+    """Raise unless ``phi`` has the levels 0..``levels`` and the probe levels (:func:`build_tables`): the
+    compiled kernel does not check its indices, so a table built for other levels would be read past."""
+    if np.ndim(phi) != 4 or np.shape(phi)[1] != int(levels) + 1 + N_PROBES:
+        raise ValueError(f"propagator table of shape {np.shape(phi)} is not one of build_tables(..., "
+                         f"levels={int(levels)}): expected (R, {int(levels) + 1 + N_PROBES}, D, D)")
+
+
 def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
               cmd_idx, cmd_val, kps, distance, band=None, rule=RULE_FRACTION, unit=None):
     """Metrics of B moves (rows of cmd_idx/cmd_val); returns the (B, N_OUT) output array.
@@ -1561,6 +1660,8 @@ def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_v
         (B, N_OUT), as :func:`run_batch`; each candidate's row equals the one :func:`run_batch`
         gives with its own system (bit for bit).
     """
+    for system in systems:
+        _check_levels(system[1], levels)
     cmd_idx = np.ascontiguousarray(cmd_idx, dtype=np.int64)
     cmd_val = np.ascontiguousarray(cmd_val, dtype=np.float64)
     kps = np.ascontiguousarray(kps, dtype=np.float64)
@@ -1618,7 +1719,8 @@ def _stack_tables(systems, group):
             prm_c, phi_c, g_c, om, ze, ga, co = (np.ascontiguousarray(a, dtype=np.float64)
                                                  for a in (prm, phi, g, omega, zeta, gamma, coef))
             phi_k, g_k = np.empty(phi_c.shape), np.empty(g_c.shape)
-            _gain_table(prm_c, om, ze, ga, co, float(kts[t]), phi_c.shape[1] - 1, phi_c, g_c, phi_k, g_k)
+            _gain_table(prm_c, om, ze, ga, co, float(kts[t]), phi_c.shape[1] - 1 - N_PROBES, phi_c, g_c,
+                        phi_k, g_k)
             phi, g = phi_k, g_k
         phis[t, :, :, :d, :d] = phi
         gs[t, :, :, :ncol * d] = g  # input column c at [c·D, (c+1)·D) of this system's own D
@@ -1775,6 +1877,7 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         ``out`` (N_OUT,) as :func:`run_batch`, then the series x, v, c, voltage, wall, nodes.
     """
     # C-contiguous float64 at this boundary: the compiled module's wrappers check neither layout nor dtype
+    _check_levels(phi, levels)
     prm, phi, g, omega, zeta, gamma, coef = (np.ascontiguousarray(a, dtype=np.float64)
                                              for a in (prm, phi, g, omega, zeta, gamma, coef))
     shapes = np.ascontiguousarray(shapes, dtype=np.float64)
