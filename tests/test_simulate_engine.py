@@ -92,7 +92,7 @@ def test_engine_propagators_are_the_exponential_of_the_oracle(regime):
 
 
 @pytest.mark.parametrize("rig", [RIG, RIG.with_liquid(damping_on_cart=True)])
-@pytest.mark.parametrize("regime", [LIN, CONST, OPEN])
+@pytest.mark.parametrize("regime", [LIN, CONST, OPEN, STUCK])
 def test_engine_probe_rows_are_the_exponential_of_the_oracle(rig, regime):
     """The probe levels (engine._fill_probes): x, ẋ, the liquid's force Σ c_n η_n + d_n η̇_n and the
     channel at s_j = j·h/2**SUB_NEAR, from scipy's expm of the oracle's augmented matrix."""

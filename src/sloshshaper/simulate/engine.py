@@ -199,6 +199,13 @@ _FAST = {"reassoc", "contract"}
 #: kernel's time (issue 18's profile). Such a function cannot allocate; it works in the arrays it is
 #: given (views of per-thread work arrays), so nothing is created inside the time loop.
 _HOT = dict(cache=True, error_model="numpy", _nrt=False)
+#: The small per-step checks are inlined instead (``_INLINE``: _base_cap, _inconsistent, _prop_stuck,
+#: _near_step_whole): a call passes each array as its whole struct (a 1-D array is 7 words, a 4-D one
+#: 13), 30-60 words on the stack for a few dozen flops. Measured on the thesis ZV grid (bench/simulate.py
+#: --against): the first three 0.85x the kernel time (median of 8), _near_step_whole 0.96x more (median
+#: of 5), bit-identical. Not _prop or _probe: an inlined function loses its fastmath flags, and their
+#: dot products are vectorized only with reassociation.
+_INLINE = dict(cache=True, error_model="numpy", inline="always")
 
 
 
@@ -394,13 +401,13 @@ def _fill_regime(regime, prm, omega, zeta, gamma, coef, kp, levels, phi, g):
         if lev > 0:
             _matmul(x, x, tmp)
             x[:, :] = tmp
-    if ncol == 1 and regime != STUCK and levels >= SUB_NEAR:
+    if ncol == 1 and levels >= SUB_NEAR:
         _fill_probes(regime, prm, omega, zeta, coef, levels, quarter, phi, g)
 
 
 @njit(cache=True, error_model="numpy")
 def _fill_probes(regime, prm, omega, zeta, coef, levels, quarter, phi, g):
-    """The probe rows of a sliding regime (dc-motor and ideal axes): level levels + j holds, at
+    """The probe rows of a regime of the dc-motor and ideal axes: level levels + j holds, at
     s_j = j·h/2**SUB_NEAR (j = 1 .. N_PROBES), the rows of exp(A s_j) and ∫ exp(A s) ds b that give x
     (row 0), ẋ (row 1) and the liquid's force on the cart Σ c_n η_n + d_n η̇_n (row 2), and the
     channel row (row D − 2), so that :func:`_near_step_whole` can check the regime at those points
@@ -536,7 +543,7 @@ def _hold_force(y, kind, prm, kp, vheld, coef, dcoef, n, ic):
     return f
 
 
-@njit(**_HOT)
+@njit(**_INLINE)
 def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic, fric):
     """True when the regime (stuck, sigma, sat) no longer holds at state y."""
     if fric:
@@ -611,7 +618,7 @@ def _prop(phi, g, regime, lev, y, f, out, d):
     out[d - 1] = y[d - 1]
 
 
-@njit(**_HOT)
+@njit(**_INLINE)
 def _prop_stuck(phi, lev, y, out, n):
     """Stuck cart: x, ẋ = 0 fixed, the channel ramps, each mode decays freely (2×2 blocks)."""
     out[0] = y[0]
@@ -626,7 +633,7 @@ def _prop_stuck(phi, lev, y, out, n):
     out[ic + 1] = y[ic + 1]
 
 
-@njit(**_HOT)
+@njit(**_INLINE)
 def _base_cap(
     y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, omega, n, ic, full,
     fric,
@@ -674,16 +681,26 @@ def _probe(phi, g, regime, lev, row, y, f, d):
     return s
 
 
-@njit(**_HOT)
-def _near_step_whole(phi, g, regime, f, y, out, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef,
-                     n, ic, levels, fric):
-    """Propagate a sliding step whole into ``out`` if its regime holds at the 2**SUB_NEAR − 1 inner check
-    points (probe rows, :func:`_fill_probes`) and at its end; False (``out`` undefined) if it may not.
+@njit(**_INLINE)
+def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef,
+                     dcoef, n, ic, levels, fric):
+    """Propagate a step whole into ``out`` if its regime holds at the 2**SUB_NEAR − 1 inner check points
+    (probe rows, :func:`_fill_probes`) and at its end; False (``out`` undefined) if it may not.
 
-    The checks are :func:`_inconsistent`'s for a sliding cart, on x, ẋ, the channel and the liquid's force
-    at each point: the same tests the sub-stepped path makes at its sub-step ends.
+    The checks are :func:`_inconsistent`'s, on x, ẋ, the channel and the liquid's force at each point:
+    the same tests the sub-stepped path makes at its sub-step ends.
     """
     d = y.size
+    if stuck == 1:  # x and ẋ = 0 held: a breakaway is the force's (_inconsistent), no saturation test
+        for j in range(1, N_PROBES + 1):
+            lev = levels + j
+            c = y[ic] + phi[STUCK, lev, ic, ic + 1] * y[ic + 1]
+            force = c1 * _volt(y[0], c, kind, vsat, kp, vheld) - _probe(phi, g, STUCK, lev, 2, y, 0.0, d)
+            if not fric or abs(force) > fs:
+                return False
+        _prop_stuck(phi, 0, y, out, n)
+        return not _inconsistent(out, 1, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic,
+                                 fric)
     for j in range(1, N_PROBES + 1):
         lev = levels + j
         v = _probe(phi, g, regime, lev, 1, y, f, d)
@@ -718,13 +735,14 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, 
         full, fric,
     )
     cap_lev = 0 if cap == full else SUB_NEAR
-    if cap != full and stuck == 0:
-        # a sliding step near a possible stick: most do not stick (thesis ZV grid: 37 of 45 per move).
-        # Check the regime at the inner points from the probe rows and take the step whole, one
-        # propagation instead of 2**SUB_NEAR (0.89-0.97x the kernel time); else sub-step as before
+    if cap != full:
+        # a step near a possible stick or breakaway: most do not switch (thesis ZV grid, per move: 37 of
+        # 45 sliding, 49 of 56 stuck). Check the regime at the inner points from the probe rows and take
+        # the step whole, one propagation instead of 2**SUB_NEAR (sliding: 0.89-0.97x the kernel time,
+        # stuck: 0.83-0.99x more); else sub-step as before
         regime, f = _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld)
-        if _near_step_whole(phi, g, regime, f, y, ytmp, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld,
-                            coef, dcoef, n, ic, levels, fric):
+        if _near_step_whole(phi, g, regime, f, y, ytmp, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp,
+                            vheld, coef, dcoef, n, ic, levels, fric):
             for i in range(d):
                 y[i] = ytmp[i]
             return 0
