@@ -442,7 +442,7 @@ def _build_tables(prm, omega, zeta, gamma, coef, kp, levels, phi, g):
 
 
 def build_tables(prm, omega, zeta, gamma, coef, levels):
-    """Propagator tables (R, levels+1+N_PROBES, D, D) and (R, levels+1+N_PROBES, D) for the rig gain prm[P_KP].
+    """Propagator tables (R, L, D, D) and (R, L, D), L = levels + 1 + N_PROBES, for the rig gain prm[P_KP].
 
     R = 4 regimes for the dc-motor and ideal axes (the ideal axis fills STUCK only); the servo
     (prm[P_AXIS]) has R = 8, D = 6 + 2n and three input columns (force, velocity reference, the
@@ -682,8 +682,8 @@ def _probe(phi, g, regime, lev, row, y, f, d):
 
 
 @njit(**_INLINE)
-def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef,
-                     dcoef, n, ic, levels, fric):
+def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld,
+                     coef, dcoef, n, ic, levels, fric):
     """Propagate a step whole into ``out`` if its regime holds at the 2**SUB_NEAR − 1 inner check points
     (probe rows, :func:`_fill_probes`) and at its end; False (``out`` undefined) if it may not.
 
@@ -699,8 +699,8 @@ def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsa
             if not fric or abs(force) > fs:
                 return False
         _prop_stuck(phi, 0, y, out, n)
-        return not _inconsistent(out, 1, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic,
-                                 fric)
+        return not _inconsistent(out, 1, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n,
+                                 ic, fric)
     for j in range(1, N_PROBES + 1):
         lev = levels + j
         v = _probe(phi, g, regime, lev, 1, y, f, d)
@@ -717,7 +717,8 @@ def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsa
             if kind == KIND_CLOSED and _sat(x, c, kind, vsat, kp) != sat:
                 return False
     _prop(phi, g, regime, 0, y, f, out, d)
-    return not _inconsistent(out, 0, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic, fric)
+    return not _inconsistent(out, 0, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic,
+                             fric)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
