@@ -119,12 +119,40 @@ def test_engine_probe_rows_are_the_exponential_of_the_oracle(rig, regime):
 
 
 def test_engine_refuses_tables_of_other_levels():
+    """The kernel does not check its indices: tables without the probe levels (or a g of other levels)
+    are refused at the entry points, by run_batch/run_mixed and by run_single."""
     sys_ = CoupledSystem.from_rig(RIG)
     prm = sys_.params(0.01)
     phi, g = engine.build_tables(prm, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, SUBSTEP_LEVELS)
     shapes = np.ones((sys_.omega.size, 1))
-    args = (engine.KIND_CLOSED, prm, phi[:, :SUBSTEP_LEVELS + 1], g[:, :SUBSTEP_LEVELS + 1], sys_.omega,
-            sys_.zeta, sys_.gamma, sys_.coef, shapes, SUBSTEP_LEVELS, 10, 1, np.zeros((1, 1), dtype=np.int64),
-            np.ones((1, 1)), np.array([sys_.kp]), 0.1)
-    with pytest.raises(ValueError, match="build_tables"):
-        engine.run_batch(*args)
+    modal = (sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, shapes)
+    cut = SUBSTEP_LEVELS + 1
+    for p, q in ((phi[:, :cut], g[:, :cut]), (phi, g[:, :cut])):
+        with pytest.raises(ValueError, match="build_tables"):
+            engine.run_batch(engine.KIND_CLOSED, prm, p, q, *modal, SUBSTEP_LEVELS, 10, 1,
+                             np.zeros((1, 1), dtype=np.int64), np.ones((1, 1)), np.array([sys_.kp]), 0.1)
+        with pytest.raises(ValueError, match="build_tables"):
+            engine.run_single(engine.KIND_CLOSED, prm, p, q, *modal, SUBSTEP_LEVELS, 10, 1,
+                              np.zeros(1, dtype=np.int64), np.ones(1), np.zeros(0), 0.1, False)
+    with pytest.raises(ValueError, match="at least one mode"):
+        engine.build_tables(prm, np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), SUBSTEP_LEVELS)
+    with pytest.raises(ValueError, match="levels >= 2"):
+        engine.build_tables(prm, sys_.omega, sys_.zeta, sys_.gamma, sys_.coef, 1)
+
+
+def test_engine_gain_table_rebuilds_the_probe_levels():
+    """_gain_table (a gain other than the rig's, in one mixed call) gives build_tables' tables at that gain,
+    the probe levels included."""
+    sys_ = CoupledSystem.from_rig(RIG)
+    prm = sys_.params(0.01)
+    args = (sys_.omega, sys_.zeta, sys_.gamma, sys_.coef)
+    phi, g = engine.build_tables(prm, *args, SUBSTEP_LEVELS)
+    other = prm.copy()
+    other[engine.P_KP] = 2.0 * prm[engine.P_KP]
+    phi_k, g_k = engine.build_tables(other, *args, SUBSTEP_LEVELS)
+    out_phi, out_g = np.empty(phi.shape), np.empty(g.shape)
+    engine._gain_table(prm, *args, float(other[engine.P_KP]), SUBSTEP_LEVELS, phi, g, out_phi, out_g)
+    np.testing.assert_array_equal(out_phi, phi_k)
+    np.testing.assert_array_equal(out_g, g_k)
+    probes = slice(SUBSTEP_LEVELS + 1, None)
+    assert np.abs(phi_k[LIN, probes] - phi[LIN, probes]).max() > 0  # the gain matters

@@ -357,8 +357,8 @@ def _servo_matrix(regime, prm, omega, zeta, gamma, coef, out_aug):
 def _fill_regime(regime, prm, omega, zeta, gamma, coef, kp, levels, phi, g):
     """phi[regime, j] = exp(A h/2^j), g[regime, j] = ∫ exp(A s) ds b, j = 0..levels.
 
-    With several input columns (servo: three, g is (R, levels+1, 3D)) g[regime, j, cD:(c+1)D] holds
-    column c.
+    With several input columns (servo: three, g is (R, levels+1+N_PROBES, 3D)) g[regime, j, cD:(c+1)D]
+    holds column c. With one (dc-motor, ideal) the probe levels follow (:func:`_fill_probes`).
     """
     d = phi.shape[2]
     ncol = g.shape[2] // d
@@ -446,7 +446,8 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
 
     R = 4 regimes for the dc-motor and ideal axes (the ideal axis fills STUCK only); the servo
     (prm[P_AXIS]) has R = 8, D = 6 + 2n and three input columns (force, velocity reference, the
-    velocity feed-forward's ramp rate), g of shape (8, levels+1, 3D).
+    velocity feed-forward's ramp rate), g of shape (8, levels+1+N_PROBES, 3D); its probe levels are
+    zero (the servo's steps do not read them).
 
     Parameters
     ----------
@@ -461,13 +462,17 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
     -------
     tuple of numpy.ndarray
         ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``, j = 0..levels, then
-        the N_PROBES probe levels of the sliding regimes (:func:`_fill_probes`); cached by the
+        the N_PROBES probe levels of the dc-motor's and ideal axis's regimes (:func:`_fill_probes`);
+        cached by the
         bytes of the inputs (the last 64), so do not modify them.
     """
     # C-contiguous float64 at this boundary: the compiled module's wrappers check neither layout nor dtype
     prm, omega, zeta, gamma, coef = (np.ascontiguousarray(a, dtype=np.float64)
                                      for a in (prm, omega, zeta, gamma, coef))
     levels = int(levels)
+    if omega.size == 0 or levels < SUB_NEAR:  # the probe rows need a mode (row 2 is the force's) and h/4
+        raise ValueError(f"propagator tables need at least one mode and levels >= {SUB_NEAR}, got "
+                         f"{omega.size} modes and levels = {levels}")
     key = (prm.tobytes(), omega.tobytes(), zeta.tobytes(), gamma.tobytes(), coef.tobytes(), levels)
     hit = _TABLES.get(key)
     if hit is not None:  # a design or sweep asks for the same (rig, fill) again: ~0.2 ms saved per call
@@ -1596,16 +1601,20 @@ def _gain_table(prm, omega, zeta, gamma, coef, kp, levels, phi, g, phi_out, g_ou
 
 
 #: at most this many tables (fills × gains) per kernel call; more are run in groups (memory: a
-#: table is R·(levels+1)·D² floats, ~0.2 MB for 10 modes)
+#: table is R·(levels+1+N_PROBES)·D² floats, ~0.25 MB for 10 modes)
 MAX_TABLES = 64
 
 
-def _check_levels(phi, levels):
-    """Raise unless ``phi`` has the levels 0..``levels`` and the probe levels (:func:`build_tables`): the
-    compiled kernel does not check its indices, so a table built for other levels would be read past."""
-    if np.ndim(phi) != 4 or np.shape(phi)[1] != int(levels) + 1 + N_PROBES:
-        raise ValueError(f"propagator table of shape {np.shape(phi)} is not one of build_tables(..., "
-                         f"levels={int(levels)}): expected (R, {int(levels) + 1 + N_PROBES}, D, D)")
+def _check_levels(phi, g, levels):
+    """Raise unless ``phi`` and ``g`` have the levels 0..``levels`` and the probe levels
+    (:func:`build_tables`), with ``levels`` ≥ SUB_NEAR: the compiled kernel does not check its indices,
+    so a table built for other levels would be read past, and below SUB_NEAR there are no probe rows."""
+    want = int(levels) + 1 + N_PROBES
+    if (int(levels) < SUB_NEAR or np.ndim(phi) != 4 or np.ndim(g) != 3 or np.shape(phi)[1] != want
+            or np.shape(g)[:2] != np.shape(phi)[:2]):
+        raise ValueError(f"propagator tables of shapes {np.shape(phi)}, {np.shape(g)} are not those of "
+                         f"build_tables(..., levels={int(levels)}): expected (R, {want}, D, D) and "
+                         f"(R, {want}, k·D) with levels >= {SUB_NEAR}")
 
 
 def run_batch(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nsteps, ctrl_every,
@@ -1680,7 +1689,7 @@ def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_v
         gives with its own system (bit for bit).
     """
     for system in systems:
-        _check_levels(system[1], levels)
+        _check_levels(system[1], system[2], levels)
     cmd_idx = np.ascontiguousarray(cmd_idx, dtype=np.int64)
     cmd_val = np.ascontiguousarray(cmd_val, dtype=np.float64)
     kps = np.ascontiguousarray(kps, dtype=np.float64)
@@ -1896,7 +1905,7 @@ def run_single(kind, prm, phi, g, omega, zeta, gamma, coef, shapes, levels, nste
         ``out`` (N_OUT,) as :func:`run_batch`, then the series x, v, c, voltage, wall, nodes.
     """
     # C-contiguous float64 at this boundary: the compiled module's wrappers check neither layout nor dtype
-    _check_levels(phi, levels)
+    _check_levels(phi, g, levels)
     prm, phi, g, omega, zeta, gamma, coef = (np.ascontiguousarray(a, dtype=np.float64)
                                              for a in (prm, phi, g, omega, zeta, gamma, coef))
     shapes = np.ascontiguousarray(shapes, dtype=np.float64)
