@@ -221,6 +221,12 @@ def _matmul(a, b, out):
             out[i, j] = s
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _damping_coef(prm, coef, zeta, omega, i):
+    """d_n = c_n·2ζ_n/ω_n, N·s/m: the force of mode n's damping on the cart (zero unless P_DAMP_CART)."""
+    return prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i]
+
+
 @njit(cache=True, error_model="numpy")
 def _regime_matrix(regime, prm, omega, zeta, gamma, coef, kp, out_aug):
     """Fill the augmented (D+1)x(D+1) matrix [[A, b], [0, 0]] of one regime (system.py).
@@ -262,7 +268,7 @@ def _regime_matrix(regime, prm, omega, zeta, gamma, coef, kp, out_aug):
     for i in range(n):
         acc[ie + i] = -coef[i] / mass
         # the modes' damping force acts on the cart too: d_n = c_n·2ζ_n/ω_n (momentum balance)
-        acc[idd + i] = -prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i] / mass
+        acc[idd + i] = -_damping_coef(prm, coef, zeta, omega, i) / mass
     acc[ic] = kc / mass
     acc[d] = 1.0 / mass  # the constant force column
     out_aug[0, 1] = 1.0
@@ -316,7 +322,7 @@ def _servo_matrix(regime, prm, omega, zeta, gamma, coef, out_aug):
     acc[1] = -prm[P_C2] / mass
     for i in range(n):
         acc[ie + i] = -coef[i] / mass
-        acc[idd + i] = -prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i] / mass
+        acc[idd + i] = -_damping_coef(prm, coef, zeta, omega, i) / mass
     acc[jf] = 1.0 / mass
     if regime == SERVO_LIN:
         acc[0] += -ml * kp * kv
@@ -417,13 +423,15 @@ def _fill_probes(regime, prm, omega, zeta, coef, levels, quarter, phi, g):
     d1 = d + 1
     power = quarter.copy()
     tmp = np.zeros((d1, d1))
+    damp = np.empty(n)
+    for i in range(n):
+        damp[i] = _damping_coef(prm, coef, zeta, omega, i)  # as _simulate_one's dcoef
     for j in range(1, N_PROBES + 1):
         lev = levels + j
         for k in range(d1):
             s = 0.0
             for i in range(n):
-                dci = prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i]  # as _simulate_one's dcoef
-                s += coef[i] * power[2 + i, k] + dci * power[2 + n + i, k]
+                s += coef[i] * power[2 + i, k] + damp[i] * power[2 + n + i, k]
             for row, val in ((0, power[0, k]), (1, power[1, k]), (2, s), (d - 2, power[d - 2, k])):
                 if k < d:
                     phi[regime, lev, row, k] = val
@@ -463,8 +471,7 @@ def build_tables(prm, omega, zeta, gamma, coef, levels):
     tuple of numpy.ndarray
         ``phi[regime, j] = exp(A h/2^j)`` and ``g[regime, j] = ∫ exp(A s) ds b``, j = 0..levels, then
         the N_PROBES probe levels of the dc-motor's and ideal axis's regimes (:func:`_fill_probes`);
-        cached by the
-        bytes of the inputs (the last 64), so do not modify them.
+        cached by the bytes of the inputs (the last 64), so do not modify them.
     """
     # C-contiguous float64 at this boundary: the compiled module's wrappers check neither layout nor dtype
     prm, omega, zeta, gamma, coef = (np.ascontiguousarray(a, dtype=np.float64)
@@ -697,11 +704,13 @@ def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsa
     """
     d = y.size
     if stuck == 1:  # x and ẋ = 0 held: a breakaway is the force's (_inconsistent), no saturation test
+        if not fric:
+            return False
         for j in range(1, N_PROBES + 1):
             lev = levels + j
             c = y[ic] + phi[STUCK, lev, ic, ic + 1] * y[ic + 1]
             force = c1 * _volt(y[0], c, kind, vsat, kp, vheld) - _probe(phi, g, STUCK, lev, 2, y, 0.0, d)
-            if not fric or abs(force) > fs:
+            if abs(force) > fs:
                 return False
         _prop_stuck(phi, 0, y, out, n)
         return not _inconsistent(out, 1, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n,
@@ -1218,7 +1227,7 @@ def _simulate_one(
     for i in range(4):  # stuck, sigma, sat (servo: velocity clamp), servo force clamp
         flags[i] = 0
     for i in range(n):
-        dcoef[i] = prm[P_DAMP_CART] * coef[i] * 2.0 * zeta[i] / omega[i]
+        dcoef[i] = _damping_coef(prm, coef, zeta, omega, i)
     use_samples = cmd_samples.size > 0
     ptr = 0
     chan = 0.0
