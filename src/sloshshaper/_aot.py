@@ -46,6 +46,24 @@ SIGNATURES = {
 }
 
 
+def _calling(dispatcher):
+    """A Python function of the dispatcher's arguments that calls it: what is exported.
+
+    pycc compiles an exported function's own source afresh, so exporting ``_simulate_one``'s source
+    beside ``_batch_block`` (which calls it) put two copies of the engine's largest function in the
+    module, and two of ``build_tables``/``gain_table``'s common callees. A call of the dispatcher is
+    compiled by the dispatcher, once per argument types, and linked into every export that calls
+    it: the module holds the JIT's own overloads. (Not a faster build: most of its time is numba's
+    typing and inlining, and the LLVM passes of the functions kept.)
+    """
+    import inspect
+
+    names = ", ".join(inspect.signature(dispatcher.py_func).parameters)
+    namespace = {"dispatcher": dispatcher}
+    exec(f"def call({names}):\n    return dispatcher({names})\n", namespace)  # names from the signature
+    return namespace["call"]
+
+
 def _exported_flags():
     """pycc's compiler flags for the exported functions as the engine's njit options give them: the GIL
     released around each call (numba's ``nogil``) and numpy's error model (a division by zero gives
@@ -98,7 +116,7 @@ def build(verbose: bool = True) -> Path:
         cc.target_cpu = "host"  # as numba's JIT: the same instructions (and roundings) as the cached kernels
         cc.verbose = False
         for name, (fn, sig) in SIGNATURES.items():
-            cc.export(name, sig)(getattr(engine, fn).py_func)
+            cc.export(name, sig)(_calling(getattr(engine, fn)))
         cc.compile()
         (built,) = Path(tmp).glob("_engine_aot*")
         target = dest / built.name

@@ -1554,6 +1554,9 @@ def _batch_block(
     ck = np.empty(6 + 2 * nmax + N_CK)  # the last candidate's state at its last command step
     prev = -1  # that candidate, while ck and x_hist/wall_hist before that step are its own
     k_prev = 0
+    # early exits on, as a plain bool: the literal True would make numba compile _simulate_one a second
+    # time, beside run_single's (bool) instance
+    early = nb > 0
     for b in range(blk, nb, nblk):
         t = tab[b]
         n = nmodes[t]
@@ -1589,7 +1592,7 @@ def _batch_block(
         _simulate_one(
             kind, prms[t], kts[t], phis[t], gs[t], omegas[t, :n], zetas[t, :n], gammas[t, :n],
             coefs[t, :n], shapes_all[t, :n], smaxs[t, :n], levels, nsteps,
-            ctrl_every, c_idx, c_val, c_samples, last, True,
+            ctrl_every, c_idx, c_val, c_samples, last, early,
             x_hist, wall_hist, empty1, empty1, empty1, empty2, o, work, flags, start, ck_at, ck,
         )
         # the state at K was saved if the run got there (one that stopped before did not)
