@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import threading
@@ -60,6 +61,38 @@ def test_an_edit_of_any_source_makes_the_module_stale(tmp_path, edited):
     assert not backend.is_fresh(copies, digest)
     copies[edited].write_bytes(data)
     assert backend.is_fresh(copies, digest)
+
+
+_TERMINATED_BUILD = """
+import pathlib, sys
+from sloshshaper.simulate import backend
+backend.DIGEST_FILE = pathlib.Path(sys.argv[1]) / "_engine_aot.sha256"  # build into the test's directory
+from sloshshaper import _aot
+raise SystemExit(_aot.main(["-q"]))
+"""
+
+
+def test_a_terminated_build_leaves_nothing_behind(tmp_path):
+    """SIGTERM (a CI timeout, ``kill``) during the build: exit status 143 and its directory empty again.
+
+    Python's default SIGTERM ends the process without unwinding, which left the build's temporary
+    directory (and any half-compiled module in it) next to the engine."""
+    out = tmp_path / "out"
+    out.mkdir()
+    env = {**os.environ, "SLOSHSHAPER_ENGINE": "jit", "NUMBA_CACHE_DIR": str(tmp_path / "numba-cache")}
+    proc = subprocess.Popen([sys.executable, "-c", _TERMINATED_BUILD, str(out)], env=env)
+    try:
+        deadline = time.monotonic() + 120
+        while not list(out.glob("_engine_aot.build-*")):  # the build has started compiling
+            assert proc.poll() is None, "the build ended before it made its directory"
+            assert time.monotonic() < deadline, "no build directory after 120 s"
+            time.sleep(0.02)
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=120) == 128 + signal.SIGTERM
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert list(out.iterdir()) == []
 
 
 def test_a_module_built_for_another_cpu_is_not_loaded(tmp_path):

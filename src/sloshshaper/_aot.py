@@ -109,7 +109,8 @@ def build(verbose: bool = True) -> Path:
     t0 = time.perf_counter()
     _exported_flags()
     dest = backend.DIGEST_FILE.parent
-    with warnings.catch_warnings(), tempfile.TemporaryDirectory(dir=dest) as tmp:
+    # named like the module, so a build killed outright (SIGKILL) leaves nothing git or a user would see
+    with warnings.catch_warnings(), tempfile.TemporaryDirectory(dir=dest, prefix="_engine_aot.build-") as tmp:
         warnings.simplefilter("ignore", NumbaPendingDeprecationWarning)  # pycc's notice of its future move
         cc = CC("_engine_aot")
         cc.output_dir = tmp
@@ -130,8 +131,16 @@ def build(verbose: bool = True) -> Path:
     return target
 
 
+def _terminated(signum, frame):
+    """SIGTERM (a CI timeout, ``kill``) as an exit, so the temporary build directory is removed."""
+    raise SystemExit(128 + signum)
+
+
 def main(argv: list[str] | None = None) -> int:
     """``python -m sloshshaper._aot [-q]``: build the module; exit status 0.
+
+    A build ended by SIGTERM or Ctrl-C leaves the old module and digest as they were and removes its
+    temporary directory (exit status 143 or a KeyboardInterrupt).
 
     Parameters
     ----------
@@ -143,7 +152,10 @@ def main(argv: list[str] | None = None) -> int:
     int
         0.
     """
+    import signal
+
     args = sys.argv[1:] if argv is None else argv
+    signal.signal(signal.SIGTERM, _terminated)
     build(verbose="-q" not in args)
     return 0
 
