@@ -434,3 +434,25 @@ def test_out_dir_is_written_whole_or_not_at_all(tmp_path, monkeypatch):
         write_outputs(r, fresh)
     assert not fresh.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out"]  # no temporary directory left
+
+
+def test_the_progress_bar_is_drawn_when_asked_and_tqdm_not_imported_when_not():
+    """``progress=True`` draws tqdm's bar on stderr; without a bar tqdm is not even imported (start-up)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from sloshshaper.design._recorder import progress_bar\n"
+        "with progress_bar(3, 'gens', {enabled}) as bar:\n"
+        "    for _ in range(3):\n"
+        "        bar.update(1)\n"
+        "print('tqdm' in sys.modules)\n"
+    )
+    off = subprocess.run([sys.executable, "-c", code.format(enabled=False)], capture_output=True, text=True,
+                         check=True)
+    assert (off.stdout.strip(), off.stderr) == ("False", "")
+    on = subprocess.run([sys.executable, "-c", code.format(enabled=True)], capture_output=True, text=True,
+                        check=True)
+    assert on.stdout.strip() == "True"
+    assert "gens:" in on.stderr and "/3 " in on.stderr  # tqdm redraws at most every 0.1 s: the first frame

@@ -12,13 +12,29 @@ from sloshshaper.design.problem import DesignProblem, Evaluation
 __all__ = ["Recorder", "progress_bar"]
 
 
+class _NoBar:
+    """The bar when none is shown: what the drivers call of tqdm's (a context manager, ``update``), doing
+    nothing, so tqdm is not imported (tqdm.auto loads asyncio: ~35 ms of a scripted design's start-up)."""
+
+    def __enter__(self) -> _NoBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def update(self, n: float = 1) -> None:
+        """Nothing to draw."""
+
+
 def progress_bar(total: int, desc: str, enabled: bool | None):
     """tqdm on stderr; ``enabled=None`` means "only when stderr is a terminal"."""
-    from tqdm.auto import tqdm
-
     if enabled is None:
         enabled = sys.stderr.isatty()
-    return tqdm(total=total, desc=desc, file=sys.stderr, disable=not enabled, leave=False, unit="gen")
+    if not enabled:
+        return _NoBar()
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=desc, file=sys.stderr, leave=False, unit="gen")
 
 
 @dataclass
