@@ -16,7 +16,8 @@ minutes").
     .venv/bin/python bench/design.py
 
 Then each design quiet and with a competitor (one busy-loop process per core, started and stopped
-by this script), best of 3 each, and the ratio loaded / quiet (issue 18: ≤ 1.5×), beside the
+by this script), the quiet and loaded runs alternating, best of 5 each, and the ratio loaded /
+quiet (issue 18: ≤ 1.5×), beside the
 kernel's own share of the time (``engine.run_mixed``, summed over the design's calls) and the
 threading layer (``NUMBA_THREADING_LAYER=omp`` in the environment compares OpenMP).
 
@@ -152,8 +153,26 @@ def timed_design(run, repeat: int = 3) -> tuple[float, float, int]:
     return best
 
 
-def under_load() -> None:
-    """Each design quiet, then beside 1 and then one-per-core busy-loop processes; ratio loaded / quiet.
+def _busy(n: int) -> list[subprocess.Popen]:
+    """``n`` busy-loop processes, given time to reach the run queue."""
+    procs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
+    time.sleep(0.5)
+    return procs
+
+
+def _stop(procs: list[subprocess.Popen]) -> None:
+    for p in procs:
+        p.kill()
+        p.wait()
+
+
+def under_load(repeat: int = 5) -> None:
+    """Each design quiet and beside 1 and then one-per-core busy-loop processes; ratio loaded / quiet.
+
+    The quiet and loaded runs alternate (quiet, then loaded, ``repeat`` times for each competitor
+    count), and the ratio is of the best of each: this machine's own load drifts by tens of per cent
+    within a minute, and a quiet reference taken before all the loaded runs moved as much as the
+    ratio (issue 18's last stops: 0.79x beside two busy processes).
 
     The fair-share floor of the ratio for CPU-bound work with T threads on C cores beside N busy
     processes is (T + N) / C / (T / C) = (T + N) / T when T + N > C: 1.5x for one competitor on
@@ -165,28 +184,29 @@ def under_load() -> None:
         "GA ZVD 60x20, 3 heights": lambda: design(rig, "zvd", method="ga", fill_m=0.05, seed=0,
                                                   robustness_points=0),
     }
-    quiet = {name: timed_design(run) for name, run in runs.items()}
     cores = os.cpu_count() or 2
     threads = backend.get_threads()
     print()
-    print(f"under load: {backend.describe()}, {cores} CPUs "
-          f"(best of 3; the machine's own load is not controlled)")
-    for name, (wq, kq, nq) in quiet.items():
-        print(f"  {name:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls)")
+    print(f"under load: {backend.describe()}, {cores} CPUs (quiet and loaded runs alternate, best of "
+          f"{repeat} each; the machine's own load is not controlled)")
     for n_busy in sorted({1, cores}):
-        busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n_busy)]
-        try:
-            time.sleep(0.5)  # let the competitors reach the run queue
-            loaded = {name: timed_design(run) for name, run in runs.items()}
-        finally:
-            for p in busy:
-                p.kill()
-                p.wait()
+        quiet = {name: (float("inf"), 0.0, 0) for name in runs}
+        loaded = dict(quiet)
+        for _ in range(repeat):
+            for name, run in runs.items():
+                quiet[name] = min(quiet[name], timed_design(run, repeat=1))
+            busy = _busy(n_busy)
+            try:
+                for name, run in runs.items():
+                    loaded[name] = min(loaded[name], timed_design(run, repeat=1))
+            finally:
+                _stop(busy)
         floor = (threads + n_busy) / threads if threads + n_busy > cores else 1.0
         for name in runs:
-            (wq, _, _), (wl, kl, _) = quiet[name], loaded[name]
-            print(f"  {name:26s} beside {n_busy} busy process(es): {wl:6.3f} s (kernel {kl:.3f} s)  "
-                  f"ratio {wl / wq:4.2f}x (fair-share floor {floor:.2f}x; target <= 1.5x)")
+            (wq, kq, nq), (wl, kl, _) = quiet[name], loaded[name]
+            print(f"  {name:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls), beside {n_busy} busy "
+                  f"process(es) {wl:6.3f} s (kernel {kl:.3f} s)  ratio {wl / wq:4.2f}x "
+                  f"(fair-share floor {floor:.2f}x; target <= 1.5x)")
 
 
 if __name__ == "__main__":
