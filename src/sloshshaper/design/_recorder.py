@@ -13,8 +13,9 @@ __all__ = ["Recorder", "progress_bar"]
 
 
 class _NoBar:
-    """The bar when none is shown: what the drivers call of tqdm's (a context manager, ``update``), doing
-    nothing, so tqdm is not imported (tqdm.auto loads asyncio: ~35 ms of a scripted design's start-up)."""
+    """The bar when none is shown: what the drivers and the recommendation call of tqdm's (a context
+    manager, ``update``, ``set_postfix_str``, ``close``), doing nothing, so tqdm is not imported
+    (tqdm.auto loads asyncio: ~35 ms of a scripted design's start-up)."""
 
     def __enter__(self) -> _NoBar:
         return self
@@ -25,8 +26,14 @@ class _NoBar:
     def update(self, n: float = 1) -> None:
         """Nothing to draw."""
 
+    def set_postfix_str(self, text: str) -> None:
+        """Nothing to draw."""
 
-def progress_bar(total: int, desc: str, enabled: bool | None):
+    def close(self) -> None:
+        """Nothing to close."""
+
+
+def progress_bar(total: int, desc: str, enabled: bool | None, unit: str = "gen"):
     """tqdm on stderr; ``enabled=None`` means "only when stderr is a terminal"."""
     if enabled is None:
         enabled = sys.stderr.isatty()
@@ -34,7 +41,7 @@ def progress_bar(total: int, desc: str, enabled: bool | None):
         return _NoBar()
     from tqdm.auto import tqdm
 
-    return tqdm(total=total, desc=desc, file=sys.stderr, leave=False, unit="gen")
+    return tqdm(total=total, desc=desc, file=sys.stderr, leave=False, unit=unit)
 
 
 @dataclass

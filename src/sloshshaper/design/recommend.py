@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sloshshaper._errors import SloshshaperError, check_finite, check_positive
+from sloshshaper.design._recorder import progress_bar
 from sloshshaper.design.candidates import (
     COVER_SHARE,
     ModeBand,
@@ -405,9 +406,8 @@ def _reason(s: _Setup, best: Candidate | None, top: Candidate, un: Candidate) ->
 
 
 def _stage(bar, text: str) -> None:
-    if bar is not None:
-        bar.set_postfix_str(text)
-        bar.update(1)
+    bar.set_postfix_str(text)
+    bar.update(1)
 
 
 def recommend(
@@ -463,23 +463,8 @@ def recommend(
     """
     t0 = time.perf_counter()
     s = _check_inputs(rig, profile, fill_range_m, peak_limit_m, max_added_time_s, n_fills)
-    bar = _bar(progress, 5 + 2 * bool(designed))
-    try:
+    with progress_bar(5 + 2 * bool(designed), "recommend", progress, unit="stage") as bar:
         return _recommend(s, designed, progress, bar, t0)
-    finally:
-        if bar is not None:
-            bar.close()
-
-
-def _bar(progress: bool | None, total: int):
-    import sys
-
-    enabled = sys.stderr.isatty() if progress is None else bool(progress)
-    if not enabled:
-        return None
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, desc="recommend", file=sys.stderr, leave=False, unit="stage")
 
 
 def _with(first: Shaper, fixed: Shaper | None) -> Shaper:
