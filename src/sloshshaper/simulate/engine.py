@@ -1717,7 +1717,7 @@ def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_v
         group = pairs[t0:t0 + MAX_TABLES]
         sel = np.flatnonzero((tab >= t0) & (tab < t0 + group.shape[0]))
         sel = sel[_prefix_order(tab[sel], cmd_idx[sel], cmd_val[sel])]  # the same first steps together
-        stack = _stack_tables(systems, group)
+        stack = _stack_tables(systems, group, levels)
         _launch(kind, stack, levels, nsteps, ctrl_every, tab[sel] - t0, cmd_idx[sel], cmd_val[sel], unit,
                 float(distance), band, int(rule), out, sel)
     return out
@@ -1733,8 +1733,9 @@ def _prefix_order(tab, cmd_idx, cmd_val):
     return np.lexsort([*keys, tab])
 
 
-def _stack_tables(systems, group):
-    """The padded (T, ...) arrays of the kernel for the (system, gain) pairs of ``group``."""
+def _stack_tables(systems, group, levels):
+    """The padded (T, ...) arrays of the kernel for the (system, gain) pairs of ``group`` (tables of
+    ``levels``, checked by :func:`run_mixed`)."""
     nt = group.shape[0]
     chosen = [systems[int(s)] for s in group[:, 0]]
     nmax = max(int(np.asarray(c[3]).size) for c in chosen)
@@ -1759,8 +1760,7 @@ def _stack_tables(systems, group):
             prm_c, phi_c, g_c, om, ze, ga, co = (np.ascontiguousarray(a, dtype=np.float64)
                                                  for a in (prm, phi, g, omega, zeta, gamma, coef))
             phi_k, g_k = np.empty(phi_c.shape), np.empty(g_c.shape)
-            _gain_table(prm_c, om, ze, ga, co, float(kts[t]), phi_c.shape[1] - 1 - N_PROBES, phi_c, g_c,
-                        phi_k, g_k)
+            _gain_table(prm_c, om, ze, ga, co, float(kts[t]), int(levels), phi_c, g_c, phi_k, g_k)
             phi, g = phi_k, g_k
         phis[t, :, :, :d, :d] = phi
         gs[t, :, :, :ncol * d] = g  # input column c at [c·D, (c+1)·D) of this system's own D
