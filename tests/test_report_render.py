@@ -101,6 +101,27 @@ def test_no_worker_outlives_the_block(monkeypatch):
     assert _children() - before == set()
 
 
+def _exit_marker(path: str) -> int:
+    import atexit
+
+    atexit.register(lambda: open(path, "w").close())  # runs only if the interpreter shuts down
+    return os.getpid()
+
+
+def test_the_worker_ends_without_the_interpreter_shutdown(monkeypatch, tmp_path):
+    # its answers are flushed before it ends; the shutdown (final collection, matplotlib's teardown)
+    # is what the report would wait for: os._exit skips it, and with it the atexit hooks
+    monkeypatch.delenv(WORKERS_ENV, raising=False)
+    marker = tmp_path / "shutdown-ran"
+    with rendering():
+        pid = resolve(submit(_exit_marker, str(marker)))
+        assert pid != os.getpid()
+        assert resolve(submit(png_of, Plot("report:summary_plot", ROWS), 60)).startswith(b"\x89PNG")
+    assert not marker.exists()
+    with pytest.raises(OSError):
+        os.kill(pid, 0)  # gone, and reaped
+
+
 def test_zero_workers_draws_in_process(monkeypatch):
     monkeypatch.setenv(WORKERS_ENV, "0")
     before = _children()

@@ -133,7 +133,11 @@ def serve() -> None:
         try:
             job_id, fn, args = pickle.load(jobs)
         except EOFError:
-            return
+            # every answer is flushed: end without the interpreter's shutdown (the final collection
+            # and matplotlib's teardown, 0.26-0.60 s measured here), which the report waits for
+            answers.close()
+            sys.stderr.flush()
+            os._exit(0)
         try:
             answer = (job_id, True, fn(*args))
         except Exception as exc:  # re-run in the main process (Pending.get), which raises it there
