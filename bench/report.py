@@ -6,7 +6,9 @@ the thesis-lab preset: best of ``--runs`` wall times each, with the CPU time (us
 render worker included) of that run beside it: on a loaded machine the wall time of a report that
 draws in a second process depends on the other load, its CPU time much less. With ``--baseline DIR`` the same
 runs use ``DIR/.venv/bin/python`` too (another checkout, e.g. main), interleaved with this
-tree's, and the ratio baseline / this is printed, so both see the same machine load.
+tree's, and the ratio baseline / this is printed, so both see the same machine load. Beside each
+mode: the median time from the "wrote ..." line to the process's end (the exit, which waits for
+the render worker's).
 
 Then one instrumented run each (``--split``, default on): the same command in a fresh
 process whose engine entry points (``engine.run_batch``, ``run_single``, ``build_tables``,
@@ -27,8 +29,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -86,17 +90,28 @@ def _python(tree: Path | None) -> str:
     return sys.executable if tree is None else str(tree / ".venv" / "bin" / "python")
 
 
-def plain(python: str, mode: str, out: Path) -> tuple[float, float]:
-    """Wall time and CPU time (user + system, the render worker included), s, of one
+def plain(python: str, mode: str, out: Path) -> tuple[float, float, float]:
+    """Wall time, CPU time (user + system, the render worker included) and the time from the
+    "wrote ..." line to the process's end (the exit: the render worker's too), s, of one
     ``sloshshaper report`` process (``--quick`` when ``mode`` is quick)."""
     quick = ["--quick"] if mode == "quick" else []
     cmd = [python, "-m", "sloshshaper", "report", "--out", str(out), *quick]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, capture_output=True)
-    wall = time.perf_counter() - t0
+    with tempfile.TemporaryFile() as err:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=err, text=True)
+        assert proc.stdout is not None
+        t_wrote = math.nan
+        for line in proc.stdout:
+            if line.startswith("wrote ") and math.isnan(t_wrote):
+                t_wrote = time.perf_counter()
+        rc = proc.wait()
+        wall = time.perf_counter() - t0
+        if rc != 0:
+            err.seek(0)
+            raise SystemExit(f"{' '.join(cmd)} failed ({rc}): {err.read().decode(errors='replace')[-2000:]}")
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), t0 + wall - t_wrote
 
 
 def split(python: str, mode: str, out: Path) -> dict:
@@ -132,9 +147,11 @@ def main() -> None:
         for mode in ("quick", "full"):
             best: dict[str, float] = {}
             cpu: dict[str, float] = {}  # CPU of the best run: less sensitive to the machine's load
+            tails: dict[str, list[float]] = {name: [] for name in trees}
             for i in range(args.runs):
                 for name, tree in trees.items():
-                    t, c = plain(_python(tree), mode, Path(tmp) / f"{mode}-{name}-{i}")
+                    t, c, tail = plain(_python(tree), mode, Path(tmp) / f"{mode}-{name}-{i}")
+                    tails[name].append(tail)
                     if t < best.get(name, float("inf")):
                         best[name], cpu[name] = t, c
             doc = json.loads((Path(tmp) / f"{mode}-this-0" / "report.json").read_text(encoding="utf-8"))
@@ -147,6 +164,8 @@ def main() -> None:
                 line += (f"; baseline {base:.1f} s ({cpu['baseline']:.1f} s CPU), "
                          f"baseline / this {base / this:.2f} x")
             print(line)
+            print("       from the report written to the process's end (median): " + ", ".join(
+                f"{name} {statistics.median(v):.3f} s" for name, v in tails.items()))
             if not args.no_split:
                 for name, tree in trees.items():
                     _print_split(name, split(_python(tree), mode, Path(tmp) / f"{mode}-{name}-split"))
