@@ -115,7 +115,8 @@ def preload(*modules: str) -> None:
 def serve() -> None:
     """The worker's loop: read pickled ``(id, fn, args)`` jobs on stdin, answer ``(id, ok, result)``.
 
-    Started by :func:`rendering` as ``python -c "...; serve()"``; ends at the end of its input.
+    Started by :func:`rendering` as ``python -c "...; serve()"``; ends at the end of its input, by
+    :func:`os._exit` once its answers are flushed (as the CLI does: no interpreter shutdown).
     Its stdout is the answer pipe: whatever the plotting code prints goes to stderr instead.
     """
     gc.set_threshold(100_000, 50, 1000)  # as the CLI: no rescans of the imported modules' objects
