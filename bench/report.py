@@ -12,13 +12,17 @@ the render worker's).
 
 Then one instrumented run each (``--split``, default on): the same command in a fresh
 process whose engine entry points (``engine.run_batch``, ``run_single``, ``build_tables``,
-and every other ``engine.run_*``) and PNG encoder (``plotting.report.figure_png``) are wrapped
+and every other ``engine.run_*``) and figure jobs (``plotting.jobs.png_of``, ``gif_of``) are wrapped
 with timers, so each step the report prints (shared designs, each section, the recommendation)
-is split into kernel time, PNG encoding and the rest (Python: set-up, optimizer, prose). The figures
-and the GIF are drawn in a worker process meanwhile (``sloshshaper.report.render``), so the PNG
-column counts only what this process drew itself (the worker's leftovers), and the step "figures
-and animation (render worker): waited" is the time the report waited for the worker at the end.
-The instrumented run is slower than a plain one by the timers only.
+is split into kernel time, figures drawn in this process and the rest (Python: set-up, optimizer,
+prose). The figures and the GIF are drawn in a worker process meanwhile
+(``sloshshaper.report.render``), so the figures column counts only what this process drew itself (the
+worker's leftovers), and the step "figures and animation (render worker): waited" is the time the
+report waited for the worker at the end. The worker runs the same ``serve()`` with each job's span
+logged, and a timeline lists every figure job of both processes (which is the critical path: the
+worker, when it finishes after this process's last section). The instrumented run is slower than a
+plain one by the timers only: the figure jobs are wrapped where the sections take them from, so this
+process imports matplotlib only when it helps draw, as in a plain run.
 
     .venv/bin/python bench/report.py [--runs N] [--baseline ../main] [--no-split]
 
@@ -41,16 +45,21 @@ from pathlib import Path
 
 BUDGET_S = {"quick": 2.0, "full": 4.0}  # issue 18: whole process, 2-core machine, quiet
 
-#: runs in the measured interpreter: cli.main with timers around the kernels and the PNG encoder;
-#: prints one JSON line on stdout: the steps the report names on stderr, each with its split
+#: runs in the measured interpreter: cli.main with timers around the kernels and the figure jobs this
+#: process draws itself; prints one JSON line on stdout: the steps the report names on stderr, each with
+#: its split, and the timeline (each step's end, each figure job's span; s from this code's first line)
 _INSTRUMENTED = r"""
-import json, sys, time
+import functools, json, os, sys, time
 T = {"kernel": 0.0, "png": 0.0, "kernel_calls": 0}
 DEPTH = {"kernel": 0, "png": 0}
+T0 = time.time()
+SPANS = []  # [who, what, start, end]: figure jobs drawn here, then the worker's
 def timed(fn, key):
+    @functools.wraps(fn)  # the same name and module: a wrapped job still pickles by reference
     def wrapper(*a, **k):
         DEPTH[key] += 1
         t = time.perf_counter()
+        t_abs = time.time()
         try:
             return fn(*a, **k)
         finally:
@@ -59,21 +68,62 @@ def timed(fn, key):
                 T[key] += time.perf_counter() - t
                 if key == "kernel":
                     T["kernel_calls"] += 1
+                else:
+                    make = getattr(a[0], "make", fn.__name__) if a else fn.__name__
+                    what = getattr(make, "__qualname__", str(make))
+                    SPANS.append(["main", what, t_abs - T0, time.time() - T0])
     return wrapper
 t_start = time.perf_counter()
 from sloshshaper.simulate import engine
-import sloshshaper.plotting.report as plotting_report
+import sloshshaper.plotting.jobs as jobs
+import sloshshaper.report.render as render
 for name in [n for n in dir(engine) if n.startswith("run_")] + ["build_tables"]:
     if callable(getattr(engine, name, None)):
         setattr(engine, name, timed(getattr(engine, name), "kernel"))
-plotting_report.figure_png = timed(plotting_report.figure_png, "png")
+# the figure jobs, wrapped where the sections take them from (not plotting.report: importing it here
+# would load matplotlib into this process, which the report does only when this process helps draw)
+for name in ("png_of", "gif_of"):
+    wrapped = timed(getattr(jobs, name), "png")
+    setattr(jobs, name, wrapped)
+    setattr(render, name, wrapped)
+# the render worker: the same serve(), each job's span appended to a file
+TRACE = os.environ["SLOSHSHAPER_BENCH_TRACE"]
+WORKER = (
+    "import functools, json, sys, time\n"
+    "import sloshshaper.plotting.jobs as j\n"
+    "out = open(sys.argv[1], 'a')\n"
+    "def traced(fn):\n"
+    "    @functools.wraps(fn)\n"
+    "    def w(*a):\n"
+    "        t0 = time.time()\n"
+    "        try:\n"
+    "            return fn(*a)\n"
+    "        finally:\n"
+    "            make = getattr(a[0], 'make', fn.__name__) if a else fn.__name__\n"
+    "            what = getattr(make, '__qualname__', str(make))\n"
+    "            out.write(json.dumps(['worker', what, t0, time.time()]) + '\\n')\n"
+    "            out.flush()\n"
+    "    return w\n"
+    "for name in ('png_of', 'gif_of', 'preload'):\n"
+    "    setattr(j, name, traced(getattr(j, name)))\n"
+    "j.serve()\n"
+)
+class Popen(render.subprocess.Popen):
+    def __init__(self, args, *a, **k):
+        if len(args) == 3 and args[1] == "-c" and "serve()" in args[2]:
+            args = [args[0], "-c", WORKER, TRACE]
+        super().__init__(args, *a, **k)
+shim = type(sys)("subprocess_traced")
+shim.__dict__.update(render.subprocess.__dict__)
+shim.Popen = Popen
+render.subprocess = shim
 steps, mark = [], {"t": time.perf_counter(), "kernel": 0.0, "png": 0.0, "kernel_calls": 0}
 class Steps:
     def write(self, text):
         for line in text.splitlines():
             if line and not line.startswith(" ") and (" s" in line or "ok in" in line):
                 now = time.perf_counter()
-                steps.append({"step": line.strip()[:60], "wall_s": now - mark["t"],
+                steps.append({"step": line.strip()[:60], "wall_s": now - mark["t"], "end_s": time.time() - T0,
                               **{k: T[k] - mark[k] for k in ("kernel", "png", "kernel_calls")}})
                 mark.update(t=now, **{k: T[k] for k in ("kernel", "png", "kernel_calls")})
         return len(text)
@@ -82,7 +132,12 @@ class Steps:
 sys.stderr = Steps()
 from sloshshaper.cli import main
 rc = main(sys.argv[1:])
-print(json.dumps({"rc": rc, "total_s": time.perf_counter() - t_start, "steps": steps, **T}))
+if os.path.exists(TRACE):
+    for line in open(TRACE):
+        who, what, a, b = json.loads(line)
+        SPANS.append([who, what, a - T0, b - T0])
+print(json.dumps({"rc": rc, "total_s": time.perf_counter() - t_start, "end_s": time.time() - T0,
+                  "steps": steps, "spans": sorted(SPANS, key=lambda s: s[2]), **T}))
 """
 
 
@@ -117,18 +172,32 @@ def plain(python: str, mode: str, out: Path) -> tuple[float, float, float]:
 def split(python: str, mode: str, out: Path) -> dict:
     """The instrumented run's JSON (see the module docstring)."""
     argv = ["report", "--out", str(out), *(["--quick"] if mode == "quick" else [])]
-    res = subprocess.run([python, "-c", _INSTRUMENTED, *argv], check=True, capture_output=True, text=True)
+    trace = out.parent / f"{out.name}.trace"
+    env = {**os.environ, "SLOSHSHAPER_BENCH_TRACE": str(trace)}
+    res = subprocess.run([python, "-c", _INSTRUMENTED, *argv], check=True, capture_output=True, text=True,
+                         env=env)
     return json.loads(res.stdout.splitlines()[-1])
 
 
 def _print_split(label: str, doc: dict) -> None:
     k, p, tot = doc["kernel"], doc["png"], doc["total_s"]
     print(f"  {label}: {tot:5.1f} s in process = kernel {k:5.1f} s ({doc['kernel_calls']} calls) "
-          f"+ PNG {p:4.1f} s + rest {tot - k - p:5.1f} s")
+          f"+ figures drawn here {p:4.1f} s + rest {tot - k - p:5.1f} s")
     for s in doc["steps"]:
         rest = s["wall_s"] - s["kernel"] - s["png"]
-        print(f"      {s['step']:<46} {s['wall_s']:5.1f} s: kernel {s['kernel']:5.1f} "
-              f"({s['kernel_calls']:4d}), PNG {s['png']:4.1f}, rest {rest:5.1f}")
+        print(f"      {s['step']:<46} {s['wall_s']:5.1f} s (ends {s['end_s']:4.1f} s): "
+              f"kernel {s['kernel']:5.1f} ({s['kernel_calls']:4d}), figures {s['png']:4.1f}, "
+              f"rest {rest:5.1f}")
+    spans = doc.get("spans", [])
+    worker = [sp for sp in spans if sp[0] == "worker"]
+    if worker:  # the first job (preload) is taken as soon as the worker is up
+        busy = sum(b - a for _, what, a, b in worker if what != "preload")
+        print(f"    timeline, s from the instrumented process's first line: worker up at "
+              f"{worker[0][2]:.2f} s, "
+              f"drawing {busy:.2f} s, its last job done at {max(b for *_, b in worker):.2f} s; "
+              f"process done at {doc['end_s']:.2f} s")
+    for who, what, a, b in spans:
+        print(f"      {who:6s} {a:5.2f}-{b:5.2f} s  {what[:60]}")
 
 
 def main() -> None:
