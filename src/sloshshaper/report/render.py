@@ -49,8 +49,11 @@ __all__ = ["HELP_FROM", "WORKERS_ENV", "Pending", "Plot", "drain", "gif_of", "pn
 WORKERS_ENV = "SLOSHSHAPER_REPORT_WORKERS"
 
 #: waiting jobs from which the main process helps the worker although it has not loaded matplotlib
-#: (measured: importing it and drawing a first figure ~0.6 s here, a report figure ~0.15 s there)
-HELP_FROM = 8
+#: (importing it and drawing a first figure ~0.6-0.8 s here, a report figure ~0.1-0.4 s there). 4, not 8:
+#: the quick report ends its compute with 4-5 figures waiting, and with 4 its whole process took 1.96 /
+#: 2.51 s (best / median of 10 alternating runs) against 2.13 / 2.70 s with 8; the full report, whose
+#: compute ends with more waiting, is unchanged (5.01 / 6.79 s against 5.36 / 6.88 s, 5 runs)
+HELP_FROM = 4
 
 _POOL: ContextVar[_Worker | None] = ContextVar("sloshshaper_report_worker", default=None)
 
@@ -186,7 +189,7 @@ class _Worker:
 
         Only when it pays: the first figure drawn here costs ~0.6 s (importing matplotlib, loading
         the fonts) — about four figures' worth of the worker's time — so this process joins in only
-        when matplotlib is already loaded here or more than :data:`HELP_FROM` jobs wait.
+        when matplotlib is already loaded here or at least :data:`HELP_FROM` jobs wait.
         """
         with self._cond:
             if "matplotlib.backends.backend_agg" not in sys.modules and len(self._waiting) < HELP_FROM:
