@@ -358,7 +358,25 @@ def add_axis_argument(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The command's parser.
     """
-    parser.add_argument("--axis", metavar="MODEL[:KEY=VALUE,...]", help=axis_help())
+    parser.add_argument("--axis", metavar="MODEL[:KEY=VALUE,...]", help=_HelpWhenShown(axis_help))
+
+
+class _HelpWhenShown(str):
+    """A help text built when argparse shows it, not when the parser is built.
+
+    argparse expands a help string as ``help % params`` when it formats the help; this ``%``
+    builds the text then. :func:`axis_help` imports the rig package (and numpy) for the ServoAxis
+    defaults: ~0.1 s that every command taking ``--axis`` paid while parsing, before its own work
+    could start (``report`` starts its render worker only after parsing).
+    """
+
+    def __new__(cls, build: Any) -> _HelpWhenShown:
+        text = super().__new__(cls, "(shown with --help)")
+        text._build = build
+        return text
+
+    def __mod__(self, params: Any) -> str:
+        return str(self._build()) % params
 
 
 def add_move_arguments(parser: argparse.ArgumentParser, *, duration: bool = True) -> None:
