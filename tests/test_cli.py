@@ -68,6 +68,23 @@ def test_a_command_imports_only_its_module():
     assert got == {"rc": 0, "modules": ["sloshshaper.cli._args", "sloshshaper.cli.rig"]}
 
 
+def test_parsing_a_command_with_axis_imports_no_rig():
+    # the --axis help (the ServoAxis defaults) is built when shown: parsing `report` imports neither the
+    # rig nor numpy, so its render worker starts before them; a bad --sections stops it right after parsing
+    got = _loaded_after(["report", "--sections", "99"], also=("numpy", "sloshshaper.rig"))
+    assert got == {"rc": 2, "modules": ["sloshshaper.cli._args", "sloshshaper.cli.report"]}
+
+
+def test_the_axis_help_shows_the_servo_defaults(capsys):
+    from sloshshaper.rig.axis import ServoAxis
+
+    with pytest.raises(SystemExit):
+        main(["report", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    d = ServoAxis()
+    assert f"Kv {d.kv_per_s:g} 1/s" in text and f"{d.moving_mass_kg:g} kg" in text
+
+
 def test_console_script_exit_codes_and_output():
     """python -m sloshshaper runs console_main (flush, then os._exit): same codes and output as main."""
     def run(*argv: str) -> subprocess.CompletedProcess:
