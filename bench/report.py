@@ -136,8 +136,8 @@ if os.path.exists(TRACE):
     for line in open(TRACE):
         who, what, a, b = json.loads(line)
         SPANS.append([who, what, a - T0, b - T0])
-print(json.dumps({"rc": rc, "total_s": time.perf_counter() - t_start, "end_s": time.time() - T0,
-                  "steps": steps, "spans": sorted(SPANS, key=lambda s: s[2]), **T}))
+print(json.dumps({"rc": rc, "total_s": time.perf_counter() - t_start, "steps": steps,
+                  "spans": sorted(SPANS, key=lambda s: s[2]), **T}))
 """
 
 
@@ -195,7 +195,7 @@ def _print_split(label: str, doc: dict) -> None:
         print(f"    timeline, s from the instrumented process's first line: worker up at "
               f"{worker[0][2]:.2f} s, "
               f"drawing {busy:.2f} s, its last job done at {max(b for *_, b in worker):.2f} s; "
-              f"process done at {doc['end_s']:.2f} s")
+              f"process done at {doc['total_s']:.2f} s")
     for who, what, a, b in spans:
         print(f"      {who:6s} {a:5.2f}-{b:5.2f} s  {what[:60]}")
 
