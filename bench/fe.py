@@ -1,10 +1,13 @@
 """Benchmark: Q4 FE liquid model build + static condensation + eigen-solution.
 
-Fast path: vectorized assembly into the mesh's layer blocks, one block Cholesky of the interior
-block K_ii (liquid/fe_blocks.py; its trailing block factors the Schur complement on the layer
-under the surface), numpy's generalized eigh (Cholesky of M + eigh) on the small condensed
-surface system. Baseline, run in the same process: the same assembly made dense, then the
-textbook condensation with a dense inverse of K_ii, K_c = K_ss − K_si K_ii⁻¹ K_is, and scipy's eigh.
+Fast path (the default, ``condensation="separable"``): the condensation by separation of
+variables (liquid/fe_separable.py: closed-form x modes, one tridiagonal sweep per x mode), then
+numpy's generalized eigh (Cholesky of M + eigh) on the small condensed surface system. Baselines,
+run in the same process: the block Cholesky of the assembled interior block K_ii
+(liquid/fe_blocks.py, ``"trailing"`` and ``"solve"``: the default before issue 18's FE change), and the
+same assembly made dense with the textbook condensation by a dense inverse of K_ii,
+K_c = K_ss − K_si K_ii⁻¹ K_is, and scipy's eigh. Then the 22-fill robustness sweep of every
+``design`` (fresh models, as a new process builds them), separable against block.
 
     .venv/bin/python bench/fe.py                  # 20x20, 100x40, 200x80 (200x80 baseline skipped)
     .venv/bin/python bench/fe.py --full-baseline  # also the 200x80 dense baseline (~2 GB, minutes)
@@ -74,12 +77,19 @@ def main() -> None:
         diff = np.max(np.abs(f_base[:10] - fe.frequencies_hz[:10]))
         print(f"{nx:>4}x{ny:<3} {nodes:>7} {t_fast:>9.4f} {t_base:>12.4f} {t_base / t_fast:>7.1f}x  "
               f"max |Δf| first 10 modes {diff:.1e} Hz")
-    for nx, ny in ((100, 40), (200, 80)):
+    for nx, ny in ((20, 20), (100, 40), (200, 80)):
         times = {m: best_of(lambda nx=nx, ny=ny, m=m: build_fe_model(L, B, H, (nx, ny), condensation=m), 3)[0]
-                 for m in ("solve", "trailing")}
-        print(f"{nx:>4}x{ny:<3} condensation 'solve' (block Cholesky + {nx + 1} RHS) {times['solve']:.4f} s, "
-              f"'trailing' (block Cholesky, trailing block) {times['trailing']:.4f} s "
-              f"({times['solve'] / times['trailing']:.1f}x)")
+                 for m in ("separable", "trailing", "solve")}
+        print(f"{nx:>4}x{ny:<3} condensation 'separable' {times['separable']:.4f} s; block Cholesky, "
+              f"'trailing' {times['trailing']:.4f} s ({times['trailing'] / times['separable']:.1f}x), "
+              f"'solve' ({nx + 1} RHS) {times['solve']:.4f} s ({times['solve'] / times['separable']:.1f}x)")
+    sweep = [float(h) for h in np.linspace(0.03, 0.06, 22)]  # design's robustness sweep: 22 fills
+    def build_sweep(m: str) -> list:
+        return [build_fe_model(L, B, h, (20, 20), condensation=m) for h in sweep]
+
+    t_sep, t_blk = (best_of(lambda m=m: build_sweep(m), 5)[0] for m in ("separable", "trailing"))
+    print(f"robustness sweep, 22 fresh fills, 20x20: separable {t_sep:.4f} s, block 'trailing' {t_blk:.4f} s "
+          f"({t_blk / t_sep:.1f}x)")
     # fill sweeps: the cached path (what liquid_modes uses) against a fresh solve
     fills = np.linspace(0.01, 0.07, 25)
     t0 = time.perf_counter()

@@ -69,19 +69,81 @@ def test_consistent_and_lumped_bracket_the_exact_frequencies(mesh):
     assert np.all(cons > 0) and np.all(lump < 0), (cons, lump)
 
 
-@pytest.mark.parametrize("mesh", [(20, 20), (60, 40)])
-def test_both_condensations_agree(mesh):
-    a = build_fe_model(L, B, H, mesh, condensation="solve")
-    b = build_fe_model(L, B, H, mesh, condensation="trailing")
+@pytest.mark.parametrize("other", ["trailing", "separable"])
+@pytest.mark.parametrize(("length", "fill", "mesh"), [(L, H, (20, 20)), (L, H, (60, 40)), (0.3, 0.5, (7, 3)),
+                                                       (2.0, 0.05, (30, 16))])
+def test_the_condensations_agree(length, fill, mesh, other):
+    a = build_fe_model(length, B, fill, mesh, condensation="solve")  # block Cholesky, all m columns
+    b = build_fe_model(length, B, fill, mesh, condensation=other)
     scale = np.abs(a.stiffness).max()
     np.testing.assert_allclose(b.stiffness, a.stiffness, rtol=0, atol=1e-11 * scale)
     np.testing.assert_allclose(b.load, a.load, rtol=0, atol=1e-11 * np.abs(a.load).max())
     assert b.impulsive_mass_kg == pytest.approx(a.impulsive_mass_kg, rel=1e-11)
     np.testing.assert_allclose(b.frequencies_hz, a.frequencies_hz, rtol=1e-11)
-    ps = np.linspace(-1.0, 1.0, mesh[0] + 1)
-    np.testing.assert_allclose(b.nodal_pressure(ps, 0.3), a.nodal_pressure(ps, 0.3), atol=1e-9)
+
+
+def test_auto_condensation_is_the_separable_one(lab20):
+    sep = build_fe_model(L, B, H, (20, 20), condensation="separable")
+    assert np.array_equal(sep.stiffness, lab20.stiffness) and np.array_equal(sep.load, lab20.load)
+
+
+@settings(max_examples=30, deadline=None)
+@given(length=st.floats(1e-3, 1e3), nx=st.integers(2, 60))
+def test_closed_form_x_modes_solve_the_x_eigenproblem(length, nx):
+    # oracle: scipy's dense generalized eigh of the same 1-D linear-element matrices
+    import scipy.linalg as sla
+
+    from sloshshaper.liquid.fe_separable import line_matrices, x_modes
+
+    lam, v, w = x_modes(length, nx)
+    kd, ko, md, mo = line_matrices(nx, length / nx)
+    kx = np.diag(kd) + np.diag(ko, 1) + np.diag(ko, -1)
+    mx = np.diag(md) + np.diag(mo, 1) + np.diag(mo, -1)
+    ref = sla.eigh(kx, mx, eigvals_only=True)
+    np.testing.assert_allclose(lam, ref, rtol=1e-9, atol=1e-12 * ref[-1])
+    assert lam[0] == 0.0
+    np.testing.assert_allclose(v.T @ mx @ v, np.eye(nx + 1), atol=1e-12)
+    np.testing.assert_allclose(kx @ v, w * lam, atol=1e-11 * np.abs(kx).max() * np.abs(v).max())
+    np.testing.assert_allclose(w, mx @ v, atol=1e-14 * np.abs(w).max())
+
+
+@pytest.mark.parametrize(("length", "fill", "mesh"),
+                         [(L, H, (20, 20)), (0.3, 0.5, (7, 3)), (5.0, 0.2, (12, 9))])
+def test_nodal_pressure_solves_the_assembled_interior_system(length, fill, mesh):
+    # oracle: the assembled K (fe._assemble) made dense, K_ii p_i = f_i a − K_is p_s by numpy's dense solve
+    from sloshshaper.liquid.fe import _assemble, _wall_load
+
+    nx, ny = mesh
+    m = nx + 1
+    diag, sub = _assemble(length, fill, nx, ny)
+    K = np.zeros(((ny + 1) * m, (ny + 1) * m))
+    for j in range(ny + 1):
+        K[j * m:(j + 1) * m, j * m:(j + 1) * m] = diag[j]
+        if j:
+            K[j * m:(j + 1) * m, (j - 1) * m:j * m] = sub[j]
+            K[(j - 1) * m:j * m, j * m:(j + 1) * m] = sub[j].T
+    ni = ny * m
+    f = _wall_load(nx, ny, fill / ny, 1000.0)
+    rng = np.random.default_rng(7)
+    ps, accel = rng.normal(size=m) * 50.0, 0.8
+    ref = np.linalg.solve(K[:ni, :ni], f[:ni] * accel - K[:ni, ni:] @ ps)
+    got = build_fe_model(length, B, fill, mesh).nodal_pressure(ps, accel)
+    np.testing.assert_allclose(got[:ni], ref, rtol=0, atol=1e-10 * np.abs(ref).max())
+    np.testing.assert_array_equal(got[ni:], ps)
+
+
+def test_the_separable_condensation_keeps_the_volume_mode_of_a_long_tank():
+    # a uniform pressure is in K_c's null space (exactly, ∇p = 0); the block factorization keeps that
+    # to 6e-8 of |K_c| here (1 km, 4 cm, 20x20: its rounding grows as eps·(L·ny/h)²), separation to rounding
+    sep = build_fe_model(1000.0, B, 0.04, (20, 20))
+    blk = build_fe_model(1000.0, B, 0.04, (20, 20), condensation="trailing")
+    null = [np.abs(fe.stiffness.sum(axis=1)).max() / np.abs(fe.stiffness).max() for fe in (sep, blk)]
+    assert null[0] < 1e-13 < 1e-9 < null[1]
+
+
+def test_an_unknown_condensation_is_refused():
     with pytest.raises(SloshshaperError, match="condensation"):
-        build_fe_model(L, B, H, mesh, condensation="dense")
+        build_fe_model(L, B, H, (20, 20), condensation="dense")
 
 
 def test_mass_balance_with_the_fe_impulsive_mass(lab20):

@@ -6,6 +6,7 @@ refusing documented sizes, messages naming options the user did not give).
 """
 
 import dataclasses
+import json
 import os
 import re
 import shutil
@@ -220,9 +221,20 @@ def test_long_tanks_keep_their_zero_mode(length):
     assert m.impulsive_mass_kg + m.sloshing_masses_kg.sum() == pytest.approx(m.liquid_mass_kg, rel=1e-9)
 
 
-def test_a_mesh_too_flat_for_double_precision_is_refused_in_the_users_terms(capsys):
-    err = _one_line_error(capsys, ["modes", "--length", "1000", "--width", "0.1", "--fill", "1e-4"])
-    assert "length 1000 m" in err and "fill 0.0001 m" in err and "--model analytic" in err
+def test_the_flattest_tank_in_the_size_range_is_solved_by_the_separable_condensation(capsys):
+    # refused on main ("too flat for double precision"): the block factorization's cancellation
+    assert main(["modes", "--length", "1000", "--width", "0.1", "--fill", "1e-4", "--json"]) == 0
+    f1 = json.loads(capsys.readouterr().out)["frequencies_hz"][0]
+    # the potential-flow frequency, ω² = g (π/L) tanh(π h/L) (about sqrt(g h)/(2 L) here, 1.6e-5 Hz);
+    # 20 elements along L: the Q4 model's O(dx²) error, 1.0e-3 here, as on the thesis tank (8.4e-4)
+    assert f1 == pytest.approx(rectangular_frequencies_hz(1000.0, 1e-4)[0], rel=2e-3)
+
+
+def test_a_mesh_too_flat_for_the_block_condensation_is_refused_in_the_users_terms():
+    with pytest.raises(SloshshaperError) as info:
+        build_fe_model(1000.0, 0.1, 1e-4, (20, 20), condensation="trailing")
+    err = str(info.value)
+    assert "length 1000 m" in err and "fill 0.0001 m" in err and "analytic model" in err
     assert "condensed" not in err
 
 

@@ -15,8 +15,10 @@ elements on an ``nx × ny`` structured mesh gives, per unit width,
 
 with the consistent surface matrix M (or its row-sum lumped diagonal, ``lumped=True``).
 Only the free-surface nodes s carry inertia, so the interior nodes i are condensed out
-statically with one Cholesky factorization of K_ii (SPD and block tridiagonal in the
-layer-by-layer node order: :mod:`~sloshshaper.liquid.fe_blocks`; never a dense inverse):
+statically, never with a dense inverse: by separation of variables (the structured mesh's K is
+a Kronecker sum; :mod:`~sloshshaper.liquid.fe_separable`, the default), or, as a check, by one
+Cholesky factorization of the assembled K_ii (SPD and block tridiagonal in the layer-by-layer
+node order: :mod:`~sloshshaper.liquid.fe_blocks`):
 
     M p̈_s + K_c p_s = b_c ẍ,   K_c = K_ss − K_si K_ii⁻¹ K_is,   b_c = f_s − K_si K_ii⁻¹ f_i,
 
@@ -184,26 +186,24 @@ def _surface_mass(nx: int, dx: float, gravity: float, lumped: bool) -> np.ndarra
     return m * dx / (6.0 * gravity)
 
 
-CONDENSATIONS = ("auto", "trailing", "solve")
+CONDENSATIONS = ("auto", "separable", "trailing", "solve")
 
 
 def _condense(
     diag: np.ndarray, sub: np.ndarray, k_is: np.ndarray, f_i: np.ndarray, method: str
-) -> tuple[tuple[np.ndarray, np.ndarray], np.ndarray, np.ndarray]:
-    """Block Cholesky K_ii = L Lᵀ; return (L, K_si K_ii⁻¹ K_is, K_ii⁻¹ f_i).
+) -> tuple[np.ndarray, np.ndarray]:
+    """Block Cholesky K_ii = L Lᵀ; return (K_si K_ii⁻¹ K_is, K_ii⁻¹ f_i).
 
     ``diag``/``sub`` are K_ii's layer blocks; ``k_is`` is the coupling of the last interior layer
     to the surface (the rest of K_is is zero). No dense inverse is formed.
 
-    "trailing" ("auto"): K_ii⁻¹ K_is = L⁻ᵀ L⁻¹ [0; C] and L⁻¹ [0; C] = [0; L₂₂⁻¹ C] (L block lower
+    "trailing": K_ii⁻¹ K_is = L⁻ᵀ L⁻¹ [0; C] and L⁻¹ [0; C] = [0; L₂₂⁻¹ C] (L block lower
     triangular), so K_si K_ii⁻¹ K_is = Zᵀ Z with Z = L₂₂⁻¹ C, L₂₂ the factor's last diagonal block:
     one m × m triangular solve. "solve": K_ii⁻¹ K_is by the factor's sweeps on all m columns (the
     same matrix to rounding; a check of the first).
     """
     from sloshshaper.liquid.fe_blocks import block_cholesky, block_solve
 
-    if method not in CONDENSATIONS:
-        raise SloshshaperError(f"condensation must be one of {', '.join(CONDENSATIONS)}, got {method!r}")
     ni, m = f_i.size, k_is.shape[0]
     factor = block_cholesky(diag, sub)
     y_i = block_solve(factor, f_i)
@@ -211,9 +211,26 @@ def _condense(
         rhs = np.zeros((ni, m))
         rhs[ni - m:] = k_is
         sol = block_solve(factor, rhs)
-        return factor, k_is.T @ sol[ni - m:], y_i
+        return k_is.T @ sol[ni - m:], y_i
     z = np.linalg.solve(factor[0][-1], k_is)
-    return factor, z.T @ z, y_i
+    return z.T @ z, y_i
+
+
+def _condensed_blocks(L: float, h: float, nx: int, ny: int, rho: float, method: str):
+    """(K_c, b_c, f_iᵀ K_ii⁻¹ f_i) by the block Cholesky of the assembled K_ii ("trailing", "solve")."""
+    dz = h / ny
+    f = _wall_load(nx, ny, dz, rho)
+    ni = ny * (nx + 1)  # interior nodes come first, the nx+1 surface nodes last
+    diag, sub = _assemble(L, h, nx, ny)
+    k_ss, k_is = diag[ny], sub[ny].T  # the surface layer, and the last interior layer's coupling to it
+    f_i, f_s = f[:ni], f[ni:]
+    try:
+        schur, y_i = _condense(diag[:ny], sub[:ny], k_is, f_i, method)
+    except np.linalg.LinAlgError:  # LAPACK potrf: "not positive definite" (rounding, extreme mesh)
+        return None
+    if not (np.all(np.isfinite(schur)) and np.all(np.isfinite(y_i))):
+        return None
+    return k_ss - schur, f_s - k_is.T @ y_i[ni - nx - 1:], float(f_i @ y_i)
 
 
 def build_fe_model(
@@ -234,16 +251,21 @@ def build_fe_model(
     length, width, fill : float
         Tank length along the motion, width across it, liquid depth, m.
     mesh : (nx, ny) or "NXxNY"
-        Elements along the length and along the depth (each >= 2). A mesh too flat for double
-        precision (L·ny/h above ~6e5: 1 km at 0.1 mm; or 10 m at 0.1 mm on 20x20) is refused,
-        naming a mesh that works or, when L/h is above ~3e5, the analytic model.
+        Elements along the length and along the depth (each >= 2). The block condensations
+        ("trailing", "solve") lose precision on flat meshes (L·ny/h above ~6e5: 1 km at 0.1 mm; or
+        10 m at 0.1 mm on 20x20) and refuse them, naming a mesh that works or, when L/h is above
+        ~3e5, the analytic model; the separable one keeps the mass balance to ~1e-11 over the whole
+        size range (1 km × 0.1 mm on 400x100, 0.1 mm × 1 km on 20x20).
     lumped : bool
         Lump the free-surface matrix (row sums) instead of the consistent one.
     density, gravity : float
         kg/m³ and m/s².
-    condensation : {"auto", "trailing", "solve"}
-        How K_si K_ii⁻¹ K_is is formed from the block Cholesky factor of K_ii (both exact, see
-        :func:`_condense`); "auto" is "trailing" (one m × m triangular solve).
+    condensation : {"auto", "separable", "trailing", "solve"}
+        How the interior nodes are condensed out (all exact, the same K_c to rounding): "separable"
+        (:mod:`~sloshshaper.liquid.fe_separable`: one tridiagonal sweep per x mode, ~10x faster and
+        more accurate on long tanks) or the block Cholesky factor of the assembled K_ii, with
+        K_si K_ii⁻¹ K_is from its trailing block ("trailing", one m × m solve) or by its sweeps on
+        all m columns ("solve"), see :func:`_condense`; "auto" is "separable".
 
     Returns
     -------
@@ -273,28 +295,25 @@ def build_fe_model(
     rho = check_positive("density", density, "kg/m^3")
     g = check_positive("gravity", gravity, "m/s^2")
     nx, ny = parse_mesh(mesh)
+    if condensation not in CONDENSATIONS:
+        raise SloshshaperError(
+            f"condensation must be one of {', '.join(CONDENSATIONS)}, got {condensation!r}"
+        )
     dx, dz = L / nx, h / ny
-    f = _wall_load(nx, ny, dz, rho)
-    ni = ny * (nx + 1)  # interior nodes come first, the nx+1 surface nodes last
-    diag, sub = _assemble(L, h, nx, ny)
-    k_ss, k_is = diag[ny], sub[ny].T  # the surface layer, and the last interior layer's coupling to it
-    f_i, f_s = f[:ni], f[ni:]
-    try:
-        factor, schur, y_i = _condense(diag[:ny], sub[:ny], k_is, f_i, condensation)
-    except np.linalg.LinAlgError as exc:  # LAPACK potrf: "not positive definite" (rounding, extreme mesh)
+    if condensation in ("auto", "separable"):
+        from sloshshaper.liquid.fe_separable import condense
+
+        solved = condense(L, h, nx, ny, rho)
+    else:
+        solved = _condensed_blocks(L, h, nx, ny, rho, condensation)
+    if solved is None or not all(np.all(np.isfinite(a)) for a in solved):
         raise SloshshaperError(
-            f"FE condensation failed for length {L:.6g} m, fill {h:.6g} m, mesh {nx}x{ny} ({exc}); "
-            f"the element aspect ratio {max(dx / dz, dz / dx):.3g} is too extreme"
-        ) from None
-    if not (np.all(np.isfinite(schur)) and np.all(np.isfinite(y_i))):
-        raise SloshshaperError(
-            f"FE condensation is not finite for length {L:.6g} m, fill {h:.6g} m, mesh {nx}x{ny}; "
+            f"FE condensation failed for length {L:.6g} m, fill {h:.6g} m, mesh {nx}x{ny}; "
             f"the element aspect ratio {max(dx / dz, dz / dx):.3g} is too extreme"
         )
-    k_c = k_ss - schur
+    k_c, b_c, quad = solved
     k_c = 0.5 * (k_c + k_c.T)
-    b_c = f_s - k_is.T @ y_i[ni - nx - 1:]
-    m_imp = (B / rho) * float(f_i @ y_i)
+    m_imp = (B / rho) * quad
     M = _surface_mass(nx, dx, g, lumped)
     # K_c φ = ω² M φ by M = Lₘ Lₘᵀ: the symmetric Lₘ⁻¹ K_c Lₘ⁻ᵀ = U diag(ω²) Uᵀ, φ = Lₘ⁻ᵀ U (M-orthonormal)
     lm_inv = np.linalg.inv(np.linalg.cholesky(M))
@@ -308,13 +327,13 @@ def build_fe_model(
         )
     w2[0] = 0.0
     surface_x = np.linspace(0.0, L, nx + 1)
-    for arr in (surface_x, M, k_c, b_c, w2, vecs, f_i):
+    for arr in (surface_x, M, k_c, b_c, w2, vecs):
         arr.setflags(write=False)  # models are shared through the cache
     return FEModel(
         length_m=L, width_m=B, fill_m=h, density_kg_per_m3=rho, gravity_m_per_s2=g, nx=nx, ny=ny,
         lumped=bool(lumped), surface_x_m=surface_x, mass=M, stiffness=k_c, load=b_c,
         impulsive_mass_kg=m_imp, omega2=w2,
-        vectors=vecs, _factor=factor, _k_is=k_is, _f_i=f_i,
+        vectors=vecs,
     )
 
 
@@ -322,7 +341,7 @@ def build_fe_model(
 def _cached_model(
     L: float, B: float, h: float, nx: int, ny: int, lumped: bool, rho: float, g: float
 ) -> FEModel:
-    return build_fe_model(L, B, h, (nx, ny), lumped=lumped, density=rho, gravity=g)  # auto condensation
+    return build_fe_model(L, B, h, (nx, ny), lumped=lumped, density=rho, gravity=g)  # separable
 
 
 @lru_cache(maxsize=256)

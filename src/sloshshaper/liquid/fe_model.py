@@ -8,7 +8,7 @@ from it: nodal pressures, surface elevation, the liquid force, velocity fields a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -50,10 +50,6 @@ class FEModel:
         Eigenvalues ω² of (K_c, M), rad²/s², ascending; ``omega2[0]`` is the zero (volume) mode.
     vectors : (nx+1, nx+1) array
         M-orthonormal eigenvectors, one per column.
-    _factor, _k_is, _f_i : pair of (ny, nx+1, nx+1) arrays, (nx+1, nx+1) array, (ny·(nx+1),) array
-        Private: the block Cholesky factor of K_ii (:mod:`~sloshshaper.liquid.fe_blocks`), the
-        coupling K_is of the last interior layer (the rest of K_is is zero) and the interior load
-        f_i, kept to recover the interior pressures (:meth:`nodal_pressure`).
     """
 
     length_m: float
@@ -71,9 +67,6 @@ class FEModel:
     impulsive_mass_kg: float
     omega2: np.ndarray
     vectors: np.ndarray
-    _factor: tuple = field(repr=False)
-    _k_is: np.ndarray = field(repr=False)
-    _f_i: np.ndarray = field(repr=False)
 
     # ------------------------------------------------------------- basic views
     @property
@@ -130,7 +123,8 @@ class FEModel:
     def nodal_pressure(self, surface_pressure: np.ndarray, accel: float = 0.0) -> np.ndarray:
         """Pressure at every node, Pa, from the surface pressures and the tank acceleration.
 
-        p_i = K_ii⁻¹ (f_i ẍ − K_is p_s) (the condensation, undone).
+        p_i = K_ii⁻¹ (f_i ẍ − K_is p_s) (the condensation, undone, by the separation of variables
+        of :func:`~sloshshaper.liquid.fe_separable.interior_pressure`).
 
         Parameters
         ----------
@@ -152,11 +146,11 @@ class FEModel:
         ps = as_float_array("surface_pressure", surface_pressure)
         if ps.size != self.nx + 1:
             raise SloshshaperError(f"surface_pressure needs {self.nx + 1} entries, got {ps.size}")
-        from sloshshaper.liquid.fe_blocks import block_solve
+        from sloshshaper.liquid.fe_separable import interior_pressure
 
-        rhs = self._f_i * float(accel)
-        rhs[rhs.size - ps.size:] -= self._k_is @ ps  # K_is is zero above the last interior layer
-        return np.concatenate([block_solve(self._factor, rhs), ps])
+        inner = interior_pressure(self.length_m, self.fill_m, self.nx, self.ny, self.density_kg_per_m3, ps,
+                                  float(accel))
+        return np.concatenate([inner, ps])
 
     def surface_elevation(self, surface_pressure: np.ndarray) -> np.ndarray:
         """η = p_s/(ρg) at every surface node, m.

@@ -11,7 +11,10 @@ from sloshshaper._errors import SloshshaperError
 
 __all__ = ["MASS_BALANCE_RTOL", "ZERO_MODE_RTOL", "ill_conditioned", "rounding_rtol"]
 
-#: Rounding checks of the condensed system. Its conditioning, and with it the rounding of
+#: Rounding checks of the condensed system, kept for every condensation; the block ones
+#: (:mod:`~sloshshaper.liquid.fe_blocks`) need them, the default separable one
+#: (:mod:`~sloshshaper.liquid.fe_separable`, no cancellation) passes them over the whole size
+#: range. With the block factorization the conditioning, and with it the rounding of
 #: the zero (volume) mode and of the mass balance, grows as (nx·a)² = (L·ny/h)², a = dx/dz the
 #: element aspect ratio (flat elements: a shallow fill or a long tank); measured 1/20 .. 1/30 of
 #: eps·(L·ny/h)² (fill 1e-4 m in the 0.1 m tank on 20x20: 4e-9 of the liquid mass; a 100 m tank
