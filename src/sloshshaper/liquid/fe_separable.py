@@ -167,12 +167,8 @@ def interior_pressure(length: float, fill: float, nx: int, ny: int, density: flo
 
     Parameters
     ----------
-    length, fill : float
-        Tank length and liquid depth, m.
-    nx, ny : int
-        The mesh.
-    density : float
-        ρ, kg/m³.
+    length, fill, nx, ny, density
+        As :func:`condense`.
     surface_pressure : (nx+1,) ndarray
         p_s, Pa.
     accel : float
