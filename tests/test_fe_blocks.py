@@ -11,18 +11,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from _dense import dense_blocks as _dense
 from sloshshaper.liquid.fe_blocks import block_cholesky, block_solve
-
-
-def _dense(diag, sub):
-    nl, m, _ = diag.shape
-    a = np.zeros((nl * m, nl * m))
-    for j in range(nl):
-        a[j * m:(j + 1) * m, j * m:(j + 1) * m] = diag[j]
-        if j:
-            a[j * m:(j + 1) * m, (j - 1) * m:j * m] = sub[j]
-            a[(j - 1) * m:j * m, j * m:(j + 1) * m] = sub[j].T
-    return a
 
 
 @given(st.integers(1, 7), st.integers(1, 9), st.integers(1, 4), st.integers(0, 2**32 - 1))

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from scipy import signal
 from scipy.integrate import solve_ivp
 
+from _dense import dense_blocks
 from sloshshaper import SloshshaperError
 from sloshshaper.liquid import (
     build_fe_model,
@@ -90,15 +91,17 @@ def test_auto_condensation_is_the_separable_one(lab20):
 @settings(max_examples=30, deadline=None)
 @given(length=st.floats(1e-3, 1e3), nx=st.integers(2, 60))
 def test_closed_form_x_modes_solve_the_x_eigenproblem(length, nx):
-    # oracle: scipy's dense generalized eigh of the same 1-D linear-element matrices
+    # oracle: scipy's dense generalized eigh of the 1-D linear-element matrices, free ends:
+    # K = (1/dx) tridiag(-1, 2, -1), M = (dx/6) tridiag(1, 4, 1), their end diagonals halved
     import scipy.linalg as sla
 
-    from sloshshaper.liquid.fe_separable import line_matrices, x_modes
+    from sloshshaper.liquid.fe_separable import x_modes
 
     lam, v, w = x_modes(length, nx)
-    kd, ko, md, mo = line_matrices(nx, length / nx)
-    kx = np.diag(kd) + np.diag(ko, 1) + np.diag(ko, -1)
-    mx = np.diag(md) + np.diag(mo, 1) + np.diag(mo, -1)
+    dx = length / nx
+    ends = np.r_[0.5, np.ones(nx - 1), 0.5]
+    kx = (np.diag(2.0 * ends) - np.eye(nx + 1, k=1) - np.eye(nx + 1, k=-1)) / dx
+    mx = (np.diag(4.0 * ends) + np.eye(nx + 1, k=1) + np.eye(nx + 1, k=-1)) * dx / 6.0
     ref = sla.eigh(kx, mx, eigvals_only=True)
     np.testing.assert_allclose(lam, ref, rtol=1e-9, atol=1e-12 * ref[-1])
     assert lam[0] == 0.0
@@ -115,13 +118,7 @@ def test_nodal_pressure_solves_the_assembled_interior_system(length, fill, mesh)
 
     nx, ny = mesh
     m = nx + 1
-    diag, sub = _assemble(length, fill, nx, ny)
-    K = np.zeros(((ny + 1) * m, (ny + 1) * m))
-    for j in range(ny + 1):
-        K[j * m:(j + 1) * m, j * m:(j + 1) * m] = diag[j]
-        if j:
-            K[j * m:(j + 1) * m, (j - 1) * m:j * m] = sub[j]
-            K[(j - 1) * m:j * m, j * m:(j + 1) * m] = sub[j].T
+    K = dense_blocks(*_assemble(length, fill, nx, ny))
     ni = ny * m
     f = _wall_load(nx, ny, fill / ny, 1000.0)
     rng = np.random.default_rng(7)

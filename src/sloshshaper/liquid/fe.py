@@ -227,9 +227,7 @@ def _condensed_blocks(L: float, h: float, nx: int, ny: int, rho: float, method: 
     try:
         schur, y_i = _condense(diag[:ny], sub[:ny], k_is, f_i, method)
     except np.linalg.LinAlgError:  # LAPACK potrf: "not positive definite" (rounding, extreme mesh)
-        return None
-    if not (np.all(np.isfinite(schur)) and np.all(np.isfinite(y_i))):
-        return None
+        return None  # build_fe_model reports it, as it does outputs that are not finite
     return k_ss - schur, f_s - k_is.T @ y_i[ni - nx - 1:], float(f_i @ y_i)
 
 
@@ -262,10 +260,11 @@ def build_fe_model(
         kg/m³ and m/s².
     condensation : {"auto", "separable", "trailing", "solve"}
         How the interior nodes are condensed out (all exact, the same K_c to rounding): "separable"
-        (:mod:`~sloshshaper.liquid.fe_separable`: one tridiagonal sweep per x mode, ~10x faster and
-        more accurate on long tanks) or the block Cholesky factor of the assembled K_ii, with
-        K_si K_ii⁻¹ K_is from its trailing block ("trailing", one m × m solve) or by its sweeps on
-        all m columns ("solve"), see :func:`_condense`; "auto" is "separable".
+        (:mod:`~sloshshaper.liquid.fe_separable`: one tridiagonal sweep per x mode, 5x faster on
+        20x20 and 21-47x on 200x80, and more accurate on long tanks) or the block Cholesky factor
+        of the assembled K_ii, with K_si K_ii⁻¹ K_is from its trailing block ("trailing", one
+        m × m solve) or by its sweeps on all m columns ("solve"), see :func:`_condense`; "auto" is
+        "separable".
 
     Returns
     -------

@@ -1,4 +1,4 @@
-r"""The rectangular tank's Q4 model condensed by separation of variables: exact, ~10x faster.
+r"""The rectangular tank's Q4 model condensed by separation of variables: exact, and faster.
 
 On the structured ``nx × ny`` mesh of :mod:`sloshshaper.liquid.fe` the bilinear shape functions
 are products N(x, z) = X_i(x) Z_j(z) of linear ones, so the Q4 stiffness is a Kronecker sum of
@@ -22,9 +22,10 @@ scalar per mode: with T_k's interior block factored as L D Lᵀ (one forward swe
 
 These are the same K_c, b_c and impulsive mass as the block Cholesky condensation of
 :mod:`~sloshshaper.liquid.fe_blocks` (``tests/test_liquid_fe.py`` checks them against each
-other to ~1e-13), from one (nx+1)-point eigenproblem per tank length (cached: every fill of a
-robustness sweep shares it) and O(nx·ny) work per fill: 22 fills of the thesis tank on 20 × 20 in
-~8 ms instead of ~80 ms (issue 18: the robustness sweep of every ``design`` and report). It is
+other to 1e-11; they differ by ~1e-14), from one (nx+1)-point eigenproblem per tank length (in
+closed form, cached: every fill of a robustness sweep shares it) and O(nx·ny) work per fill: 22
+fresh fills of the thesis tank on 20 × 20 in 6-9 ms instead of 34-45 ms, 200 × 80 21-47x faster
+(``bench/fe.py``; issue 18: the robustness sweep of every ``design`` and report). It is
 also more accurate on long tanks: the null vector of K_c (a uniform pressure) is kept to ~3e-15
 of ‖K_c‖ where the block factorization keeps ~6e-8 (1 km tank, 4 cm fill, 20 × 20).
 """
@@ -33,29 +34,14 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["condense", "interior_pressure", "line_matrices", "x_modes"]
+__all__ = ["condense", "interior_pressure", "x_modes"]
 
 
-def line_matrices(n: int, d: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Stiffness ∫N'N'ᵀ and mass ∫NNᵀ of ``n`` linear elements of size ``d``, as tridiagonals.
-
-    Parameters
-    ----------
-    n : int
-        Elements (n + 1 nodes).
-    d : float
-        Element size, m.
-
-    Returns
-    -------
-    k_diag, k_off, m_diag, m_off : ndarray
-        Diagonals (n + 1) and the first off-diagonals (n) of the two symmetric matrices.
-    """
-    k_diag = np.full(n + 1, 2.0 / d)
-    k_diag[[0, -1]] = 1.0 / d
-    m_diag = np.full(n + 1, 4.0 * d / 6.0)
-    m_diag[[0, -1]] = 2.0 * d / 6.0
-    return k_diag, np.full(n, -1.0 / d), m_diag, np.full(n, d / 6.0)
+def _line_mass(n: int, d: float) -> tuple[np.ndarray, np.ndarray]:
+    """∫NNᵀ of ``n`` linear elements of size ``d``: its diagonal (n + 1) and off-diagonal (n)."""
+    diag = np.full(n + 1, 4.0 * d / 6.0)
+    diag[[0, -1]] = 2.0 * d / 6.0
+    return diag, np.full(n, d / 6.0)
 
 
 @lru_cache(maxsize=16)
@@ -84,7 +70,7 @@ def x_modes(length: float, nx: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     theta = np.pi * k / nx
     lam = (12.0 / dx**2) * np.sin(theta / 2.0) ** 2 / (2.0 + np.cos(theta))
     v = np.cos(np.pi * (np.outer(k, k) % (2 * nx)) / nx)  # rows: nodes i, columns: modes k
-    _, _, md, mo = line_matrices(nx, dx)
+    md, mo = _line_mass(nx, dx)
     mv = md[:, None] * v  # M_x v, tridiagonal
     mv[:-1] += mo[:, None] * v[1:]
     mv[1:] += mo[:, None] * v[:-1]
@@ -111,13 +97,14 @@ def _z_problems(length: float, fill: float, nx: int, ny: int):
     """
     lam, v, w = x_modes(length, nx)
     dz = fill / ny
-    nu = dz / 6.0
+    mu, off_m = _line_mass(ny, dz)
+    nu = off_m[0]
     cross = lam * nu * (2.0 - lam * nu * dz)
     excess = np.empty((ny, lam.size))
-    excess[0] = lam * (dz / 3.0)
+    excess[0] = lam * mu[0]
     for j in range(1, ny):
-        excess[j] = lam * (2.0 * dz / 3.0) + (excess[j - 1] + cross) / (1.0 + excess[j - 1] * dz)
-    schur = lam * (dz / 3.0) + (excess[ny - 1] + cross) / (1.0 + excess[ny - 1] * dz)
+        excess[j] = lam * mu[j] + (excess[j - 1] + cross) / (1.0 + excess[j - 1] * dz)
+    schur = lam * mu[ny] + (excess[ny - 1] + cross) / (1.0 + excess[ny - 1] * dz)
     off = lam * nu - 1.0 / dz  # T_k[j, j+1], the same for every j
     piv = 1.0 / dz + excess
     mult = np.zeros((ny, lam.size))
