@@ -653,3 +653,50 @@ def test_quick_draws_the_key_figures_and_says_what_it_left_out(quick_report, tmp
     assert s8["status"] == "unavailable" and "--quick" in s8["notes"][0]
     assert not (out / "animation.gif").exists()
     assert sorted(p.stem for p in (out / "figures").iterdir()) == sorted(keys | {"summary"})
+
+
+@pytest.mark.parametrize(
+    ("where", "props"),
+    [
+        ((0.1, 0.2), {"ha": "left", "va": "bottom", "fontsize": 8}),
+        ((0.5, 0.9), {"ha": "center", "va": "top", "fontsize": 11}),
+        ((0.3, 0.5), {"ha": "left", "va": "bottom", "fontsize": 8, "fontweight": "bold", "color": "tab:red"}),
+    ],
+)
+def test_an_animation_text_is_stamped_where_matplotlib_draws_it(where, props):
+    """The GIF's changing texts are drawn by pillow (plotting/animation._Stamp): the oracle is matplotlib
+    drawing the same Text. The ink's top and bottom and its anchored edge (left, or the centre) must agree
+    within 2 px, its width within 3 % (pillow's strings are ~2 % narrower), a stroke's colour within 10
+    levels of 255."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from PIL import ImageDraw
+
+    from sloshshaper.plotting.animation import _Stamp
+
+    words = "wall η = -12.3 mm, t = 4.56 s"
+
+    def ink(a):  # the box of the inked pixels, and the colour of the most inked one (a stroke's core)
+        depth = np.abs(a.astype(int) - 255).sum(axis=2)
+        rows, cols = np.nonzero(depth > 150)
+        core = np.unravel_index(np.argmax(depth), depth.shape)
+        return np.array([rows.min(), rows.max(), cols.min(), cols.max()]), a[core].astype(int)
+
+    fig = Figure(figsize=(6, 3), dpi=100)
+    canvas = FigureCanvasAgg(fig)
+    text = fig.text(*where, words, **props)
+    canvas.draw()
+    box_mpl, colour_mpl = ink(np.asarray(canvas.buffer_rgba())[..., :3])
+    stamp = _Stamp(text, canvas)
+    text.set_visible(False)
+    canvas.draw()
+    image = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+    image = image.convert("RGB")
+    stamp.draw(ImageDraw.Draw(image), words)
+    box_pil, colour_pil = ink(np.asarray(image))
+    assert np.abs(box_pil[:2] - box_mpl[:2]).max() <= 2, (box_mpl, box_pil)  # rows: top, bottom
+    edge = 0.5 * (box_mpl[2] + box_mpl[3]) if props["ha"] == "center" else box_mpl[2]
+    edge_pil = 0.5 * (box_pil[2] + box_pil[3]) if props["ha"] == "center" else box_pil[2]
+    assert abs(edge_pil - edge) <= 2, (box_mpl, box_pil)
+    assert box_pil[3] - box_pil[2] == pytest.approx(box_mpl[3] - box_mpl[2], rel=0.03)
+    assert np.abs(colour_pil - colour_mpl).max() <= 10, (colour_mpl, colour_pil)

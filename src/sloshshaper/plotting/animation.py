@@ -5,7 +5,7 @@ nodes, the wall the slosh is measured at and its rim, and below it the cart on i
 the position command. The surface is drawn whole, also above the rim; where it reaches the rim
 red markers sit on the rim and the column says "SPILL now" and, from then on, when it first
 spilled. Frames are drawn on an Agg canvas of their own (the user's backend is
-not touched) and assembled with pillow.
+not touched), their changing texts stamped by pillow in matplotlib's font, and assembled with pillow.
 """
 
 from __future__ import annotations
@@ -109,21 +109,26 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     # solver per frame costs ~10x.
     fig.get_layout_engine().execute(fig)
     fig.set_layout_engine("none")
-    # Blitting: draw the static parts once, then only the moving artists on each frame.
-    moving = [*surf_polys, *surf_lines, *labels, *carts, *cmds, *spills, *spill_marks, title]
+    # Blitting: draw the static parts once, then only the moving artists on each frame. The
+    # changing texts are stamped on each frame by pillow (_Stamp), where matplotlib took half the GIF's time.
+    moving = [*surf_polys, *surf_lines, *carts, *cmds, *spill_marks]
     spilled_at: list[float | None] = [None] * s_count
-    for a in moving:
+    for a in [*moving, *labels, *spills, title]:
         a.set_animated(True)
     fig.canvas.draw()
     background = fig.canvas.copy_from_bbox(fig.bbox)
+    stamp_title = _Stamp(title, fig.canvas)
+    stamp_labels = [_Stamp(a, fig.canvas) for a in labels]
+    stamp_spills = [_Stamp(a, fig.canvas) for a in spills]
     frames: list[Image.Image] = []
     for k, t in enumerate(anim.t_s):
+        texts = [(stamp_title, f"Free surface to true scale, t = {t:4.2f} s")]
         for i in range(s_count):
             eta = anim.elevation_m[i, k] * 1e3
             pts = np.column_stack([np.r_[x_nodes, L, 0.0], np.r_[eta, -h, -h]])
             surf_polys[i].set_xy(pts)
             surf_lines[i].set_data(x_nodes, eta)
-            labels[i].set_text(f"wall η = {eta[0] + 0.0:+.1f} mm".replace("-0.0 ", "+0.0 "))
+            texts.append((stamp_labels[i], f"wall η = {eta[0] + 0.0:+.1f} mm".replace("-0.0 ", "+0.0 ")))
             carts[i].set_x(float(anim.cart_x_m[i, k]))
             cmds[i].set_data([float(anim.command_x_m[i, k]) + 0.5 * anim.length_m], [1.35])
             over = eta >= rim  # the liquid reaches the rim here: it spills (the marker stays once it did)
@@ -131,24 +136,57 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
                 spilled_at[i] = float(t)
             spill_marks[i].set_data(x_nodes[over], np.full(int(over.sum()), rim))
             if spilled_at[i] is not None:
-                spills[i].set_text(
-                    ("SPILL now — " if over.any() else "") + f"spilled at t = {spilled_at[i]:.2f} s"
-                )
-        title.set_text(f"Free surface to true scale, t = {t:4.2f} s")
+                now = "SPILL now — " if over.any() else ""
+                texts.append((stamp_spills[i], f"{now}spilled at t = {spilled_at[i]:.2f} s"))
         fig.canvas.restore_region(background)
         for a in moving:
             fig.draw_artist(a)
-        frames.append(_frame(fig.canvas))
+        frames.append(_frame(fig.canvas, texts))
     return _gif(frames, colors, anim.fps)
 
 
-def _frame(canvas: Any) -> Any:
-    """The canvas's pixels as an RGB image: RGBA -> RGB in pillow's C code, the same pixels as
-    slicing and copying with numpy, ~2 ms less per frame."""
-    from PIL import Image
+def _frame(canvas: Any, texts: list[tuple[_Stamp, str]]) -> Any:
+    """The canvas's pixels as an RGB image (RGBA -> RGB in pillow's C code, the same pixels as
+    slicing and copying with numpy, ~2 ms less per frame), with ``texts`` stamped on it."""
+    from PIL import Image, ImageDraw
 
-    return Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1
-                            ).convert("RGB")
+    image = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(), "raw", "RGBA", 0, 1
+                             ).convert("RGB")
+    draw = ImageDraw.Draw(image)
+    for stamp, text in texts:
+        stamp.draw(draw, text)
+    return image
+
+
+class _Stamp:
+    """Where and how a ``Text`` of the frozen layout is drawn: changing strings are drawn by pillow.
+
+    matplotlib lays out a Text whose string changes and renders its glyphs afresh on every frame, ~2.5 ms
+    a text, five a frame: 55-60 % of the GIF's CPU time (thesis-lab report's GIF, 76 frames: 1.9-2.1 s,
+    0.80-0.85 s with the stamps). Pillow draws the same font file (matplotlib's ``findfont``) at the
+    same size and colour from the same anchor: the baseline follows from ``va`` with the line height
+    and descent of ``"lp"``, as in ``Text._get_layout``. Its strings come out ~2 % narrower than
+    matplotlib's, so only left and centred texts are stamped (a right-aligned one would shift by that).
+    """
+
+    def __init__(self, text: Any, canvas: Any) -> None:
+        from matplotlib.colors import to_rgb
+        from matplotlib.font_manager import findfont
+        from PIL import ImageFont
+
+        prop = text.get_fontproperties()
+        dpi = text.get_figure(root=True).dpi
+        self.font = ImageFont.truetype(findfont(prop), prop.get_size_in_points() * dpi / 72.0)
+        self.fill = tuple(round(255 * c) for c in to_rgb(text.get_color()))
+        x, y = text.get_transform().transform(text.get_unitless_position())
+        _, lp_h, lp_d = canvas.get_renderer().get_text_width_height_descent("lp", prop, ismath=False)
+        baseline = {"bottom": y + lp_d, "baseline": y, "top": y - lp_h + lp_d, "center": y - lp_h / 2 + lp_d}
+        self.xy = (float(x), canvas.get_width_height()[1] - float(baseline[text.get_va()]))
+        self.anchor = {"left": "l", "center": "m"}[text.get_ha()] + "s"
+
+    def draw(self, draw: Any, text: str) -> None:
+        """Draw ``text`` on a pillow ``ImageDraw``."""
+        draw.text(self.xy, text, font=self.font, fill=self.fill, anchor=self.anchor)
 
 
 def _gif(frames: list[Any], colors: int, fps: float) -> bytes:
