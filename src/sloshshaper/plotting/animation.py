@@ -51,14 +51,8 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     wall = anim.wall_height_m * 1e3
     x_nodes = anim.surface_x_m * 1e3
     dist = anim.distance_m
-    fig, axes = new_subplots(
-        2,
-        s_count,
-        figsize=(3.6 * s_count, 4.2),
-        squeeze=False,
-        gridspec_kw={"height_ratios": [3.2, 1.0]},
-        layout="constrained",
-    )
+    fig, axes = new_subplots(2, s_count, figsize=(3.6 * s_count, 4.2), squeeze=False,
+                             gridspec_kw={"height_ratios": [3.2, 1.0]}, layout="constrained")
     agg_canvas(fig)  # frames are read back as pixels
     surf_polys, surf_lines, labels, carts, cmds, spills, spill_marks = [], [], [], [], [], [], []
     rim = wall - h  # the rim above the still surface, mm
