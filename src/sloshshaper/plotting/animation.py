@@ -168,6 +168,7 @@ class _Stamp:
         from matplotlib.font_manager import findfont
         from PIL import ImageFont
 
+        self.text = text  # the Text it stands for (bench/animation.py has matplotlib draw it, as before)
         prop = text.get_fontproperties()
         dpi = text.get_figure(root=True).dpi
         self.font = ImageFont.truetype(findfont(prop), prop.get_size_in_points() * dpi / 72.0)
