@@ -31,6 +31,8 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import os
+import shutil
+import tempfile
 import time
 
 import numpy as np
@@ -80,7 +82,11 @@ BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-
 
 
 def _load(path: str):
-    spec = importlib.util.spec_from_file_location("engine_against", path)
+    # a fresh copy each run: numba caches the old engine's compiled functions beside its file, and
+    # reloading a cache of a module loaded from a path fails ("No module named '<dynamic>'")
+    copy = os.path.join(tempfile.mkdtemp(prefix="sloshshaper-against-"), "engine_against.py")
+    shutil.copyfile(path, copy)
+    spec = importlib.util.spec_from_file_location("engine_against", copy)
     old = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(old)
     return old
