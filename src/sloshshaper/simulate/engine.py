@@ -647,7 +647,7 @@ def _prop_stuck(phi, lev, y, out, n):
 
 @njit(**_INLINE)
 def _base_cap(
-    y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, omega, n, ic, full,
+    y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, capk, n, ic, full,
     fric,
 ):
     """Largest trial sub-step: a full step, or 1/2**SUB_NEAR of it when a stick or breakaway
@@ -655,6 +655,8 @@ def _base_cap(
 
     The test is a Taylor bound over one step h of the force the static friction must hold,
     ``|F(t+s)| ≤ |F| + h|F'| + h²/2·Σ|c_n|ω_n²R_n·2`` (and likewise for ẋ when sliding).
+    ``capk`` holds the move's per-mode factors (:func:`_simulate_one`): d_n·ω_n², then
+    1.5·(|c_n| + |d_n|ω_n)·ω_n² and 2·(|c_n| + |d_n|ω_n)·ω_n, the weights of |η_n| and |η̇_n| in the bound.
     """
     if not fric:
         return full
@@ -663,11 +665,11 @@ def _base_cap(
     d2 = 0.0
     for i in range(n):
         f -= coef[i] * y[2 + i] + dcoef[i] * y[2 + n + i]
-        df -= coef[i] * y[2 + n + i] - dcoef[i] * omega[i] * omega[i] * y[2 + i]
+        df -= coef[i] * y[2 + n + i] - capk[i] * y[2 + i]
         # ω²R_n without a square root: R_n ≤ |η|(1 + σ/ω_d) + |η̇|/ω_d, with ω_d ≥ ω/2 for ζ < 0.86;
-        # the damping force d_n·η̇_n (d_n = 2ζ_n c_n/ω_n) adds at most d_n ω_n³ R_n, the factor (1 + 2ζ_n)
-        d2 += (abs(coef[i]) + abs(dcoef[i]) * omega[i]) * omega[i] * (
-            omega[i] * 1.5 * abs(y[2 + i]) + 2.0 * abs(y[2 + n + i]))
+        # the damping force d_n·η̇_n (d_n = 2ζ_n c_n/ω_n) adds at most d_n ω_n³ R_n, the factor (1 + 2ζ_n);
+        # the per-mode factors are the move's constants (_cap_constants)
+        d2 += capk[n + i] * abs(y[2 + i]) + capk[2 * n + i] * abs(y[2 + n + i])
     if kind == KIND_CLOSED and _sat(y[0], y[ic], kind, vsat, kp) == 0:
         df += c1 * kp * (y[ic + 1] - y[1])
     elif kind == KIND_OPEN:
@@ -736,7 +738,7 @@ def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsa
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, zeta, n, levels, fric, ytmp):
+def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, capk, n, levels, fric, ytmp):
     """Advance y by one grid step with located switching; return the number of events (or -1)."""
     d = y.size
     ic = 2 + 2 * n
@@ -746,7 +748,7 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, 
     c1, vsat, fc, fs, vstick = prm[P_C1], prm[P_VSAT], prm[P_FC], prm[P_FS], prm[P_VSTICK]
     c2, mass, h = prm[P_C2], prm[P_MASS], prm[P_H]
     cap = _base_cap(
-        y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, omega, n, ic,
+        y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, capk, n, ic,
         full, fric,
     )
     cap_lev = 0 if cap == full else SUB_NEAR
@@ -800,7 +802,7 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, 
                 return -1
             bad_end = -1  # a new regime: nothing is known about its trials
             cap = _base_cap(
-                y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, omega,
+                y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef, capk,
                 n, ic, full, fric,
             )
             cap_lev = 0 if cap == full else SUB_NEAR
@@ -1190,7 +1192,7 @@ def _simulate_one(
 ):
     """Simulate one move on the grid t_k = k·h, k = 0..nsteps.
 
-    ``work`` (at least 2D + 3n floats) and ``flags`` (4 ints) are the caller's scratch arrays: this
+    ``work`` (at least 2D + 6n floats) and ``flags`` (4 ints) are the caller's scratch arrays: this
     function allocates nothing (``_HOT``), so a batch reuses one set per thread.
 
     Command: either step changes (``cmd_idx`` ascending grid indices, ``cmd_val`` increments,
@@ -1222,12 +1224,19 @@ def _simulate_one(
     dcoef = work[2 * d:2 * d + n]  # the modes' damping force on the cart, N·s/m: d_n = c_n·2ζ_n/ω_n
     env = work[2 * d + n:2 * d + 2 * n]  # the free decay after an early exit
     decay = work[2 * d + 2 * n:2 * d + 3 * n]
+    capk = work[2 * d + 3 * n:2 * d + 6 * n]  # _base_cap's per-mode factors, constant over the move
     for i in range(2 * d):
         work[i] = 0.0
     for i in range(4):  # stuck, sigma, sat (servo: velocity clamp), servo force clamp
         flags[i] = 0
     for i in range(n):
         dcoef[i] = _damping_coef(prm, coef, zeta, omega, i)
+        # the dc-motor step cap's factors (_base_cap), once a move instead of once a step: the thesis ZV
+        # grid's kernel 0.90-0.94x, bit-identical (bench/simulate.py --against, three runs)
+        w = omega[i]
+        capk[i] = dcoef[i] * w * w
+        capk[n + i] = (abs(coef[i]) + abs(dcoef[i]) * w) * w * w * 1.5
+        capk[2 * n + i] = (abs(coef[i]) + abs(dcoef[i]) * w) * w * 2.0
     use_samples = cmd_samples.size > 0
     ptr = 0
     chan = 0.0
@@ -1379,8 +1388,8 @@ def _simulate_one(
             _advance_ideal(phi, y, n, ic)
             ev = 0
         else:
-            ev = _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, omega, zeta, n, levels,
-                          fric, ytmp)
+            ev = _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, capk, n, levels, fric,
+                          ytmp)
         if ev < 0:
             status = STATUS_EVENTS
             exit_k = k
@@ -1488,8 +1497,8 @@ def _shaped_samples(unit, idx, amp, out):
 
 
 def _work_size(n):
-    """Scratch floats per move of :func:`_simulate_one`: 2D + 3n with D ≤ 6 + 2n."""
-    return 2 * (6 + 2 * n) + 3 * n
+    """Scratch floats per move of :func:`_simulate_one`: 2D + 6n with D ≤ 6 + 2n."""
+    return 2 * (6 + 2 * n) + 6 * n
 
 
 @njit(**_HOT)
@@ -1549,7 +1558,7 @@ def _batch_block(
     samples = np.empty(nsteps + 1 if profile else 0)
     prev_samples = np.empty(nsteps + 1 if profile else 0)  # the last candidate's
     o = np.zeros(N_OUT)
-    work = np.empty(2 * (6 + 2 * nmax) + 3 * nmax)  # _work_size(nmax)
+    work = np.empty(2 * (6 + 2 * nmax) + 6 * nmax)  # _work_size(nmax)
     flags = np.zeros(4, dtype=np.int64)
     ck = np.empty(6 + 2 * nmax + N_CK)  # the last candidate's state at its last command step
     prev = -1  # that candidate, while ck and x_hist/wall_hist before that step are its own
