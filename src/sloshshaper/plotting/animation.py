@@ -170,7 +170,7 @@ class _Stamp:
 
         self.text = text  # the Text it stands for (bench/animation.py has matplotlib draw it, as before)
         prop = text.get_fontproperties()
-        dpi = text.get_figure(root=True).dpi
+        dpi = canvas.figure.dpi
         self.font = ImageFont.truetype(findfont(prop), prop.get_size_in_points() * dpi / 72.0)
         self.fill = tuple(round(255 * c) for c in to_rgb(text.get_color()))
         x, y = text.get_transform().transform(text.get_unitless_position())
