@@ -155,12 +155,13 @@ def _frame(canvas: Any, texts: list[tuple[_Stamp, str]]) -> Any:
 class _Stamp:
     """Where and how a ``Text`` of the frozen layout is drawn: changing strings are drawn by pillow.
 
-    matplotlib lays out a Text whose string changes and renders its glyphs afresh on every frame, ~2.5 ms
-    a text, five a frame: 55-60 % of the GIF's CPU time (thesis-lab report's GIF, 76 frames: 1.9-2.1 s,
-    0.80-0.85 s with the stamps). Pillow draws the same font file (matplotlib's ``findfont``) at the
-    same size and colour from the same anchor: the baseline follows from ``va`` with the line height
-    and descent of ``"lp"``, as in ``Text._get_layout``. Its strings come out ~2 % narrower than
-    matplotlib's, so only left and centred texts are stamped (a right-aligned one would shift by that).
+    matplotlib lays out a Text whose string changes and renders its glyphs afresh on every frame: the
+    title and each column's label (and spill line) of the thesis-lab report's GIF, 76 frames, took
+    1.34-1.55 s of CPU that way against 0.76-0.82 s stamped (``bench/animation.py``). Pillow draws the
+    same font file (matplotlib's ``findfont``) at the same size and colour from the same anchor: the
+    baseline follows from ``va`` with the line height and descent of ``"lp"``, as in ``Text._get_layout``.
+    Its strings come out ~2 % narrower than matplotlib's, so only left and centred texts are stamped (a
+    right-aligned one would shift by that), and only opaque ones (the colour's alpha is not used).
     """
 
     def __init__(self, text: Any, canvas: Any) -> None:

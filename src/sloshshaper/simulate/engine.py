@@ -668,7 +668,7 @@ def _base_cap(
         df -= coef[i] * y[2 + n + i] - capk[i] * y[2 + i]
         # ω²R_n without a square root: R_n ≤ |η|(1 + σ/ω_d) + |η̇|/ω_d, with ω_d ≥ ω/2 for ζ < 0.86;
         # the damping force d_n·η̇_n (d_n = 2ζ_n c_n/ω_n) adds at most d_n ω_n³ R_n, the factor (1 + 2ζ_n);
-        # the per-mode factors are the move's constants (_cap_constants)
+        # the per-mode factors are the move's constants (computed in _simulate_one)
         d2 += capk[n + i] * abs(y[2 + i]) + capk[2 * n + i] * abs(y[2 + n + i])
     if kind == KIND_CLOSED and _sat(y[0], y[ic], kind, vsat, kp) == 0:
         df += c1 * kp * (y[ic + 1] - y[1])
@@ -1232,7 +1232,9 @@ def _simulate_one(
     for i in range(n):
         dcoef[i] = _damping_coef(prm, coef, zeta, omega, i)
         # the dc-motor step cap's factors (_base_cap), once a move instead of once a step: the thesis ZV
-        # grid's kernel 0.90-0.94x, bit-identical (bench/simulate.py --against, three runs)
+        # grid's kernel 0.90-0.94x (bench/simulate.py --against, three runs). The bound's sum is
+        # reassociated, so it may differ by an ulp; no cap decision changed on the benched grids
+        # (every row bit-identical), and either decision is exact (it only sets the trial sub-step)
         w = omega[i]
         capk[i] = dcoef[i] * w * w
         capk[n + i] = (abs(coef[i]) + abs(dcoef[i]) * w) * w * w * 1.5
