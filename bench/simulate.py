@@ -29,6 +29,7 @@ Both are then compiled by numba's JIT (``SLOSHSHAPER_ENGINE=jit``, which ``--aga
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib.util
 import os
 import shutil
@@ -84,11 +85,14 @@ BASELINES = (("plain defaults", "RK45", 1e-3, 1e-6), ("tight", "RK45", 1e-6, 1e-
 def _load(path: str):
     # a fresh copy each run: numba caches the old engine's compiled functions beside its file, and
     # reloading a cache of a module loaded from a path fails ("No module named '<dynamic>'")
-    copy = os.path.join(tempfile.mkdtemp(prefix="sloshshaper-against-"), "engine_against.py")
+    tmp = tempfile.mkdtemp(prefix="sloshshaper-against-")
+    atexit.register(shutil.rmtree, tmp, ignore_errors=True)
+    copy = os.path.join(tmp, "engine_against.py")
     shutil.copyfile(path, copy)
     spec = importlib.util.spec_from_file_location("engine_against", copy)
     old = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(old)
+    old.given_path = path  # what the output names
     return old
 
 
@@ -104,8 +108,9 @@ def against(old, label: str, args: tuple, kwargs: dict) -> None:
             t0 = time.perf_counter()
             mod.run_mixed(*args, **kwargs)
             best[which] = min(best[which], time.perf_counter() - t0)
-    print(f"kernel vs {old.__file__}, {label}: this {best['this']:.3f} s, previous {best['previous']:.3f} s, "
-          f"ratio {best['this'] / best['previous']:.3f} (interleaved best of 5); rows bit-identical "
+    print(f"kernel vs {old.given_path}, {label}: this {best['this']:.3f} s, "
+          f"previous {best['previous']:.3f} s, ratio {best['this'] / best['previous']:.3f} "
+          f"(interleaved best of 5); rows bit-identical "
           f"{int(same.sum())}/{same.size}, largest relative metric difference {rel:.1e}")
 
 
