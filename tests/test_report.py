@@ -700,3 +700,35 @@ def test_an_animation_text_is_stamped_where_matplotlib_draws_it(where, props):
     assert abs(edge_pil - edge) <= 2, (box_mpl, box_pil)
     assert box_pil[3] - box_pil[2] == pytest.approx(box_mpl[3] - box_mpl[2], rel=0.03)
     assert np.abs(colour_pil - colour_mpl).max() <= 10, (colour_mpl, colour_pil)
+
+
+def test_every_animation_frame_is_stamped_with_its_own_texts(monkeypatch):
+    """Each GIF frame gets the title with its time and each column's wall elevation at that frame (the
+    SloshAnimation's own numbers), then the spill line once the column spilled (plotting/animation.py)."""
+    from sloshshaper.analysis import free_surface_animation
+    from sloshshaper.plotting import animation
+    from sloshshaper.rig import preset
+
+    drawn: list[list[str]] = []
+    frame = animation._frame
+
+    def recording(canvas, texts):
+        drawn.append([text for _, text in texts])
+        return frame(canvas, texts)
+
+    monkeypatch.setattr(animation, "_frame", recording)
+    rig = preset("belt-servo")  # unshaped, this move spills over the 80 mm freeboard (test_report_summary)
+    anim = free_surface_animation(rig, {"unshaped": None}, duration_s=1.5, fps=8)
+    anim.to_gif()
+    assert len(drawn) == anim.t_s.size
+    spilled = None
+    for k, (t, texts) in enumerate(zip(anim.t_s, drawn, strict=True)):
+        eta_mm = anim.elevation_m[0, k, 0] * 1e3
+        assert texts[0] == f"Free surface to true scale, t = {t:4.2f} s"
+        assert texts[1] == f"wall η = {eta_mm + 0.0:+.1f} mm".replace("-0.0 ", "+0.0 ")
+        if spilled is None and np.max(anim.elevation_m[0, k]) >= rig.tank.freeboard_m:
+            spilled = t
+        assert len(texts) == (2 if spilled is None else 3)
+        if spilled is not None:
+            assert texts[2].endswith(f"spilled at t = {spilled:.2f} s")
+    assert spilled is not None
