@@ -1232,7 +1232,7 @@ def _simulate_one(
     for i in range(n):
         dcoef[i] = _damping_coef(prm, coef, zeta, omega, i)
         # the dc-motor step cap's factors (_base_cap), once a move instead of once a step: the thesis ZV
-        # grid's kernel 0.90-0.94x (bench/simulate.py --against, three runs). The bound's sum is
+        # grid's kernel 0.88-0.97x, median 0.93x (bench/simulate.py --against, six runs). The bound's sum is
         # reassociated, so it may differ by an ulp; no cap decision changed on the benched grids
         # (every row bit-identical), and either decision is exact (it only sets the trial sub-step)
         w = omega[i]
