@@ -1236,9 +1236,10 @@ def _simulate_one(
         # reassociated, so it may differ by an ulp; no cap decision changed on the benched grids
         # (every row bit-identical), and either decision is exact (it only sets the trial sub-step)
         w = omega[i]
+        cw = (abs(coef[i]) + abs(dcoef[i]) * w) * w
         capk[i] = dcoef[i] * w * w
-        capk[n + i] = (abs(coef[i]) + abs(dcoef[i]) * w) * w * w * 1.5
-        capk[2 * n + i] = (abs(coef[i]) + abs(dcoef[i]) * w) * w * 2.0
+        capk[n + i] = cw * w * 1.5
+        capk[2 * n + i] = cw * 2.0
     use_samples = cmd_samples.size > 0
     ptr = 0
     chan = 0.0
