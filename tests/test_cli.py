@@ -1,6 +1,7 @@
 """The command line: exit codes, no tracebacks, and a start-up that imports only what it runs."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -99,6 +100,42 @@ def test_console_script_exit_codes_and_output():
     assert run("--help").returncode == 0
     usage = run("--no-such-option")
     assert usage.returncode == 2 and "error" in usage.stderr
+
+
+#: run in a child as the console script runs: console_main, with main replaced by a probe that prints
+#: OPENBLAS_NUM_THREADS, whether numpy was imported before it (then the setting would be too late), and
+#: the thread count numpy's OpenBLAS reports once imported ("?" where its library is not found)
+_BLAS_PROBE = """
+import ctypes, glob, os, sys
+import sloshshaper.cli as cli
+
+def probe():
+    early = "numpy" in sys.modules
+    import numpy
+    libs = glob.glob(os.path.join(os.path.dirname(numpy.__path__[0]), "numpy.libs", "libscipy_openblas64_*"))
+    get = getattr(ctypes.CDLL(libs[0]), "scipy_openblas_get_num_threads64_", None) if libs else None
+    print(os.environ.get("OPENBLAS_NUM_THREADS"), early, get() if get else "?")
+    return 0
+
+cli.main = probe
+cli.console_main()
+"""
+
+
+@pytest.mark.parametrize(
+    ("given", "seen"),
+    [({}, "1 False"), ({"OPENBLAS_NUM_THREADS": "2"}, "2 False"), ({"OMP_NUM_THREADS": "2"}, "None False")],
+)
+def test_console_script_runs_one_blas_thread_unless_the_user_chose(given, seen):
+    """The console script sets OPENBLAS_NUM_THREADS=1 before numpy loads (its idle pool threads spin and
+    take a CPU from the engine and the render worker), and leaves a count the user chose alone."""
+    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS",
+                                                             "OMP_NUM_THREADS")}
+    out = subprocess.run([sys.executable, "-c", _BLAS_PROBE], env={**env, **given}, capture_output=True,
+                         text=True, timeout=120, check=True).stdout.split()
+    assert " ".join(out[:2]) == seen
+    if not given and out[2] != "?":
+        assert out[2] == "1"  # numpy's OpenBLAS itself runs one thread
 
 
 def test_unknown_command_one_line_exit_2(capsys):

@@ -185,6 +185,20 @@ def _exit_code(exc: SystemExit) -> int:
     return 1
 
 
+#: the variables OpenBLAS (numpy's and scipy's BLAS) reads its thread count from, in its order
+_BLAS_THREAD_ENV = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def _one_blas_thread() -> None:
+    """Set ``OPENBLAS_NUM_THREADS=1`` unless one of :data:`_BLAS_THREAD_ENV` is set already.
+
+    Takes effect for numpy imported after it, in this process and its children (the report's
+    render worker, a sweep's local workers). Why: see :func:`console_main`.
+    """
+    if not any(os.environ.get(name, "").strip() for name in _BLAS_THREAD_ENV):
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+
 def console_main() -> NoReturn:
     """The ``sloshshaper`` console script and ``python -m sloshshaper``: :func:`main`, then exit.
 
@@ -201,8 +215,18 @@ def console_main() -> NoReturn:
     thresholds (700, 10, 10) scan them again and again (~280 collections, 0.08-0.25 s of a
     1-2 s ``design zv``). Young generations are still collected (every 100 000
     allocations), so cyclic garbage of a long command (the report, a GA) stays bounded.
+
+    And, before numpy is imported, one BLAS thread unless the user chose a count
+    (:func:`_one_blas_thread`). sloshshaper's matrices are small (tables of 16 × 16, FE
+    systems of a few hundred surface nodes), where OpenBLAS's pool brings nothing; but after
+    each call its idle threads spin for ~2**28 cycles (~0.1 s) before they sleep, taking a CPU
+    from the engine's threads and the report's render worker (``perf``: 3-4 % of a full
+    report's samples in ``blas_thread_server``). Measured on this 2-core machine, 10
+    alternating full reports: median 4.27 s wall and 7.69 s CPU with OpenBLAS's default, 4.03 s
+    and 7.18 s with one thread; the container FE modes (bench/containers.py) the same or faster.
     """
     gc.set_threshold(100_000, 50, 1000)
+    _one_blas_thread()
     try:
         code = main()
     except SystemExit as exc:  # --help, --version, usage errors
