@@ -217,10 +217,12 @@ def main() -> None:
             best: dict[str, float] = {}
             cpu: dict[str, float] = {}  # CPU of the best run: less sensitive to the machine's load
             tails: dict[str, list[float]] = {name: [] for name in trees}
+            walls: dict[str, list[float]] = {name: [] for name in trees}  # every run's, for the median
             for i in range(args.runs):
                 for name, tree in trees.items():
                     t, c, tail = plain(_python(tree), mode, Path(tmp) / f"{mode}-{name}-{i}")
                     tails[name].append(tail)
+                    walls[name].append(t)
                     if t < best.get(name, float("inf")):
                         best[name], cpu[name] = t, c
             doc = json.loads((Path(tmp) / f"{mode}-this-0" / "report.json").read_text(encoding="utf-8"))
@@ -233,6 +235,10 @@ def main() -> None:
                 line += (f"; baseline {base:.1f} s ({cpu['baseline']:.1f} s CPU), "
                          f"baseline / this {base / this:.2f} x")
             print(line)
+            med = {name: statistics.median(v) for name, v in walls.items()}
+            ratio = f" (baseline / this {med['baseline'] / med['this']:.2f} x)" if "baseline" in med else ""
+            print("       median wall of the runs: "
+                  + ", ".join(f"{name} {m:.2f} s" for name, m in med.items()) + ratio)
             print("       from the report written to the process's end (median): " + ", ".join(
                 f"{name} {statistics.median(v):.3f} s" for name, v in tails.items()))
             if not args.no_split:
