@@ -114,6 +114,21 @@ def against(old, label: str, args: tuple, kwargs: dict) -> None:
           f"{int(same.sum())}/{same.size}, largest relative metric difference {rel:.1e}")
 
 
+def one_thread_kernel_s(args: tuple, kwargs: dict, repeat: int = 3) -> float:
+    """Best wall time of one captured kernel call (``engine.run_mixed``) run on a single thread, s."""
+    before = backend.get_threads()
+    backend.set_threads(1)
+    try:
+        best = float("inf")
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            engine.run_mixed(*args, **kwargs)
+            best = min(best, time.perf_counter() - t0)
+    finally:
+        backend.set_threads(before)
+    return best
+
+
 def _zv_axes(t2_from: float, t2_to: float) -> tuple[np.ndarray, np.ndarray]:
     """Thesis §4.3's grid axes: A1 0.25-0.75 step 0.015, t2 from ``t2_from`` to ``t2_to`` step 0.01 s."""
     return (np.round(np.arange(0.25, 0.75 + 1e-9, 0.015), 6),
@@ -175,6 +190,11 @@ def main(against_path: str | None = None) -> None:
     print(f"kernel time (compiled calls only, {backend.describe()}): "
           f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
           f"threads, quiet machine)")
+    one = one_thread_kernel_s(*captured["call"])
+    threads = backend.get_threads()
+    print(f"the same kernel on one thread: {one:.3f} s, {one / nb * 1e6:.0f} us/move; {threads} threads are "
+          f"{one / min(kernel):.2f}x one (about {threads}x when each thread has a CPU to itself; less when "
+          f"the CPUs are shared, e.g. a VM's two CPUs on one host core)")
     if against_path is not None:
         old = _load(against_path)
         against(old, f"thesis ZV grid ({nb} moves)", *captured["call"])
