@@ -6,7 +6,8 @@ the thesis-lab preset: best of ``--runs`` wall times each, with the CPU time (us
 render worker included) of that run beside it: on a loaded machine the wall time of a report that
 draws in a second process depends on the other load, its CPU time much less. With ``--baseline DIR`` the same
 runs use ``DIR/.venv/bin/python`` too (another checkout, e.g. main), interleaved with this
-tree's, and the ratio baseline / this is printed, so both see the same machine load. Beside each
+tree's, and the ratio baseline / this is printed, so both see the same machine load; the median wall
+time of the runs is printed beside the best (one best-of-N moves by ~10 % run to run here). Beside each
 mode: the median time from the "wrote ..." line to the process's end (the exit, which waits for
 the render worker's).
 
@@ -22,7 +23,8 @@ report waited for the worker at the end. The worker runs the same ``serve()`` wi
 logged, and a timeline lists every figure job of both processes (which is the critical path: the
 worker, when it finishes after this process's last section). The instrumented run is slower than a
 plain one by the timers only: the figure jobs are wrapped where the sections take them from, so this
-process imports matplotlib only when it helps draw, as in a plain run.
+process imports matplotlib only when it helps draw, as in a plain run; it sets up the BLAS threads and the
+garbage collector as the console script does (``console_main``).
 
     .venv/bin/python bench/report.py [--runs N] [--baseline ../main] [--no-split]
 
@@ -74,6 +76,11 @@ def timed(fn, key):
                     SPANS.append(["main", what, t_abs - T0, time.time() - T0])
     return wrapper
 t_start = time.perf_counter()
+# as the console script sets up a command (sloshshaper.cli.console_main), before numpy is imported
+import gc
+from sloshshaper.cli import _one_blas_thread
+_one_blas_thread()
+gc.set_threshold(100_000, 50, 1000)
 from sloshshaper.simulate import engine
 import sloshshaper.plotting.jobs as jobs
 import sloshshaper.report.render as render

@@ -190,11 +190,12 @@ def main(against_path: str | None = None) -> None:
     print(f"kernel time (compiled calls only, {backend.describe()}): "
           f"{min(kernel):.3f} s, {min(kernel) / nb * 1e6:.0f} us/move (target <= {KERNEL_TARGET_S} s on two "
           f"threads, quiet machine)")
-    one = one_thread_kernel_s(*captured["call"])
     threads = backend.get_threads()
-    print(f"the same kernel on one thread: {one:.3f} s, {one / nb * 1e6:.0f} us/move; {threads} threads are "
-          f"{one / min(kernel):.2f}x one (about {threads}x when each thread has a CPU to itself; less when "
-          f"the CPUs are shared, e.g. a VM's two CPUs on one host core)")
+    if threads > 1:
+        one = one_thread_kernel_s(*captured["call"])
+        print(f"the same kernel on one thread: {one:.3f} s, {one / nb * 1e6:.0f} us/move; {threads} threads "
+              f"are {one / min(kernel):.2f}x one (about {threads}x when each has a CPU to itself; less "
+              f"when the CPUs are shared, e.g. a VM's two CPUs on one host core)")
     if against_path is not None:
         old = _load(against_path)
         against(old, f"thesis ZV grid ({nb} moves)", *captured["call"])

@@ -104,17 +104,23 @@ def test_console_script_exit_codes_and_output():
 
 #: run in a child as the console script runs: console_main, with main replaced by a probe that prints
 #: OPENBLAS_NUM_THREADS, whether numpy was imported before it (then the setting would be too late), and
-#: the thread count numpy's OpenBLAS reports once imported ("?" where its library is not found)
+#: the thread counts numpy's and scipy's OpenBLAS (the wheels' bundled libraries; the engine's linear
+#: algebra calls scipy's) report once imported ("?" where a library is not found: another build)
 _BLAS_PROBE = """
 import ctypes, glob, os, sys
 import sloshshaper.cli as cli
 
+def threads(package, pattern, symbol):
+    libs = glob.glob(os.path.join(os.path.dirname(package.__path__[0]), package.__name__ + ".libs", pattern))
+    get = getattr(ctypes.CDLL(libs[0]), symbol, None) if libs else None
+    return get() if get else "?"
+
 def probe():
-    early = "numpy" in sys.modules
-    import numpy
-    libs = glob.glob(os.path.join(os.path.dirname(numpy.__path__[0]), "numpy.libs", "libscipy_openblas64_*"))
-    get = getattr(ctypes.CDLL(libs[0]), "scipy_openblas_get_num_threads64_", None) if libs else None
-    print(os.environ.get("OPENBLAS_NUM_THREADS"), early, get() if get else "?")
+    early = "numpy" in sys.modules or "scipy" in sys.modules
+    import numpy, scipy.linalg
+    print(os.environ.get("OPENBLAS_NUM_THREADS"), early,
+          threads(numpy, "libscipy_openblas64_*", "scipy_openblas_get_num_threads64_"),
+          threads(scipy, "libscipy_openblas-*", "scipy_openblas_get_num_threads"))
     return 0
 
 cli.main = probe
@@ -134,8 +140,8 @@ def test_console_script_runs_one_blas_thread_unless_the_user_chose(given, seen):
     out = subprocess.run([sys.executable, "-c", _BLAS_PROBE], env={**env, **given}, capture_output=True,
                          text=True, timeout=120, check=True).stdout.split()
     assert " ".join(out[:2]) == seen
-    if not given and out[2] != "?":
-        assert out[2] == "1"  # numpy's OpenBLAS itself runs one thread
+    if not given:
+        assert set(out[2:]) <= {"1", "?"}  # numpy's and scipy's OpenBLAS themselves run one thread
 
 
 def test_unknown_command_one_line_exit_2(capsys):
