@@ -76,11 +76,8 @@ def timed(fn, key):
                     SPANS.append(["main", what, t_abs - T0, time.time() - T0])
     return wrapper
 t_start = time.perf_counter()
-# as the console script sets up a command (sloshshaper.cli.console_main), before numpy is imported
-import gc
-from sloshshaper.cli import _one_blas_thread
-_one_blas_thread()
-gc.set_threshold(100_000, 50, 1000)
+from sloshshaper.cli import _setup_process
+_setup_process()  # as the console script sets up a command, before numpy is imported
 from sloshshaper.simulate import engine
 import sloshshaper.plotting.jobs as jobs
 import sloshshaper.report.render as render

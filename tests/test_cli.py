@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from sloshshaper.cli import COMMANDS, build_parser, main
+from sloshshaper.cli import _BLAS_THREAD_ENV, COMMANDS, build_parser, main
 
 
 def test_version(capsys):
@@ -135,8 +135,7 @@ cli.console_main()
 def test_console_script_runs_one_blas_thread_unless_the_user_chose(given, seen):
     """The console script sets OPENBLAS_NUM_THREADS=1 before numpy loads (its idle pool threads spin and
     take a CPU from the engine and the render worker), and leaves a count the user chose alone."""
-    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS",
-                                                             "OMP_NUM_THREADS")}
+    env = {k: v for k, v in os.environ.items() if k not in _BLAS_THREAD_ENV}
     out = subprocess.run([sys.executable, "-c", _BLAS_PROBE], env={**env, **given}, capture_output=True,
                          text=True, timeout=120, check=True).stdout.split()
     assert " ".join(out[:2]) == seen

@@ -199,6 +199,13 @@ def _one_blas_thread() -> None:
         os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 
+def _setup_process() -> None:
+    """What :func:`console_main` sets before a command runs (why: see there): the garbage collector's
+    thresholds and, before numpy is imported, one BLAS thread (:func:`_one_blas_thread`)."""
+    gc.set_threshold(100_000, 50, 1000)
+    _one_blas_thread()
+
+
 def console_main() -> NoReturn:
     """The ``sloshshaper`` console script and ``python -m sloshshaper``: :func:`main`, then exit.
 
@@ -225,8 +232,7 @@ def console_main() -> NoReturn:
     alternating full reports: median 4.27 s wall and 7.69 s CPU with OpenBLAS's default, 4.03 s
     and 7.18 s with one thread; the container FE modes (bench/containers.py) the same or faster.
     """
-    gc.set_threshold(100_000, 50, 1000)
-    _one_blas_thread()
+    _setup_process()
     try:
         code = main()
     except SystemExit as exc:  # --help, --version, usage errors
