@@ -580,6 +580,12 @@ def test_free_surface_animation_follows_the_simulation():
     gif = anim.to_gif()
     with Image.open(io.BytesIO(gif)) as im:
         assert im.format == "GIF" and im.n_frames == anim.t_s.size
+        assert im.size == (518, 302)  # the documented 72 dpi: 2 columns of 3.6 in by 4.2 in
+    with Image.open(io.BytesIO(anim.to_gif(dpi=40))) as im:
+        assert im.size == (288, 168)
+    for dpi in (0, 72.5, True, "72"):
+        with pytest.raises(SloshshaperError, match="dpi"):
+            anim.to_gif(dpi=dpi)
     for kwargs, match in (({"fps": 0.5}, "fps"), ({"duration_s": -1.0}, "duration_s")):
         with pytest.raises(SloshshaperError, match=match):
             free_surface_animation(rig, {"unshaped": None}, **kwargs)

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from sloshshaper._errors import SloshshaperError
 from sloshshaper.plotting.analysis import shaper_style
 from sloshshaper.plotting.figure import agg_canvas, new_subplots
 
@@ -32,8 +33,7 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     anim : SloshAnimation
         The frames (:func:`~sloshshaper.analysis.free_surface_animation`).
     dpi : int
-        Meant as the resolution of the frames, dots per inch (default 72); currently not
-        used: the frames are drawn at matplotlib's ``figure.dpi``.
+        Resolution of the frames, dots per inch (default 72: 778 × 302 pixels for three columns).
     colors : int
         Size of the GIF palette, taken from the first frame (default 64, at most 256).
 
@@ -45,13 +45,15 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     from matplotlib.patches import Polygon, Rectangle
     from PIL import Image
 
+    if not (isinstance(dpi, (int, np.integer)) and not isinstance(dpi, bool) and 10 <= dpi <= 600):
+        raise SloshshaperError(f"dpi must be an integer from 10 to 600, got {dpi!r}")
     s_count = len(anim.names)
     L = anim.length_m * 1e3
     h = anim.fill_m * 1e3
     wall = anim.wall_height_m * 1e3
     x_nodes = anim.surface_x_m * 1e3
     dist = anim.distance_m
-    fig, axes = new_subplots(2, s_count, figsize=(3.6 * s_count, 4.2), squeeze=False,
+    fig, axes = new_subplots(2, s_count, figsize=(3.6 * s_count, 4.2), dpi=dpi, squeeze=False,
                              gridspec_kw={"height_ratios": [3.2, 1.0]}, layout="constrained")
     agg_canvas(fig)  # frames are read back as pixels
     surf_polys, surf_lines, labels, carts, cmds, spills, spill_marks = [], [], [], [], [], [], []

@@ -44,7 +44,7 @@ def new_figure(**kwargs: Any) -> Figure:
 
 def new_subplots(
     nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float] | None = None,
-    layout: str | None = None, **kwargs: Any,
+    layout: str | None = None, dpi: float | None = None, **kwargs: Any,
 ) -> tuple[Figure, Any]:
     """``(fig, axes)`` as :func:`matplotlib.pyplot.subplots` returns them, without pyplot.
 
@@ -56,6 +56,8 @@ def new_subplots(
         Width and height in inches.
     layout : str, optional
         Layout engine (``"constrained"``, ``"tight"``, ...).
+    dpi : float, optional
+        The figure's resolution, dots per inch (default: matplotlib's ``figure.dpi``).
     **kwargs
         Passed to :meth:`matplotlib.figure.Figure.subplots` (``sharex``, ``squeeze``,
         ``gridspec_kw``, ...).
@@ -65,7 +67,7 @@ def new_subplots(
     fig : matplotlib.figure.Figure
     axes : Axes or ndarray of Axes
     """
-    fig = new_figure(figsize=figsize, layout=layout)
+    fig = new_figure(figsize=figsize, layout=layout, dpi=dpi)
     return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
