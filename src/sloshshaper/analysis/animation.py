@@ -112,6 +112,11 @@ class SloshAnimation:
         -------
         bytes
             The GIF file's contents, one frame per entry of ``t_s``.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``dpi`` is not an integer from 10 to 600.
         """
         from sloshshaper.plotting.animation import animation_gif
 
@@ -126,6 +131,11 @@ class SloshAnimation:
             The GIF file.
         dpi : int, default 72
             Resolution of the frames, dots per inch.
+
+        Raises
+        ------
+        SloshshaperError
+            If ``dpi`` is not an integer from 10 to 600 (nothing is written).
         """
         from sloshshaper._files import write_bytes
 

@@ -33,7 +33,7 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     anim : SloshAnimation
         The frames (:func:`~sloshshaper.analysis.free_surface_animation`).
     dpi : int
-        Resolution of the frames, dots per inch (default 72: 778 × 302 pixels for three columns).
+        Resolution of the frames, dots per inch (default 72: 777 × 302 pixels for three columns).
     colors : int
         Size of the GIF palette, taken from the first frame (default 64, at most 256).
 
@@ -41,6 +41,11 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     -------
     bytes
         An animated GIF that loops, ``1000 / anim.fps`` ms per frame.
+
+    Raises
+    ------
+    SloshshaperError
+        If ``dpi`` is not an integer from 10 to 600.
     """
     from matplotlib.patches import Polygon, Rectangle
     from PIL import Image
