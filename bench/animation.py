@@ -4,8 +4,9 @@ Fast path: :func:`sloshshaper.plotting.animation.animation_gif` as the report ru
 three moves side by side), the title and each column's wall-elevation and spill texts drawn on
 each frame by pillow (``animation._Stamp``). Baseline, in the same process: the same function with
 matplotlib drawing those texts on every frame (``Text.set_text`` and ``draw_artist`` before the
-pixels are read), the path before the stamps. Best of ``--repeat`` CPU and wall times each,
-the two alternating, and the ratio.
+pixels are read), the path before the stamps. Also the fast path at 100 dpi (matplotlib's
+``figure.dpi``), the resolution its frames had while its ``dpi`` (72, the report's) was ignored. Best
+of ``--repeat`` CPU and wall times each, the three alternating, and the ratios.
 
     .venv/bin/python bench/animation.py [--repeat N]
 
@@ -15,7 +16,10 @@ Prints, never asserts. The machine is shared: say "under load" beside any figure
 from __future__ import annotations
 
 import argparse
+import io
 import time
+
+from PIL import Image
 
 from sloshshaper.analysis import free_surface_animation
 from sloshshaper.plotting import animation
@@ -33,14 +37,14 @@ def _matplotlib_frame(canvas, texts):
     return _STAMPED(canvas, [])
 
 
-def timed(frame, anim, repeat: int) -> tuple[float, float, bytes]:
+def timed(frame, anim, repeat: int, dpi: int = 72) -> tuple[float, float, bytes]:
     """Best CPU and wall time of ``repeat`` GIFs with ``frame`` as the frame reader, s, and the last GIF."""
     animation._frame = frame
     try:
         cpu = wall = float("inf")
         for _ in range(repeat):
             c0, w0 = time.process_time(), time.perf_counter()
-            gif = animation.animation_gif(anim)
+            gif = animation.animation_gif(anim, dpi=dpi)
             cpu, wall = min(cpu, time.process_time() - c0), min(wall, time.perf_counter() - w0)
         return cpu, wall, gif
     finally:
@@ -58,20 +62,26 @@ def main() -> None:
                "ZVD (closed-form)": get_family("zvd")(f1, zeta)}
     anim = free_surface_animation(rig, shapers, duration_s=5.0, fps=15.0)  # the report's full settings
     timed(_STAMPED, anim, 1)  # fonts, caches, the first figure of the process
-    best = {"stamped": (float("inf"),) * 2, "matplotlib": (float("inf"),) * 2}
+    paths = {"stamped": (_STAMPED, 72, "texts stamped by pillow"),
+             "matplotlib": (_matplotlib_frame, 72, "texts drawn by matplotlib"),
+             "100 dpi": (_STAMPED, 100, "stamped, at 100 dpi")}
+    best = {name: (float("inf"),) * 2 for name in paths}
     sizes = {}
     for _ in range(2):  # alternating rounds: the machine's speed drifts
-        for name, frame in (("stamped", _STAMPED), ("matplotlib", _matplotlib_frame)):
-            cpu, wall, gif = timed(frame, anim, args.repeat)
+        for name, (frame, dpi, _label) in paths.items():
+            cpu, wall, gif = timed(frame, anim, args.repeat, dpi)
             best[name] = (min(best[name][0], cpu), min(best[name][1], wall))
-            sizes[name] = len(gif)
+            with Image.open(io.BytesIO(gif)) as im:
+                sizes[name] = (len(gif), im.size)
     print(f"thesis-lab report GIF: {anim.t_s.size} frames, {len(anim.names)} moves side by side")
-    for name, label in (("stamped", "texts stamped by pillow"), ("matplotlib", "texts drawn by matplotlib")):
+    for name, (_frame, dpi, label) in paths.items():
         cpu, wall = best[name]
+        size, (w, h) = sizes[name]
         print(f"  {label:26s} CPU {cpu:.3f} s, wall {wall:.3f} s (best of {2 * args.repeat}), "
-              f"{sizes[name] / 1e3:.0f} kB")
-    print(f"ratio matplotlib / stamped: CPU {best['matplotlib'][0] / best['stamped'][0]:.2f}x, "
-          f"wall {best['matplotlib'][1] / best['stamped'][1]:.2f}x")
+              f"{dpi} dpi, {w} x {h} px, {size / 1e3:.0f} kB")
+    for name in ("matplotlib", "100 dpi"):
+        print(f"ratio {name} / stamped: CPU {best[name][0] / best['stamped'][0]:.2f}x, "
+              f"wall {best[name][1] / best['stamped'][1]:.2f}x")
 
 
 if __name__ == "__main__":
