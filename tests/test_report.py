@@ -557,7 +557,7 @@ def test_rewrite_replaces_the_whole_report(tmp_path):
 
 
 # ----------------------------------------------------------------------------- animation
-def test_free_surface_animation_follows_the_simulation():
+def test_free_surface_animation_follows_the_simulation(tmp_path):
     from sloshshaper.analysis import free_surface_animation
     from sloshshaper.rig import preset
     from sloshshaper.shapers import Shaper
@@ -581,11 +581,17 @@ def test_free_surface_animation_follows_the_simulation():
     with Image.open(io.BytesIO(gif)) as im:
         assert im.format == "GIF" and im.n_frames == anim.t_s.size
         assert im.size == (518, 302)  # the documented 72 dpi: 2 columns of 3.6 in by 4.2 in
-    with Image.open(io.BytesIO(anim.to_gif(dpi=40))) as im:
+    with Image.open(io.BytesIO(anim.to_gif(dpi=np.int64(40)))) as im:
         assert im.size == (288, 168)
-    for dpi in (0, 72.5, True, "72"):
-        with pytest.raises(SloshshaperError, match="dpi"):
+    for dpi in (9, 201, 72.5, True, "72", np.ones(2, dtype=int)):
+        with pytest.raises(SloshshaperError, match="dpi must be an integer from 10 to 200"):
             anim.to_gif(dpi=dpi)
+    with pytest.raises(SloshshaperError, match="dpi"):
+        anim.save_gif(tmp_path / "a.gif", dpi=300)
+    assert list(tmp_path.iterdir()) == []  # nothing written
+    anim.save_gif(tmp_path / "a.gif", dpi=30)
+    with Image.open(tmp_path / "a.gif") as im:
+        assert im.size == (216, 126)
     for kwargs, match in (({"fps": 0.5}, "fps"), ({"duration_s": -1.0}, "duration_s")):
         with pytest.raises(SloshshaperError, match=match):
             free_surface_animation(rig, {"unshaped": None}, **kwargs)

@@ -116,7 +116,7 @@ class SloshAnimation:
         Raises
         ------
         SloshshaperError
-            If ``dpi`` is not an integer from 10 to 600.
+            If ``dpi`` is not an integer from 10 to 200.
         """
         from sloshshaper.plotting.animation import animation_gif
 
@@ -135,7 +135,7 @@ class SloshAnimation:
         Raises
         ------
         SloshshaperError
-            If ``dpi`` is not an integer from 10 to 600 (nothing is written).
+            If ``dpi`` is not an integer from 10 to 200 (nothing is written).
         """
         from sloshshaper._files import write_bytes
 

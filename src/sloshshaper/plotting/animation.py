@@ -21,6 +21,10 @@ from sloshshaper.plotting.figure import agg_canvas, new_subplots
 
 __all__ = ["animation_gif"]
 
+#: the largest frame resolution, dots per inch: the frames are held in memory until the GIF is
+#: written, and at 200 dpi the report's 76 frames of three columns are ~400 MB of RGB pixels
+MAX_DPI = 200
+
 
 def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     """Render a :class:`~sloshshaper.analysis.animation.SloshAnimation` to GIF bytes.
@@ -45,13 +49,14 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     Raises
     ------
     SloshshaperError
-        If ``dpi`` is not an integer from 10 to 600.
+        If ``dpi`` is not an integer from 10 to :data:`MAX_DPI` (200).
     """
     from matplotlib.patches import Polygon, Rectangle
     from PIL import Image
 
-    if not (isinstance(dpi, (int, np.integer)) and not isinstance(dpi, bool) and 10 <= dpi <= 600):
-        raise SloshshaperError(f"dpi must be an integer from 10 to 600, got {dpi!r}")
+    if not (isinstance(dpi, (int, np.integer)) and not isinstance(dpi, bool) and 10 <= dpi <= MAX_DPI):
+        shown = repr(dpi) if np.ndim(dpi) == 0 else f"an array of shape {np.shape(dpi)}"
+        raise SloshshaperError(f"dpi must be an integer from 10 to {MAX_DPI}, got {shown}")
     s_count = len(anim.names)
     L = anim.length_m * 1e3
     h = anim.fill_m * 1e3
@@ -164,11 +169,12 @@ class _Stamp:
 
     matplotlib lays out a Text whose string changes and renders its glyphs afresh on every frame: the
     title and each column's label (and spill line) of the thesis-lab report's GIF, 76 frames, took
-    1.34-1.55 s of CPU that way against 0.76-0.82 s stamped (``bench/animation.py``). Pillow draws the
-    same font file (matplotlib's ``findfont``) at the same size and colour from the same anchor: the
-    baseline follows from ``va`` with the line height and descent of ``"lp"``, as in ``Text._get_layout``.
-    Its strings come out ~2 % narrower than matplotlib's, so only left and centred texts are stamped (a
-    right-aligned one would shift by that), and only opaque ones (the colour's alpha is not used).
+    1.34-1.55 s of CPU that way against 0.76-0.82 s stamped, both at 100 dpi (``bench/animation.py``).
+    Pillow draws the same font file (matplotlib's ``findfont``) at the same size and colour from the same
+    anchor: the baseline follows from ``va`` with the line height and descent of ``"lp"``, as in
+    ``Text._get_layout``. Its strings come out ~2 % narrower than matplotlib's, so only left and centred
+    texts are stamped (a right-aligned one would shift by that), and only opaque ones (the colour's alpha
+    is not used).
     """
 
     def __init__(self, text: Any, canvas: Any) -> None:
