@@ -52,11 +52,8 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
         If ``dpi`` is not an integer from 10 to :data:`MAX_DPI` (200).
     """
     from matplotlib.patches import Polygon, Rectangle
-    from PIL import Image
 
-    if not (isinstance(dpi, (int, np.integer)) and not isinstance(dpi, bool) and 10 <= dpi <= MAX_DPI):
-        shown = repr(dpi) if np.ndim(dpi) == 0 else f"an array of shape {np.shape(dpi)}"
-        raise SloshshaperError(f"dpi must be an integer from 10 to {MAX_DPI}, got {shown}")
+    dpi = _checked_dpi(dpi)
     s_count = len(anim.names)
     L = anim.length_m * 1e3
     h = anim.fill_m * 1e3
@@ -126,7 +123,7 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
     stamp_title = _Stamp(title, fig.canvas)
     stamp_labels = [_Stamp(a, fig.canvas) for a in labels]
     stamp_spills = [_Stamp(a, fig.canvas) for a in spills]
-    frames: list[Image.Image] = []
+    frames: list[Any] = []  # PIL images
     for k, t in enumerate(anim.t_s):
         texts = [(stamp_title, f"Free surface to true scale, t = {t:4.2f} s")]
         for i in range(s_count):
@@ -149,6 +146,14 @@ def animation_gif(anim: Any, *, dpi: int = 72, colors: int = 64) -> bytes:
             fig.draw_artist(a)
         frames.append(_frame(fig.canvas, texts))
     return _gif(frames, colors, anim.fps)
+
+
+def _checked_dpi(dpi: Any) -> int:
+    """``dpi`` if it is an integer from 10 to MAX_DPI, else a one-line SloshshaperError."""
+    if not (isinstance(dpi, (int, np.integer)) and not isinstance(dpi, bool) and 10 <= dpi <= MAX_DPI):
+        shown = repr(dpi) if np.ndim(dpi) == 0 else f"an array of shape {np.shape(dpi)}"
+        raise SloshshaperError(f"dpi must be an integer from 10 to {MAX_DPI}, got {shown}")
+    return int(dpi)
 
 
 def _frame(canvas: Any, texts: list[tuple[_Stamp, str]]) -> Any:
