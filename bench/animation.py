@@ -6,8 +6,7 @@ each frame by pillow (``animation._Stamp``). Baseline, in the same process: the 
 matplotlib drawing those texts on every frame (``Text.set_text`` and ``draw_artist`` before the
 pixels are read), the path before the stamps (at 72 dpi here). Also the fast path at 100 dpi
 (matplotlib's default ``figure.dpi``), the resolution the frames had while ``dpi`` (72, the report's) was
-ignored. Best
-of ``--repeat`` CPU and wall times each, the three alternating, and the ratios.
+ignored. Best of ``--repeat`` CPU and wall times each, the three alternating, and the ratios.
 
     .venv/bin/python bench/animation.py [--repeat N]
 

@@ -15,7 +15,6 @@ Bad input never ends in a traceback: a :class:`~sloshshaper.SloshshaperError`
 from __future__ import annotations
 
 import argparse
-import gc
 import importlib
 import json
 import os
@@ -23,7 +22,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NamedTuple, NoReturn
 
-from sloshshaper import __version__
+from sloshshaper import __version__, _collector
 from sloshshaper._errors import SloshshaperError
 
 __all__ = ["COMMANDS", "UNITS", "Command", "build_parser", "console_main", "main", "print_json"]
@@ -201,8 +200,9 @@ def _one_blas_thread() -> None:
 
 def _setup_process() -> None:
     """What :func:`console_main` sets before a command runs (why: see there): the garbage collector's
-    thresholds and, before numpy is imported, one BLAS thread (:func:`_one_blas_thread`)."""
-    gc.set_threshold(100_000, 50, 1000)
+    thresholds (:mod:`sloshshaper._collector`) and, before numpy is imported, one BLAS thread
+    (:func:`_one_blas_thread`)."""
+    _collector.for_a_command()
     _one_blas_thread()
 
 
@@ -217,11 +217,8 @@ def console_main() -> NoReturn:
     returns; files are renamed into place, not cleaned up at exit). Tests call
     :func:`main`, which returns normally.
 
-    Before :func:`main` it raises the garbage collector's thresholds: importing numpy,
-    scipy, numba and the library allocates ~10^6 long-lived objects, and the default
-    thresholds (700, 10, 10) scan them again and again (~280 collections, 0.08-0.25 s of a
-    1-2 s ``design zv``). Young generations are still collected (every 100 000
-    allocations), so cyclic garbage of a long command (the report, a GA) stays bounded.
+    Before :func:`main` it raises the garbage collector's thresholds (:mod:`sloshshaper._collector`:
+    the imports' ~10^6 long-lived objects are otherwise rescanned ~280 times).
 
     And, before numpy is imported, one BLAS thread unless the user chose a count
     (:func:`_one_blas_thread`). sloshshaper's matrices are small (tables of 16 × 16, FE

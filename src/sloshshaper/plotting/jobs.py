@@ -8,7 +8,6 @@ by reference to these names, so it loads only what the figures need, not the rep
 
 from __future__ import annotations
 
-import gc
 import importlib
 import os
 import pickle
@@ -17,6 +16,7 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+from sloshshaper import _collector
 from sloshshaper._errors import SloshshaperError
 
 __all__ = ["Plot", "gif_of", "png_of", "preload", "serve"]
@@ -119,7 +119,7 @@ def serve() -> None:
     :func:`os._exit` once its answers are flushed (as the CLI does: no interpreter shutdown).
     Its stdout is the answer pipe: whatever the plotting code prints goes to stderr instead.
     """
-    gc.set_threshold(100_000, 50, 1000)  # as the CLI: no rescans of the imported modules' objects
+    _collector.for_a_command()  # as the CLI: no rescans of the imported modules' objects
     answers = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     sys.stdout = sys.stderr
