@@ -66,7 +66,7 @@ def _step(name):
 )
 def test_a_zv_grid_gives_each_row_its_own_run(monkeypatch, rig):
     """Thesis §4.3's grid (A1 × t2): each t2 after the first at the same A1 resumes the one before,
-    in blocks on two threads (candidates dealt round-robin) as in a real design."""
+    in blocks on two threads (contiguous ranges of the sorted batch) as in a real design."""
     amps, times = _zv_grid(np.array([0.3, 0.45, 0.6, 0.7]), np.round(np.arange(0.2, 0.9, 0.02), 6))
     args, kwargs = _captured(monkeypatch, rig, amps, times)
     if backend.max_threads() >= 2:  # the batch is large enough for engine._launch to use both

@@ -1546,10 +1546,17 @@ def _batch_block(
     kind, prms, phis, gs, omegas, zetas, gammas, coefs, shapes_all, smaxs, nmodes, kts, levels, nsteps,
     ctrl_every, tab, cmd_idx, cmd_val, unit, distance, band, rule, out, blk, nblk,
 ):
-    """Candidates b = blk, blk + nblk, ... of the batch; b runs with table tab[b]: its parameters,
-    propagators, modes (the first nmodes[t] of the padded rows) and gain kts[t]; so one call covers a
-    batch mixing fills and gains. The block's work arrays are allocated once (not per move); the
-    candidates are dealt round-robin so the costly ones spread over the blocks."""
+    """The candidates of block ``blk`` of ``nblk``, a contiguous range of the batch; b runs with table
+    tab[b]: its parameters, propagators, modes (the first nmodes[t] of the padded rows) and gain kts[t];
+    so one call covers a batch mixing fills and gains. The block's work arrays are allocated once (not
+    per move).
+
+    Contiguous, not dealt round-robin: a candidate resumes from the state its predecessor in the block
+    saved at that one's last command step, so neighbours in the sorted batch (a ZV grid's next t2, one
+    grid step later) share the most. Dealt round-robin over 16 blocks, each t2 would resume from the one
+    16 steps back: ~15 more of a move's ~325 steps (the kernel measured 2-4 % slower). The compiled
+    module's threads take the blocks from a shared counter, which evens the load instead
+    (:data:`BLOCKS_PER_THREAD`)."""
     nb = cmd_idx.shape[0]
     nmax = omegas.shape[1]
     empty1 = np.zeros(0)
@@ -1569,7 +1576,7 @@ def _batch_block(
     # early exits on, as a plain bool: the literal True would make numba compile _simulate_one a second
     # time, beside run_single's (bool) instance
     early = nb > 0
-    for b in range(blk, nb, nblk):
+    for b in range(blk * nb // nblk, (blk + 1) * nb // nblk):
         t = tab[b]
         n = nmodes[t]
         for j in range(N_OUT):
@@ -1837,10 +1844,14 @@ def _after_fork_in_child():
 os.register_at_fork(after_in_child=_after_fork_in_child)
 
 #: blocks per thread with the compiled module (the threads take the next block as they finish one).
-#: One: measured on the thesis ZV grid (3 876 moves, 2 threads, best of 4), 4 blocks per thread were
-#: no faster, quiet (0.136 vs 0.131 s), beside one busy process (0.227 vs 0.235 s) or two (0.280 vs
-#: 0.273 s): the kernel's time per block is even and the scheduler shares the cores fairly already.
-BLOCKS_PER_THREAD = 1
+#: Eight: beside one busy process, our two threads and the competitor share two CPUs, and the thread
+#: that shares its CPU runs at about half speed; with one block each, the call waits for that thread's
+#: half, with eight each the other thread takes over its blocks. bench/design.py (quiet and loaded runs
+#: alternating, best of 8, against one block per thread in the same run): design zv at h = 4 cm beside
+#: one busy process 0.118 against 0.136-0.148 s (1.38-1.39x its quiet time against 1.48-1.71x); quiet,
+#: beside two busy processes and for the GA design (22 calls of ~180 moves) the same within the noise.
+#: The blocks are contiguous (_batch_block), so the smaller blocks lose no shared prefix.
+BLOCKS_PER_THREAD = 8
 
 
 def _pool():
