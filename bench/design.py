@@ -16,10 +16,11 @@ minutes").
     .venv/bin/python bench/design.py
 
 Then each design quiet and with a competitor (one busy-loop process per core, started and stopped
-by this script), the quiet and loaded runs alternating, best of 5 each, and the ratio loaded /
-quiet (issue 18: ≤ 1.5×), beside the
-kernel's own share of the time (``engine.run_mixed``, summed over the design's calls) and the
-threading layer (``NUMBA_THREADING_LAYER=omp`` in the environment compares OpenMP).
+by this script), the quiet and loaded runs alternating, best and median of 8 each, and the ratio
+loaded / quiet (issue 18: ≤ 1.5×), with the engine's blocks per thread and with one (the baseline,
+alternating), beside the kernel's own share of the time (``engine.run_mixed``, summed over the
+design's calls) and the threading layer (``NUMBA_THREADING_LAYER=omp`` in the environment compares
+OpenMP).
 
 Prints, never asserts.
 """
@@ -166,17 +167,21 @@ def _stop(procs: list[subprocess.Popen]) -> None:
         p.wait()
 
 
-def under_load(repeat: int = 5) -> None:
+def under_load(repeat: int = 8) -> None:
     """Each design quiet and beside 1 and then one-per-core busy-loop processes; ratio loaded / quiet.
 
     The quiet and loaded runs alternate (quiet, then loaded, ``repeat`` times for each competitor
-    count), and the ratio is of the best of each: this machine's own load drifts by tens of per cent
-    within a minute, and a quiet reference taken before all the loaded runs moved as much as the
-    ratio (issue 18's last stops: 0.79x beside two busy processes).
+    count), and the ratio is of the best of each, with the median beside it: this machine's own load
+    drifts by tens of per cent within a minute, and a quiet reference taken before all the loaded runs
+    moved as much as the ratio (issue 18's last stops: 0.79x beside two busy processes).
+
+    Each run is made with the engine's blocks per thread (``engine.BLOCKS_PER_THREAD``) and, as the
+    baseline, with one block per thread (each thread a fixed share of the call), alternating.
 
     The fair-share floor of the ratio for CPU-bound work with T threads on C cores beside N busy
     processes is (T + N) / C / (T / C) = (T + N) / T when T + N > C: 1.5x for one competitor on
-    two threads, 2x for two; a ratio above it is time lost waiting (OpenMP's barrier).
+    two threads, 2x for two; a ratio above it is time lost waiting (OpenMP's barrier, or a fixed
+    share of the work on a thread that shares its CPU).
     """
     rig = preset("thesis-lab")
     runs = {
@@ -184,29 +189,43 @@ def under_load(repeat: int = 5) -> None:
         "GA ZVD 60x20, 3 heights": lambda: design(rig, "zvd", method="ga", fill_m=0.05, seed=0,
                                                   robustness_points=0),
     }
+    blocks = {f"{engine.BLOCKS_PER_THREAD} blocks/thread": engine.BLOCKS_PER_THREAD,
+              "1 block/thread (baseline)": 1}
     cores = os.cpu_count() or 2
     threads = backend.get_threads()
     print()
-    print(f"under load: {backend.describe()}, {cores} CPUs (quiet and loaded runs alternate, best of "
-          f"{repeat} each; the machine's own load is not controlled)")
+    print(f"under load: {backend.describe()}, {cores} CPUs (quiet and loaded runs alternate, best and "
+          f"median of {repeat} each; the machine's own load is not controlled)")
     for n_busy in sorted({1, cores}):
-        quiet = {name: (float("inf"), 0.0, 0) for name in runs}
-        loaded = dict(quiet)
-        for _ in range(repeat):
+        quiet = {(name, b): [] for name in runs for b in blocks}
+        loaded = {key: [] for key in quiet}
+
+        def one_round(into, flip, own=engine.BLOCKS_PER_THREAD):
             for name, run in runs.items():
-                quiet[name] = min(quiet[name], timed_design(run, repeat=1))
+                # the order flips each round: the first run after the competitors start is not always one
+                for label, nblk in (reversed(blocks.items()) if flip else blocks.items()):
+                    engine.BLOCKS_PER_THREAD = nblk
+                    try:
+                        into[name, label].append(timed_design(run, repeat=1))
+                    finally:
+                        engine.BLOCKS_PER_THREAD = own
+
+        for r in range(repeat):
+            one_round(quiet, r % 2)
             busy = _busy(n_busy)
             try:
-                for name, run in runs.items():
-                    loaded[name] = min(loaded[name], timed_design(run, repeat=1))
+                one_round(loaded, r % 2)
             finally:
                 _stop(busy)
         floor = (threads + n_busy) / threads if threads + n_busy > cores else 1.0
-        for name in runs:
-            (wq, kq, nq), (wl, kl, _) = quiet[name], loaded[name]
-            print(f"  {name:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls), beside {n_busy} busy "
-                  f"process(es) {wl:6.3f} s (kernel {kl:.3f} s)  ratio {wl / wq:4.2f}x "
-                  f"(fair-share floor {floor:.2f}x; target <= 1.5x)")
+        for name, label in quiet:
+            q, lo = quiet[name, label], loaded[name, label]
+            (wq, kq, nq), (wl, kl, _) = min(q), min(lo)
+            mq = float(np.median([r[0] for r in q]))
+            ml = float(np.median([r[0] for r in lo]))
+            print(f"  {name:24s} {label:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls), beside "
+                  f"{n_busy} busy {wl:6.3f} s (kernel {kl:.3f} s)  ratio {wl / wq:4.2f}x, medians "
+                  f"{ml / mq:4.2f}x (fair-share floor {floor:.2f}x; target <= 1.5x)")
 
 
 if __name__ == "__main__":
