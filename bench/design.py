@@ -175,8 +175,9 @@ def under_load(repeat: int = 8) -> None:
     drifts by tens of per cent within a minute, and a quiet reference taken before all the loaded runs
     moved as much as the ratio (issue 18's last stops: 0.79x beside two busy processes).
 
-    Each run is made with the engine's blocks per thread (``engine.BLOCKS_PER_THREAD``) and, as the
-    baseline, with one block per thread (each thread a fixed share of the call), alternating.
+    Each run is made with the engine's blocks per thread (up to ``engine.BLOCKS_PER_THREAD``, of at
+    least ``engine.BLOCK_MIN_STEPS`` time steps each) and, as the baseline, with one block per thread
+    (each thread a fixed share of the call), alternating.
 
     The fair-share floor of the ratio for CPU-bound work with T threads on C cores beside N busy
     processes is (T + N) / C / (T / C) = (T + N) / T when T + N > C: 1.5x for one competitor on
@@ -189,7 +190,9 @@ def under_load(repeat: int = 8) -> None:
         "GA ZVD 60x20, 3 heights": lambda: design(rig, "zvd", method="ga", fill_m=0.05, seed=0,
                                                   robustness_points=0),
     }
-    blocks = {f"{engine.BLOCKS_PER_THREAD} blocks/thread": engine.BLOCKS_PER_THREAD,
+    # the engine's policy: up to BLOCKS_PER_THREAD blocks per thread of at least BLOCK_MIN_STEPS steps
+    # each (the GA's calls of ~180 moves stay at one block per thread, so its two rows differ by noise)
+    blocks = {f"<= {engine.BLOCKS_PER_THREAD} blocks/thread": engine.BLOCKS_PER_THREAD,
               "1 block/thread (baseline)": 1}
     cores = os.cpu_count() or 2
     threads = backend.get_threads()

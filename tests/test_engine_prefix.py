@@ -74,6 +74,35 @@ def test_a_zv_grid_gives_each_row_its_own_run(monkeypatch, rig):
     _assert_rows_alone(args, kwargs, range(amps.shape[0]))
 
 
+class _BlockSpy:
+    """The compiled module, with the block counts its batch_block calls were given recorded."""
+
+    def __init__(self, module):
+        self._module = module
+        self.nblk = set()
+
+    def __getattr__(self, name):
+        return getattr(self._module, name)
+
+    def batch_block(self, *args):
+        self.nblk.add(args[-1])
+        return self._module.batch_block(*args)
+
+
+@pytest.mark.skipif(engine._AOT is None or backend.max_threads() < 2,
+                    reason="the compiled module's blocks on two threads")
+def test_a_zv_grid_cut_into_many_blocks_gives_each_row_its_own_run(monkeypatch):
+    """Blocks of a few candidates each (engine.BLOCK_MIN_STEPS lowered): every contiguous range starts
+    afresh and resumes within itself, and no row is left out or run twice."""
+    amps, times = _zv_grid(np.array([0.3, 0.45, 0.6, 0.7]), np.round(np.arange(0.2, 0.9, 0.02), 6))
+    args, kwargs = _captured(monkeypatch, RIG, amps, times)
+    spy = _BlockSpy(engine._AOT)
+    monkeypatch.setattr(engine, "_AOT", spy)
+    monkeypatch.setattr(engine, "BLOCK_MIN_STEPS", 1)
+    _assert_rows_alone(args, kwargs, range(amps.shape[0]))
+    assert max(spy.nblk) == min(amps.shape[0], backend.get_threads() * engine.BLOCKS_PER_THREAD) > 2
+
+
 @pytest.mark.parametrize("name", ["belt-servo", "gantry-ideal"])
 def test_a_zv_grid_of_profile_moves_gives_each_row_its_own_run(monkeypatch, name):
     """Their own moves (trapezoid, S-curve) are shaped sample by sample: the samples before the second

@@ -1852,6 +1852,12 @@ os.register_at_fork(after_in_child=_after_fork_in_child)
 #: beside two busy processes and for the GA design (22 calls of ~180 moves) the same within the noise.
 #: The blocks are contiguous (_batch_block), so the smaller blocks lose no shared prefix.
 BLOCKS_PER_THREAD = 8
+#: ... but a block holds at least this many time steps (64 moves of 600 steps): each block costs its
+#: threads a GIL hand-off, and a thread descheduled while holding the GIL stalls the other for a time
+#: slice. A GA generation (~180 moves of 600 steps) stays at one block per thread: eight gained nothing
+#: there beside one busy process, and beside two their medians were slower in four of five runs of
+#: bench/design.py (1.74-2.11x the quiet time against 1.46-1.85x).
+BLOCK_MIN_STEPS = 64 * 600
 
 
 def _pool():
@@ -1878,7 +1884,7 @@ def _aot_blocks(args, threads):
     import itertools
     from concurrent.futures import wait
 
-    nblk = min(nb, threads * BLOCKS_PER_THREAD)
+    nblk = min(nb, threads * BLOCKS_PER_THREAD, max(threads, nb * int(args[13]) // BLOCK_MIN_STEPS))
     counter = itertools.count()  # next() on it is atomic under the GIL: each block is taken once
     stop = []
 
