@@ -52,7 +52,7 @@ docs: $(DOCS_STAMP)
 	SLOSHSHAPER_DOCS_SITE=$(CURDIR)/site $(BIN)/python -m pytest -q -p no:cacheprovider tests/test_docs.py
 
 bench: $(ENGINE_AOT)
-	for f in bench/*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
+	for f in bench/[!_]*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
 
 clean:
 	rm -rf $(VENV) src/sloshshaper/simulate/_engine_aot* out build site docs/api docs/gallery docs/_cli_output docs/sg_execution_times.rst src/*.egg-info .pytest_cache

@@ -28,12 +28,11 @@ Prints, never asserts.
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 import time
 
 import numpy as np
 
+import _competitors as competitors  # bench/_competitors.py (this script's directory is on sys.path)
 from sloshshaper.design import build_problem, design
 from sloshshaper.rig import preset
 from sloshshaper.simulate import backend, engine, simulate_batch
@@ -154,19 +153,6 @@ def timed_design(run, repeat: int = 3) -> tuple[float, float, int]:
     return best
 
 
-def _busy(n: int) -> list[subprocess.Popen]:
-    """``n`` busy-loop processes, given time to reach the run queue."""
-    procs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
-    time.sleep(0.5)
-    return procs
-
-
-def _stop(procs: list[subprocess.Popen]) -> None:
-    for p in procs:
-        p.kill()
-        p.wait()
-
-
 def under_load(repeat: int = 8) -> None:
     """Each design quiet and beside 1 and then one-per-core busy-loop processes; ratio loaded / quiet.
 
@@ -215,11 +201,11 @@ def under_load(repeat: int = 8) -> None:
 
         for r in range(repeat):
             one_round(quiet, r % 2)
-            busy = _busy(n_busy)
+            busy = competitors.busy(n_busy)
             try:
                 one_round(loaded, r % 2)
             finally:
-                _stop(busy)
+                competitors.stop(busy)
         floor = (threads + n_busy) / threads if threads + n_busy > cores else 1.0
         for name, label in quiet:
             q, lo = quiet[name, label], loaded[name, label]

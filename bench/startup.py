@@ -25,18 +25,23 @@ checkout, e.g. main) in the same run, interleaved, and the ratio baseline / this
 
 Prints each figure beside its target (issue 12 and 18, 2-core machine, quiet: ``--help``
 <= 0.3 s, ``shaper zv`` <= 0.45 s, ``simulate`` <= 1.5 s, ``design zv`` <= 0.6 s, the GA <= 0.8 s)
-and the ratio to ``import numpy`` (less sensitive to how loaded the machine is); never asserts.
+and the ratio to ``import numpy`` (less sensitive to how loaded the machine is); then the two design
+commands beside one and one-per-core busy-loop processes, against their quiet runs (issue 18: <= 1.5x;
+:func:`under_load`). Never asserts.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+import _competitors as competitors  # bench/_competitors.py (this script's directory is on sys.path)
 
 
 def _script() -> list[str]:
@@ -104,6 +109,38 @@ def main() -> None:
             line += (f"\n  {'  baseline':<36} {b_best:6.3f} s ({b_med:6.3f})  "
                      f"baseline / this {b_best / best:5.2f} x")
         print(line)
+    under_load(cli, [c for c in cases if c[0].startswith("design")], args.runs)
+
+
+def under_load(cli: list[str], cases, runs: int) -> None:
+    """The design commands, whole process, quiet and beside 1 and then one-per-core busy-loop processes.
+
+    Issue 18: with another process keeping both cores busy, ``design zv`` and the GA design take at
+    most 1.5x their quiet times. The quiet and loaded runs alternate (quiet, then loaded, ``runs``
+    times for each competitor count: this machine's own load drifts within a minute); best and median
+    of each, and their ratios. For the in-process figures (the library call alone, without the
+    single-threaded start-up), see bench/design.py.
+    """
+    cores = os.cpu_count() or 2
+    print(f"under load, whole process, best (median) of {runs} runs, quiet and loaded alternating:")
+    for n_busy in sorted({1, cores}):
+        quiet = [[] for _ in cases]
+        loaded = [[] for _ in cases]
+        for _ in range(runs):
+            for i, (_, argv, _) in enumerate(cases):
+                quiet[i].append(_wall_s([*cli, *argv]))
+            procs = competitors.busy(n_busy)
+            try:
+                for i, (_, argv, _) in enumerate(cases):
+                    loaded[i].append(_wall_s([*cli, *argv]))
+            finally:
+                competitors.stop(procs)
+        for i, (label, _, _) in enumerate(cases):
+            qb, qm = min(quiet[i]), statistics.median(quiet[i])
+            lb, lm = min(loaded[i]), statistics.median(loaded[i])
+            met = "met" if lb / qb <= 1.5 else "NOT met"
+            print(f"  {label:<30} quiet {qb:6.3f} s ({qm:6.3f}), beside {n_busy} busy {lb:6.3f} s "
+                  f"({lm:6.3f})  ratio {lb / qb:4.2f}x ({lm / qm:4.2f}x)  target <= 1.5x: {met}")
 
 
 if __name__ == "__main__":
