@@ -165,10 +165,12 @@ def under_load(repeat: int = 8) -> None:
     least ``engine.BLOCK_MIN_STEPS`` time steps each) and, as the baseline, with one block per thread
     (each thread a fixed share of the call), alternating.
 
-    The fair-share floor of the ratio for CPU-bound work with T threads on C cores beside N busy
+    The fair-share figure of the ratio for CPU-bound work with T threads on C cores beside N busy
     processes is (T + N) / C / (T / C) = (T + N) / T when T + N > C: 1.5x for one competitor on
-    two threads, 2x for two; a ratio above it is time lost waiting (OpenMP's barrier, or a fixed
-    share of the work on a thread that shares its CPU).
+    two threads, 2x for two, what equal shares for every thread give. It is not a hard bound (the
+    scheduler's shares are not exactly equal over a tenth of a second, and the best of 8 runs can fall
+    below it); a ratio well above it is time lost waiting (OpenMP's barrier, or a fixed share of the
+    work on a thread that shares its CPU).
     """
     rig = preset("thesis-lab")
     runs = {
@@ -210,11 +212,11 @@ def under_load(repeat: int = 8) -> None:
         for name, label in quiet:
             q, lo = quiet[name, label], loaded[name, label]
             (wq, kq, nq), (wl, kl, _) = min(q), min(lo)
-            mq = float(np.median([r[0] for r in q]))
-            ml = float(np.median([r[0] for r in lo]))
+            mq = float(np.median([sample[0] for sample in q]))
+            ml = float(np.median([sample[0] for sample in lo]))
             print(f"  {name:24s} {label:26s} quiet {wq:6.3f} s (kernel {kq:.3f} s, {nq} calls), beside "
                   f"{n_busy} busy {wl:6.3f} s (kernel {kl:.3f} s)  ratio {wl / wq:4.2f}x, medians "
-                  f"{ml / mq:4.2f}x (fair-share floor {floor:.2f}x; target <= 1.5x)")
+                  f"{ml / mq:4.2f}x (fair share {floor:.2f}x; target <= 1.5x)")
 
 
 if __name__ == "__main__":

@@ -75,17 +75,17 @@ def test_a_zv_grid_gives_each_row_its_own_run(monkeypatch, rig):
 
 
 class _BlockSpy:
-    """The compiled module, with the block counts its batch_block calls were given recorded."""
+    """The compiled module, with the (block, blocks) of each of its batch_block calls recorded."""
 
     def __init__(self, module):
         self._module = module
-        self.nblk = set()
+        self.calls = []
 
     def __getattr__(self, name):
         return getattr(self._module, name)
 
     def batch_block(self, *args):
-        self.nblk.add(args[-1])
+        self.calls.append(args[-2:])
         return self._module.batch_block(*args)
 
 
@@ -93,14 +93,17 @@ class _BlockSpy:
                     reason="the compiled module's blocks on two threads")
 def test_a_zv_grid_cut_into_many_blocks_gives_each_row_its_own_run(monkeypatch):
     """Blocks of a few candidates each (engine.BLOCK_MIN_STEPS lowered): every contiguous range starts
-    afresh and resumes within itself, and no row is left out or run twice."""
+    afresh and resumes within itself, no row is left out, and each block runs once."""
     amps, times = _zv_grid(np.array([0.3, 0.45, 0.6, 0.7]), np.round(np.arange(0.2, 0.9, 0.02), 6))
     args, kwargs = _captured(monkeypatch, RIG, amps, times)
     spy = _BlockSpy(engine._AOT)
     monkeypatch.setattr(engine, "_AOT", spy)
     monkeypatch.setattr(engine, "BLOCK_MIN_STEPS", 1)
     _assert_rows_alone(args, kwargs, range(amps.shape[0]))
-    assert max(spy.nblk) == min(amps.shape[0], backend.get_threads() * engine.BLOCKS_PER_THREAD) > 2
+    nblk = min(amps.shape[0], backend.get_threads() * engine.BLOCKS_PER_THREAD)
+    assert nblk > 2
+    assert sorted(c for c in spy.calls if c[1] == nblk) == [(b, nblk) for b in range(nblk)]
+    assert all(c[1] in (1, nblk) for c in spy.calls)  # the batch, then each row alone
 
 
 @pytest.mark.parametrize("name", ["belt-servo", "gantry-ideal"])

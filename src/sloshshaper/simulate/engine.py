@@ -1556,7 +1556,8 @@ def _batch_block(
     grid step later) share the most. Dealt round-robin over 16 blocks, each t2 would resume from the one
     16 steps back: ~15 more of a move's ~325 steps (the kernel measured 2-4 % slower). The compiled
     module's threads take the blocks from a shared counter, which evens the load instead
-    (:data:`BLOCKS_PER_THREAD`)."""
+    (:data:`BLOCKS_PER_THREAD`); numba's ``prange`` (:func:`_batch_kernel`, the JIT path) runs one
+    block per thread."""
     nb = cmd_idx.shape[0]
     nmax = omegas.shape[1]
     empty1 = np.zeros(0)
@@ -1847,16 +1848,17 @@ os.register_at_fork(after_in_child=_after_fork_in_child)
 #: Eight: beside one busy process, our two threads and the competitor share two CPUs, and the thread
 #: that shares its CPU runs at about half speed; with one block each, the call waits for that thread's
 #: half, with eight each the other thread takes over its blocks. bench/design.py (quiet and loaded runs
-#: alternating, best of 8, against one block per thread in the same run): design zv at h = 4 cm beside
-#: one busy process 0.118 against 0.136-0.148 s (1.38-1.39x its quiet time against 1.48-1.71x); quiet,
-#: beside two busy processes and for the GA design (22 calls of ~180 moves) the same within the noise.
-#: The blocks are contiguous (_batch_block), so the smaller blocks lose no shared prefix.
+#: alternating, best of 8, against one block per thread in the same run, five runs): design zv at
+#: h = 4 cm beside one busy process 1.34-1.39x its quiet time against 1.48-1.71x; quiet and beside two
+#: busy processes the same within the noise. The blocks are contiguous (_batch_block), so the smaller
+#: blocks lose no shared prefix.
 BLOCKS_PER_THREAD = 8
-#: ... but a block holds at least this many time steps (64 moves of 600 steps): each block costs its
-#: threads a GIL hand-off, and a thread descheduled while holding the GIL stalls the other for a time
-#: slice. A GA generation (~180 moves of 600 steps) stays at one block per thread: eight gained nothing
-#: there beside one busy process, and beside two their medians were slower in four of five runs of
-#: bench/design.py (1.74-2.11x the quiet time against 1.46-1.85x).
+#: ... and fewer when a block would hold fewer grid steps than this (64 moves of 600 steps; at least
+#: one block per thread): each block costs its threads a GIL hand-off, and a thread descheduled while
+#: holding the GIL stalls the other for a time slice. A GA generation (~180 moves of 600 steps) stays
+#: at one block per thread: eight gained nothing there beside one busy process, and beside two their
+#: medians were slower in four of five runs of bench/design.py (1.74-2.11x the quiet time against
+#: 1.46-1.85x).
 BLOCK_MIN_STEPS = 64 * 600
 
 
@@ -1884,7 +1886,9 @@ def _aot_blocks(args, threads):
     import itertools
     from concurrent.futures import wait
 
-    nblk = min(nb, threads * BLOCKS_PER_THREAD, max(threads, nb * int(args[13]) // BLOCK_MIN_STEPS))
+    # a multiple of the threads (3 blocks on 2 threads would leave one thread 2/3 of the work)
+    per_thread = min(BLOCKS_PER_THREAD, nb * int(args[13]) // (threads * BLOCK_MIN_STEPS))
+    nblk = min(nb, threads * max(1, per_thread))
     counter = itertools.count()  # next() on it is atomic under the GIL: each block is taken once
     stop = []
 
