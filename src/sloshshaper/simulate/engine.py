@@ -1848,8 +1848,8 @@ os.register_at_fork(after_in_child=_after_fork_in_child)
 #: Eight: beside one busy process, our two threads and the competitor share two CPUs, and the thread
 #: that shares its CPU runs at about half speed; with one block each, the call waits for that thread's
 #: half, with eight each the other thread takes over its blocks. bench/design.py (quiet and loaded runs
-#: alternating, best of 8, against one block per thread in the same run, five runs): design zv at
-#: h = 4 cm beside one busy process 1.34-1.39x its quiet time against 1.48-1.71x; quiet and beside two
+#: alternating, best of 8, against one block per thread in the same run, seven runs): design zv at
+#: h = 4 cm beside one busy process 1.34-1.44x its quiet time against 1.48-1.71x; quiet and beside two
 #: busy processes the same within the noise. The blocks are contiguous (_batch_block), so the smaller
 #: blocks lose no shared prefix.
 BLOCKS_PER_THREAD = 8
