@@ -187,27 +187,23 @@ def under_load(repeat: int = 8) -> None:
     print()
     print(f"under load: {backend.describe()}, {cores} CPUs (quiet and loaded runs alternate, best and "
           f"median of {repeat} each; the machine's own load is not controlled)")
+
+    def one_round(r, own=engine.BLOCKS_PER_THREAD):
+        """Each design with each block policy: {(design, policy): (wall s, kernel s, calls)}."""
+        got = {}
+        for name, run in runs.items():
+            # the order flips each round: the first run after the competitors start is not always one
+            for label, nblk in (reversed(blocks.items()) if r % 2 else blocks.items()):
+                engine.BLOCKS_PER_THREAD = nblk
+                try:
+                    got[name, label] = timed_design(run, repeat=1)
+                finally:
+                    engine.BLOCKS_PER_THREAD = own
+        return got
+
     for n_busy in sorted({1, cores}):
-        quiet = {(name, b): [] for name in runs for b in blocks}
-        loaded = {key: [] for key in quiet}
-
-        def one_round(into, flip, own=engine.BLOCKS_PER_THREAD):
-            for name, run in runs.items():
-                # the order flips each round: the first run after the competitors start is not always one
-                for label, nblk in (reversed(blocks.items()) if flip else blocks.items()):
-                    engine.BLOCKS_PER_THREAD = nblk
-                    try:
-                        into[name, label].append(timed_design(run, repeat=1))
-                    finally:
-                        engine.BLOCKS_PER_THREAD = own
-
-        for r in range(repeat):
-            one_round(quiet, r % 2)
-            busy = competitors.busy(n_busy)
-            try:
-                one_round(loaded, r % 2)
-            finally:
-                competitors.stop(busy)
+        rounds = competitors.alternating(n_busy, repeat, one_round)
+        quiet, loaded = ({key: [got[key] for got in side] for key in side[0]} for side in rounds)
         floor = (threads + n_busy) / threads if threads + n_busy > cores else 1.0
         for name, label in quiet:
             q, lo = quiet[name, label], loaded[name, label]

@@ -124,17 +124,9 @@ def under_load(cli: list[str], cases, runs: int) -> None:
     cores = os.cpu_count() or 2
     print(f"under load, whole process, best (median) of {runs} runs, quiet and loaded alternating:")
     for n_busy in sorted({1, cores}):
-        quiet = [[] for _ in cases]
-        loaded = [[] for _ in cases]
-        for _ in range(runs):
-            for i, (_, argv, _) in enumerate(cases):
-                quiet[i].append(_wall_s([*cli, *argv]))
-            procs = competitors.busy(n_busy)
-            try:
-                for i, (_, argv, _) in enumerate(cases):
-                    loaded[i].append(_wall_s([*cli, *argv]))
-            finally:
-                competitors.stop(procs)
+        rounds = competitors.alternating(n_busy, runs,
+                                         lambda _r: [_wall_s([*cli, *argv]) for _, argv, _ in cases])
+        quiet, loaded = (list(zip(*side, strict=True)) for side in rounds)  # per case, its runs
         for i, (label, _, _) in enumerate(cases):
             qb, qm = min(quiet[i]), statistics.median(quiet[i])
             lb, lm = min(loaded[i]), statistics.median(loaded[i])
