@@ -26,8 +26,8 @@ checkout, e.g. main) in the same run, interleaved, and the ratio baseline / this
 Prints each figure beside its target (issue 12 and 18, 2-core machine, quiet: ``--help``
 <= 0.3 s, ``shaper zv`` <= 0.45 s, ``simulate`` <= 1.5 s, ``design zv`` <= 0.6 s, the GA <= 0.8 s)
 and the ratio to ``import numpy`` (less sensitive to how loaded the machine is); then the two design
-commands beside one and one-per-core busy-loop processes, against their quiet runs (issue 18: <= 1.5x;
-:func:`under_load`). Never asserts.
+commands beside one and one-per-core busy-loop processes of this session and beside one per core in
+another session, against their quiet runs (issue 18: <= 1.5x; :func:`under_load`). Never asserts.
 """
 
 from __future__ import annotations
@@ -120,18 +120,30 @@ def under_load(cli: list[str], cases, runs: int) -> None:
     times for each competitor count: this machine's own load drifts within a minute); best and median
     of each, and their ratios. For the in-process figures (the library call alone, without the
     single-threaded start-up), see bench/design.py.
+
+    The loops run in this session (1, then one per core), then one per core in a session of their own.
+    With the scheduler's autogroups on, the last shares the machine by session: the command timed gets
+    half of it, a whole CPU for its single-threaded start-up and one CPU for its two kernel threads.
+    In this session each thread gets an equal share: 2/3 of a CPU for the start-up beside two loops,
+    half a CPU per kernel thread (:mod:`_competitors`).
     """
     cores = os.cpu_count() or 2
-    print(f"under load, whole process, best (median) of {runs} runs, quiet and loaded alternating:")
-    for n_busy in sorted({1, cores}):
+    groups = "on" if competitors.autogroups() else "off"
+    print(f"under load, whole process, best (median) of {runs} runs, quiet and loaded alternating "
+          f"(sched autogroups {groups}; bench/_competitors.py):")
+    # (busy loops, in a session of their own?): this session's 1 and one per core, as a job started with
+    # '&' from the same shell; then one per core in another session, as another terminal's job
+    for n_busy, own in [*sorted({(1, False), (cores, False)}), (cores, True)]:
         rounds = competitors.alternating(n_busy, runs,
-                                         lambda _r: [_wall_s([*cli, *argv]) for _, argv, _ in cases])
+                                         lambda _r: [_wall_s([*cli, *argv]) for _, argv, _ in cases],
+                                         own_session=own)
         quiet, loaded = (list(zip(*side, strict=True)) for side in rounds)  # per case, its runs
+        where = "in another session" if own else "in this session"
         for i, (label, _, _) in enumerate(cases):
             qb, qm = min(quiet[i]), statistics.median(quiet[i])
             lb, lm = min(loaded[i]), statistics.median(loaded[i])
             met = "met" if lb / qb <= 1.5 else "NOT met"
-            print(f"  {label:<30} quiet {qb:6.3f} s ({qm:6.3f}), beside {n_busy} busy {lb:6.3f} s "
+            print(f"  {label:<30} quiet {qb:6.3f} s ({qm:6.3f}), beside {n_busy} busy {where} {lb:6.3f} s "
                   f"({lm:6.3f})  ratio {lb / qb:4.2f}x ({lm / qm:4.2f}x)  target <= 1.5x: {met}")
 
 
