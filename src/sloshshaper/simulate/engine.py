@@ -617,6 +617,12 @@ def _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld):
     return OPEN, fr
 
 
+#: One row at a time, each a vectorized dot product (4-wide FMAs and a horizontal sum). Measured and
+#: not adopted (thesis ZV grid, one thread, interleaved best of 7): a column form for D = 16 (tables
+#: transposed, 14 scalar accumulators) was 1.08x the kernel time, and 0.996-0.998x once numba's SLP
+#: vectorizer (off by default, NUMBA_SLP_VECTORIZE=1) packed them into 4-wide FMAs; the rows with D
+#: fixed at 16 were 1.16x. Likely why: the grid steps of a move are one chain (each starts from the
+#: last one's state), and the column form trades a shorter sum per row for 16 dependent FMAs.
 @njit(**_HOT, fastmath=_FAST)
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
