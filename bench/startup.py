@@ -27,7 +27,9 @@ Prints each figure beside its target (issue 12 and 18, 2-core machine, quiet: ``
 <= 0.3 s, ``shaper zv`` <= 0.45 s, ``simulate`` <= 1.5 s, ``design zv`` <= 0.6 s, the GA <= 0.8 s)
 and the ratio to ``import numpy`` (less sensitive to how loaded the machine is); then the two design
 commands beside one and one-per-core busy-loop processes of this session and beside one per core in
-another session, against their quiet runs (issue 18: <= 1.5x; :func:`under_load`). Never asserts.
+another session, against their quiet runs (issue 18: <= 1.5x; :func:`under_load`), beside two controls
+of known parallelism timed the same way: a pure CPU loop on one process and the same loop on two (the
+floor fair sharing sets, whatever the code). Never asserts.
 """
 
 from __future__ import annotations
@@ -109,10 +111,47 @@ def main() -> None:
             line += (f"\n  {'  baseline':<36} {b_best:6.3f} s ({b_med:6.3f})  "
                      f"baseline / this {b_best / best:5.2f} x")
         print(line)
-    under_load(cli, [c for c in cases if c[0].startswith("design")], args.runs)
+    design = [(label, [*cli, *argv], None) for label, argv, _ in cases if label.startswith("design")]
+    quiet_design = max(min(timings([argv], 3)[0]) for _, argv, _ in design)
+    under_load([*design, *controls(quiet_design)], args.runs)
 
 
-def under_load(cli: list[str], cases, runs: int) -> None:
+def _count_loop(n: int, procs: int) -> list[str]:
+    """A pure CPU loop of ``n`` additions in each of ``procs`` processes (the parent forks the others
+    and waits for them): no I/O, no threads, nothing for a scheduler to favour."""
+    code = (f"import os\nkids = []\nfor _ in range({procs - 1}):\n    pid = os.fork()\n"
+            f"    if pid == 0:\n        kids = None\n        break\n    kids.append(pid)\n"
+            f"x = 0\nfor i in range({n}):\n    x += i\n"
+            f"if kids is None:\n    os._exit(0)\nfor pid in kids:\n    os.waitpid(pid, 0)\n")
+    return [sys.executable, "-c", code]
+
+
+def controls(seconds: float) -> list[tuple[str, list[str], int]]:
+    """The controls for :func:`under_load`: the loop sized to take about ``seconds`` quiet, on one process
+    and on one per core (so as long quiet, each on a CPU of its own).
+
+    Under fair sharing they bound what any command can get. Beside two busy loops of this session the
+    one-process loop is one of three runnable tasks on two CPUs (2/3 of a CPU: 1.5x) and each of the
+    two-process loop's is one of four (2x); a command that is serial for a time s and uses both cores
+    for a time p then takes (1.5 s + 2 p) / (s + p) >= 1.5 its quiet time, equal only for p = 0."""
+    cores = os.cpu_count() or 2
+    probe = 2_000_000
+    rate = probe / min(timings([_count_loop(probe, 1)], 3)[0])  # additions/s, with the start-up
+    n = max(probe, int(rate * seconds))
+    return [("control: CPU loop, 1 process", _count_loop(n, 1), 1),
+            (f"control: CPU loop, {cores} processes", _count_loop(n, cores), cores)]
+
+
+def fair_share(procs: int, n_busy: int, own_session: bool, cores: int, autogroups: bool) -> float:
+    """The wall-time ratio, loaded / quiet, that equal CPU shares give ``procs`` busy processes (one CPU
+    each when quiet) beside ``n_busy`` busy loops: shared task by task, or with autogroups on and the
+    loops in another session, half the machine for each session."""
+    if own_session and autogroups:
+        return max(1.0, procs / (cores / 2))
+    return max(1.0, (procs + n_busy) / cores)
+
+
+def under_load(cases: list[tuple[str, list[str], int | None]], runs: int) -> None:
     """The design commands, whole process, quiet and beside 1 and then one-per-core busy-loop processes.
 
     Issue 18: with another process keeping both cores busy, ``design zv`` and the GA design take at
@@ -125,26 +164,30 @@ def under_load(cli: list[str], cases, runs: int) -> None:
     With the scheduler's autogroups on, the last shares the machine by session: the command timed gets
     half of it, a whole CPU for its single-threaded start-up and one CPU for its two kernel threads.
     In this session each thread gets an equal share: 2/3 of a CPU for the start-up beside two loops,
-    half a CPU per kernel thread (:mod:`_competitors`).
+    half a CPU per kernel thread (:mod:`_competitors`). The controls (:func:`controls`) print the ratio
+    equal shares give them (:func:`fair_share`) instead of the target.
     """
     cores = os.cpu_count() or 2
-    groups = "on" if competitors.autogroups() else "off"
+    grouped = competitors.autogroups()
+    groups = "on" if grouped else "off"
     print(f"under load, whole process, best (median) of {runs} runs, quiet and loaded alternating "
           f"(sched autogroups {groups}; bench/_competitors.py):")
     # (busy loops, in a session of their own?): this session's 1 and one per core, as a job started with
     # '&' from the same shell; then one per core in another session, as another terminal's job
     for n_busy, own in [*sorted({(1, False), (cores, False)}), (cores, True)]:
-        rounds = competitors.alternating(n_busy, runs,
-                                         lambda _r: [_wall_s([*cli, *argv]) for _, argv, _ in cases],
+        rounds = competitors.alternating(n_busy, runs, lambda _r: [_wall_s(argv) for _, argv, _ in cases],
                                          own_session=own)
         quiet, loaded = (list(zip(*side, strict=True)) for side in rounds)  # per case, its runs
         where = "in another session" if own else "in this session"
-        for i, (label, _, _) in enumerate(cases):
+        for i, (label, _, procs) in enumerate(cases):
             qb, qm = min(quiet[i]), statistics.median(quiet[i])
             lb, lm = min(loaded[i]), statistics.median(loaded[i])
-            met = "met" if lb / qb <= 1.5 else "NOT met"
+            if procs is None:
+                verdict = f"target <= 1.5x: {'met' if lb / qb <= 1.5 else 'NOT met'}"
+            else:
+                verdict = f"equal shares give {fair_share(procs, n_busy, own, cores, grouped):4.2f}x"
             print(f"  {label:<30} quiet {qb:6.3f} s ({qm:6.3f}), beside {n_busy} busy {where} {lb:6.3f} s "
-                  f"({lm:6.3f})  ratio {lb / qb:4.2f}x ({lm / qm:4.2f}x)  target <= 1.5x: {met}")
+                  f"({lm:6.3f})  ratio {lb / qb:4.2f}x ({lm / qm:4.2f}x)  {verdict}")
 
 
 if __name__ == "__main__":
