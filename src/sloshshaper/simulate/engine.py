@@ -1821,7 +1821,7 @@ def _launch(kind, stack, levels, nsteps, ctrl_every, tab, cmd_idx, cmd_val, unit
             if _AOT is None:
                 _jit_blocks(args, threads)
             else:
-                _aot_blocks(args, threads)
+                _aot_blocks(args, threads, min(hi, rows.size) - lo, int(nsteps))
     out[rows] = part
 
 
@@ -1878,14 +1878,14 @@ def _pool():
         return _POOL[0]
 
 
-def _aot_blocks(args, threads):
-    """The compiled module's blocks on ``threads`` threads: this one and ``threads - 1`` pool threads.
+def _aot_blocks(args, threads, nb, nsteps):
+    """The compiled module's blocks of ``nb`` moves of ``nsteps`` grid steps (``args``, as
+    :func:`_launch` packs them) on ``threads`` threads: this one and ``threads - 1`` pool threads.
 
     Its functions release the GIL; a thread waits on a future, not at a spinning barrier, and
     takes the next block from a shared counter, so under load a descheduled thread costs only
     its own share (issue 18). On an interrupt (SIGINT raises between two of this thread's
     blocks) the pool threads finish the block they are in and take no other."""
-    nb = args[16].shape[0]
     if threads <= 1 or nb <= 1:
         _AOT.batch_block(*args, 0, 1)
         return
@@ -1893,7 +1893,7 @@ def _aot_blocks(args, threads):
     from concurrent.futures import wait
 
     # a multiple of the threads (3 blocks on 2 threads would leave one thread 2/3 of the work)
-    per_thread = min(BLOCKS_PER_THREAD, nb * int(args[13]) // (threads * BLOCK_MIN_STEPS))
+    per_thread = min(BLOCKS_PER_THREAD, nb * nsteps // (threads * BLOCK_MIN_STEPS))
     nblk = min(nb, threads * max(1, per_thread))
     counter = itertools.count()  # next() on it is atomic under the GIL: each block is taken once
     stop = []
