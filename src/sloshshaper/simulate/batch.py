@@ -179,7 +179,7 @@ def simulate_batch(
         raise SloshshaperError(f"kp must be > 0 V/m, got min {kps.min():.6g}")
     axis_of = _axes(rig, axes, nb)
     # one system per distinct (axis, fill): its modes, then its propagator tables (engine.build_tables)
-    keys = list(dict.fromkeys(zip(axis_of, fills.tolist(), strict=True)))
+    keys, sys_idx = _systems(axis_of, fills)
     rigs = {key: rig.with_axis(key[0]).with_fill(key[1]) for key in keys}
     modes = {key: r.modes() for key, r in rigs.items()}
     # one step for the whole batch: from the highest retained mode over all fills
@@ -189,16 +189,26 @@ def simulate_batch(
     if fixed is None:  # the longest over the candidates' axes (an axis's allowance depends on its limits)
         all_modes = list(modes.values())
         fixed = max(horizon_after_s(rig.with_axis(a), p_end + longest, distance_m=X, modes=all_modes)
-                    for a in dict.fromkeys(axis_of))
+                    for a in dict.fromkeys(key[0] for key in keys))
     nsteps = n_steps(fixed, h)
     idx = impulse_indices(tim.ravel(), res, h).reshape(amp.shape)
     last_idx = np.where(amp != 0.0, idx, 0).max(axis=1)
     unit, u_end = (None, 0) if profile is None else _unit(profile, h, nsteps, int(last_idx.max()))
-    of_key = {key: j for j, key in enumerate(keys)}
-    sys_idx = np.array([of_key[key] for key in zip(axis_of, fills.tolist(), strict=True)], dtype=np.int64)
     out = _run_fills(rig, rigs, modes, keys, sys_idx, kps, idx, amp if unit is not None else amp * X,
                      unit, h, nsteps, X)
     return _metrics(rig, out, fills, X, last_idx <= nsteps, h, nsteps, u_end * h)
+
+
+def _systems(axis_of: list[Axis], fills: np.ndarray) -> tuple[list[tuple[Axis, float]], np.ndarray]:
+    """The distinct (axis, fill) pairs in the order they first appear, and each candidate's index
+    into them. One pair for one axis and one fill (a grid on the rig's own fill) without a Python
+    loop over the candidates (~1 ms per 4 000 candidates)."""
+    first = axis_of[0]
+    if fills.size and np.all(fills == fills[0]) and all(a is first for a in axis_of):
+        return [(first, float(fills[0]))], np.zeros(fills.size, dtype=np.int64)
+    pairs = list(zip(axis_of, fills.tolist(), strict=True))
+    of_key = {key: j for j, key in enumerate(dict.fromkeys(pairs))}
+    return list(of_key), np.array([of_key[key] for key in pairs], dtype=np.int64)
 
 
 def _axes(rig: Rig, axes: Sequence[Axis] | None, nb: int) -> list[Axis]:
@@ -251,7 +261,7 @@ def _run_fills(rig, rigs, modes, keys, sys_idx, kps, idx, val, unit, h, nsteps, 
 def _metrics(rig: Rig, out: np.ndarray, fills: np.ndarray, X: float, done: np.ndarray, h: float,
              nsteps: int, unshaped_end_s: float) -> BatchMetrics:
     rule = SettleRule.of(rig.command)
-    freeboard = np.array([rig.tank.wall_height_m - f for f in fills])
+    freeboard = rig.tank.wall_height_m - fills
     peak = out[:, 2]
     # the engine's rest rule, then the target (metrics.is_settled / not_settled_reason)
     off = np.abs(out[:, 3] - X) > rule.band_m(X)

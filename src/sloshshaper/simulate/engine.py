@@ -1737,8 +1737,12 @@ def run_mixed(kind, systems, levels, nsteps, ctrl_every, sys_idx, cmd_idx, cmd_v
     band = 0.02 * abs(float(distance)) if band is None else float(band)
     unit = np.zeros(0) if unit is None else np.ascontiguousarray(unit, dtype=np.float64)
     # the tables: one per distinct (system, gain); a gain other than the system's own rebuilds LIN only
-    pairs, tab = np.unique(np.stack([sys_idx.astype(np.float64), kps], axis=1), axis=0, return_inverse=True)
-    tab = np.ascontiguousarray(tab.ravel(), dtype=np.int64)
+    if nb and np.all(sys_idx == sys_idx[0]) and np.all(kps == kps[0]):  # one (np.unique: ~1 ms per 4 000)
+        pairs, tab = np.array([[float(sys_idx[0]), kps[0]]]), np.zeros(nb, dtype=np.int64)
+    else:
+        pairs, tab = np.unique(np.stack([sys_idx.astype(np.float64), kps], axis=1), axis=0,
+                               return_inverse=True)
+        tab = np.ascontiguousarray(tab.ravel(), dtype=np.int64)
     for t0 in range(0, pairs.shape[0], MAX_TABLES):
         group = pairs[t0:t0 + MAX_TABLES]
         sel = np.flatnonzero((tab >= t0) & (tab < t0 + group.shape[0]))
