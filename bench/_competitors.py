@@ -38,6 +38,19 @@ def autogroups() -> bool:
         return False
 
 
+def fair_share(tasks: int, n_busy: int, cores: int, by_session: bool = False) -> float:
+    """The wall-time ratio, loaded / quiet, that equal CPU shares give ``tasks`` CPU-bound threads or
+    processes (one CPU each when quiet, ``tasks`` <= ``cores``) beside ``n_busy`` busy loops: each of
+    the tasks + loops gets cores / (tasks + loops) of a CPU, or, shared ``by_session`` (autogroups on,
+    the loops in another session), the tasks get half the machine.
+
+    Not a hard bound: the shares are not exactly equal over a tenth of a second, and the best of a few
+    runs can fall below it."""
+    if by_session:
+        return max(1.0, tasks / (cores / 2))
+    return max(1.0, (tasks + n_busy) / cores)
+
+
 def busy(n: int, own_session: bool = False) -> list[subprocess.Popen]:
     """``n`` busy loops (one CPU each), given time to reach the run queue: ``n`` processes of this
     session, or with ``own_session`` one process group of ``n`` in a new session."""

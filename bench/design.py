@@ -166,8 +166,8 @@ def under_load(repeat: int = 8) -> None:
     (each thread a fixed share of the call), alternating.
 
     The fair-share figure of the ratio for CPU-bound work with T threads on C cores beside N busy
-    processes is (T + N) / C / (T / C) = (T + N) / T when T + N > C: 1.5x for one competitor on
-    two threads, 2x for two, what equal shares for every thread give. It is not a hard bound (the
+    processes is (T + N) / C when T + N > C (:func:`_competitors.fair_share`): 1.5x for one competitor
+    on two threads, 2x for two, what equal shares for every thread give. It is not a hard bound (the
     scheduler's shares are not exactly equal over a tenth of a second, and the best of 8 runs can fall
     below it); a ratio well above it is time lost waiting (OpenMP's barrier, or a fixed share of the
     work on a thread that shares its CPU).
@@ -204,7 +204,7 @@ def under_load(repeat: int = 8) -> None:
     for n_busy in sorted({1, cores}):
         rounds = competitors.alternating(n_busy, repeat, one_round)
         quiet, loaded = ({key: [got[key] for got in side] for key in side[0]} for side in rounds)
-        floor = (threads + n_busy) / threads if threads + n_busy > cores else 1.0
+        floor = competitors.fair_share(threads, n_busy, cores)
         for name, label in quiet:
             q, lo = quiet[name, label], loaded[name, label]
             (wq, kq, nq), (wl, kl, _) = min(q), min(lo)

@@ -99,10 +99,12 @@ def main() -> None:
           + (f" vs baseline {base_cli[0]}" if base_cli else ""))
     floor_label = 'python -c "import numpy"'
     print(f"  {floor_label:<36} {floor:6.3f} s  (floor)")
+    quiet_best = {}  # each command's best, s: the controls are sized to the design commands'
     for label, argv, target in cases:
         argvs = [[*cli, *argv]] + ([[*base_cli, *argv]] if base_cli else [])
         got = timings(argvs, args.runs)
         best, med = min(got[0]), statistics.median(got[0])
+        quiet_best[label] = best
         met = target is not None and best <= target
         goal = "" if target is None else f"  target <= {target:.2f} s: {'met' if met else 'NOT met'}"
         line = f"  {label:<36} {best:6.3f} s ({med:6.3f})  {best / floor:5.2f} x import numpy{goal}"
@@ -112,8 +114,7 @@ def main() -> None:
                      f"baseline / this {b_best / best:5.2f} x")
         print(line)
     design = [(label, [*cli, *argv], None) for label, argv, _ in cases if label.startswith("design")]
-    quiet_design = max(min(timings([argv], 3)[0]) for _, argv, _ in design)
-    under_load([*design, *controls(quiet_design)], args.runs)
+    under_load([*design, *controls(max(quiet_best[label] for label, _, _ in design))], args.runs)
 
 
 def _count_loop(n: int, procs: int) -> list[str]:
@@ -142,15 +143,6 @@ def controls(seconds: float) -> list[tuple[str, list[str], int]]:
             (f"control: CPU loop, {cores} processes", _count_loop(n, cores), cores)]
 
 
-def fair_share(procs: int, n_busy: int, own_session: bool, cores: int, autogroups: bool) -> float:
-    """The wall-time ratio, loaded / quiet, that equal CPU shares give ``procs`` busy processes (one CPU
-    each when quiet) beside ``n_busy`` busy loops: shared task by task, or with autogroups on and the
-    loops in another session, half the machine for each session."""
-    if own_session and autogroups:
-        return max(1.0, procs / (cores / 2))
-    return max(1.0, (procs + n_busy) / cores)
-
-
 def under_load(cases: list[tuple[str, list[str], int | None]], runs: int) -> None:
     """The design commands, whole process, quiet and beside 1 and then one-per-core busy-loop processes.
 
@@ -165,7 +157,7 @@ def under_load(cases: list[tuple[str, list[str], int | None]], runs: int) -> Non
     half of it, a whole CPU for its single-threaded start-up and one CPU for its two kernel threads.
     In this session each thread gets an equal share: 2/3 of a CPU for the start-up beside two loops,
     half a CPU per kernel thread (:mod:`_competitors`). The controls (:func:`controls`) print the ratio
-    equal shares give them (:func:`fair_share`) instead of the target.
+    equal shares give them (:func:`_competitors.fair_share`) instead of the target.
     """
     cores = os.cpu_count() or 2
     grouped = competitors.autogroups()
@@ -185,7 +177,8 @@ def under_load(cases: list[tuple[str, list[str], int | None]], runs: int) -> Non
             if procs is None:
                 verdict = f"target <= 1.5x: {'met' if lb / qb <= 1.5 else 'NOT met'}"
             else:
-                verdict = f"equal shares give {fair_share(procs, n_busy, own, cores, grouped):4.2f}x"
+                share = competitors.fair_share(procs, n_busy, cores, own and grouped)
+                verdict = f"equal shares give {share:4.2f}x"
             print(f"  {label:<30} quiet {qb:6.3f} s ({qm:6.3f}), beside {n_busy} busy {where} {lb:6.3f} s "
                   f"({lm:6.3f})  ratio {lb / qb:4.2f}x ({lm / qm:4.2f}x)  {verdict}")
 
