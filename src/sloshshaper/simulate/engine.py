@@ -1861,8 +1861,8 @@ os.register_at_fork(after_in_child=_after_fork_in_child)
 #: alternating, best of 8, against one block per thread in the same run, seven runs): design zv at
 #: h = 4 cm beside one busy process 1.34-1.44x its quiet time against 1.48-1.71x (two runs of a later
 #: stop: 1.62, 1.67x against 1.59, 1.63x, no gain there); quiet and beside two busy processes the same
-#: within the noise. The blocks are contiguous (_batch_block), so the smaller
-#: blocks lose no shared prefix.
+#: within the noise. The blocks are contiguous (_batch_block), so the smaller blocks lose no shared
+#: prefix.
 BLOCKS_PER_THREAD = 8
 #: ... and fewer when a block would hold fewer grid steps than this (64 moves of 600 steps; at least
 #: one block per thread): each block costs its threads a GIL hand-off, and a thread descheduled while
