@@ -38,6 +38,7 @@ import time
 
 import numpy as np
 
+from sloshshaper import SloshshaperError
 from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
 from sloshshaper.simulate import (
@@ -203,18 +204,34 @@ def main(against_path: str | None = None) -> None:
 
     rng = np.random.default_rng(4)
     pick = rng.choice(nb, N_BASELINE, replace=False)
+    # the loop's one-time cost, scipy.integrate's import (~0.3 s; the engine's path never imports it), is
+    # paid by a first, untimed move, as the engine's is by its first small batch. Timed within the 20
+    # moves it added ~16 ms to each (63-70 ms per move instead of ~49 ms) and inflated the ratio by ~30 %
+    t0 = time.perf_counter()
+    simulate_reference(rig, rtol=BASELINES[0][2], atol=BASELINES[0][3], method=BASELINES[0][1])
+    print(f"per-move solve_ivp: first call (the unshaped move, not timed below) "
+          f"{time.perf_counter() - t0:.2f} s")
     rates = {}
     for label, method, rtol, atol in BASELINES:
-        t0 = time.perf_counter()
-        dev = []
+        per, dev, failed = [], [], []
         for b in pick:
-            r = simulate_reference(rig, Shaper(amps[b], times[b]), rtol=rtol, atol=atol, method=method)
+            t0 = time.perf_counter()
+            try:
+                r = simulate_reference(rig, Shaper(amps[b], times[b]), rtol=rtol, atol=atol, method=method)
+            except SloshshaperError as err:  # e.g. chattering into the reference's event limit
+                failed.append((b, time.perf_counter() - t0, str(err)))
+                continue
+            per.append(time.perf_counter() - t0)
             dev.append(abs(r.residual_slosh_m - m.residual_slosh_m[b]) / m.residual_slosh_m[b])
-        t_ref = time.perf_counter() - t0
-        rates[label] = N_BASELINE / t_ref
+        per = np.array(per)
+        rates[label] = 1.0 / per.mean()
         print(f"per-move solve_ivp, {label} ({method}, rtol {rtol:g}, atol {atol:g}, events at switches): "
-              f"{t_ref:.2f} s for {N_BASELINE} moves -> {rates[label]:,.1f} moves/s; residual slosh within "
+              f"{per.sum():.2f} s for {per.size} moves -> {rates[label]:,.1f} moves/s (per move: mean "
+              f"{per.mean() * 1e3:.1f} ms, sd {per.std() * 1e3:.1f} ms); residual slosh within "
               f"{max(dev) * 100:.2f} % of the engine's")
+        for b, t, err in failed:  # a failed move is not counted in the loop's rate (it gave no result)
+            print(f"  failed, not counted: A1 = {amps[b, 0]:.3f}, t2 = {times[b, 1]:.2f} s, after {t:.1f} s: "
+                  f"{err}")
     for label, rate in rates.items():
         print(f"ratio batched / per-move ({label}): {rate_batch / rate:,.0f}x (target >= {RATIO_TARGET:,}x)")
     best = int(np.argmin(m.residual_slosh_m))
