@@ -31,6 +31,73 @@ if TYPE_CHECKING:
 
 __all__ = ["simulate_reference"]
 
+#: an event function's value within this of its threshold at a piece's start (m/s for ẋ, N for the held
+#: force) is taken on the side the crossing that started the piece left it, so that crossing is not found
+#: again at the start (an event at t0 is a zero-length piece; a stick found where |F| = μ_s·N and the
+#: breakaway found again at its start alternated every 1e-12 s: A1 = 0.565, t2 = 0.68 s at rtol 1e-3)
+_ON_THRESHOLD = 1e-12
+_TINY = 1e-300
+
+
+def _started_on(t: float, t0: float, g: float, side: float) -> float:
+    """The event value ``g``, or ``side``·tiny at the piece's start ``t0`` if g is on its threshold."""
+    return side * _TINY if t == t0 and abs(g) <= _ON_THRESHOLD else g
+
+
+def _stuck_events(t0: float, fs: float,
+                  hold: Callable[[float, np.ndarray], float]) -> list[Callable[[float, np.ndarray], float]]:
+    """The breakaway of a stuck cart in the piece starting at ``t0``, s: the held force |F| rising past
+    μ_s·N (a stick where |F| = μ_s·N starts the piece below it)."""
+    def brk(t, y):
+        return _started_on(t, t0, abs(hold(t, y)) - fs, -1.0)
+    brk.terminal, brk.direction = True, 1
+    return [brk]
+
+
+def _sliding_events(t0: float, sigma: int, vst: float, fs: float, hold: Callable[[float, np.ndarray], float],
+                    broke: bool) -> list[Callable[[float, np.ndarray], float]]:
+    """The terminal events that end a sliding cart's regime in the piece starting at ``t0``, s (``broke``:
+    the piece starts at a breakaway, where |F| = μ_s·N has been crossed upwards).
+
+    ``vzero``: ẋ through zero (the friction sign's flip, or a stick); ``slow``: |ẋ| falling to v_stick;
+    ``weak``: the held force |F| falling to μ_s·N. The cart sticks at the first of them at which the other
+    condition holds (:func:`_sliding_switch`). Two events, not one max(|ẋ| − v_stick, |F| − μ_s·N): solve_ivp
+    compares signs at its step ends only, and the max's dip below zero can begin and end inside one step
+    (thesis-lab, A1 = 0.55, t2 = 0.98 s: a 2.3 ms window in a 9.7 ms DOP853 step, both ends positive; the
+    missed stick put the residual at 8.43 mm, the engine's 10.21 mm).
+    """
+    def vzero(t, y):
+        # a piece that starts on ẋ = 0 (the flip that just set it) starts on σ's side, so the root finder
+        # looks for the next zero inside the piece instead of returning t0 again: each flip was followed
+        # by another 1e-12 s later, forever ("too many switching events"; A1 = 0.415, t2 = 1.17 s)
+        return sigma * _TINY if t == t0 and y[1] == 0.0 and sigma else y[1]
+    vzero.terminal, vzero.direction = True, -sigma if sigma else 0
+
+    def slow(t, y):
+        return _started_on(t, t0, abs(y[1]) - vst, -1.0)
+
+    def weak(t, y):
+        return _started_on(t, t0, abs(hold(t, y)) - fs, 1.0 if broke else -1.0)
+    slow.terminal = weak.terminal = True
+    slow.direction = weak.direction = -1
+    return [vzero, slow, weak]
+
+
+def _sliding_switch(
+    hits: frozenset, f: float, v: float, sigma: int, vst: float, fs: float
+) -> tuple[bool, int]:
+    """(stick, σ) of a sliding cart after the events ``hits`` (:func:`_sliding_events`), at the held force
+    ``f``, N, and velocity ``v``, m/s (0 after ``vzero``): it sticks when |F| ≤ μ_s·N and |ẋ| ≤ v_stick (or ẋ
+    went through zero), either at its located event; else a zero of ẋ flips σ."""
+    crossed = sigma != 0 and ("vzero" in hits or v * sigma < 0.0)
+    if ("weak" in hits or abs(f) <= fs) and ("slow" in hits or abs(v) <= vst or crossed):
+        return True, sigma
+    if crossed:
+        return False, -sigma
+    if sigma == 0:
+        return False, 1 if f > 0 else -1
+    return False, sigma
+
 
 class _HybridModel:
     """The closed-loop equations of one move with its regime flags (stuck, friction sign, saturation).
@@ -47,6 +114,12 @@ class _HybridModel:
         self.damp_cart = sys_.damping_on_cart
         self.steps_t, self.steps_v = steps_t, steps_v
         self.stuck, self.sigma, self.sat = False, 0, 0
+        self.broke = False  # the last switch was a breakaway
+
+    @property
+    def regime(self) -> tuple[bool, int, int]:
+        """The regime flags (stuck, friction sign, saturation)."""
+        return self.stuck, self.sigma, self.sat
 
     def xd(self, t: float) -> float:
         k = np.searchsorted(self.steps_t, t + 1e-12, side="right") - 1
@@ -87,26 +160,12 @@ class _HybridModel:
         return dy
 
     def events(self, t0: float) -> list[Callable[[float, np.ndarray], float]]:
-        """The terminal events that end the current regime (solve_ivp's, named for :meth:`switch`);
-        ``t0``, the piece's start, s, is not needed by this model's events."""
+        """The terminal events that end the current regime (solve_ivp's, named for :meth:`switch`) in the
+        piece starting at ``t0``, s."""
         hold, fs, kp, vs, xd = self.hold, self.fs, self.kp, self.vs, self.xd
         if self.stuck:
-            def brk(t, y):
-                return abs(hold(t, y)) - fs
-            brk.terminal, brk.direction = True, 1
-            return [brk]
-        evs = []
-        if self.fric:
-            vst = self.vst
-
-            def vzero(t, y):
-                return y[1]
-            vzero.terminal, vzero.direction = True, -self.sigma if self.sigma else 0
-
-            def stick(t, y):
-                return max(abs(y[1]) - vst, (abs(hold(t, y)) - fs) * 1e-3)
-            stick.terminal, stick.direction = True, -1
-            evs += [vzero, stick]
+            return _stuck_events(t0, fs, hold)
+        evs = _sliding_events(t0, self.sigma, self.vst, fs, hold, self.broke) if self.fric else []
         if np.isfinite(vs):
             def sat_hi(t, y):
                 return kp * (xd(t) - y[0]) - vs
@@ -128,25 +187,21 @@ class _HybridModel:
     def switch(self, t: float, y: np.ndarray, hits: frozenset = frozenset()) -> np.ndarray:
         """Apply the regime transitions at (t, y) after the events ``hits``; the (reset) state."""
         n, fs = self.n, self.fs
-        vzero_hit, brk_hit, stick_hit = "vzero" in hits, "brk" in hits, "stick" in hits
         y = y.copy()
-        if vzero_hit:
+        if "vzero" in hits:
             y[1] = 0.0  # the located root of ẋ
         f = self.hold(t, y)
+        self.broke = False
         if self.stuck:
-            if abs(f) > fs or brk_hit:
-                self.stuck, self.sigma = False, (1 if f > 0 else -1)
+            if abs(f) > fs or "brk" in hits:
+                self.stuck, self.sigma, self.broke = False, (1 if f > 0 else -1), True
         elif self.fric:
             v = y[1]
-            crossed = self.sigma != 0 and (vzero_hit or v * self.sigma < 0.0)
-            if stick_hit or (abs(f) <= fs and (abs(v) <= self.vst or crossed)):
+            stick, self.sigma = _sliding_switch(hits, f, v, self.sigma, self.vst, fs)
+            if stick:
                 y[2 + n:] -= self.ga * v
                 y[1] = 0.0
                 self.stuck = True
-            elif crossed:
-                self.sigma = -self.sigma
-            elif self.sigma == 0:
-                self.sigma = 1 if f > 0 else -1
         if "sat_hi" in hits:
             self.sat = 1 if self.sat == 0 else 0
         elif "sat_lo" in hits:
@@ -190,8 +245,14 @@ class _ServoModel:
         else:
             self.breaks = steps_t
         self.stuck, self.sigma, self.vsat, self.fsat = False, 0, 0, 0
+        self.broke = False  # the last switch was a breakaway
         self.piece = (0.0, 0.0, 0.0, 0.0, 0.0)  # t_k, c_k, slope ċ_k, ċ_{k−1}, a_k of the current piece
         self.begin_piece(0.0)
+
+    @property
+    def regime(self) -> tuple[bool, int, int, int]:
+        """The regime flags (stuck, friction sign, velocity clamp, force clamp)."""
+        return self.stuck, self.sigma, self.vsat, self.fsat
 
     def begin_piece(self, t: float) -> None:
         """Fix the command's piece that starts at t (one grid step of samples, or one step value)."""
@@ -326,21 +387,9 @@ class _ServoModel:
         hold, fs = self.hold, self.fs
         evs = []
         if self.stuck:
-            def brk(t, y):
-                return abs(hold(t, y)) - fs
-            brk.terminal, brk.direction = True, 1
-            evs.append(brk)
+            evs = _stuck_events(t0, fs, hold)
         elif self.fric:
-            vst = self.vst
-
-            def vzero(t, y):
-                return y[1]
-            vzero.terminal, vzero.direction = True, -self.sigma if self.sigma else 0
-
-            def stick(t, y):
-                return max(abs(y[1]) - vst, (abs(hold(t, y)) - fs) * 1e-3)
-            stick.terminal, stick.direction = True, -1
-            evs += [vzero, stick]
+            evs = _sliding_events(t0, self.sigma, self.vst, fs, hold, self.broke)
         return evs + self._limit_events(t0)
 
     def switch(self, t: float, y: np.ndarray, hits: frozenset = frozenset()) -> np.ndarray:
@@ -350,20 +399,17 @@ class _ServoModel:
         if "vzero" in hits:
             y[1] = 0.0
         f = self.hold(t, y)
+        self.broke = False
         if self.stuck:
             if abs(f) > fs or "brk" in hits:
-                self.stuck, self.sigma = False, (1 if f > 0 else -1)
+                self.stuck, self.sigma, self.broke = False, (1 if f > 0 else -1), True
         elif self.fric:
             v = y[1]
-            crossed = self.sigma != 0 and ("vzero" in hits or v * self.sigma < 0.0)
-            if "stick" in hits or (abs(f) <= fs and (abs(v) <= self.vst or crossed)):
+            stick, self.sigma = _sliding_switch(hits, f, v, self.sigma, self.vst, fs)
+            if stick:
                 y[2 + n:2 + 2 * n] -= self.s.gamma * v
                 y[1] = 0.0
                 self.stuck = True
-            elif crossed:
-                self.sigma = -self.sigma
-            elif self.sigma == 0:
-                self.sigma = 1 if f > 0 else -1
         vs, _ = self.states(t, y)
         self.vsat = (1 if self.vsat == 0 else 0) if "v_hi" in hits else (
             (-1 if self.vsat == 0 else 0) if "v_lo" in hits else vs)
@@ -410,7 +456,8 @@ def _integrate(
     if model.fric and not model.stuck and model.sigma == 0:
         f0 = model.hold(0.0, y)
         model.sigma = 1 if f0 > 0 else -1
-    events_count = 0
+    events_count = 0  # the events that changed the regime, as the engine counts them
+    ended = 0  # the pieces an event ended (a stick test's event may leave the regime as it was)
     while t < t_f - 1e-12:
         t_end = next(b for b in breaks if b > t + 1e-12)
         if begin is not None:
@@ -426,8 +473,8 @@ def _integrate(
         if model.stuck:
             y[1] = 0.0
         if sol.status == 1:
-            events_count += 1
-            if events_count > 100000:
+            ended += 1
+            if ended > 100000:
                 raise SloshshaperError("reference integration: too many switching events")
         if t_stop <= t + 1e-15 and sol.status == 1:
             # an event at the very start: advance a hair to leave it
@@ -438,7 +485,10 @@ def _integrate(
         hits = frozenset(
             e.__name__ for e, te in zip(evs, sol.t_events or [], strict=True) if sol.status == 1 and len(te)
         )
+        before = model.regime
         y = model.switch(t, y, hits)
+        if sol.status == 1 and model.regime != before:
+            events_count += 1
     return pieces, events_count
 
 

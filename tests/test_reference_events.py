@@ -1,0 +1,94 @@
+"""The scipy reference path's stick–slip events (simulate/reference.py).
+
+The model's stick rule (thesis §2.2; DESIGN.md): a sliding cart sticks as soon as |ẋ| < v_stick and the
+force the static friction must hold, |C1·V − Σ c_n η_n|, is below μ_s·N. The moves below are those of
+the thesis §4.3 ZV grid on which the reference broke that rule: a stick missed inside one solver step
+(A1 = 0.55, t2 = 0.98 s: 8.43 mm residual against the engine's 10.21 mm), or a flip of the friction
+sign repeated every 1e-12 s into the event limit (A1 = 0.415, t2 = 1.17 s at the reference's own
+tolerances; 5 % of the grid's moves at scipy's default tolerances), or a stick where the held force is
+μ_s·N followed at once by its breakaway, again and again (A1 = 0.565, t2 = 0.68 s at rtol 1e-3).
+"""
+
+import numpy as np
+import pytest
+
+from sloshshaper.rig import preset
+from sloshshaper.shapers import Shaper
+from sloshshaper.simulate import simulate, simulate_reference
+from sloshshaper.simulate.grid import choose_step, shaper_arrays
+from sloshshaper.simulate.reference import _HybridModel, _integrate, _sliding_events, _stuck_events
+from sloshshaper.simulate.system import CoupledSystem
+
+RIG = preset("thesis-lab")
+MISSED_STICK = (0.55, 0.98)
+FLIP_CHATTER = (0.415, 1.17)
+STICK_BREAK_CHATTER = (0.565, 0.68)  # at rtol 1e-3: a stick on |F| = μ_s·N, its breakaway found at once
+
+
+def _zv(a1, t2):
+    return Shaper([a1, 1.0 - a1], [0.0, t2])
+
+
+def _pieces(shaper, **tol):
+    modes = RIG.modes()
+    sys_ = CoupledSystem.from_rig(RIG, modes)
+    amp, tim = shaper_arrays(shaper)
+    model = _HybridModel(sys_, tim, np.cumsum(amp) * RIG.command.distance_m)
+    pieces, _ = _integrate(model, 6.0, choose_step(RIG, modes, None), tol.get("rtol", 1e-9),
+                           tol.get("atol", 1e-12), tol.get("method", "DOP853"))
+    return model, pieces
+
+
+@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER])
+def test_a_sliding_piece_never_holds_the_stick_condition(a1_t2):
+    # the rule's own condition on the dense output, sampled every 0.1 ms of every sliding piece; 0.1 %
+    # inside both thresholds, far beyond the event location's round-off (the missed stick was 19 % inside)
+    model, pieces = _pieces(_zv(*a1_t2))
+    inside = 0
+    for t0, t1, dense, stuck in pieces:
+        if stuck or t1 - t0 < 1e-9:
+            continue
+        for t in np.linspace(t0, t1, max(3, int((t1 - t0) / 1e-4))):
+            y = dense(t)
+            if abs(y[1]) < 0.999 * model.vst and abs(model.hold(t, y)) < 0.999 * model.fs:
+                inside += 1
+    assert inside == 0
+
+
+@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER])
+def test_reference_matches_the_engine_on_the_moves_it_got_wrong(a1_t2):
+    # the engine is the independent path (exact propagation, events bisected to h/256)
+    shaper = _zv(*a1_t2)
+    engine, ref = simulate(RIG, shaper), simulate_reference(RIG, shaper)
+    assert ref.residual_slosh_m == pytest.approx(engine.residual_slosh_m, rel=1e-4)
+    assert np.max(np.abs(ref.x_m - engine.x_m)) < 1e-5
+    assert abs(ref.switching_events - engine.switching_events) <= 2  # ~20 events, as the engine's
+
+
+@pytest.mark.parametrize("a1_t2", [(0.25, 0.97), (0.73, 0.61), FLIP_CHATTER, STICK_BREAK_CHATTER])
+def test_scipy_default_tolerances_finish_the_grid_moves_that_chattered(a1_t2):
+    # RK45 at rtol 1e-3, atol 1e-6 (scipy's defaults, bench/simulate.py's loop): these ended in the event
+    # limit after ~50 s each; they now finish within the tolerances' accuracy of the engine's residual
+    shaper = _zv(*a1_t2)
+    ref = simulate_reference(RIG, shaper, method="RK45", rtol=1e-3, atol=1e-6)
+    assert ref.switching_events < 100
+    assert ref.residual_slosh_m == pytest.approx(simulate(RIG, shaper).residual_slosh_m, rel=1e-3)
+
+
+def test_a_piece_that_starts_on_a_velocity_zero_starts_on_the_friction_signs_side():
+    # the flip at ẋ = 0 leaves ẋ = 0 at the next piece's start: solve_ivp's root finder would return that
+    # start as the next zero (a zero-length piece) unless the start is taken on σ's side
+    for sigma in (1, -1):
+        vzero, slow, weak = _sliding_events(2.0, sigma, 0.025, 0.12, lambda t, y, s=sigma: -s * 0.12, False)
+        y = np.zeros(4)
+        assert np.sign(vzero(2.0, y)) == sigma and vzero(2.0 + 1e-9, y) == 0.0
+        assert vzero.direction == -sigma
+        y[1] = sigma * 0.025  # on v_stick at the start: already crossed, not found again there
+        assert slow(2.0, y) < 0.0 and slow(2.0 + 1e-9, y) == 0.0
+        assert weak(2.0, y) < 0.0 and weak(2.0 + 1e-9, y) == 0.0  # the held force on μ_s·N, likewise
+        # after a breakaway the force has crossed μ_s·N upwards: a fall back below it is a stick
+        weak = _sliding_events(2.0, sigma, 0.025, 0.12, lambda t, y, s=sigma: s * 0.12, True)[2]
+        assert weak(2.0, y) > 0.0 and weak(2.0 + 1e-9, y) == 0.0
+    # a stick where |F| = μ_s·N starts the stuck piece below the breakaway's threshold
+    (brk,) = _stuck_events(2.0, 0.12, lambda t, y: 0.12)
+    assert brk(2.0, np.zeros(4)) < 0.0 and brk.direction == 1
