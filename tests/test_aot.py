@@ -266,3 +266,12 @@ def test_compiled_module_and_jit_agree_bit_for_bit():
         assert len(runs["aot"][key]) >= 5, key  # the arrays were found
         assert runs["aot"][key] == runs["jit"][key], key
 
+
+
+def test_describe_names_the_jit_before_its_first_parallel_call():
+    # numba.threading_layer() raises until a parallel kernel has run; describe() is printed by the benches
+    code = "from sloshshaper.simulate import backend; print(backend.describe())"
+    env = {**os.environ, "SLOSHSHAPER_ENGINE": "jit"}
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600, env=env)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.startswith("numba JIT, ") and "threads" in run.stdout

@@ -191,7 +191,11 @@ def describe() -> str:
     """
     if numba is None:
         return f"ahead-of-time module, {get_threads()} Python threads"
-    return f"numba JIT, {numba.threading_layer()}, {get_threads()} threads"
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # numba chooses the layer at the first parallel call; asking before it raises
+        layer = "threading layer not chosen yet"
+    return f"numba JIT, {layer}, {get_threads()} threads"
 
 
 def max_threads() -> int:
