@@ -1,12 +1,14 @@
-"""The scipy reference path's stick–slip events (simulate/reference.py).
+"""The stick–slip events of the scipy reference path (simulate/reference.py) and of the engine.
 
 The model's stick rule (thesis §2.2; DESIGN.md): a sliding cart sticks as soon as |ẋ| < v_stick and the
 force the static friction must hold, |C1·V − Σ c_n η_n|, is below μ_s·N. The moves below are those of
-the thesis §4.3 ZV grid on which the reference broke that rule: a stick missed inside one solver step
-(A1 = 0.55, t2 = 0.98 s: 8.43 mm residual against the engine's 10.21 mm), or a flip of the friction
-sign repeated every 1e-12 s into the event limit (A1 = 0.415, t2 = 1.17 s at the reference's own
-tolerances; 5 % of the grid's moves at scipy's default tolerances), or a stick where the held force is
-μ_s·N followed at once by its breakaway, again and again (A1 = 0.565, t2 = 0.68 s at rtol 1e-3).
+the thesis §4.3 ZV grid on which the reference (or, on one, the engine) broke that rule: a stick missed
+inside one solver step (A1 = 0.55, t2 = 0.98 s: 8.43 mm residual against the engine's 10.21 mm), a
+flip of the friction sign repeated every 1e-12 s into the event limit (A1 = 0.415, t2 = 1.17 s at the
+reference's own tolerances; 5 % of the grid's moves at scipy's default tolerances), a stick where the
+held force is μ_s·N followed at once by its breakaway, again and again (A1 = 0.565, t2 = 0.68 s at
+rtol 1e-3), and a stick window of 0.94 ms that the engine's checks, 2.5 ms apart, stepped over
+(A1 = 0.655, t2 = 1.0 s).
 """
 
 import numpy as np
@@ -16,13 +18,15 @@ from sloshshaper.rig import preset
 from sloshshaper.shapers import Shaper
 from sloshshaper.simulate import simulate, simulate_reference
 from sloshshaper.simulate.grid import choose_step, shaper_arrays
-from sloshshaper.simulate.reference import _HybridModel, _integrate, _sliding_events, _stuck_events
+from sloshshaper.simulate.reference import _HybridModel, _integrate
+from sloshshaper.simulate.reference_events import sliding_events, stuck_events
 from sloshshaper.simulate.system import CoupledSystem
 
 RIG = preset("thesis-lab")
 MISSED_STICK = (0.55, 0.98)
 FLIP_CHATTER = (0.415, 1.17)
 STICK_BREAK_CHATTER = (0.565, 0.68)  # at rtol 1e-3: a stick on |F| = μ_s·N, its breakaway found at once
+ENGINE_MISSED_STICK = (0.655, 1.0)  # the engine's: a 0.94 ms stick window between checks 2.5 ms apart
 
 
 def _zv(a1, t2):
@@ -39,7 +43,7 @@ def _pieces(shaper, **tol):
     return model, pieces
 
 
-@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER])
+@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER, ENGINE_MISSED_STICK])
 def test_a_sliding_piece_never_holds_the_stick_condition(a1_t2):
     # the rule's own condition on the dense output, sampled every 0.1 ms of every sliding piece; 0.1 %
     # inside both thresholds, far beyond the event location's round-off (the missed stick was 19 % inside)
@@ -55,9 +59,11 @@ def test_a_sliding_piece_never_holds_the_stick_condition(a1_t2):
     assert inside == 0
 
 
-@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER])
-def test_reference_matches_the_engine_on_the_moves_it_got_wrong(a1_t2):
-    # the engine is the independent path (exact propagation, events bisected to h/256)
+@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER, ENGINE_MISSED_STICK])
+def test_reference_and_engine_agree_on_the_moves_either_got_wrong(a1_t2):
+    # two independent paths (exact propagation with events bisected to h/256; adaptive RK with located
+    # events). The engine missed the stick of ENGINE_MISSED_STICK (13.72 mm against 17.27) until a trial
+    # step across which |ẋ| < v_stick and |F| < μ_s·N swapped was halved like an inconsistent one
     shaper = _zv(*a1_t2)
     engine, ref = simulate(RIG, shaper), simulate_reference(RIG, shaper)
     assert ref.residual_slosh_m == pytest.approx(engine.residual_slosh_m, rel=1e-4)
@@ -79,7 +85,7 @@ def test_a_piece_that_starts_on_a_velocity_zero_starts_on_the_friction_signs_sid
     # the flip at ẋ = 0 leaves ẋ = 0 at the next piece's start: solve_ivp's root finder would return that
     # start as the next zero (a zero-length piece) unless the start is taken on σ's side
     for sigma in (1, -1):
-        vzero, slow, weak = _sliding_events(2.0, sigma, 0.025, 0.12, lambda t, y, s=sigma: -s * 0.12, False)
+        vzero, slow, weak = sliding_events(2.0, sigma, 0.025, 0.12, lambda t, y, s=sigma: -s * 0.12, False)
         y = np.zeros(4)
         assert np.sign(vzero(2.0, y)) == sigma and vzero(2.0 + 1e-9, y) == 0.0
         assert vzero.direction == -sigma
@@ -87,8 +93,8 @@ def test_a_piece_that_starts_on_a_velocity_zero_starts_on_the_friction_signs_sid
         assert slow(2.0, y) < 0.0 and slow(2.0 + 1e-9, y) == 0.0
         assert weak(2.0, y) < 0.0 and weak(2.0 + 1e-9, y) == 0.0  # the held force on μ_s·N, likewise
         # after a breakaway the force has crossed μ_s·N upwards: a fall back below it is a stick
-        weak = _sliding_events(2.0, sigma, 0.025, 0.12, lambda t, y, s=sigma: s * 0.12, True)[2]
+        weak = sliding_events(2.0, sigma, 0.025, 0.12, lambda t, y, s=sigma: s * 0.12, True)[2]
         assert weak(2.0, y) > 0.0 and weak(2.0 + 1e-9, y) == 0.0
     # a stick where |F| = μ_s·N starts the stuck piece below the breakaway's threshold
-    (brk,) = _stuck_events(2.0, 0.12, lambda t, y: 0.12)
+    (brk,) = stuck_events(2.0, 0.12, lambda t, y: 0.12)
     assert brk(2.0, np.zeros(4)) < 0.0 and brk.direction == 1

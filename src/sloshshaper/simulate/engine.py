@@ -580,6 +580,34 @@ def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, c
     return False
 
 
+@njit(**_INLINE)
+def _held(y, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic):
+    """The force the static friction must hold at state y (:func:`_hold_force`), N."""
+    f = c1 * _volt(y[0], y[ic], kind, vsat, kp, vheld)
+    for i in range(n):
+        f -= coef[i] * y[2 + i] + dcoef[i] * y[2 + n + i]
+    return f
+
+
+@njit(**_INLINE)
+def _swapped(slow0, weak0, weak1):
+    """Between two check points at which |ẋ| < v_stick changed (``slow0`` before), did |F| < μ_s·N change
+    the other way? Then the stick condition (both) may have held between them though neither point shows
+    it: a window shorter than the check spacing (thesis-lab, A1 = 0.655, t2 = 1.0 s: 0.94 ms between
+    probes 2.5 ms apart, the residual 13.72 mm instead of 17.27)."""
+    return weak0 != weak1 and slow0 != weak0
+
+
+@njit(**_INLINE)
+def _stick_window(y0, y1, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic):
+    """:func:`_swapped` between the sliding states y0 and y1 (a trial step's start and end)."""
+    slow0 = abs(y0[1]) < vstick
+    if slow0 == (abs(y1[1]) < vstick):
+        return False
+    return _swapped(slow0, abs(_held(y0, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)) < fs,
+                    abs(_held(y1, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)) < fs)
+
+
 @njit(**_HOT)
 def _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric):
     """Apply the regime transitions at state y (may change y: the stick velocity reset)."""
@@ -702,13 +730,24 @@ def _probe(phi, g, regime, lev, row, y, f, d):
 
 
 @njit(**_INLINE)
+def _probe_force(phi, g, regime, lev, y, f, d, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic):
+    """The held force at probe level ``lev`` of the step from y (level 0: at y itself), N."""
+    if lev == 0:
+        return _held(y, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)
+    x = _probe(phi, g, regime, lev, 0, y, f, d)
+    c = y[ic] + phi[regime, lev, ic, ic + 1] * y[ic + 1]
+    return c1 * _volt(x, c, kind, vsat, kp, vheld) - _probe(phi, g, regime, lev, 2, y, f, d)
+
+
+@njit(**_INLINE)
 def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld,
                      coef, dcoef, n, ic, levels, fric):
     """Propagate a step whole into ``out`` if its regime holds at the 2**SUB_NEAR − 1 inner check points
     (probe rows, :func:`_fill_probes`) and at its end; False (``out`` undefined) if it may not.
 
-    The checks are :func:`_inconsistent`'s, on x, ẋ, the channel and the liquid's force at each point:
-    the same tests the sub-stepped path makes at its sub-step ends.
+    The checks are :func:`_inconsistent`'s, on x, ẋ, the channel and the liquid's force at each point,
+    and :func:`_swapped` between consecutive points: the same tests the sub-stepped path makes at its
+    sub-step ends.
     """
     d = y.size
     if stuck == 1:  # x and ẋ = 0 held: a breakaway is the force's (_inconsistent), no saturation test
@@ -723,24 +762,39 @@ def _near_step_whole(phi, g, regime, f, y, out, stuck, sigma, sat, kind, c1, vsa
         _prop_stuck(phi, 0, y, out, n)
         return not _inconsistent(out, 1, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n,
                                  ic, fric)
+    slow0 = abs(y[1]) < vstick  # |ẋ| < v_stick at the last check point (first the start, probe level 0)
+    lev0 = 0
     for j in range(1, N_PROBES + 1):
         lev = levels + j
         v = _probe(phi, g, regime, lev, 1, y, f, d)
         need_f = fric and abs(v) < vstick
+        turned = fric and need_f != slow0
         if fric and v * sigma < 0.0:
             return False
-        if need_f or kind == KIND_CLOSED:
+        if need_f or turned or kind == KIND_CLOSED:
             x = _probe(phi, g, regime, lev, 0, y, f, d)
             c = y[ic] + phi[regime, lev, ic, ic + 1] * y[ic + 1]
-            if need_f:
+            if need_f or turned:
                 force = c1 * _volt(x, c, kind, vsat, kp, vheld) - _probe(phi, g, regime, lev, 2, y, f, d)
-                if abs(force) < fs:
+                if need_f and abs(force) < fs:
                     return False
+                if turned:
+                    f0 = _probe_force(phi, g, regime, lev0, y, f, d, kind, c1, vsat, kp, vheld, coef, dcoef,
+                                      n, ic)
+                    if _swapped(slow0, abs(f0) < fs, abs(force) < fs):
+                        return False
             if kind == KIND_CLOSED and _sat(x, c, kind, vsat, kp) != sat:
                 return False
+        slow0 = need_f
+        lev0 = lev
     _prop(phi, g, regime, 0, y, f, out, d)
-    return not _inconsistent(out, 0, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic,
-                             fric)
+    if _inconsistent(out, 0, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic, fric):
+        return False
+    if fric and (abs(out[1]) < vstick) != slow0:
+        f0 = _probe_force(phi, g, regime, lev0, y, f, d, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)
+        f1 = _held(out, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)
+        return not _swapped(slow0, abs(f0) < fs, abs(f1) < fs)
+    return True
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -792,6 +846,13 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, capk, n
             _prop(phi, g, regime, lev, y, f, ytmp, d)
         bad = _inconsistent(ytmp, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n,
                             ic, fric)
+        if (not bad and p > 1 and fric and stuck == 0
+                and _stick_window(y, ytmp, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic)):
+            # both ends consistent, but the stick condition may have held between them: halve and look
+            # (bad_end is kept: this trial ends before it). At one sub-step, h/2**levels, it is taken.
+            cap = p >> 1
+            cap_lev = lev + 1
+            continue
         if not bad:
             for i in range(d):
                 y[i] = ytmp[i]
@@ -920,6 +981,17 @@ def _servo_inconsistent(y, stuck, sigma, vsat, fsat, prm, ak, coef, dcoef, gamma
     elif stuck == 1:
         return True
     return vs != vsat or fl != fsat
+
+
+@njit(**_INLINE)
+def _servo_stick_window(y0, y1, prm, ak, coef, dcoef, gamma, n, iz, ic):
+    """:func:`_swapped` between the servo's sliding states y0 and y1 (a trial step's start and end)."""
+    vst, fs = prm[P_VSTICK], prm[P_FS]
+    slow0 = abs(y0[1]) < vst
+    if slow0 == (abs(y1[1]) < vst):
+        return False
+    return _swapped(slow0, abs(_servo_hold(y0, prm, ak, coef, dcoef, gamma, n, iz, ic)) < fs,
+                    abs(_servo_hold(y1, prm, ak, coef, dcoef, gamma, n, iz, ic)) < fs)
 
 
 @njit(**_HOT)
@@ -1096,6 +1168,11 @@ def _advance_servo(y, flags, prm, ak, phi, g, coef, dcoef, gamma, omega, n, leve
             ytmp[1] = 0.0
         bad = _servo_inconsistent(ytmp, flags[0], flags[1], flags[2], flags[3], prm, ak, coef, dcoef, gamma,
                                   n, iz, ic, fric)
+        if (not bad and p > 1 and fric and flags[0] == 0
+                and _servo_stick_window(y, ytmp, prm, ak, coef, dcoef, gamma, n, iz, ic)):
+            cap = p >> 1  # a stick window may lie inside (as in _advance): halve and look
+            cap_lev = lev + 1
+            continue
         if not bad:
             for i in range(d):
                 y[i] = ytmp[i]
