@@ -7,8 +7,8 @@ inside one solver step (A1 = 0.55, t2 = 0.98 s: 8.43 mm residual against the eng
 flip of the friction sign repeated every 1e-12 s into the event limit (A1 = 0.415, t2 = 1.17 s at the
 reference's own tolerances; 5 % of the grid's moves at scipy's default tolerances), a stick where the
 held force is μ_s·N followed at once by its breakaway, again and again (A1 = 0.565, t2 = 0.68 s at
-rtol 1e-3), and a stick window of 0.94 ms that the engine's checks, 2.5 ms apart, stepped over
-(A1 = 0.655, t2 = 1.0 s).
+rtol 1e-3), and stick windows that the engine's checks stepped over: 0.94 ms between checks 2.5 ms
+apart (A1 = 0.655, t2 = 1.0 s), 30 us inside one 39 us sub-step (A1 = 0.535, t2 = 0.96 s).
 """
 
 import numpy as np
@@ -27,6 +27,7 @@ MISSED_STICK = (0.55, 0.98)
 FLIP_CHATTER = (0.415, 1.17)
 STICK_BREAK_CHATTER = (0.565, 0.68)  # at rtol 1e-3: a stick on |F| = μ_s·N, its breakaway found at once
 ENGINE_MISSED_STICK = (0.655, 1.0)  # the engine's: a 0.94 ms stick window between checks 2.5 ms apart
+ENGINE_SUBSTEP_STICK = (0.535, 0.96)  # the engine's: a 30 us window inside one 39 us sub-step
 
 
 def _zv(a1, t2):
@@ -43,7 +44,7 @@ def _pieces(shaper, **tol):
     return model, pieces
 
 
-@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER, ENGINE_MISSED_STICK])
+@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER, ENGINE_MISSED_STICK, ENGINE_SUBSTEP_STICK])
 def test_a_sliding_piece_never_holds_the_stick_condition(a1_t2):
     # the rule's own condition on the dense output, sampled every 0.1 ms of every sliding piece; 0.1 %
     # inside both thresholds, far beyond the event location's round-off (the missed stick was 19 % inside)
@@ -59,14 +60,19 @@ def test_a_sliding_piece_never_holds_the_stick_condition(a1_t2):
     assert inside == 0
 
 
-@pytest.mark.parametrize("a1_t2", [MISSED_STICK, FLIP_CHATTER, ENGINE_MISSED_STICK])
-def test_reference_and_engine_agree_on_the_moves_either_got_wrong(a1_t2):
+@pytest.mark.parametrize(("a1_t2", "rel"), [
+    (MISSED_STICK, 1e-4), (FLIP_CHATTER, 1e-4), (ENGINE_MISSED_STICK, 1e-4),
+    (ENGINE_SUBSTEP_STICK, 5e-4),  # its 45 us stick taken as one instant at the sub-step's end: 1.6e-4
+])
+def test_reference_and_engine_agree_on_the_moves_either_got_wrong(a1_t2, rel):
     # two independent paths (exact propagation with events bisected to h/256; adaptive RK with located
     # events). The engine missed the stick of ENGINE_MISSED_STICK (13.72 mm against 17.27) until a trial
-    # step across which |ẋ| < v_stick and |F| < μ_s·N swapped was halved like an inconsistent one
+    # step across which |ẋ| < v_stick and |F| < μ_s·N swapped was halved like an inconsistent one, and that
+    # of ENGINE_SUBSTEP_STICK (7.22 mm against 8.45) until such a swap inside one sub-step, h/256, stuck the
+    # cart when the two margins, interpolated linearly, put a window inside
     shaper = _zv(*a1_t2)
     engine, ref = simulate(RIG, shaper), simulate_reference(RIG, shaper)
-    assert ref.residual_slosh_m == pytest.approx(engine.residual_slosh_m, rel=1e-4)
+    assert ref.residual_slosh_m == pytest.approx(engine.residual_slosh_m, rel=rel)
     assert np.max(np.abs(ref.x_m - engine.x_m)) < 1e-5
     assert abs(ref.switching_events - engine.switching_events) <= 2  # ~20 events, as the engine's
 
@@ -98,3 +104,21 @@ def test_a_piece_that_starts_on_a_velocity_zero_starts_on_the_friction_signs_sid
     # a stick where |F| = μ_s·N starts the stuck piece below the breakaway's threshold
     (brk,) = stuck_events(2.0, 0.12, lambda t, y: 0.12)
     assert brk(2.0, np.zeros(4)) < 0.0 and brk.direction == 1
+
+
+@pytest.mark.slow
+def test_engine_and_reference_agree_across_the_thesis_zv_grid():
+    # 200 moves drawn from the 3 876 of thesis §4.3's grid (bench/simulate.py's), the reference at rtol 1e-6.
+    # Over the whole grid, before the stick-window fixes, 50 moves differed by more than 0.1 mm in
+    # residual (up to 3.6 mm); after them none by more than 2.3 um
+    from sloshshaper.simulate import simulate_batch
+
+    a, t = np.meshgrid(np.round(np.arange(0.25, 0.75 + 1e-9, 0.015), 6),
+                       np.round(np.arange(0.2, simulate(RIG).settling_time_s + 1e-9, 0.01), 6), indexing="ij")
+    pick = np.random.default_rng(18).choice(a.size, 200, replace=False)
+    amps = np.stack([a.ravel()[pick], 1.0 - a.ravel()[pick]], axis=1)
+    times = np.stack([np.zeros(pick.size), t.ravel()[pick]], axis=1)
+    engine = simulate_batch(RIG, amps, times).residual_slosh_m
+    ref = np.array([simulate_reference(RIG, Shaper(amps[b], times[b]), method="RK45", rtol=1e-6, atol=1e-9)
+                    .residual_slosh_m for b in range(pick.size)])
+    assert np.max(np.abs(engine - ref)) < 1e-5

@@ -608,6 +608,19 @@ def _stick_window(y0, y1, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n,
                     abs(_held(y1, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)) < fs)
 
 
+@njit(**_INLINE)
+def _window_inside(y0, y1, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic):
+    """For one sub-step whose ends :func:`_swapped`: with |ẋ| − v_stick and |F| − μ_s·N linear across it,
+    did the one condition turn on before the other turned off (a stick window inside)?"""
+    s0 = abs(y0[1]) - vstick
+    s1 = abs(y1[1]) - vstick
+    w0 = abs(_held(y0, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)) - fs
+    w1 = abs(_held(y1, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)) - fs
+    at_slow = s0 / (s0 - s1)  # the two crossings, as fractions of the sub-step (the signs differ)
+    at_weak = w0 / (w0 - w1)
+    return at_slow < at_weak if s0 >= 0.0 else at_weak < at_slow
+
+
 @njit(**_HOT)
 def _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric):
     """Apply the regime transitions at state y (may change y: the stick velocity reset)."""
@@ -846,13 +859,38 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, capk, n
             _prop(phi, g, regime, lev, y, f, ytmp, d)
         bad = _inconsistent(ytmp, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n,
                             ic, fric)
-        if (not bad and p > 1 and fric and stuck == 0
+        if (not bad and fric and stuck == 0
                 and _stick_window(y, ytmp, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic)):
-            # both ends consistent, but the stick condition may have held between them: halve and look
-            # (bad_end is kept: this trial ends before it). At one sub-step, h/2**levels, it is taken.
-            cap = p >> 1
-            cap_lev = lev + 1
-            continue
+            if p > 1:
+                # both ends consistent, but the stick condition may have held between them: halve and look
+                # (bad_end is kept: this trial ends before it)
+                cap = p >> 1
+                cap_lev = lev + 1
+                continue
+            if _window_inside(y, ytmp, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic):
+                # a window shorter than one sub-step, h/2**levels (39 us on a 10 ms grid; thesis-lab
+                # A1 = 0.535, t2 = 0.96 s: 30 us, the residual 7.22 mm against the reference's 8.45): stick at
+                # the sub-step's end with the velocity reset, then _switch breaks away if |F| > μ_s·N there
+                for i in range(d):
+                    y[i] = ytmp[i]
+                left -= 1
+                v = y[1]
+                for i in range(n):
+                    y[2 + n + i] -= gamma[i] * v
+                y[1] = 0.0
+                flags[0] = 1
+                _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric)
+                stuck, sigma, sat = flags[0], flags[1], flags[2]
+                events += 1 if stuck == 1 else 2
+                if events > MAX_EVENTS_PER_STEP:
+                    return -1
+                bad_end = -1
+                cap = _base_cap(
+                    y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef,
+                    capk, n, ic, full, fric,
+                )
+                cap_lev = 0 if cap == full else SUB_NEAR
+                continue
         if not bad:
             for i in range(d):
                 y[i] = ytmp[i]
