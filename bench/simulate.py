@@ -206,7 +206,7 @@ def main(against_path: str | None = None) -> None:
     pick = rng.choice(nb, N_BASELINE, replace=False)
     # the loop's one-time cost, scipy.integrate's import (~0.3 s; the engine's path never imports it), is
     # paid by a first, untimed move, as the engine's is by its first small batch. Timed within the 20
-    # moves it added ~16 ms to each (~48 ms per move) and the ratio read ~30 % high
+    # moves it added ~16 ms to each (63-70 ms per move instead of ~48 ms): the ratio read 30-45 % high
     t0 = time.perf_counter()
     simulate_reference(rig, rtol=BASELINES[0][2], atol=BASELINES[0][3], method=BASELINES[0][1])
     print(f"per-move solve_ivp: first call (the unshaped move, not timed below) "
