@@ -26,6 +26,12 @@ x, ẋ, the channel and the liquid's force at each point from probe rows of the 
 exp(A s_j) and its input integral, :func:`_fill_probes`) applied to the step's start state; when all
 hold the step is propagated whole. Only a step that may switch is sub-stepped (:func:`_near_step_whole`).
 
+The stick condition is two at once (``|ẋ| < v_stick`` and ``|F| < μ_s·N``), so it can hold between two
+check points at which neither shows it: one turned on as the other turned off. A trial step (or a probe
+interval) across which they swapped is halved like one whose end is inconsistent; inside one sub-step the
+two margins are interpolated linearly, and the cart sticks at its end if a window lies inside
+(:func:`_swapped`, :func:`_window_inside`).
+
 Modal coordinates were measured and not adopted (issue 18): propagating the sliding regimes in each
 regime's real modal form (2×2 rotation-decay blocks, basis changed only at events, every check a
 precomputed row c·V of the modal state) matched this dense path to ≲ 2e-10 relative on the thesis
