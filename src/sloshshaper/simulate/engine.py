@@ -552,13 +552,29 @@ def _sat_state(y, kind, prm, kp, ic):
     return _sat(y[0], y[ic], kind, prm[P_VSAT], kp)
 
 
-@njit(**_HOT)
-def _hold_force(y, kind, prm, kp, vheld, coef, dcoef, n, ic):
+@njit(**_INLINE)
+def _held(y, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic):
     """Force the static friction must hold at ẋ = 0: C1·V − Σ (c_n η_n + d_n η̇_n), N."""
-    f = prm[P_C1] * _volt(y[0], y[ic], kind, prm[P_VSAT], kp, vheld)
+    f = c1 * _volt(y[0], y[ic], kind, vsat, kp, vheld)
     for i in range(n):
         f -= coef[i] * y[2 + i] + dcoef[i] * y[2 + n + i]
     return f
+
+
+@njit(**_HOT)
+def _hold_force(y, kind, prm, kp, vheld, coef, dcoef, n, ic):
+    """:func:`_held` with the rig's parameters ``prm``, N."""
+    return _held(y, kind, prm[P_C1], prm[P_VSAT], kp, vheld, coef, dcoef, n, ic)
+
+
+@njit(**_INLINE)
+def _stick(y, flags, gamma, n):
+    """Stick the cart: ẋ = 0, and the modes feel the velocity jump (η̇_n −= Γ_n ẋ)."""
+    v = y[1]
+    for i in range(n):
+        y[2 + n + i] -= gamma[i] * v
+    y[1] = 0.0
+    flags[0] = 1
 
 
 @njit(**_INLINE)
@@ -572,9 +588,7 @@ def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, c
             if abs(v) >= vstick:
                 fric = False  # cannot stick: skip the force
         if fric:
-            f = c1 * _volt(y[0], y[ic], kind, vsat, kp, vheld)
-            for i in range(n):
-                f -= coef[i] * y[2 + i] + dcoef[i] * y[2 + n + i]
+            f = _held(y, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic)
             if stuck == 1:
                 return abs(f) > fs
             if abs(f) < fs:
@@ -584,15 +598,6 @@ def _inconsistent(y, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, c
     if kind == KIND_CLOSED and _sat(y[0], y[ic], kind, vsat, kp) != sat:
         return True
     return False
-
-
-@njit(**_INLINE)
-def _held(y, kind, c1, vsat, kp, vheld, coef, dcoef, n, ic):
-    """The force the static friction must hold at state y (:func:`_hold_force`), N."""
-    f = c1 * _volt(y[0], y[ic], kind, vsat, kp, vheld)
-    for i in range(n):
-        f -= coef[i] * y[2 + i] + dcoef[i] * y[2 + n + i]
-    return f
 
 
 @njit(**_INLINE)
@@ -639,11 +644,7 @@ def _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric):
             flags[0] = 0
             flags[1] = 1 if fh > 0.0 else -1
         elif fric and abs(fh) < prm[P_FS] and (abs(y[1]) < prm[P_VSTICK] or y[1] * flags[1] < 0.0):
-            v = y[1]
-            for i in range(n):
-                y[2 + n + i] -= gamma[i] * v
-            y[1] = 0.0
-            flags[0] = 1
+            _stick(y, flags, gamma, n)
         elif fric and y[1] * flags[1] < 0.0:
             flags[1] = -flags[1]
         flags[2] = _sat(y[0], y[ic], kind, prm[P_VSAT], kp)
@@ -865,6 +866,7 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, capk, n
             _prop(phi, g, regime, lev, y, f, ytmp, d)
         bad = _inconsistent(ytmp, stuck, sigma, sat, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n,
                             ic, fric)
+        inside = False  # a stick window inside this one sub-step (then taken as an event at its end)
         if (not bad and fric and stuck == 0
                 and _stick_window(y, ytmp, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic)):
             if p > 1:
@@ -873,30 +875,10 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, capk, n
                 cap = p >> 1
                 cap_lev = lev + 1
                 continue
-            if _window_inside(y, ytmp, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic):
-                # a window shorter than one sub-step, h/2**levels (39 us on a 10 ms grid; thesis-lab
-                # A1 = 0.535, t2 = 0.96 s: 30 us, the residual 7.22 mm against the reference's 8.45): stick at
-                # the sub-step's end with the velocity reset, then _switch breaks away if |F| > μ_s·N there
-                for i in range(d):
-                    y[i] = ytmp[i]
-                left -= 1
-                v = y[1]
-                for i in range(n):
-                    y[2 + n + i] -= gamma[i] * v
-                y[1] = 0.0
-                flags[0] = 1
-                _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric)
-                stuck, sigma, sat = flags[0], flags[1], flags[2]
-                events += 1 if stuck == 1 else 2
-                if events > MAX_EVENTS_PER_STEP:
-                    return -1
-                bad_end = -1
-                cap = _base_cap(
-                    y, stuck, sigma, kind, c1, c2, vsat, fc, fs, vstick, mass, h, kp, vheld, coef, dcoef,
-                    capk, n, ic, full, fric,
-                )
-                cap_lev = 0 if cap == full else SUB_NEAR
-                continue
+            # a window shorter than one sub-step, h/2**levels (39 us on a 10 ms grid; thesis-lab A1 = 0.535,
+            # t2 = 0.96 s: 30 us, the residual 7.22 mm against the reference's 8.45)
+            inside = _window_inside(y, ytmp, kind, c1, vsat, fs, vstick, kp, vheld, coef, dcoef, n, ic)
+            bad = inside
         if not bad:
             for i in range(d):
                 y[i] = ytmp[i]
@@ -906,9 +888,11 @@ def _advance(y, flags, kind, prm, kp, vheld, phi, g, coef, dcoef, gamma, capk, n
             for i in range(d):
                 y[i] = ytmp[i]
             left -= 1
+            if inside:  # stick at the sub-step's end; _switch then breaks away if |F| > μ_s·N there
+                _stick(y, flags, gamma, n)
             _switch(y, flags, kind, prm, kp, vheld, coef, dcoef, gamma, n, ic, fric)
             stuck, sigma, sat = flags[0], flags[1], flags[2]
-            events += 1
+            events += 2 if inside and stuck == 0 else 1
             if events > MAX_EVENTS_PER_STEP:
                 return -1
             bad_end = -1  # a new regime: nothing is known about its trials
@@ -1051,11 +1035,7 @@ def _servo_switch(y, flags, prm, ak, coef, dcoef, gamma, n, iz, ic, fric, tol_t)
                 flags[0] = 0
                 flags[1] = 1 if fh > 0.0 else -1
         elif fric and abs(fh) < prm[P_FS] and (abs(y[1]) < prm[P_VSTICK] or y[1] * flags[1] < 0.0):
-            v = y[1]
-            for i in range(n):
-                y[2 + n + i] -= gamma[i] * v
-            y[1] = 0.0
-            flags[0] = 1
+            _stick(y, flags, gamma, n)
         elif fric and y[1] * flags[1] < 0.0:
             flags[1] = -flags[1]
         vs, fl, _ = _servo_drive(y, prm, ak, iz, ic, y[1])

@@ -32,6 +32,7 @@ if TYPE_CHECKING:
 
 __all__ = ["simulate_reference"]
 
+
 class _HybridModel:
     """The closed-loop equations of one move with its regime flags (stuck, friction sign, saturation).
 
