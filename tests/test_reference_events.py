@@ -34,13 +34,13 @@ def _zv(a1, t2):
     return Shaper([a1, 1.0 - a1], [0.0, t2])
 
 
-def _pieces(shaper, **tol):
+def _pieces(shaper):
+    """The reference's model and pieces of one 6 s move, at simulate_reference's own tolerances."""
     modes = RIG.modes()
     sys_ = CoupledSystem.from_rig(RIG, modes)
     amp, tim = shaper_arrays(shaper)
     model = _HybridModel(sys_, tim, np.cumsum(amp) * RIG.command.distance_m)
-    pieces, _ = _integrate(model, 6.0, choose_step(RIG, modes, None), tol.get("rtol", 1e-9),
-                           tol.get("atol", 1e-12), tol.get("method", "DOP853"))
+    pieces, _ = _integrate(model, 6.0, choose_step(RIG, modes, None), 1e-9, 1e-12, "DOP853")
     return model, pieces
 
 
