@@ -215,6 +215,103 @@ _INLINE = dict(cache=True, error_model="numpy", inline="always")
 
 
 
+
+# ---------------------------------------------------------------------------- vector row sums
+#: state sizes D whose row sums are straight-line vector code (:func:`_row_sums_ir`): 4 + 2n for a
+#: dc-motor or ideal axis with n modes, 6 + 2n for a servo; others run numba's loop
+ROW_SUM_SIZES = tuple(range(8, 33, 2))
+
+
+def _row_sums_ir(skip):
+    """A numba intrinsic ``(phi, g, regime, lev, y, f, out, d) -> bool``: for D = ``d`` in
+    :data:`ROW_SUM_SIZES`, out[i] = g[regime, lev, i]·f + Σ_j phi[regime, lev, i, j]·y[j] for the rows
+    i < d − ``skip``, and True; else nothing, and False (the caller loops).
+
+    Each size is straight-line LLVM vector code: y loaded once into 4-wide registers, two FMA chains
+    and one reduction a row. numba's loop over a run-time D reloads y for every row and pays a loop
+    and a reduction's set-up per row: a chained 16-state step took 44 ns with it and 25 ns like this
+    (gcc -O2 of the same instructions: 25 ns); the thesis ZV grid's kernel 0.93x, 0.84x without
+    friction (bench/simulate.py --against). The sum's order differs from the loop's (~1e-16 relative).
+    """
+    from llvmlite import ir
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    i64, i32, dbl = ir.IntType(64), ir.IntType(32), ir.DoubleType()
+    v4, v2 = ir.VectorType(dbl, 4), ir.VectorType(dbl, 2)
+    lo, hi = ir.Constant(ir.VectorType(i32, 2), [0, 1]), ir.Constant(ir.VectorType(i32, 2), [2, 3])
+
+    def emit(builder, fma4, fma2, row_ptr, y0, g0, out0, f, nd):
+        nvec, tail = divmod(nd, 4)
+
+        def vload(ptr, off, vt):
+            q = builder.bitcast(builder.gep(ptr, [ir.Constant(i64, off)]), vt.as_pointer())
+            return builder.load(q, align=8)
+
+        ys = [vload(y0, 4 * k, v4) for k in range(nvec)]
+        yt = vload(y0, 4 * nvec, v2) if tail else None
+        for i in range(nd - skip):
+            row = row_ptr(i)
+            acc = [None, None]
+            for k in range(nvec):
+                p, prev = vload(row, 4 * k, v4), acc[k % 2]
+                acc[k % 2] = builder.fmul(p, ys[k]) if prev is None else builder.call(fma4, [p, ys[k], prev])
+            a = acc[0] if acc[1] is None else builder.fadd(acc[0], acc[1])
+            s2 = builder.fadd(builder.shuffle_vector(a, a, lo), builder.shuffle_vector(a, a, hi))
+            if tail:
+                s2 = builder.call(fma2, [vload(row, 4 * nvec, v2), yt, s2])
+            s = builder.fadd(builder.extract_element(s2, ir.Constant(i64, 0)),
+                             builder.extract_element(s2, ir.Constant(i64, 1)))
+            gi = builder.load(builder.gep(g0, [ir.Constant(i64, i)]))
+            builder.store(builder.fadd(builder.fmul(gi, f), s), builder.gep(out0, [ir.Constant(i64, i)]))
+
+    @intrinsic
+    def row_sums(typingctx, phi, g, regime, lev, y, f, out, d):
+        def codegen(context, builder, signature, args):
+            a_phi, a_g, a_reg, a_lev, a_y, a_f, a_out, a_d = args
+            t_phi, t_g, t_reg, t_lev, t_y, _, t_out, t_d = signature.args
+            reg = context.cast(builder, a_reg, t_reg, types.intp)
+            lev_ = context.cast(builder, a_lev, t_lev, types.intp)
+            nd = context.cast(builder, a_d, t_d, types.intp)
+
+            def item(value, ty, idx):
+                arr = context.make_array(ty)(context, builder, value)
+                return cgutils.get_item_pointer2(
+                    context, builder, arr.data, cgutils.unpack_tuple(builder, arr.shape, ty.ndim),
+                    cgutils.unpack_tuple(builder, arr.strides, ty.ndim), ty.layout,
+                    [ir.Constant(i64, k) if isinstance(k, int) else k for k in idx],
+                    wraparound=False, boundscheck=False)
+
+            mod = builder.module
+            fma4 = cgutils.get_or_insert_function(mod, ir.FunctionType(v4, [v4, v4, v4]), "llvm.fma.v4f64")
+            fma2 = cgutils.get_or_insert_function(mod, ir.FunctionType(v2, [v2, v2, v2]), "llvm.fma.v2f64")
+            y0, out0 = item(a_y, t_y, [0]), item(a_out, t_out, [0])
+            g0 = item(a_g, t_g, [reg, lev_, 0])
+            done = cgutils.alloca_once_value(builder, ir.Constant(ir.IntType(1), 0))
+            end = builder.append_basic_block("row_sums.end")
+            switch = builder.switch(nd, end)
+            for size in ROW_SUM_SIZES:
+                block = builder.append_basic_block(f"row_sums.d{size}")
+                switch.add_case(ir.Constant(i64, size), block)
+                builder.position_at_end(block)
+                emit(builder, fma4, fma2, lambda i: item(a_phi, t_phi, [reg, lev_, i, 0]), y0, g0, out0, a_f,
+                     size)
+                builder.store(ir.Constant(ir.IntType(1), 1), done)
+                builder.branch(end)
+            builder.position_at_end(end)
+            return builder.load(done)
+
+        return types.boolean(phi, g, regime, lev, y, f, out, d), codegen
+
+    return row_sums
+
+
+#: the vector row sums run under numba (JIT or the ahead-of-time build); as plain Python (the AOT module
+#: loaded, so these functions are never run, or NUMBA_DISABLE_JIT) the loops below run instead
+_ROWS = backend.numba is not None and not backend.numba.config.DISABLE_JIT
+_row_sums2 = _row_sums_ir(2) if _ROWS else None  # all but the channel rows (_prop)
+_row_sums3 = _row_sums_ir(3) if _ROWS else None  # all but the feed-forward and channel rows (_prop3)
+
 # ---------------------------------------------------------------------------- propagators
 @njit(cache=True, error_model="numpy")
 def _matmul(a, b, out):
@@ -675,11 +772,12 @@ def _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld):
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
     # (no array views here: each view would cost an atomic reference-count pair per call)
-    for i in range(d - 2):
-        s = g[regime, lev, i] * f
-        for j in range(d):
-            s += phi[regime, lev, i, j] * y[j]
-        out[i] = s
+    if not (_ROWS and _row_sums2(phi, g, regime, lev, y, f, out, d)):
+        for i in range(d - 2):
+            s = g[regime, lev, i] * f
+            for j in range(d):
+                s += phi[regime, lev, i, j] * y[j]
+            out[i] = s
     out[d - 2] = y[d - 2] + phi[regime, lev, d - 2, d - 1] * y[d - 1]
     out[d - 1] = y[d - 1]
 
@@ -1090,11 +1188,12 @@ def _prop3(phi, g, regime, lev, y, f, u, a, out, d):
     exact zeros only.
     """
     d2 = 2 * d
-    for i in range(d - 3):
-        s = g[regime, lev, i] * f
-        for j in range(d):
-            s += phi[regime, lev, i, j] * y[j]
-        out[i] = s
+    if not (_ROWS and _row_sums3(phi, g, regime, lev, y, f, out, d)):  # vector code, as _prop
+        for i in range(d - 3):
+            s = g[regime, lev, i] * f
+            for j in range(d):
+                s += phi[regime, lev, i, j] * y[j]
+            out[i] = s
     if u != 0.0:
         for i in range(d - 3):
             out[i] += g[regime, lev, d + i] * u
