@@ -16,6 +16,10 @@ sub-step where the condition holds (resolution ``h/2^J``) and continues with the
 of the step. The linear modal oscillators therefore never limit the step; the step
 only sets how finely the metrics are sampled and the command is resolved.
 
+A dense step's row sums are straight-line LLVM vector code for each state size of 8 to 32 (a numba
+intrinsic, :func:`_row_sums_ir`): y held in 4-wide registers, where numba's loop over a run-time size
+reloaded it for every row (a 16-state step 44 → 25 ns).
+
 Event location costs about one trial per level: a rejected step is halved, and when its first half
 is accepted the second half (which ends where the rejected trial ended, so it is rejected too) is
 not propagated again (:func:`_advance`).
@@ -230,8 +234,9 @@ def _row_sums_ir(skip):
     Each size is straight-line LLVM vector code: y loaded once into 4-wide registers, two FMA chains
     and one reduction a row. numba's loop over a run-time D reloads y for every row and pays a loop
     and a reduction's set-up per row: a chained 16-state step took 44 ns with it and 25 ns like this
-    (gcc -O2 of the same instructions: 25 ns); the thesis ZV grid's kernel 0.93x, 0.84x without
-    friction (bench/simulate.py --against). The sum's order differs from the loop's (~1e-16 relative).
+    (gcc -O2 of the same instructions: 25 ns). bench/simulate.py --against the loop: the thesis ZV grid's
+    kernel 0.85-0.94x (0.84x without friction), belt-servo's 0.75x, gantry-ideal's (no dense step) 1.01x.
+    The sum's order differs from the loop's: the metrics by up to 1e-12 relative.
     """
     from llvmlite import ir
     from numba.core import cgutils, types
@@ -267,6 +272,11 @@ def _row_sums_ir(skip):
 
     @intrinsic
     def row_sums(typingctx, phi, g, regime, lev, y, f, out, d):
+        sig = types.boolean(phi, g, regime, lev, y, f, out, d)
+        if not all(isinstance(t, types.Array) and t.layout == "C" for t in (phi, g, y, out)):
+            # the vector loads step through a row and y by one element: for a strided array the caller loops
+            return sig, lambda context, builder, signature, args: context.get_constant(types.boolean, False)
+
         def codegen(context, builder, signature, args):
             a_phi, a_g, a_reg, a_lev, a_y, a_f, a_out, a_d = args
             t_phi, t_g, t_reg, t_lev, t_y, _, t_out, t_d = signature.args
@@ -301,7 +311,7 @@ def _row_sums_ir(skip):
             builder.position_at_end(end)
             return builder.load(done)
 
-        return types.boolean(phi, g, regime, lev, y, f, out, d), codegen
+        return sig, codegen
 
     return row_sums
 
@@ -762,12 +772,13 @@ def _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld):
     return OPEN, fr
 
 
-#: One row at a time, each a vectorized dot product (4-wide FMAs and a horizontal sum). Measured and
-#: not adopted (thesis ZV grid, one thread, interleaved best of 7): a column form for D = 16 (tables
-#: transposed, 14 scalar accumulators) was 1.08x the kernel time, and 0.996-0.998x once numba's SLP
-#: vectorizer (off by default, NUMBA_SLP_VECTORIZE=1) packed them into 4-wide FMAs; the rows with D
-#: fixed at 16 were 1.16x. Likely why: the grid steps of a move are one chain (each starts from the
-#: last one's state), and the column form trades a shorter sum per row for 16 dependent FMAs.
+#: The rows but the channel's by :func:`_row_sums_ir`'s vector code (a state size it covers), else one
+#: row at a time, each a vectorized dot product. Measured and not adopted (thesis ZV grid, one thread,
+#: interleaved best of 7, before the vector code): a column form for D = 16 (tables transposed, 14 scalar
+#: accumulators) was 1.08x the kernel time, and 0.996-0.998x once numba's SLP vectorizer (off by default,
+#: NUMBA_SLP_VECTORIZE=1) packed them into 4-wide FMAs; the rows with D fixed at 16 (scalar code) were
+#: 1.16x. A column form as vector code (two chains of 16 broadcast FMAs on 4-wide columns) took 27.8 ns a
+#: chained step against the rows' 31 ns in the same numba benchmark: not worth transposing the tables.
 @njit(**_HOT, fastmath=_FAST)
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
