@@ -5,8 +5,9 @@ Each size has its own code, so each is checked: ``_prop`` (dc-motor, all rows bu
 ``_prop3`` (servo, three inputs) on random tables padded as a mixed batch pads them (a row of the table
 is longer than the state), beside one size below and one above the list (numba's loop). The reference
 is ``phi @ y + g·f`` in numpy; the sums differ only in their order, so they agree to round-off of the
-sum of |terms|. A strided state (the vector code assumes unit stride) takes the loop. Run under
-numba's JIT in a subprocess: the compiled module exports whole moves, not these functions.
+sum of |terms|. A strided state or float32 tables (the vector code reads float64 at unit stride) take
+the loop. Run under numba's JIT in a subprocess: the compiled module exports whole moves, not these
+functions.
 """
 
 from __future__ import annotations
@@ -59,6 +60,13 @@ engine._prop(phi, g, 0, 0, ys, 0.7, out, d)
 ref = phi[0, 0, :d - 2] @ ys + g[0, 0, :d - 2] * 0.7
 worst["strided"] = [float(np.max(np.abs(out[:d - 2] - ref) / (np.abs(phi[0, 0, :d - 2]) @ np.abs(ys)))), 0.0,
                     True, bool(np.isfinite(out).all())]
+# float32 tables (not the engine's own use): the vector code reads float64, so the loop runs; an integer f
+phi32 = phi.astype(np.float32)
+out[:] = np.nan
+engine._prop(phi32, g, 0, 0, ys.copy(), 1, out, d)
+ref = phi32[0, 0, :d - 2].astype(np.float64) @ ys + g[0, 0, :d - 2]
+err = float(np.max(np.abs(out[:d - 2] - ref) / (np.abs(phi32[0, 0, :d - 2]) @ np.abs(ys))))
+worst["float32"] = [err, 0.0, True, bool(np.isfinite(out).all())]
 print(json.dumps(worst))
 """
 
@@ -68,7 +76,7 @@ def test_vector_row_sums_equal_the_matrix_product_for_every_size():
     run = subprocess.run([sys.executable, "-c", _CHECK], capture_output=True, text=True, timeout=900, env=env)
     assert run.returncode == 0, run.stderr[-2000:]
     worst = json.loads(run.stdout.strip().splitlines()[-1])
-    assert len(worst) >= 16  # every listed size, the two beside the list and a strided state
+    assert len(worst) >= 17  # every listed size, the two beside the list, a strided state, float32
     for d, (err2, err3, channel_exact, finite) in worst.items():
         # round-off of a sum of at most 34 terms in double precision: a few ulps of the sum of |terms|
         assert err2 < 1e-14 and err3 < 1e-14, (d, err2, err3)

@@ -248,6 +248,7 @@ def _row_sums_ir(skip):
 
     def emit(builder, fma4, fma2, row_ptr, y0, g0, out0, f, nd):
         nvec, tail = divmod(nd, 4)
+        assert nvec >= 1 and tail in (0, 2), nd  # the states are even-sized (ROW_SUM_SIZES)
 
         def vload(ptr, off, vt):
             q = builder.bitcast(builder.gep(ptr, [ir.Constant(i64, off)]), vt.as_pointer())
@@ -273,19 +274,24 @@ def _row_sums_ir(skip):
     @intrinsic
     def row_sums(typingctx, phi, g, regime, lev, y, f, out, d):
         sig = types.boolean(phi, g, regime, lev, y, f, out, d)
-        if not all(isinstance(t, types.Array) and t.layout == "C" for t in (phi, g, y, out)):
-            # the vector loads step through a row and y by one element: for a strided array the caller loops
+        if not (all(isinstance(t, types.Array) and t.layout == "C" and t.dtype == types.float64
+                    for t in (phi, g, y, out)) and isinstance(f, (types.Float, types.Integer))):
+            # the vector loads read float64 and step through a row and y by one element: for another
+            # dtype or a strided array the caller loops
             return sig, lambda context, builder, signature, args: context.get_constant(types.boolean, False)
 
         def codegen(context, builder, signature, args):
             a_phi, a_g, a_reg, a_lev, a_y, a_f, a_out, a_d = args
             t_phi, t_g, t_reg, t_lev, t_y, _, t_out, t_d = signature.args
+            # regime and lev index as given (no wraparound: the engine's indices are never negative)
             reg = context.cast(builder, a_reg, t_reg, types.intp)
             lev_ = context.cast(builder, a_lev, t_lev, types.intp)
             nd = context.cast(builder, a_d, t_d, types.intp)
+            fv = context.cast(builder, a_f, signature.args[5], types.float64)
+            arr_phi, arr_g, arr_y, arr_out = (context.make_array(t)(context, builder, v) for v, t in (
+                (a_phi, t_phi), (a_g, t_g), (a_y, t_y), (a_out, t_out)))
 
-            def item(value, ty, idx):
-                arr = context.make_array(ty)(context, builder, value)
+            def item(arr, ty, idx):
                 return cgutils.get_item_pointer2(
                     context, builder, arr.data, cgutils.unpack_tuple(builder, arr.shape, ty.ndim),
                     cgutils.unpack_tuple(builder, arr.strides, ty.ndim), ty.layout,
@@ -295,8 +301,8 @@ def _row_sums_ir(skip):
             mod = builder.module
             fma4 = cgutils.get_or_insert_function(mod, ir.FunctionType(v4, [v4, v4, v4]), "llvm.fma.v4f64")
             fma2 = cgutils.get_or_insert_function(mod, ir.FunctionType(v2, [v2, v2, v2]), "llvm.fma.v2f64")
-            y0, out0 = item(a_y, t_y, [0]), item(a_out, t_out, [0])
-            g0 = item(a_g, t_g, [reg, lev_, 0])
+            y0, out0 = item(arr_y, t_y, [0]), item(arr_out, t_out, [0])
+            g0 = item(arr_g, t_g, [reg, lev_, 0])
             done = cgutils.alloca_once_value(builder, ir.Constant(ir.IntType(1), 0))
             end = builder.append_basic_block("row_sums.end")
             switch = builder.switch(nd, end)
@@ -304,7 +310,7 @@ def _row_sums_ir(skip):
                 block = builder.append_basic_block(f"row_sums.d{size}")
                 switch.add_case(ir.Constant(i64, size), block)
                 builder.position_at_end(block)
-                emit(builder, fma4, fma2, lambda i: item(a_phi, t_phi, [reg, lev_, i, 0]), y0, g0, out0, a_f,
+                emit(builder, fma4, fma2, lambda i: item(arr_phi, t_phi, [reg, lev_, i, 0]), y0, g0, out0, fv,
                      size)
                 builder.store(ir.Constant(ir.IntType(1), 1), done)
                 builder.branch(end)
