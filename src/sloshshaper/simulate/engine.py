@@ -786,15 +786,26 @@ def _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld):
 #: 1.16x. A column form as vector code (two chains of 16 broadcast FMAs on 4-wide columns) took 27.8 ns a
 #: chained step against the rows' 31 ns in the same numba benchmark: not worth transposing the tables.
 @njit(**_HOT, fastmath=_FAST)
+def _rows_loop(phi, g, regime, lev, y, f, out, d, m):
+    """The row sums of :func:`_row_sums_ir` for the first m rows by numba's loop (a state size it does not
+    cover; reassociation lets LLVM vectorize each row's dot product)."""
+    for i in range(m):
+        s = g[regime, lev, i] * f
+        for j in range(d):
+            s += phi[regime, lev, i, j] * y[j]
+        out[i] = s
+
+
+#: Inlined since the vector code (an inlined function loses its fastmath flags, but the intrinsic's FMAs
+#: are explicit; the loop for other sizes stays a call): the call passed the arrays' structs, ~40 words,
+#: for ~30 ns of work. The thesis ZV grid's kernel 0.91-0.94x (bench/simulate.py --against, and one
+#: thread: 0.88-0.90x without friction). The servo's _prop3 inlined was 1.04x on belt-servo's grid: a call.
+@njit(**_INLINE)
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
     # (no array views here: each view would cost an atomic reference-count pair per call)
     if not (_ROWS and _row_sums2(phi, g, regime, lev, y, f, out, d)):
-        for i in range(d - 2):
-            s = g[regime, lev, i] * f
-            for j in range(d):
-                s += phi[regime, lev, i, j] * y[j]
-            out[i] = s
+        _rows_loop(phi, g, regime, lev, y, f, out, d, d - 2)
     out[d - 2] = y[d - 2] + phi[regime, lev, d - 2, d - 1] * y[d - 1]
     out[d - 1] = y[d - 1]
 
@@ -1206,11 +1217,7 @@ def _prop3(phi, g, regime, lev, y, f, u, a, out, d):
     """
     d2 = 2 * d
     if not (_ROWS and _row_sums3(phi, g, regime, lev, y, f, out, d)):  # vector code, as _prop
-        for i in range(d - 3):
-            s = g[regime, lev, i] * f
-            for j in range(d):
-                s += phi[regime, lev, i, j] * y[j]
-            out[i] = s
+        _rows_loop(phi, g, regime, lev, y, f, out, d, d - 3)
     if u != 0.0:
         for i in range(d - 3):
             out[i] += g[regime, lev, d + i] * u
