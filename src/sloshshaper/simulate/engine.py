@@ -213,10 +213,10 @@ _HOT = dict(cache=True, error_model="numpy", _nrt=False)
 #: _near_step_whole): a call passes each array as its whole struct (a 1-D array is 7 words, a 4-D one
 #: 13), 30-60 words on the stack for a few dozen flops. Measured on the thesis ZV grid (bench/simulate.py
 #: --against): the first three 0.85x the kernel time (median of 8), _near_step_whole 0.96x more (median
-#: of 5), bit-identical. Not _prop or _probe: an inlined function loses its fastmath flags, and their
-#: dot products are vectorized only with reassociation.
+#: of 5), bit-identical. Not _probe or the loops of _rows_loop: an inlined function loses its fastmath
+#: flags, and their dot products are vectorized only with reassociation (_prop is inlined since its row
+#: sums are vector code with explicit FMAs).
 _INLINE = dict(cache=True, error_model="numpy", inline="always")
-
 
 
 
@@ -778,13 +778,6 @@ def _regime_force(stuck, sigma, sat, kind, c1, vsat, fc, vheld):
     return OPEN, fr
 
 
-#: The rows but the channel's by :func:`_row_sums_ir`'s vector code (a state size it covers), else one
-#: row at a time, each a vectorized dot product. Measured and not adopted (thesis ZV grid, one thread,
-#: interleaved best of 7, before the vector code): a column form for D = 16 (tables transposed, 14 scalar
-#: accumulators) was 1.08x the kernel time, and 0.996-0.998x once numba's SLP vectorizer (off by default,
-#: NUMBA_SLP_VECTORIZE=1) packed them into 4-wide FMAs; the rows with D fixed at 16 (scalar code) were
-#: 1.16x. A column form as vector code (two chains of 16 broadcast FMAs on 4-wide columns) took 27.8 ns a
-#: chained step against the rows' 31 ns in the same numba benchmark: not worth transposing the tables.
 @njit(**_HOT, fastmath=_FAST)
 def _rows_loop(phi, g, regime, lev, y, f, out, d, m):
     """The row sums of :func:`_row_sums_ir` for the first m rows by numba's loop (a state size it does not
@@ -796,10 +789,20 @@ def _rows_loop(phi, g, regime, lev, y, f, out, d, m):
         out[i] = s
 
 
+#: The rows but the channel's by :func:`_row_sums_ir`'s vector code (a state size it covers), else by
+#: :func:`_rows_loop`, one row at a time, each a vectorized dot product.
+#:
 #: Inlined since the vector code (an inlined function loses its fastmath flags, but the intrinsic's FMAs
 #: are explicit; the loop for other sizes stays a call): the call passed the arrays' structs, ~40 words,
 #: for ~30 ns of work. The thesis ZV grid's kernel 0.91-0.94x (bench/simulate.py --against, and one
 #: thread: 0.88-0.90x without friction). The servo's _prop3 inlined was 1.04x on belt-servo's grid: a call.
+#:
+#: Measured and not adopted (thesis ZV grid, one thread, interleaved best of 7, before the vector code): a
+#: column form for D = 16 (tables transposed, 14 scalar accumulators) was 1.08x the kernel time, and
+#: 0.996-0.998x once numba's SLP vectorizer (off by default, NUMBA_SLP_VECTORIZE=1) packed them into 4-wide
+#: FMAs; the rows with D fixed at 16 (scalar code) were 1.16x. A column form as vector code (two chains of
+#: 16 broadcast FMAs on 4-wide columns) took 27.8 ns a chained step against the rows' 31 ns in the same
+#: numba benchmark: not worth transposing the tables.
 @njit(**_INLINE)
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
