@@ -267,7 +267,6 @@ def test_compiled_module_and_jit_agree_bit_for_bit():
         assert runs["aot"][key] == runs["jit"][key], key
 
 
-
 def test_describe_names_the_jit_before_its_first_parallel_call():
     # numba.threading_layer() raises until a parallel kernel has run; describe() is printed by the benches
     code = "from sloshshaper.simulate import backend; print(backend.describe())"

@@ -219,7 +219,6 @@ _HOT = dict(cache=True, error_model="numpy", _nrt=False)
 _INLINE = dict(cache=True, error_model="numpy", inline="always")
 
 
-
 # ---------------------------------------------------------------------------- vector row sums
 #: state sizes D whose row sums are straight-line vector code (:func:`_row_sums_ir`): 4 + 2n for a
 #: dc-motor or ideal axis with n modes, 6 + 2n for a servo; others run numba's loop
@@ -327,6 +326,7 @@ def _row_sums_ir(skip):
 _ROWS = backend.numba is not None and not backend.numba.config.DISABLE_JIT
 _row_sums2 = _row_sums_ir(2) if _ROWS else None  # all but the channel rows (_prop)
 _row_sums3 = _row_sums_ir(3) if _ROWS else None  # all but the feed-forward and channel rows (_prop3)
+
 
 # ---------------------------------------------------------------------------- propagators
 @njit(cache=True, error_model="numpy")
