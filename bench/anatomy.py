@@ -1,0 +1,99 @@
+"""Where the thesis ZV grid's kernel time goes: the share of event location, and of stick-slip.
+
+Issue 18 asks for >= 4 000x the plain scipy loop; ``bench/simulate.py`` measures 2 400-3 500x. This
+script measures what the remaining ideas could at most give, on one thread (so the host's sharing
+of its two CPUs does not enter), interleaved best of ``--repeat`` rounds:
+
+- **Event location.** The engine locates each switching event to h/2**L on dyadic sub-steps, L =
+  ``SUBSTEP_LEVELS`` (8). The same grid is run with L = 8 down to 3 (tables built for each L); the
+  least-squares slope per level, times L, is what locating the events costs at all. Even free event
+  location (no trial beyond one per step) would leave the rest.
+- **Stick-slip.** The same grid with friction set to zero: no events, no stick tests, and no early exit
+  (every move runs all its steps), so the cost per simulated grid step of bare propagation and metrics.
+
+Each row prints the kernel time, the mean switching events and steps per move, and how far the
+residuals move from L = 8 (fewer levels are not an option: the events move, and so do the results).
+
+    .venv/bin/python bench/anatomy.py [--repeat N]
+
+Prints, never asserts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from simulate import KernelClock, _two_impulse_grid, _zv_axes
+from sloshshaper.rig import preset
+from sloshshaper.simulate import backend, engine, simulate, simulate_batch
+from sloshshaper.simulate.simulator import SUBSTEP_LEVELS
+from sloshshaper.simulate.system import P_FC, P_FS, P_H
+
+LEVELS = (8, 7, 6, 5, 4, 3)
+
+
+def _with_levels(args: tuple, levels: int, friction: bool = True) -> tuple:
+    """The captured ``engine.run_mixed`` arguments with tables for ``levels`` (and friction, or none)."""
+    systems = []
+    for prm, _, _, omega, zeta, gamma, coef, shapes in args[1]:
+        if not friction:
+            prm = prm.copy()
+            prm[P_FC] = prm[P_FS] = 0.0
+        phi, g = engine.build_tables(prm, omega, zeta, gamma, coef, levels)
+        systems.append((prm, phi, g, omega, zeta, gamma, coef, shapes))
+    return (args[0], systems, levels, *args[3:])
+
+
+def main(repeat: int) -> None:
+    rig = preset("thesis-lab")
+    ts = simulate(rig).settling_time_s
+    amps, times = _two_impulse_grid(*_zv_axes(0.2, ts))
+    captured: dict = {}
+    with KernelClock(captured):
+        simulate_batch(rig, amps, times)
+    args, kwargs = captured["call"]
+    assert args[2] == SUBSTEP_LEVELS
+    h = float(args[1][0][0][P_H])
+    cases = [(f"events to h/2**{lev}", _with_levels(args, lev)) for lev in LEVELS]
+    cases.append(("friction off, h/2**8", _with_levels(args, SUBSTEP_LEVELS, friction=False)))
+    backend.set_threads(1)
+    out = {label: engine.run_mixed(*a, **kwargs) for label, a in cases}  # also loads the compiled code
+    best = {label: float("inf") for label, _ in cases}
+    for _ in range(repeat):
+        for label, a in cases:
+            t0 = time.perf_counter()
+            engine.run_mixed(*a, **kwargs)
+            best[label] = min(best[label], time.perf_counter() - t0)
+    nb = amps.shape[0]
+    print(f"thesis-lab ZV grid, {nb} moves of {args[3] * h:g} s ({backend.describe()}, "
+          f"interleaved best of {repeat}):")
+    ref = out[cases[0][0]]
+    for label, _ in cases:
+        o = out[label]
+        steps = (o[:, 7] / h).mean()  # exit time / h: the move's grid steps (the shared first ones included)
+        moved = np.max(np.abs(o[:, 1] - ref[:, 1]) / np.abs(ref[:, 1]))
+        print(f"  {label:22s} kernel {best[label]:.4f} s ({best[label] / nb * 1e6:5.1f} us/move): "
+              f"{o[:, 8].mean():5.1f} events and {steps:5.1f} grid steps per move; residuals "
+              f"within {moved:.1e} relative of h/2**{SUBSTEP_LEVELS}'s")
+    t = np.array([best[f"events to h/2**{lev}"] for lev in LEVELS])
+    slope = float(np.polyfit(np.array(LEVELS, dtype=float), t, 1)[0])
+    full = best[cases[0][0]]
+    located = slope * SUBSTEP_LEVELS
+    print(f"event location: {slope * 1e3:.2f} ms per level, so ~{located:.3f} s of the {full:.3f} s "
+          f"({located / full:.0%}) locates the events to h/2**{SUBSTEP_LEVELS}; free event location "
+          f"would leave {full - located:.3f} s ({(full - located) / full:.2f}x today's kernel)")
+    off = out["friction off, h/2**8"]
+    per_step = best["friction off, h/2**8"] / (off[:, 7] / h).sum()
+    print(f"friction off: {per_step * 1e9:.0f} ns a grid step (bare propagation and metrics; steps counted "
+          f"to each move's end, the shared first steps included); with friction the moves end after "
+          f"{(ref[:, 7] / h).sum() / nb:.0f} steps on average (the early exit): "
+          f"{(ref[:, 7] / h).sum() * per_step:.3f} s at that rate, of the {full:.3f} s")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5, help="interleaved rounds (best of them)")
+    main(parser.parse_args().repeat)
