@@ -44,6 +44,13 @@ stick-cap bound read the physical modal displacements at every grid point, and t
 that avoid rebuilding them were loose (they fired at ~258 and ~144 of ~393 grid steps per move), so
 at D = 16 the read-outs cost what the block step saves.
 
+Event location on the sub-step lattice was measured and not adopted (issue 18): a rejected trial searched
+by regula falsi (Illinois) on the switching function that failed, each trial propagated by at most two
+tables (m·h/2**J = a·h/2**(J/2) + b·h/2**J, 30 more per regime), and the rest of a step after an event in
+one trial. It found the same events (metrics within 1e-12 relative) in ~2.2 trials a search, and 16 %
+fewer trials in all, but the kernel took 1.009-1.016x (two propagations a trial, more tables to read).
+Locating the events is 19-25 % of the kernel (bench/anatomy.py), so no scheme of it could give more.
+
 Stick–slip (thesis §2.2): the cart sticks when ``|ẋ| < v_stick`` and the force the
 static friction must hold, ``|C1·V − Σ c_n η_n|`` (evaluated at ẋ = 0), is below μ_s·N;
 the velocity is then set to zero and, because the tank's velocity jumps, the modal
