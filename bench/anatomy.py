@@ -6,17 +6,21 @@ of its two CPUs does not enter), interleaved best of ``--repeat`` rounds:
 
 - **Event location.** The engine locates each switching event to h/2**L on dyadic sub-steps, L =
   ``SUBSTEP_LEVELS`` (8). The same grid is run with L = 8 down to 3 (tables built for each L); the
-  least-squares slope per level, times L, is what locating the events costs at all. Even free event
-  location (no trial beyond one per step) would leave the rest.
-- **Stick-slip.** The same grid with friction set to zero: no events, no stick tests, and no early exit
-  (every move runs all its steps), so the cost per simulated grid step of bare propagation and metrics.
+  least-squares slope per level, times L, estimates (by linear extrapolation to L = 0) what locating
+  the events costs at all; free event location would leave the rest. The slope is noisy (19-30 % of
+  the kernel in five runs) and the times are not quite linear in L.
+- **Stick-slip.** The same grid with friction set to zero: no stick-slip events (the ~1.6 a move left
+  are the controller's saturation), no stick tests, and no early exit. Run to 400 steps a move (the
+  moves with friction end after ~399 on average, and both share the same first steps), it is the grid
+  without the stick-slip machinery; run to 600 as well, the difference gives the cost of one simulated
+  grid step of bare propagation and metrics (the shared first steps and the per-move costs cancel).
 
 Each row prints the kernel time, the mean switching events and steps per move, and how far the
 residuals move from L = 8 (fewer levels are not an option: the events move, and so do the results).
 
     .venv/bin/python bench/anatomy.py [--repeat N]
 
-Prints, never asserts.
+Prints, never asserts (the shares are estimates; the host's speed varies, say "under load" beside them).
 """
 
 from __future__ import annotations
@@ -32,11 +36,13 @@ from sloshshaper.simulate import backend, engine, simulate, simulate_batch
 from sloshshaper.simulate.simulator import SUBSTEP_LEVELS
 from sloshshaper.simulate.system import P_FC, P_FS, P_H
 
-LEVELS = (8, 7, 6, 5, 4, 3)
+LEVELS = tuple(range(SUBSTEP_LEVELS, 2, -1))  # the engine's event resolution first, down to h/2**3
+OFF_STEPS = 400  # friction off: about the steps the moves with friction take (their early exit)
 
 
-def _with_levels(args: tuple, levels: int, friction: bool = True) -> tuple:
-    """The captured ``engine.run_mixed`` arguments with tables for ``levels`` (and friction, or none)."""
+def _with_levels(args: tuple, levels: int, friction: bool = True, nsteps: int | None = None) -> tuple:
+    """The captured ``engine.run_mixed`` arguments with tables for ``levels``, friction or none, and
+    ``nsteps`` grid steps a move (default: the captured ones)."""
     systems = []
     for prm, _, _, omega, zeta, gamma, coef, shapes in args[1]:
         if not friction:
@@ -44,7 +50,7 @@ def _with_levels(args: tuple, levels: int, friction: bool = True) -> tuple:
             prm[P_FC] = prm[P_FS] = 0.0
         phi, g = engine.build_tables(prm, omega, zeta, gamma, coef, levels)
         systems.append((prm, phi, g, omega, zeta, gamma, coef, shapes))
-    return (args[0], systems, levels, *args[3:])
+    return (args[0], systems, levels, args[3] if nsteps is None else nsteps, *args[4:])
 
 
 def main(repeat: int) -> None:
@@ -55,10 +61,12 @@ def main(repeat: int) -> None:
     with KernelClock(captured):
         simulate_batch(rig, amps, times)
     args, kwargs = captured["call"]
-    assert args[2] == SUBSTEP_LEVELS
     h = float(args[1][0][0][P_H])
+    nsteps = int(args[3])
     cases = [(f"events to h/2**{lev}", _with_levels(args, lev)) for lev in LEVELS]
-    cases.append(("friction off, h/2**8", _with_levels(args, SUBSTEP_LEVELS, friction=False)))
+    off_long, off_short = f"friction off, {nsteps} steps", f"friction off, {OFF_STEPS} steps"
+    cases.append((off_long, _with_levels(args, SUBSTEP_LEVELS, friction=False)))
+    cases.append((off_short, _with_levels(args, SUBSTEP_LEVELS, friction=False, nsteps=OFF_STEPS)))
     backend.set_threads(1)
     out = {label: engine.run_mixed(*a, **kwargs) for label, a in cases}  # also loads the compiled code
     best = {label: float("inf") for label, _ in cases}
@@ -68,16 +76,17 @@ def main(repeat: int) -> None:
             engine.run_mixed(*a, **kwargs)
             best[label] = min(best[label], time.perf_counter() - t0)
     nb = amps.shape[0]
-    print(f"thesis-lab ZV grid, {nb} moves of {args[3] * h:g} s ({backend.describe()}, "
+    print(f"thesis-lab ZV grid, {nb} moves of {nsteps * h:g} s ({backend.describe()}, "
           f"interleaved best of {repeat}):")
     ref = out[cases[0][0]]
     for label, _ in cases:
         o = out[label]
         steps = (o[:, 7] / h).mean()  # exit time / h: the move's grid steps (the shared first ones included)
         moved = np.max(np.abs(o[:, 1] - ref[:, 1]) / np.abs(ref[:, 1]))
-        print(f"  {label:22s} kernel {best[label]:.4f} s ({best[label] / nb * 1e6:5.1f} us/move): "
-              f"{o[:, 8].mean():5.1f} events and {steps:5.1f} grid steps per move; residuals "
-              f"within {moved:.1e} relative of h/2**{SUBSTEP_LEVELS}'s")
+        tail = "" if label.startswith("friction off") else (
+            f"; residuals within {moved:.1e} relative of h/2**{SUBSTEP_LEVELS}'s")
+        print(f"  {label:24s} kernel {best[label]:.4f} s ({best[label] / nb * 1e6:5.1f} us/move): "
+              f"{o[:, 8].mean():5.1f} events and {steps:5.1f} grid steps per move{tail}")
     t = np.array([best[f"events to h/2**{lev}"] for lev in LEVELS])
     slope = float(np.polyfit(np.array(LEVELS, dtype=float), t, 1)[0])
     full = best[cases[0][0]]
@@ -85,12 +94,12 @@ def main(repeat: int) -> None:
     print(f"event location: {slope * 1e3:.2f} ms per level, so ~{located:.3f} s of the {full:.3f} s "
           f"({located / full:.0%}) locates the events to h/2**{SUBSTEP_LEVELS}; free event location "
           f"would leave {full - located:.3f} s ({(full - located) / full:.2f}x today's kernel)")
-    off = out["friction off, h/2**8"]
-    per_step = best["friction off, h/2**8"] / (off[:, 7] / h).sum()
-    print(f"friction off: {per_step * 1e9:.0f} ns a grid step (bare propagation and metrics; steps counted "
-          f"to each move's end, the shared first steps included); with friction the moves end after "
-          f"{(ref[:, 7] / h).sum() / nb:.0f} steps on average (the early exit): "
-          f"{(ref[:, 7] / h).sum() * per_step:.3f} s at that rate, of the {full:.3f} s")
+    per_step = (best[off_long] - best[off_short]) / ((nsteps - OFF_STEPS) * nb)
+    bare = best[off_short]
+    print(f"friction off: {per_step * 1e9:.0f} ns a simulated grid step (bare propagation and metrics; "
+          f"{OFF_STEPS} to {nsteps} steps); the grid without its stick-slip machinery ({OFF_STEPS} steps a "
+          f"move, with friction {(ref[:, 7] / h).mean():.0f}) {bare:.3f} s, {bare / full:.0%} of the "
+          f"{full:.3f} s")
 
 
 if __name__ == "__main__":

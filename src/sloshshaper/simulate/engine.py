@@ -49,7 +49,7 @@ by regula falsi (Illinois) on the switching function that failed, each trial pro
 tables (m·h/2**J = a·h/2**(J/2) + b·h/2**J, 30 more per regime), and the rest of a step after an event in
 one trial. It found the same events (metrics within 1e-12 relative) in ~2.2 trials a search, and 16 %
 fewer trials in all, but the kernel took 1.009-1.016x (two propagations a trial, more tables to read).
-Locating the events is 19-25 % of the kernel (bench/anatomy.py), so no scheme of it could give more.
+Locating the events is roughly 19-30 % of the kernel (bench/anatomy.py): no scheme of it could give more.
 
 Stick–slip (thesis §2.2): the cart sticks when ``|ẋ| < v_stick`` and the force the
 static friction must hold, ``|C1·V − Σ c_n η_n|`` (evaluated at ẋ = 0), is below μ_s·N;
