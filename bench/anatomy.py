@@ -8,7 +8,7 @@ of its two CPUs does not enter), interleaved best of ``--repeat`` rounds:
   ``SUBSTEP_LEVELS`` (8). The same grid is run with L = 8 down to 3 (tables built for each L); the
   least-squares slope per level, times L, estimates (by linear extrapolation to L = 0) what locating
   the events costs at all; free event location would leave the rest. The slope is noisy (19-30 % of
-  the kernel in five runs) and the times are not quite linear in L.
+  the kernel in twelve runs) and the times are not quite linear in L.
 - **Stick-slip.** The same grid with friction set to zero: no stick-slip events (the ~1.6 a move left
   are the controller's saturation), no stick tests, and no early exit. Run to 400 steps a move (the
   moves with friction end after ~399 on average, and both share the same first steps), it is the grid
