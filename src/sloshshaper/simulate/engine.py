@@ -809,7 +809,12 @@ def _rows_loop(phi, g, regime, lev, y, f, out, d, m):
 #: 0.996-0.998x once numba's SLP vectorizer (off by default, NUMBA_SLP_VECTORIZE=1) packed them into 4-wide
 #: FMAs; the rows with D fixed at 16 (scalar code) were 1.16x. A column form as vector code (two chains of
 #: 16 broadcast FMAs on 4-wide columns) took 27.8 ns a chained step against the rows' 31 ns in the same
-#: numba benchmark: not worth transposing the tables.
+#: numba benchmark: not worth transposing the tables. Measured again in the engine (issue 18): the stacked
+#: tables carried a transposed copy and the rows came from columns (y[j] broadcast, two 4-wide FMA chains
+#: per four rows; a chained 16-state step 14.6 ns against these rows' 23 ns in C): the thesis ZV grid's
+#: kernel 0.984x, belt-servo's 0.945x, gantry-ideal's 1.009x (bench/simulate.py --against, two threads):
+#: the step's latency hides behind the checks beside it (bench/lineprofile.py). 1.6 % on the grid issue 18
+#: times did not pay for a second copy of every table.
 @njit(**_INLINE)
 def _prop(phi, g, regime, lev, y, f, out, d):
     # the channel rows are trivial: c += ċ·h_lev, ċ constant
