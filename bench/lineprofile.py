@@ -2,18 +2,23 @@
 
 ``bench/anatomy.py`` estimates shares by timing variants of the grid (fewer event levels, no friction);
 this script samples the kernel itself. It copies the package to a temporary directory, compiles the
-engine ahead of time there with numba's debug line tables (``NUMBA_DEBUGINFO=1``; the optimisation
-level is the same), runs the grid on one thread under ``perf record`` and sums the samples that fall in
-the compiled module by source line (``perf report --sort srcline``), then by the engine function that
-line is in. An inlined helper's lines count for the helper, not for its caller; the vector row sums
-(an LLVM intrinsic) count for the line that calls them, in ``_prop``.
+engine ahead of time there with numba's debug information (``NUMBA_DEBUGINFO=1``), runs the grid on one
+thread under ``perf record`` and counts the samples that fall in the compiled module by source line
+(``perf report --sort srcline``), then by the engine function that line is in. An inlined helper's lines
+count for the helper, not for its caller; the vector row sums (an LLVM intrinsic) count for the line
+that calls them, in ``_prop``.
 
-The debug build's code is not quite ``make``'s (the debug metadata keeps some values in memory; it ran
-1.3-1.4x slower here): both kernel times are printed, and the shares are those of the debug build.
-Line 0 is code LLVM attributes to no line (spills, prologues, merged instructions).
+The debug build's code is not quite ``make``'s: the optimisation level is the same, but numba also keeps
+variables alive to the end of their scope (its ``extend_lifetimes`` with debug information), and that
+build ran 1.3-1.5x slower here. Both kernel times are printed (the debug one taken under perf), and the
+shares are those of the debug build. Line 0 is code LLVM attributes to no line (spills, prologues,
+merged instructions); samples with no source line at all (numba's reference counting) and in other code
+linked into the module are counted apart.
 
-Needs Linux ``perf`` with user-space sampling allowed (``kernel.perf_event_paranoid`` ≤ 2) and says
-so otherwise. Writes only in a temporary directory, removed at exit. About 2.5 minutes (the build 2).
+Needs Linux ``perf`` that can sample user space (``kernel.perf_event_paranoid`` <= 2, not blocked by a
+container); says so in one line and exits 0 otherwise, before building. Writes only in a temporary
+directory, removed at exit (perf's build-id cache in ~/.debug is not used: ``perf record -N``). About
+2.5 minutes (the build 2).
 
     .venv/bin/python bench/lineprofile.py [--repeat N] [--lines K]
 
@@ -28,6 +33,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -36,8 +42,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "sloshshaper"
-#: perf report's rows: "  14.09%  engine.py:817"
-ROW = re.compile(r"^\s*([0-9.]+)%\s+(\S+?):(\d+)\s*$")
+#: perf report's rows with -F sample,srcline --full-source-path: "   4187  /tmp/.../engine.py:822"
+ROW = re.compile(r"^\s*(\d+)\s+(\S+?):(\d+)\b.*$")
+#: ... and with -F sample,dso: "  22481  _engine_aot.cpython-311-x86_64-linux-gnu.so"
+DSO_ROW = re.compile(r"^\s*(\d+)\s+(\S+)\s*$")
 
 
 def child(repeat: int) -> None:
@@ -46,13 +54,13 @@ def child(repeat: int) -> None:
     from sloshshaper.rig import preset
     from sloshshaper.simulate import backend, engine, simulate, simulate_batch
 
+    backend.set_threads(1)
     rig = preset("thesis-lab")
     amps, times = _two_impulse_grid(*_zv_axes(0.2, simulate(rig).settling_time_s))
     captured: dict = {}
     with KernelClock(captured):
         simulate_batch(rig, amps, times)
     args, kwargs = captured["call"]
-    backend.set_threads(1)
     best = float("inf")
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -62,11 +70,17 @@ def child(repeat: int) -> None:
                       "describe": backend.describe(), "source": engine.__file__}))
 
 
-def _run_child(env: dict, repeat: int, prefix: tuple = ()) -> dict:
-    run = subprocess.run([*prefix, sys.executable, __file__, "--child", "--repeat", str(repeat)],
-                         capture_output=True, text=True, env=env)
+def _run(cmd: list, env: dict, cwd: str, what: str) -> subprocess.CompletedProcess:
+    run = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=cwd)
     if run.returncode != 0:
-        raise SystemExit(f"bench/lineprofile.py: the workload failed: {run.stderr.strip()[-400:]}")
+        tail = " ".join(run.stderr.split()[-40:])
+        raise SystemExit(f"bench/lineprofile.py: {what} failed (exit {run.returncode}): {tail}")
+    return run
+
+
+def _run_child(env: dict, cwd: str, repeat: int, prefix: tuple = ()) -> dict:
+    cmd = [*prefix, sys.executable, __file__, "--child", "--repeat", str(repeat)]
+    run = _run(cmd, env, cwd, "the workload")
     return json.loads(run.stdout.strip().splitlines()[-1])
 
 
@@ -86,80 +100,108 @@ def _owner(spans: list[tuple[int, int, str]], line: int) -> str:
     return min(inside, key=lambda s: s[1] - s[0])[2] if inside else "(module level)"
 
 
-def _perf_ready() -> str | None:
-    """Why perf cannot sample here, or None."""
+def _perf_unusable(tmp: str) -> str | None:
+    """Why perf cannot sample this user's processes here, or None (a trial ``perf record`` of ``true``)."""
     if shutil.which("perf") is None:
         return "perf is not on PATH (Linux perf, e.g. Debian's linux-perf package)"
-    try:
-        level = int(Path("/proc/sys/kernel/perf_event_paranoid").read_text())
-    except (OSError, ValueError):
-        return "kernel.perf_event_paranoid cannot be read (not Linux?)"
-    if level > 2:
-        return f"kernel.perf_event_paranoid is {level}: user-space sampling needs <= 2"
+    cmd = ["perf", "record", "-N", "-q", "-o", os.path.join(tmp, "probe.data"), "--", "true"]
+    probe = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
+    if probe.returncode != 0:
+        why = " ".join(probe.stderr.split()[:30]) or f"exit {probe.returncode}"
+        return f"perf cannot sample here ({why})"
     return None
 
 
+def _report(data: Path, *fields: str) -> list[str]:
+    """``perf report`` of ``data`` as plain rows (its comment lines dropped)."""
+    out = subprocess.run(["perf", "report", "-i", str(data), "--stdio", *fields], capture_output=True,
+                         text=True).stdout
+    return [row for row in out.splitlines() if row.strip() and not row.lstrip().startswith("#")]
+
+
 def main(repeat: int, lines: int) -> None:
-    why = _perf_ready()
-    if why is not None:
-        print(f"bench/lineprofile.py: skipped: {why}")
-        return
-    ordinary = _run_child(dict(os.environ), repeat)
     with tempfile.TemporaryDirectory(prefix="sloshshaper-profile-") as tmp:
+        why = _perf_unusable(tmp)
+        if why is not None:
+            print(f"bench/lineprofile.py: skipped: {why}")
+            return
+        base = {k: v for k, v in os.environ.items() if k != "SLOSHSHAPER_ENGINE"}
+        base["NUMBA_CACHE_DIR"] = str(Path(tmp) / "numba-cache")  # nothing written beside the sources
+        ordinary = _run_child(base, tmp, repeat)  # this checkout's module (`make`'s), for the time beside
         src = Path(tmp) / "src"
+        here = src / "sloshshaper" / "simulate"
         shutil.copytree(PACKAGE, src / "sloshshaper",
                         ignore=shutil.ignore_patterns("__pycache__", "_engine_aot*"))
-        env = {**os.environ, "PYTHONPATH": f"{src}{os.pathsep}{os.environ.get('PYTHONPATH', '')}",
-               "NUMBA_DEBUGINFO": "1", "NUMBA_CACHE_DIR": str(Path(tmp) / "numba-cache")}
-        env.pop("SLOSHSHAPER_ENGINE", None)
+        path = os.pathsep.join([str(src), *([base["PYTHONPATH"]] if base.get("PYTHONPATH") else [])])
+        env = {**base, "PYTHONPATH": path, "NUMBA_DEBUGINFO": "1"}
         t0 = time.perf_counter()
-        build = subprocess.run([sys.executable, "-m", "sloshshaper._aot", "-q"], capture_output=True,
-                               text=True, env={**env, "SLOSHSHAPER_ENGINE": "jit"})
-        if build.returncode != 0:
-            raise SystemExit(f"bench/lineprofile.py: the debug build failed: {build.stderr.strip()[-400:]}")
+        # -P and cwd: `python -m` would put the caller's directory first on the path (from src/, the build
+        # would replace that checkout's own module)
+        _run([sys.executable, "-P", "-m", "sloshshaper._aot", "-q"], {**env, "SLOSHSHAPER_ENGINE": "jit"},
+             tmp, "the debug build")
         t_build = time.perf_counter() - t0
+        built = list(here.glob("_engine_aot*.so"))
+        if len(built) != 1:
+            raise SystemExit(f"bench/lineprofile.py: the debug build left {len(built)} modules in {here}")
+        module = built[0]
         data = Path(tmp) / "perf.data"
-        debug = _run_child(env, repeat, ("perf", "record", "-q", "-o", str(data), "--"))
-        if debug["engine"] != "aot" or not debug["source"].startswith(str(src)):
+        debug = _run_child(env, tmp, repeat, ("perf", "record", "-N", "-q", "-o", str(data), "--"))
+        if debug["engine"] != "aot" or not debug["source"].startswith(str(here)):
             raise SystemExit(f"bench/lineprofile.py: the sampled run did not load the debug build "
                              f"({debug['describe']}, {debug['source']})")
-        (module,) = (src / "sloshshaper" / "simulate").glob("_engine_aot*.so")
-        by_dso = subprocess.run(["perf", "report", "-i", str(data), "--stdio", "--sort", "dso"],
-                                capture_output=True, text=True).stdout
-        dso_share = next((float(m.group(1)) for m in re.finditer(r"^\s*([0-9.]+)%\s+(\S+)\s*$", by_dso, re.M)
-                          if m.group(2) == module.name), float("nan"))
-        report = subprocess.run(["perf", "report", "-i", str(data), "--stdio", "--dsos", module.name,
-                                 "--sort", "srcline", "--percent-limit", "0"],
-                                capture_output=True, text=True).stdout
-        rows = [(float(m.group(1)), m.group(2), int(m.group(3)))
-                for m in map(ROW.match, report.splitlines()) if m]
-        spans = {name: _functions(p) for name, p in
-                 ((p.name, p) for p in (src / "sloshshaper" / "simulate").glob("*.py"))}
-        text = {name: (src / "sloshshaper" / "simulate" / name).read_text(encoding="utf-8").splitlines()
-                for name in spans}
-    if not rows:
+        dsos = {m.group(2): int(m.group(1)) for m in map(DSO_ROW.match, _report(data, "--sort", "dso",
+                                                                                "-F", "sample,dso")) if m}
+        rows = _report(data, "--dsos", module.name, "--sort", "srcline", "-F", "sample,srcline",
+                       "--full-source-path", "--percent-limit", "0")
+        counts: dict[tuple[str, int], int] = {}
+        other = 0
+        unread = 0
+        for row in rows:
+            m = ROW.match(row)
+            if m is None:
+                unread += int(row.split()[0]) if row.split()[0].isdigit() else 0
+                continue
+            file = Path(m.group(2))
+            if file.parent == here:
+                counts[(file.name, int(m.group(3)))] = int(m.group(1))
+            else:
+                other += int(m.group(1))
+        spans = {f.name: _functions(f) for f in here.glob("*.py")}
+        text = {f.name: f.read_text(encoding="utf-8").splitlines() for f in here.glob("*.py")}
+    in_module = dsos.get(module.name, 0)
+    if not counts or in_module == 0:
         print("bench/lineprofile.py: perf attributed no samples to source lines of the compiled engine")
         return
-    total = sum(r[0] for r in rows)
-    funcs: dict[str, float] = {}
-    for share, name, line in rows:
+    mine = sum(counts.values())
+    funcs: dict[str, int] = {}
+    for (name, line), n in counts.items():
         key = f"{name}: {_owner(spans.get(name, []), line)}" if line else f"{name}: line 0"
-        funcs[key] = funcs.get(key, 0.0) + share / total
+        funcs[key] = funcs.get(key, 0) + n
     nb = ordinary["moves"]
+    ratio = (f"{debug['best_s'] / ordinary['best_s']:.2f}x of " if ordinary["engine"] == "aot" else
+             "not compared: this checkout's module is not built or not current, so ")
     print(f"thesis-lab ZV grid, {nb} moves, one thread, best of {repeat}: kernel {ordinary['best_s']:.3f} s "
-          f"({ordinary['describe']}); debug-info build {debug['best_s']:.3f} s "
-          f"({debug['best_s'] / ordinary['best_s']:.2f}x; built in {t_build:.0f} s): the shares below are "
-          f"of that build")
-    print(f"perf: {dso_share:.1f} % of the process's samples in the compiled engine; by function "
-          f"(an inlined helper counts for itself), share of those:")
-    for key, share in sorted(funcs.items(), key=lambda kv: -kv[1]):
-        if share >= 0.005:
-            print(f"  {share:6.1%}  {key}")
-    print(f"the {lines} busiest lines:")
-    for share, name, line in sorted(rows, reverse=True)[:lines]:
+          f"({ordinary['describe']}); the debug build {debug['best_s']:.3f} s under perf ({ratio}that, "
+          f"built in {t_build:.0f} s): the shares below are of the debug build")
+    print(f"perf: {in_module} of {sum(dsos.values())} samples in the compiled engine: {mine} on its source "
+          f"lines (the shares below are of these), {other} on other code linked in (numba's, CPython's), "
+          f"{in_module - mine - other} with no source line (reference counting)"
+          + (f", {unread} in rows not read" if unread else ""))
+    print("by function (an inlined helper counts for itself):")
+    for key, n in sorted(funcs.items(), key=lambda kv: -kv[1]):
+        if n >= 0.005 * mine:
+            print(f"  {n / mine:6.1%}  {key}")
+    if lines:
+        print(f"the {lines} busiest lines:")
+    for (name, line), n in sorted(counts.items(), key=lambda kv: -kv[1])[:lines]:
         where = _owner(spans.get(name, []), line) if line else "-"
-        code = text[name][line - 1].strip() if name in text and 0 < line <= len(text[name]) else ""
-        print(f"  {share / total:6.1%}  {name}:{line:<5d} {where:18s} {code[:70]}")
+        code = text[name][line - 1].strip() if 0 < line <= len(text.get(name, [])) else ""
+        print(f"  {n / mine:6.1%}  {name}:{line:<5d} {where:18s} {code[:70]}")
+
+
+def _terminated(signum, frame):
+    """SIGTERM as an exit: the running subprocess is killed and the temporary directory removed."""
+    raise SystemExit(128 + signum)
 
 
 if __name__ == "__main__":
@@ -174,4 +216,5 @@ if __name__ == "__main__":
     if opts.child:
         child(opts.repeat)
     else:
+        signal.signal(signal.SIGTERM, _terminated)
         main(opts.repeat, opts.lines)
