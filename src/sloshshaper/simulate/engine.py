@@ -51,6 +51,13 @@ one trial. It found the same events (metrics within 1e-12 relative) in ~2.2 tria
 fewer trials in all, but the kernel took 1.009-1.016x (two propagations a trial, more tables to read).
 Locating the events is roughly 19-30 % of the kernel (bench/anatomy.py): no scheme of it could give more.
 
+Fewer instructions in the checks were measured and not adopted (issue 18). bench/lineprofile.py puts
+7-9 % of the kernel's samples on the probe rows' dot products, ~5 % on the cap test's modal sums and ~5 %
+on the held force's, but the probe rows as straight-line vector code (one row of the row sums) gave
+1.012x the kernel time, and those modal sums in two chains 1.019x (thesis ZV grid, one thread,
+interleaved best of 7; every row bit-identical): the time the profile puts on those lines is not their
+arithmetic.
+
 Stick–slip (thesis §2.2): the cart sticks when ``|ẋ| < v_stick`` and the force the
 static friction must hold, ``|C1·V − Σ c_n η_n|`` (evaluated at ẋ = 0), is below μ_s·N;
 the velocity is then set to zero and, because the tank's velocity jumps, the modal
