@@ -30,9 +30,9 @@ import time
 
 import numpy as np
 
-from simulate import KernelClock, _two_impulse_grid, _zv_axes
+from simulate import captured_grid
 from sloshshaper.rig import preset
-from sloshshaper.simulate import backend, engine, simulate, simulate_batch
+from sloshshaper.simulate import backend, engine
 from sloshshaper.simulate.simulator import SUBSTEP_LEVELS
 from sloshshaper.simulate.system import P_FC, P_FS, P_H
 
@@ -54,13 +54,7 @@ def _with_levels(args: tuple, levels: int, friction: bool = True, nsteps: int | 
 
 
 def main(repeat: int) -> None:
-    rig = preset("thesis-lab")
-    ts = simulate(rig).settling_time_s
-    amps, times = _two_impulse_grid(*_zv_axes(0.2, ts))
-    captured: dict = {}
-    with KernelClock(captured):
-        simulate_batch(rig, amps, times)
-    args, kwargs = captured["call"]
+    amps, args, kwargs = captured_grid(preset("thesis-lab"), 0.2)
     h = float(args[1][0][0][P_H])
     nsteps = int(args[3])
     cases = [(f"events to h/2**{lev}", _with_levels(args, lev)) for lev in LEVELS]

@@ -33,6 +33,7 @@ import time
 import numpy as np
 
 import _competitors as competitors  # bench/_competitors.py (this script's directory is on sys.path)
+from simulate import KernelClock  # bench/simulate.py
 from sloshshaper.design import build_problem, design
 from sloshshaper.rig import preset
 from sloshshaper.simulate import backend, engine, simulate_batch
@@ -114,30 +115,6 @@ def main() -> None:
         f"+{zv.settling_increase_s:.3f} s settling"
     )
     print(f"ZVD (GA):   {zvd.shaper}  objective {zvd.objective:.3f}")
-
-
-class KernelClock:
-    """Sums the wall time spent inside ``engine.run_mixed`` (the compiled kernel calls) while active."""
-
-    def __init__(self) -> None:
-        self.total = 0.0
-        self.calls = 0
-        self._orig = engine.run_mixed
-
-    def __enter__(self) -> KernelClock:
-        def timed(*args, **kwargs):
-            t0 = time.perf_counter()
-            try:
-                return self._orig(*args, **kwargs)
-            finally:
-                self.total += time.perf_counter() - t0
-                self.calls += 1
-
-        engine.run_mixed = timed
-        return self
-
-    def __exit__(self, *exc) -> None:
-        engine.run_mixed = self._orig
 
 
 def timed_design(run, repeat: int = 3) -> tuple[float, float, int]:

@@ -40,6 +40,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from sloshshaper._aot import _terminated
+
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "sloshshaper"
 #: perf report's rows with -F sample,srcline --full-source-path: "   4187  /tmp/.../engine.py:822"
@@ -50,17 +52,12 @@ DSO_ROW = re.compile(r"^\s*(\d+)\s+(\S+)\s*$")
 
 def child(repeat: int) -> None:
     """The workload (in the process perf samples): the grid's kernel, one thread, best of ``repeat``."""
-    from simulate import KernelClock, _two_impulse_grid, _zv_axes
+    from simulate import captured_grid
     from sloshshaper.rig import preset
-    from sloshshaper.simulate import backend, engine, simulate, simulate_batch
+    from sloshshaper.simulate import backend, engine
 
     backend.set_threads(1)
-    rig = preset("thesis-lab")
-    amps, times = _two_impulse_grid(*_zv_axes(0.2, simulate(rig).settling_time_s))
-    captured: dict = {}
-    with KernelClock(captured):
-        simulate_batch(rig, amps, times)
-    args, kwargs = captured["call"]
+    amps, args, kwargs = captured_grid(preset("thesis-lab"), 0.2)
     best = float("inf")
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -84,10 +81,10 @@ def _run_child(env: dict, cwd: str, repeat: int, prefix: tuple = ()) -> dict:
     return json.loads(run.stdout.strip().splitlines()[-1])
 
 
-def _functions(path: Path) -> list[tuple[int, int, str]]:
-    """(first line, last line, name) of every function in ``path``, decorators included."""
+def _functions(source: str) -> list[tuple[int, int, str]]:
+    """(first line, last line, name) of every function in ``source``, decorators included."""
     spans = []
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.FunctionDef):
             first = min([node.lineno, *(d.lineno for d in node.decorator_list)])
             spans.append((first, node.end_lineno, node.name))
@@ -166,8 +163,9 @@ def main(repeat: int, lines: int) -> None:
                 counts[(file.name, int(m.group(3)))] = int(m.group(1))
             else:
                 other += int(m.group(1))
-        spans = {f.name: _functions(f) for f in here.glob("*.py")}
-        text = {f.name: f.read_text(encoding="utf-8").splitlines() for f in here.glob("*.py")}
+        sources = {f.name: f.read_text(encoding="utf-8") for f in here.glob("*.py")}
+    spans = {name: _functions(source) for name, source in sources.items()}
+    text = {name: source.splitlines() for name, source in sources.items()}
     in_module = dsos.get(module.name, 0)
     if not counts or in_module == 0:
         print("bench/lineprofile.py: perf attributed no samples to source lines of the compiled engine")
@@ -199,11 +197,6 @@ def main(repeat: int, lines: int) -> None:
         print(f"  {n / mine:6.1%}  {name}:{line:<5d} {where:18s} {code[:70]}")
 
 
-def _terminated(signum, frame):
-    """SIGTERM as an exit: the running subprocess is killed and the temporary directory removed."""
-    raise SystemExit(128 + signum)
-
-
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=30,
@@ -216,5 +209,6 @@ if __name__ == "__main__":
     if opts.child:
         child(opts.repeat)
     else:
+        # SIGTERM as an exit (the build's own handler): the subprocess is killed, the temporary tree removed
         signal.signal(signal.SIGTERM, _terminated)
         main(opts.repeat, opts.lines)

@@ -57,10 +57,12 @@ AXIS_TARGET = 2.0  # issue 13: each axis model's cost per move / thesis-lab's
 
 
 class KernelClock:
-    """Sums the wall time inside the compiled batch calls (``engine.run_mixed``) while active."""
+    """Sums the wall time inside the compiled batch calls (``engine.run_mixed``) and counts them while
+    active; with ``captured``, keeps the last call's arguments there (``captured["call"]``)."""
 
     def __init__(self, captured: dict | None = None) -> None:
         self.total = 0.0
+        self.calls = 0
         self._orig = engine.run_mixed
         self._captured = captured  # the last call's arguments, to rerun the same kernel (--against)
 
@@ -73,6 +75,7 @@ class KernelClock:
                 return self._orig(*args, **kwargs)
             finally:
                 self.total += time.perf_counter() - t0
+                self.calls += 1
 
         engine.run_mixed = timed
         return self
@@ -142,15 +145,23 @@ def _two_impulse_grid(a1: np.ndarray, t2: np.ndarray) -> tuple[np.ndarray, np.nd
     return np.stack([a.ravel(), 1.0 - a.ravel()], axis=1), np.stack([np.zeros(a.size), t.ravel()], axis=1)
 
 
+def captured_grid(rig, t2_from: float) -> tuple[np.ndarray, tuple, dict]:
+    """(amplitudes, args, kwargs): ``rig``'s two-impulse ZV grid (:func:`_zv_axes` from ``t2_from`` to the
+    unshaped move's settling time) and the arguments of its kernel call (``engine.run_mixed``), captured
+    from one ``simulate_batch``, to run that kernel again alone."""
+    amps, times = _two_impulse_grid(*_zv_axes(t2_from, simulate(rig).settling_time_s))
+    captured: dict = {}
+    with KernelClock(captured):
+        simulate_batch(rig, amps, times)
+    args, kwargs = captured["call"]
+    return amps, args, kwargs
+
+
 def against_profiles(old) -> None:
     """``against`` on the same kind of ZV grid of belt-servo's and gantry-ideal's own (profile) moves."""
     for name in ("belt-servo", "gantry-ideal"):
-        rig = preset(name)
-        amps, times = _two_impulse_grid(*_zv_axes(0.1, simulate(rig).settling_time_s))
-        captured = {}
-        with KernelClock(captured):
-            simulate_batch(rig, amps, times)
-        against(old, f"{name} ZV grid ({amps.shape[0]} moves)", *captured["call"])
+        amps, args, kwargs = captured_grid(preset(name), 0.1)
+        against(old, f"{name} ZV grid ({amps.shape[0]} moves)", args, kwargs)
 
 
 def main(against_path: str | None = None) -> None:
