@@ -1,6 +1,6 @@
 """Where the thesis ZV grid's kernel time goes: the share of event location, and of stick-slip.
 
-Issue 18 asks for >= 4 000x the plain scipy loop; ``bench/simulate.py`` measures 2 400-3 500x. This
+Issue 18 asks for >= 4 000x the plain scipy loop; ``bench/simulate.py`` measures that ratio. This
 script measures what the remaining ideas could at most give, on one thread (so the host's sharing
 of its two CPUs does not enter), interleaved best of ``--repeat`` rounds:
 

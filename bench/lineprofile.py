@@ -52,17 +52,13 @@ DSO_ROW = re.compile(r"^\s*(\d+)\s+(\S+)\s*$")
 
 def child(repeat: int) -> None:
     """The workload (in the process perf samples): the grid's kernel, one thread, best of ``repeat``."""
-    from simulate import captured_grid
+    from simulate import captured_grid, one_thread_kernel_s
     from sloshshaper.rig import preset
     from sloshshaper.simulate import backend, engine
 
-    backend.set_threads(1)
+    backend.set_threads(1)  # the grid's capture too: the sampled process runs one thread throughout
     amps, args, kwargs = captured_grid(preset("thesis-lab"), 0.2)
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        engine.run_mixed(*args, **kwargs)
-        best = min(best, time.perf_counter() - t0)
+    best = one_thread_kernel_s(args, kwargs, repeat)
     print(json.dumps({"best_s": best, "moves": int(amps.shape[0]), "engine": backend.ENGINE,
                       "describe": backend.describe(), "source": engine.__file__}))
 
